@@ -1,0 +1,196 @@
+//! `mcdcm`: plan dynamic multi-contact motions with the DCM from the command line.
+//!
+//! Exit codes: 0 success (feasible plan), 2 the scenario is infeasible (the plan file is still
+//! written, with `feasible: false` and the failure), 1 bad input or I/O error (nothing written).
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use mcdcm_planner::{
+    PlanOptions, PlanOutcome, Progress, Scenario, SolverKind, load_scenario, plan,
+};
+
+#[derive(Parser)]
+#[command(
+    name = "mcdcm",
+    version,
+    about = "Dynamic multi-contact motions with the DCM"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan a scenario: find segment durations and contact transition times (Sec. V).
+    Plan {
+        /// Scenario file (YAML).
+        scenario: PathBuf,
+        /// Seed of the randomized search (default: the scenario's `seed`).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Where to write the plan JSON (default: out/<scenario name>.plan.json).
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Wrench QP solver.
+        #[arg(long, value_enum, default_value_t = Solver::Clarabel)]
+        solver: Solver,
+        /// No progress messages.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Solver {
+    /// The clarabel interior-point reference.
+    Clarabel,
+    /// The dense dual active-set solver.
+    ActiveSet,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Plan {
+            scenario,
+            seed,
+            json,
+            solver,
+            quiet,
+        } => {
+            let solver = match solver {
+                Solver::Clarabel => SolverKind::Clarabel,
+                Solver::ActiveSet => SolverKind::ActiveSet,
+            };
+            match run_plan(&scenario, seed, json, solver, quiet) {
+                Ok(true) => ExitCode::SUCCESS,
+                Ok(false) => ExitCode::from(2),
+                Err(msg) => {
+                    eprintln!("error: {msg}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+    }
+}
+
+fn run_plan(
+    path: &Path,
+    seed: Option<u64>,
+    json: Option<PathBuf>,
+    solver: SolverKind,
+    quiet: bool,
+) -> Result<bool, String> {
+    let scenario = load_scenario(path).map_err(|e| e.to_string())?;
+    let json_path =
+        json.unwrap_or_else(|| PathBuf::from(format!("out/{}.plan.json", scenario.name)));
+    let tty = std::io::stderr().is_terminal();
+    let mut progress = |p: Progress| {
+        if quiet {
+            return;
+        }
+        let line = match p {
+            Progress::Search(i, n, best) => {
+                format!("search: iteration {i}/{n}, fewest infeasible samples {best}")
+            }
+            Progress::Improve(j, m) => format!("improve (Algorithm 2): segment {j}/{m}"),
+        };
+        if tty {
+            eprint!("\r\x1b[2K{line}");
+        } else {
+            eprintln!("{line}");
+        }
+    };
+    let options = PlanOptions { seed, solver };
+    let outcome = plan(&scenario, &options, &mut progress);
+    if tty && !quiet {
+        eprintln!();
+    }
+    let plan_json = outcome.to_json(&scenario);
+    let text = serde_json::to_string_pretty(&plan_json).map_err(|e| e.to_string())?;
+    write_atomically(&json_path, text.as_bytes())
+        .map_err(|e| format!("{}: cannot write: {e}", json_path.display()))?;
+    print_summary(&scenario, &outcome, &json_path);
+    Ok(outcome.feasible)
+}
+
+fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
+    }
+    let tmp = path.with_extension("json.partial");
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}
+
+#[allow(clippy::print_stdout)]
+fn print_summary(scenario: &Scenario, o: &PlanOutcome, json_path: &Path) {
+    let mut out = String::new();
+    use std::fmt::Write as _;
+    let _ = writeln!(
+        out,
+        "scenario   {} ({})",
+        scenario.name,
+        scenario.path.display()
+    );
+    let _ = writeln!(
+        out,
+        "robot      {} (m = {} kg, b = {:.4} s)",
+        scenario.robot.name,
+        scenario.robot.mass,
+        scenario.robot.time_constant()
+    );
+    let _ = writeln!(out, "solver     {}   seed {}", o.solver, o.seed);
+    let _ = writeln!(out, "stances    {}", scenario.stances.len());
+    for (i, (s, v)) in scenario.stances.iter().zip(&scenario.vrps).enumerate() {
+        let names: Vec<String> = s
+            .contacts
+            .iter()
+            .map(|c| format!("{}:{}", c.limb, c.name))
+            .collect();
+        let _ = writeln!(
+            out,
+            "  σ{:<2} vrp ({:6.3} {:6.3} {:6.3}) m   {}",
+            i + 1,
+            v.x,
+            v.y,
+            v.z,
+            names.join(" ")
+        );
+    }
+    let fmt = |d: &[f64]| {
+        d.iter()
+            .map(|t| format!("{t:.3}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let _ = writeln!(out, "segments   initial  [{}] s", fmt(&o.initial_durations));
+    let _ = writeln!(out, "           final    [{}] s", fmt(&o.durations));
+    let _ = writeln!(out, "transitions         [{}] s", fmt(&o.transitions));
+    let initial_total: f64 = o.initial_durations.iter().sum();
+    let _ = writeln!(
+        out,
+        "duration   initial {initial_total:.3} s -> improved {:.3} s",
+        o.total
+    );
+    let _ = writeln!(
+        out,
+        "planning   initial {:.3} s ({} iterations, {} candidates) + improvement {:.3} s ({} checks)",
+        o.initial_s, o.iterations, o.evaluations, o.improve_s, o.improve_checks
+    );
+    let _ = writeln!(out, "QPs        {}", o.qp_count);
+    match &o.failure {
+        None => {
+            let _ = writeln!(out, "result     feasible");
+        }
+        Some(f) => {
+            let _ = writeln!(out, "result     INFEASIBLE: {f}");
+        }
+    }
+    let _ = writeln!(out, "plan       {}", json_path.display());
+    let _ = std::io::stdout().write_all(out.as_bytes());
+}

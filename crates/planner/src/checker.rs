@@ -1,0 +1,344 @@
+//! Feasibility of one candidate plan: Algorithm 1 for every transition, then the kinematic
+//! (Sec. V-B) and dynamic (Sec. V-C) checks at every sample t_k = k Δt.
+
+use mcdcm_dcm::{DcmState, SegmentSpec, Trajectory};
+use mcdcm_robot::{Limb, inverse_kinematics};
+use mcdcm_wrench::{ContactLimits, WrenchContact, WrenchProblem, WrenchSolver};
+use nalgebra::{Vector3, Vector6};
+
+use crate::failure::{Constraint, Failure};
+use crate::scenario::Scenario;
+use crate::timeline::Timeline;
+
+/// How much of a candidate to check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Check every sample and count the infeasible ones (the search's distance measure).
+    Count,
+    /// Stop at the first infeasibility (Algorithm 2 only needs the verdict).
+    Decide,
+}
+
+/// The verdict on one candidate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// Whether every check passed.
+    pub feasible: bool,
+    /// Number of infeasible samples (exact in [`Mode::Count`]; ≥ 1 when infeasible otherwise).
+    pub infeasible_samples: usize,
+    /// The earliest failure found (in [`Mode::Decide`], the first one found).
+    pub failure: Option<Failure>,
+    /// Transition times t_{σi→σi+1} (s); for a failed transition, the middle of its segment.
+    pub transitions: Vec<f64>,
+    /// Total duration (s).
+    pub total: f64,
+}
+
+/// Checks candidate plans of one scenario. Holds the solver, the per-stance contact data and
+/// the trajectory storage, so repeated checks reuse them.
+pub struct Checker<'s> {
+    scenario: &'s Scenario,
+    solver: Box<dyn WrenchSolver + 's>,
+    stance_contacts: Vec<Vec<WrenchContact>>,
+    segments: Vec<SegmentSpec>,
+    trajectory: Option<Trajectory>,
+    qp_count: u64,
+}
+
+/// The VRP plan of Sec. V-D: ν_1, ν_1→ν_2, ν_2, …, ν_N (M = 2N − 1 segments).
+pub fn vrp_segments(vrps: &[Vector3<f64>], durations: &[f64], out: &mut Vec<SegmentSpec>) {
+    out.clear();
+    for (j, &duration) in durations.iter().enumerate() {
+        let (a, b) = if j % 2 == 0 {
+            (j / 2, j / 2)
+        } else {
+            (j / 2, j / 2 + 1)
+        };
+        out.push(SegmentSpec {
+            duration,
+            vrp_start: vrps[a],
+            vrp_end: vrps[b],
+        });
+    }
+}
+
+/// The reference wrench at the CoM, w_d = (m ẍ_d − m g, 0) with g = (0, 0, −g) (Sec. V-C).
+pub fn reference_wrench(mass: f64, gravity: f64, com_acc: &Vector3<f64>) -> Vector6<f64> {
+    Vector6::new(
+        mass * com_acc.x,
+        mass * com_acc.y,
+        mass * (com_acc.z + gravity),
+        0.0,
+        0.0,
+        0.0,
+    )
+}
+
+impl<'s> Checker<'s> {
+    /// A checker for `scenario` solving its wrench QPs with `solver`.
+    pub fn new(scenario: &'s Scenario, solver: Box<dyn WrenchSolver + 's>) -> Self {
+        let stance_contacts = scenario
+            .stances
+            .iter()
+            .map(|s| {
+                s.contacts
+                    .iter()
+                    .map(|c| {
+                        let p = scenario.robot.limb(c.limb);
+                        WrenchContact {
+                            position: c.position,
+                            rotation: c.rotation,
+                            limits: ContactLimits {
+                                mu: p.mu,
+                                fz_min: p.fz_min,
+                                fz_max: p.fz_max,
+                                tau_z_max: p.tau_z_max,
+                                cop_min: p.cop_min,
+                                cop_max: p.cop_max,
+                            },
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        Checker {
+            scenario,
+            solver,
+            stance_contacts,
+            segments: Vec::new(),
+            trajectory: None,
+            qp_count: 0,
+        }
+    }
+
+    /// Name of the wrench solver.
+    pub fn solver_name(&self) -> &'static str {
+        self.solver.name()
+    }
+
+    /// Wrench QPs solved so far.
+    pub fn qp_count(&self) -> u64 {
+        self.qp_count
+    }
+
+    /// The trajectory of the last candidate set with [`Checker::set_durations`].
+    pub fn trajectory(&self) -> &Trajectory {
+        self.trajectory.as_ref().expect("set_durations was called")
+    }
+
+    /// Builds the reference trajectory for segment durations `durations` (M of them).
+    pub fn set_durations(&mut self, durations: &[f64]) {
+        vrp_segments(&self.scenario.vrps, durations, &mut self.segments);
+        let b = self.scenario.robot.time_constant();
+        let (x0, xi_end) = (self.scenario.x0, self.scenario.xi_end);
+        match &mut self.trajectory {
+            Some(t) => t.rebuild(x0, xi_end, &self.segments),
+            None => Trajectory::new(b, x0, xi_end, &self.segments).map(|t| {
+                self.trajectory = Some(t);
+            }),
+        }
+        .expect("durations and VRPs were validated");
+    }
+
+    /// Solves the wrench QP of `stance` at the reference `state`; returns (feasible, |w_div|).
+    pub fn wrench_feasible(&mut self, stance: usize, state: &DcmState) -> (bool, f64) {
+        let robot = &self.scenario.robot;
+        let problem = WrenchProblem {
+            contacts: &self.stance_contacts[stance],
+            com: state.com,
+            w_d: reference_wrench(robot.mass, robot.gravity, &state.com_acc),
+            q_diag: self.scenario.params.q_diag,
+        };
+        self.qp_count += 1;
+        let sol = self.solver.solve(&problem);
+        (
+            sol.is_feasible(self.scenario.params.w_div_max),
+            sol.w_div_norm(),
+        )
+    }
+
+    /// Algorithm 1: the contact transition time t_{σi→σi+1} in the transition segment
+    /// ν_i → ν_{i+1} (segment 2i + 1), or `None` when there is none.
+    pub fn transition_time(&mut self, i: usize) -> Option<f64> {
+        let traj = self.trajectory.as_ref().expect("set_durations was called");
+        let j = 2 * i + 1;
+        let mut t_min = traj.segment_start_time(j); // line 1
+        let mut t_max = t_min + traj.segment(j).duration(); // line 2
+        let dt = self.scenario.params.dt;
+        loop {
+            let t_c = 0.5 * (t_min + t_max); // line 4
+            let state = self.trajectory().eval(t_c); // line 5
+            let (a, _) = self.wrench_feasible(i, &state); // lines 6-8
+            let (b, _) = self.wrench_feasible(i + 1, &state);
+            match (a, b) {
+                (true, true) => return Some(t_c), // line 9
+                (false, true) => t_max = t_c,     // line 11
+                (true, false) => t_min = t_c,     // line 13
+                (false, false) => return None,    // line 15
+            }
+            if t_max - t_min < dt {
+                return None; // line 17: the interval closed without a common time
+            }
+        }
+    }
+
+    /// Checks the candidate with segment durations `durations`.
+    pub fn evaluate(&mut self, durations: &[f64], mode: Mode) -> Evaluation {
+        self.set_durations(durations);
+        let scenario = self.scenario;
+        let n = scenario.stance_count();
+        let total = self.trajectory().duration();
+        let dt = scenario.params.dt;
+        let n_samples = (total / dt + 1e-9).floor() as usize + 1;
+        let sample_time = |k: usize| k as f64 * dt;
+
+        let mut failure: Option<Failure> = None;
+        let mut infeasible = vec![false; n_samples];
+        let note = |failure: &mut Option<Failure>, f: Failure| {
+            if failure.is_none_or(|g| f.time < g.time) {
+                *failure = Some(f);
+            }
+        };
+
+        // Transitions (Algorithm 1 for each i).
+        let mut transitions = Vec::with_capacity(n.saturating_sub(1));
+        for i in 0..n.saturating_sub(1) {
+            let j = 2 * i + 1;
+            let start = self.trajectory().segment_start_time(j);
+            let end = start + self.trajectory().segment(j).duration();
+            match self.transition_time(i) {
+                Some(t) => transitions.push(t),
+                None => {
+                    let f = Failure {
+                        time: start,
+                        stance: i,
+                        limb: None,
+                        constraint: Constraint::Transition,
+                    };
+                    if mode == Mode::Decide {
+                        return Evaluation {
+                            feasible: false,
+                            infeasible_samples: 1,
+                            failure: Some(f),
+                            transitions: vec![],
+                            total,
+                        };
+                    }
+                    note(&mut failure, f);
+                    for (k, bad) in infeasible.iter_mut().enumerate() {
+                        let t = sample_time(k);
+                        *bad |= t >= start && t <= end;
+                    }
+                    transitions.push(0.5 * (start + end));
+                }
+            }
+        }
+
+        let timeline = Timeline::build(scenario, &transitions, total);
+
+        // Swing speed limits (Sec. V-B, T_c,min).
+        for (limb, _, _, swing) in timeline.swings() {
+            if !swing.respects_speed_limit() {
+                let stance = transitions.iter().filter(|&&t| t <= swing.t_start).count();
+                let f = Failure {
+                    time: swing.t_start,
+                    stance,
+                    limb: Some(limb),
+                    constraint: Constraint::SwingSpeed {
+                        duration: swing.t_end - swing.t_start,
+                        min_duration: swing.min_duration,
+                    },
+                };
+                if mode == Mode::Decide {
+                    return self.infeasible(f, transitions, total);
+                }
+                note(&mut failure, f);
+                for (k, bad) in infeasible.iter_mut().enumerate() {
+                    let t = sample_time(k);
+                    *bad |= t >= swing.t_start && t <= swing.t_end;
+                }
+            }
+        }
+
+        // Kinematics at every sample, cheap, before any QP.
+        let mut stance = 0;
+        for k in 0..n_samples {
+            let t = sample_time(k);
+            while stance < transitions.len() && t >= transitions[stance] {
+                stance += 1;
+            }
+            let com = self.trajectory().eval(t).com;
+            for limb in Limb::ALL {
+                let Some(p) = timeline.reference(limb, t) else {
+                    continue;
+                };
+                let params = scenario.robot.limb(limb);
+                if let Some(v) = inverse_kinematics(&com, params, &p).violation(params) {
+                    let f = Failure {
+                        time: t,
+                        stance,
+                        limb: Some(limb),
+                        constraint: Constraint::JointLimit {
+                            joint: v.joint,
+                            value: v.value,
+                            limit: v.limit,
+                        },
+                    };
+                    if mode == Mode::Decide {
+                        return self.infeasible(f, transitions, total);
+                    }
+                    note(&mut failure, f);
+                    infeasible[k] = true;
+                    break;
+                }
+            }
+        }
+
+        // Dynamics at every sample not already known to be infeasible.
+        let mut stance = 0;
+        let w_div_max = scenario.params.w_div_max;
+        for k in 0..n_samples {
+            let t = sample_time(k);
+            while stance < transitions.len() && t >= transitions[stance] {
+                stance += 1;
+            }
+            if infeasible[k] {
+                continue;
+            }
+            let state = self.trajectory().eval(t);
+            let (ok, w_div) = self.wrench_feasible(stance, &state);
+            if !ok {
+                let f = Failure {
+                    time: t,
+                    stance,
+                    limb: None,
+                    constraint: Constraint::Wrench { w_div, w_div_max },
+                };
+                if mode == Mode::Decide {
+                    return self.infeasible(f, transitions, total);
+                }
+                note(&mut failure, f);
+                infeasible[k] = true;
+            }
+        }
+
+        let count = infeasible.iter().filter(|&&b| b).count();
+        Evaluation {
+            feasible: failure.is_none(),
+            infeasible_samples: if failure.is_some() { count.max(1) } else { 0 },
+            failure,
+            transitions,
+            total,
+        }
+    }
+
+    fn infeasible(&self, f: Failure, transitions: Vec<f64>, total: f64) -> Evaluation {
+        Evaluation {
+            feasible: false,
+            infeasible_samples: 1,
+            failure: Some(f),
+            transitions,
+            total,
+        }
+    }
+}

@@ -1,0 +1,40 @@
+//! # The multi-contact transition planner (Sec. V of Mesesan et al.)
+//!
+//! Input: a scenario — N stances σ_1 … σ_N, a reference VRP ν_{d,i} (m) for each, the initial
+//! CoM x_0 and the final DCM ξ_{d,T} (m). The VRP plan alternates fixed and transition
+//! segments, ν_1, ν_1→ν_2, ν_2, …, ν_N (M = 2N − 1 segments, Sec. V-D), so a candidate plan
+//! is just its segment durations (T_j)_{j=1}^M (s). For given durations the DCM crate gives the
+//! closed-form reference x_d(t), ẋ_d(t), ẍ_d(t) (eqs. 15-21, backward recursion 19).
+//!
+//! A candidate is *feasible* when
+//! - every transition t_{σi→σi+1} exists: Algorithm 1 finds, inside the transition segment
+//!   ν_i → ν_{i+1}, a time at which the wrench w_d = (m ẍ_d − m g, 0) is feasible for both
+//!   stances ([`Checker::transition_time`]);
+//! - every swing between two contacts respects v_max (T_c ≥ T_c,min, Sec. V-B, [`swing`]);
+//! - at every sample t_k = k Δt every limb with a reference p_d(t) reaches it within its
+//!   joint limits (IK of eq. 23), and w_d(t_k) is feasible for the stance active at t_k
+//!   (the contact-wrench QP, |w_div| ≤ w_div,max, Sec. V-C).
+//!
+//! [`plan`] finds initial durations with the randomized guided search ([`search`]), then
+//! shortens them with Algorithm 2 ([`improve`]). A scenario may fix the durations instead; the
+//! planner then only finds the transitions and checks feasibility. Infeasibility is an
+//! outcome ([`PlanOutcome::failure`]: time, stance, limb, constraint), never a panic.
+
+pub mod checker;
+pub mod failure;
+pub mod improve;
+pub mod params;
+pub mod plan_json;
+pub mod planner;
+pub mod rng;
+pub mod scenario;
+pub mod search;
+pub mod swing;
+pub mod timeline;
+
+pub use checker::{Checker, Evaluation, Mode, reference_wrench, vrp_segments};
+pub use failure::{Constraint, Failure};
+pub use params::{ImproveOrder, PlannerParams};
+pub use plan_json::PlanJson;
+pub use planner::{PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan};
+pub use scenario::{EnvObject, Scenario, SwingSpec, load_scenario, parse_scenario};

@@ -1,0 +1,67 @@
+//! Planner parameters (Table I) and the search settings of our own.
+
+/// Parameters of the planner. Defaults are Table I of the paper, plus the settings of the
+/// randomized search, which the paper leaves open.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerParams {
+    /// Δt: sampling step of the feasibility checks and tolerance of the binary searches (s).
+    pub dt: f64,
+    /// T_min: shortest segment duration (s).
+    pub t_min: f64,
+    /// T_max: upper bound of the initial random durations (s).
+    pub t_max: f64,
+    /// w_div,max: largest acceptable |w_div| (N, N·m mixed, as in the paper).
+    pub w_div_max: f64,
+    /// I_max: iterations of the randomized search.
+    pub i_max: usize,
+    /// Diagonal of the QP weight Q.
+    pub q_diag: [f64; 6],
+    /// Candidates per iteration of the randomized search.
+    pub candidates: usize,
+    /// Candidates kept from one iteration to the next (the most promising ones).
+    pub elites: usize,
+    /// Relative size of the random adjustments of the search (log-normal standard deviation).
+    pub mutation: f64,
+    /// Whether to run Algorithm 2 after the search.
+    pub improve: bool,
+    /// The order in which Algorithm 2 visits the segments.
+    pub improve_order: ImproveOrder,
+}
+
+/// The order in which Algorithm 2 shortens the segments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ImproveOrder {
+    /// j = 1 … M, as in the paper.
+    #[default]
+    Sequential,
+    /// Longest initial duration first.
+    LongestFirst,
+}
+
+impl ImproveOrder {
+    /// The name used in files: `sequential` or `longest_first`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ImproveOrder::Sequential => "sequential",
+            ImproveOrder::LongestFirst => "longest_first",
+        }
+    }
+}
+
+impl Default for PlannerParams {
+    fn default() -> Self {
+        PlannerParams {
+            dt: 0.01,
+            t_min: 0.2,
+            t_max: 10.0,
+            w_div_max: 1.0,
+            i_max: 100,
+            q_diag: [1e2, 1e2, 1e2, 1e3, 1e3, 1e3],
+            candidates: 8,
+            elites: 2,
+            mutation: 0.3,
+            improve: true,
+            improve_order: ImproveOrder::Sequential,
+        }
+    }
+}

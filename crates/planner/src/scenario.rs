@@ -1,0 +1,598 @@
+//! Scenario files: the robot, the environment, the contacts, the stance sequence with its VRPs
+//! and the planner settings. The format is documented in `docs/scenario-format.md`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use mcdcm_robot::{ConfigError, Contact, Limb, RobotModel, Stance, load_robot};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use serde::Deserialize;
+
+use crate::params::{ImproveOrder, PlannerParams};
+
+/// An object of the environment, for the plant, the viewer and clearance checks (m).
+#[derive(Debug, Clone, PartialEq)]
+pub enum EnvObject {
+    /// The horizontal ground plane z = `height`.
+    Ground {
+        /// Height of the plane (m).
+        height: f64,
+    },
+    /// An oriented box (a wall, a table, a step).
+    Box {
+        /// Name given in the scenario.
+        name: String,
+        /// Centre (m).
+        center: Vector3<f64>,
+        /// Edge lengths along the box axes (m).
+        size: Vector3<f64>,
+        /// Orientation of the box axes.
+        rotation: Matrix3<f64>,
+    },
+    /// A sphere (an obstacle).
+    Sphere {
+        /// Name given in the scenario.
+        name: String,
+        /// Centre (m).
+        center: Vector3<f64>,
+        /// Radius (m).
+        radius: f64,
+    },
+}
+
+/// The path a limb follows between two contacts: from the first, through the via points, to the
+/// second, each piece an interpolation (22).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwingSpec {
+    /// The limb.
+    pub limb: Limb,
+    /// Name of the contact it leaves.
+    pub from: String,
+    /// Name of the contact it reaches.
+    pub to: String,
+    /// Via points in world coordinates (m).
+    pub via: Vec<Vector3<f64>>,
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Name of the scenario.
+    pub name: String,
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// The robot model.
+    pub robot: RobotModel,
+    /// The robot file it came from.
+    pub robot_path: PathBuf,
+    /// Planner parameters.
+    pub params: PlannerParams,
+    /// Seed of the randomized search.
+    pub seed: u64,
+    /// Environment objects.
+    pub environment: Vec<EnvObject>,
+    /// The stance sequence σ_1 … σ_N.
+    pub stances: Vec<Stance>,
+    /// Reference VRP ν_{d,i} of each stance (m).
+    pub vrps: Vec<Vector3<f64>>,
+    /// Initial CoM x_0 (m).
+    pub x0: Vector3<f64>,
+    /// Final DCM ξ_{d,T,M} (m).
+    pub xi_end: Vector3<f64>,
+    /// Via points of the swings that have them.
+    pub swings: Vec<SwingSpec>,
+    /// Segment durations fixed by hand (M = 2N − 1 of them), if any (s).
+    pub fixed_durations: Option<Vec<f64>>,
+}
+
+impl Scenario {
+    /// Number of stances N.
+    pub fn stance_count(&self) -> usize {
+        self.stances.len()
+    }
+
+    /// Number of trajectory segments M = 2N − 1.
+    pub fn segment_count(&self) -> usize {
+        2 * self.stances.len() - 1
+    }
+
+    /// The via points of the swing of `limb` from `from` to `to`, if the scenario gives them.
+    pub fn swing_via(&self, limb: Limb, from: &str, to: &str) -> &[Vector3<f64>] {
+        self.swings
+            .iter()
+            .find(|s| s.limb == limb && s.from == from && s.to == to)
+            .map(|s| s.via.as_slice())
+            .unwrap_or(&[])
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScenarioFile {
+    name: String,
+    #[serde(default)]
+    description: Option<String>,
+    robot: String,
+    #[serde(default)]
+    seed: u64,
+    #[serde(default)]
+    planner: PlannerFile,
+    #[serde(default)]
+    environment: Vec<EnvFile>,
+    contacts: BTreeMap<String, ContactFile>,
+    stances: Vec<StanceFile>,
+    #[serde(default)]
+    x0: Option<[f64; 3]>,
+    #[serde(default)]
+    xi_end: Option<[f64; 3]>,
+    #[serde(default)]
+    swings: Vec<SwingFile>,
+    #[serde(default)]
+    durations: Option<Vec<f64>>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct PlannerFile {
+    dt: Option<f64>,
+    t_min: Option<f64>,
+    t_max: Option<f64>,
+    w_div_max: Option<f64>,
+    i_max: Option<usize>,
+    q_diag: Option<[f64; 6]>,
+    candidates: Option<usize>,
+    elites: Option<usize>,
+    mutation: Option<f64>,
+    improve: Option<bool>,
+    improve_order: Option<ImproveOrderFile>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum ImproveOrderFile {
+    Sequential,
+    LongestFirst,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, tag = "type", rename_all = "lowercase")]
+enum EnvFile {
+    Ground {
+        #[serde(default)]
+        height: f64,
+    },
+    Box {
+        #[serde(default)]
+        name: String,
+        center: [f64; 3],
+        size: [f64; 3],
+        #[serde(default)]
+        rpy_deg: [f64; 3],
+    },
+    Sphere {
+        #[serde(default)]
+        name: String,
+        center: [f64; 3],
+        radius: f64,
+    },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ContactFile {
+    limb: String,
+    position: [f64; 3],
+    #[serde(default)]
+    rotation: Option<Vec<f64>>,
+    #[serde(default)]
+    rpy_deg: Option<[f64; 3]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StanceFile {
+    contacts: Vec<String>,
+    vrp: [f64; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SwingFile {
+    limb: String,
+    from: String,
+    to: String,
+    #[serde(default)]
+    via: Vec<[f64; 3]>,
+}
+
+/// Rotation from roll, pitch, yaw in degrees: R = R_z(yaw) R_y(pitch) R_x(roll).
+pub fn rotation_from_rpy_deg(rpy_deg: [f64; 3]) -> Matrix3<f64> {
+    let [r, p, y] = rpy_deg.map(f64::to_radians);
+    Rotation3::from_euler_angles(r, p, y).into_inner()
+}
+
+/// Reads and validates a scenario file. Relative paths in it (the robot file) are resolved
+/// against the scenario's folder.
+pub fn load_scenario(path: &Path) -> Result<Scenario, ConfigError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ConfigError::io(path, &e))?;
+    parse_scenario(&text, path)
+}
+
+/// Parses and validates a scenario from `text`; `path` names it in errors and anchors
+/// relative paths.
+pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, ConfigError> {
+    let file: ScenarioFile = serde_yaml::from_str(text).map_err(|e| ConfigError::yaml(path, &e))?;
+    let bad = |field: &str, message: String| ConfigError::invalid(path, field, message);
+    let _ = &file.description;
+
+    let base = path.parent().unwrap_or(Path::new("."));
+    let robot_path = base.join(&file.robot);
+    let robot = load_robot(&robot_path)?;
+
+    let params = planner_params(&file.planner, &bad)?;
+
+    let mut environment = Vec::with_capacity(file.environment.len());
+    for (i, e) in file.environment.iter().enumerate() {
+        let at = format!("environment[{i}]");
+        environment.push(match e {
+            EnvFile::Ground { height } => {
+                finite(&bad, &format!("{at}.height"), &[*height])?;
+                EnvObject::Ground { height: *height }
+            }
+            EnvFile::Box {
+                name,
+                center,
+                size,
+                rpy_deg,
+            } => {
+                finite(&bad, &format!("{at}.center"), center)?;
+                finite(&bad, &format!("{at}.size"), size)?;
+                finite(&bad, &format!("{at}.rpy_deg"), rpy_deg)?;
+                if size.iter().any(|&s| s <= 0.0) {
+                    return Err(bad(
+                        &format!("{at}.size"),
+                        "edge lengths must be > 0 m".into(),
+                    ));
+                }
+                EnvObject::Box {
+                    name: name.clone(),
+                    center: Vector3::from(*center),
+                    size: Vector3::from(*size),
+                    rotation: rotation_from_rpy_deg(*rpy_deg),
+                }
+            }
+            EnvFile::Sphere {
+                name,
+                center,
+                radius,
+            } => {
+                finite(&bad, &format!("{at}.center"), center)?;
+                if !(radius.is_finite() && *radius > 0.0) {
+                    return Err(bad(
+                        &format!("{at}.radius"),
+                        format!("must be > 0 m, got {radius}"),
+                    ));
+                }
+                EnvObject::Sphere {
+                    name: name.clone(),
+                    center: Vector3::from(*center),
+                    radius: *radius,
+                }
+            }
+        });
+    }
+
+    let mut contacts: BTreeMap<&str, Contact> = BTreeMap::new();
+    for (name, c) in &file.contacts {
+        let at = format!("contacts.{name}");
+        let limb = Limb::from_name(&c.limb).ok_or_else(|| {
+            bad(
+                &format!("{at}.limb"),
+                format!(
+                    "unknown limb '{}' (expected foot_r, foot_l, hand_r or hand_l)",
+                    c.limb
+                ),
+            )
+        })?;
+        finite(&bad, &format!("{at}.position"), &c.position)?;
+        let rotation = match (&c.rotation, &c.rpy_deg) {
+            (Some(_), Some(_)) => {
+                return Err(bad(&at, "give either rotation or rpy_deg, not both".into()));
+            }
+            (Some(r), None) => rotation_from_rows(r, &format!("{at}.rotation"), &bad)?,
+            (None, Some(rpy)) => {
+                finite(&bad, &format!("{at}.rpy_deg"), rpy)?;
+                rotation_from_rpy_deg(*rpy)
+            }
+            (None, None) => Matrix3::identity(),
+        };
+        contacts.insert(
+            name,
+            Contact {
+                name: name.clone(),
+                limb,
+                position: Vector3::from(c.position),
+                rotation,
+            },
+        );
+    }
+
+    if file.stances.is_empty() {
+        return Err(bad("stances", "at least one stance is required".into()));
+    }
+    let mut stances = Vec::with_capacity(file.stances.len());
+    let mut vrps = Vec::with_capacity(file.stances.len());
+    for (i, s) in file.stances.iter().enumerate() {
+        let at = format!("stances[{i}]");
+        if s.contacts.is_empty() {
+            return Err(bad(
+                &format!("{at}.contacts"),
+                "a stance needs at least one contact".into(),
+            ));
+        }
+        let mut list: Vec<Contact> = Vec::with_capacity(s.contacts.len());
+        for (j, name) in s.contacts.iter().enumerate() {
+            let c = contacts.get(name.as_str()).ok_or_else(|| {
+                bad(
+                    &format!("{at}.contacts[{j}]"),
+                    format!("no contact named '{name}'"),
+                )
+            })?;
+            if let Some(other) = list.iter().find(|o| o.limb == c.limb) {
+                return Err(bad(
+                    &format!("{at}.contacts[{j}]"),
+                    format!(
+                        "limb {} is already in contact '{}' in this stance",
+                        c.limb, other.name
+                    ),
+                ));
+            }
+            list.push(c.clone());
+        }
+        check_reach(&robot, &list, &at, &bad)?;
+        finite(&bad, &format!("{at}.vrp"), &s.vrp)?;
+        stances.push(Stance { contacts: list });
+        vrps.push(Vector3::from(s.vrp));
+    }
+
+    // A limb may change contact only through a stance in which it is free.
+    for i in 1..stances.len() {
+        for c in &stances[i].contacts {
+            if let Some(p) = stances[i - 1].contact_of(c.limb) {
+                if p.name != c.name {
+                    return Err(bad(
+                        &format!("stances[{i}].contacts"),
+                        format!(
+                            "limb {} jumps from contact '{}' to '{}' between stances {} and {i}; \
+                             insert a stance in which it is free",
+                            c.limb,
+                            p.name,
+                            c.name,
+                            i - 1
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+
+    let x0 = match file.x0 {
+        Some(v) => {
+            finite(&bad, "x0", &v)?;
+            Vector3::from(v)
+        }
+        None => vrps[0],
+    };
+    let xi_end = match file.xi_end {
+        Some(v) => {
+            finite(&bad, "xi_end", &v)?;
+            Vector3::from(v)
+        }
+        None => *vrps.last().expect("stances is not empty"),
+    };
+
+    let mut swings = Vec::with_capacity(file.swings.len());
+    for (i, s) in file.swings.iter().enumerate() {
+        let at = format!("swings[{i}]");
+        let limb = Limb::from_name(&s.limb)
+            .ok_or_else(|| bad(&format!("{at}.limb"), format!("unknown limb '{}'", s.limb)))?;
+        for (field, name) in [("from", &s.from), ("to", &s.to)] {
+            match contacts.get(name.as_str()) {
+                None => {
+                    return Err(bad(
+                        &format!("{at}.{field}"),
+                        format!("no contact named '{name}'"),
+                    ));
+                }
+                Some(c) if c.limb != limb => {
+                    return Err(bad(
+                        &format!("{at}.{field}"),
+                        format!("contact '{name}' belongs to {}, not {limb}", c.limb),
+                    ));
+                }
+                Some(_) => {}
+            }
+        }
+        let mut via = Vec::with_capacity(s.via.len());
+        for (j, v) in s.via.iter().enumerate() {
+            finite(&bad, &format!("{at}.via[{j}]"), v)?;
+            via.push(Vector3::from(*v));
+        }
+        swings.push(SwingSpec {
+            limb,
+            from: s.from.clone(),
+            to: s.to.clone(),
+            via,
+        });
+    }
+
+    let m = 2 * stances.len() - 1;
+    let fixed_durations = match &file.durations {
+        None => None,
+        Some(d) => {
+            if d.len() != m {
+                return Err(bad(
+                    "durations",
+                    format!(
+                        "{} stances need {m} segment durations (2N − 1), got {}",
+                        stances.len(),
+                        d.len()
+                    ),
+                ));
+            }
+            for (j, &t) in d.iter().enumerate() {
+                if !t.is_finite() {
+                    return Err(bad(
+                        &format!("durations[{j}]"),
+                        format!("must be finite, got {t}"),
+                    ));
+                }
+                if t <= 0.0 {
+                    return Err(bad(
+                        &format!("durations[{j}]"),
+                        format!("must be > 0 s, got {t}"),
+                    ));
+                }
+            }
+            Some(d.clone())
+        }
+    };
+
+    Ok(Scenario {
+        name: file.name,
+        path: path.to_path_buf(),
+        robot,
+        robot_path,
+        params,
+        seed: file.seed,
+        environment,
+        stances,
+        vrps,
+        x0,
+        xi_end,
+        swings,
+        fixed_durations,
+    })
+}
+
+fn finite(
+    bad: &dyn Fn(&str, String) -> ConfigError,
+    field: &str,
+    values: &[f64],
+) -> Result<(), ConfigError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(v) => Err(bad(field, format!("must be finite, got {v}"))),
+        None => Ok(()),
+    }
+}
+
+fn rotation_from_rows(
+    r: &[f64],
+    field: &str,
+    bad: &dyn Fn(&str, String) -> ConfigError,
+) -> Result<Matrix3<f64>, ConfigError> {
+    if r.len() != 9 {
+        return Err(bad(
+            field,
+            format!("needs 9 numbers (row-major 3×3), got {}", r.len()),
+        ));
+    }
+    finite(bad, field, r)?;
+    let m = Matrix3::from_row_slice(r);
+    let err = (m.transpose() * m - Matrix3::identity()).abs().max();
+    if err > 1e-6 {
+        return Err(bad(
+            field,
+            format!("is not orthonormal (|RᵀR − I| = {err:.2e})"),
+        ));
+    }
+    if m.determinant() < 0.0 {
+        return Err(bad(
+            field,
+            "is a reflection (det = −1), not a rotation".into(),
+        ));
+    }
+    Ok(m)
+}
+
+fn planner_params(
+    p: &PlannerFile,
+    bad: &dyn Fn(&str, String) -> ConfigError,
+) -> Result<PlannerParams, ConfigError> {
+    let d = PlannerParams::default();
+    let out = PlannerParams {
+        dt: p.dt.unwrap_or(d.dt),
+        t_min: p.t_min.unwrap_or(d.t_min),
+        t_max: p.t_max.unwrap_or(d.t_max),
+        w_div_max: p.w_div_max.unwrap_or(d.w_div_max),
+        i_max: p.i_max.unwrap_or(d.i_max),
+        q_diag: p.q_diag.unwrap_or(d.q_diag),
+        candidates: p.candidates.unwrap_or(d.candidates),
+        elites: p.elites.unwrap_or(d.elites),
+        mutation: p.mutation.unwrap_or(d.mutation),
+        improve: p.improve.unwrap_or(d.improve),
+        improve_order: match p.improve_order {
+            None => d.improve_order,
+            Some(ImproveOrderFile::Sequential) => ImproveOrder::Sequential,
+            Some(ImproveOrderFile::LongestFirst) => ImproveOrder::LongestFirst,
+        },
+    };
+    for (field, v) in [
+        ("planner.dt", out.dt),
+        ("planner.t_min", out.t_min),
+        ("planner.t_max", out.t_max),
+        ("planner.w_div_max", out.w_div_max),
+        ("planner.mutation", out.mutation),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(bad(field, format!("must be a positive number, got {v}")));
+        }
+    }
+    if out.t_max < out.t_min {
+        return Err(bad("planner.t_max", "must be ≥ t_min".into()));
+    }
+    if out.q_diag.iter().any(|q| !(q.is_finite() && *q > 0.0)) {
+        return Err(bad(
+            "planner.q_diag",
+            "weights must be positive numbers".into(),
+        ));
+    }
+    if out.i_max == 0 {
+        return Err(bad("planner.i_max", "must be ≥ 1".into()));
+    }
+    if out.candidates == 0 {
+        return Err(bad("planner.candidates", "must be ≥ 1".into()));
+    }
+    if out.elites == 0 || out.elites > out.candidates {
+        return Err(bad("planner.elites", "must be in 1 ..= candidates".into()));
+    }
+    Ok(out)
+}
+
+/// Rejects stances no CoM position can realise: two contacts farther apart than the two limbs
+/// can span, |p_a − p_b| > d_max,a + d_max,b + |Δp_a − Δp_b| (a necessary condition of eq. 23).
+fn check_reach(
+    robot: &RobotModel,
+    contacts: &[Contact],
+    at: &str,
+    bad: &dyn Fn(&str, String) -> ConfigError,
+) -> Result<(), ConfigError> {
+    for (a, ca) in contacts.iter().enumerate() {
+        for cb in &contacts[a + 1..] {
+            let (la, lb) = (robot.limb(ca.limb), robot.limb(cb.limb));
+            let span = la.q_max[2] + lb.q_max[2] + (la.joint_offset - lb.joint_offset).norm();
+            let dist = (ca.position - cb.position).norm();
+            if dist > span {
+                return Err(bad(
+                    &format!("{at}.contacts"),
+                    format!(
+                        "the robot cannot reach contacts '{}' ({}) and '{}' ({}) at once: they \
+                         are {dist:.3} m apart, the limbs span at most {span:.3} m",
+                        ca.name, ca.limb, cb.name, cb.limb
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}

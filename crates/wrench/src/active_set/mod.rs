@@ -1,0 +1,444 @@
+//! # Dense dual active-set solver of the contact-wrench QP (Sec. V-C)
+//!
+//! The feasibility test of Sec. V-C solves, for a stance with K ≤ 4 contacts, the QP in the
+//! stacked contact wrench `w = (w_1 … w_K)` (n = 6K variables, contact frames, N and N·m)
+//!
+//! ```text
+//! min_w  ½ wᵀ H w + gᵀ w    s.t.  A w ≤ b          (12 K rows, [`contact_constraints`])
+//! H = Gᵀ Q G + ε I,          g = −Gᵀ Q w_d,
+//! ```
+//!
+//! which is the paper's `½ (G w − w_d)ᵀ Q (G w − w_d)` up to the constant `½ w_dᵀ Q w_d` and the
+//! regularisation `½ ε |w|²`.
+//!
+//! ## Regularisation ε
+//! `Gᵀ Q G` has rank 6, so for K ≥ 2 its null space (internal forces that cancel at the CoM) has
+//! dimension 6K − 6 and the optimal `w` is not unique, although the divergent wrench
+//! `w_div = G w* − w_d` is (it is the Q-projection of `w_d` onto the reachable wrench set). We
+//! take `ε = ε_rel · tr(Gᵀ Q G) / n` with `ε_rel = 1e-10` by default
+//! ([`set_regularisation`](ActiveSetSolver::set_regularisation)): with Q from Table I the
+//! diagonal of `Gᵀ Q G` is 10²…10³, so ε ≈ 10⁻⁸…10⁻⁷. Among the optimal wrench distributions it
+//! selects (to first order) the one of least norm, and it moves `w_div` by `O(ε |w| / σ²)` where σ
+//! is the smallest singular value of `Q^½ G` on the face the optimum lies on; over the random
+//! test set (`tests/active_set_agrees_with_clarabel.rs`) the change is below 10⁻⁶ N, far inside
+//! the 10⁻³ N / 10⁻⁶ relative agreement demanded of `|w_div|`. Smaller ε buys nothing measurable
+//! and costs conditioning (`cond H ≈ 1/ε_rel`).
+//!
+//! ## Algorithm (Goldfarb & Idnani 1983)
+//! The dual method of D. Goldfarb and A. Idnani, "A numerically stable dual method for solving
+//! strictly convex quadratic programs", Math. Programming 27 (1983) 1–33, written here from the
+//! paper's mathematics:
+//!
+//! 0. Factor `H = L Lᵀ`, set `J = L⁻ᵀ` (so `Jᵀ H J = I`) and start from the unconstrained
+//!    minimum `x = −H⁻¹ g` with no active rows. Every iterate is the minimum of the objective
+//!    subject to its active rows held as equalities, with non-negative multipliers λ (dual
+//!    feasible); the objective rises monotonically.
+//! 1. Pick the most violated row p (largest `(a_pᵀ x − b_p)/|a_p|`). If none exceeds the
+//!    tolerance, x is optimal.
+//! 2. With `d = J̃ᵀ a_p` (see [`factor`]), the primal direction is `z = −J₂ d₂`, and the
+//!    active multipliers change at the rate `−r`, `r = R⁻¹ d₁`, per unit multiplier `t` of row p.
+//!    The full step `t₂ = (a_pᵀ x − b_p)/|d₂|²` makes p active; the partial step
+//!    `t₁ = min_{r_j > 0} λ_j / r_j` drives an active multiplier to zero.
+//! 3. If `t₁ < t₂` take the partial step, drop that row and go to 2; otherwise take the full
+//!    step, add p (Givens update of `J̃`, new column of R) and go to 1. If p depends linearly on
+//!    the active rows (`d₂ = 0`) only the dual part of the step is taken; if in addition no
+//!    multiplier can fall (`t₁ = ∞`), the constraints are inconsistent.
+//!
+//! ## Structure
+//! Each row touches at most two entries of one contact's 6-vector, so a violation test costs one
+//! or two multiply-adds and `J̃ᵀ a_p` two strided loads per column ([`rows`]); H is assembled
+//! from the 6 × 6 blocks `G_kᵀ Q G_l`. All scratch lives in the solver (sized for
+//! [`MAX_CONTACTS`]): a solve does not allocate.
+//!
+//! ## Warm start
+//! With [`set_warm_start`](ActiveSetSolver::set_warm_start) on (the default), a solve whose
+//! contact count and limits equal the previous one's starts from the previous optimal active set
+//! S: it factors the independent rows of S, solves the equality-constrained problem on S and
+//! drops rows with negative multipliers until the point is dual feasible, then continues with
+//! step 1. The start is therefore a valid Goldfarb–Idnani starting pair and the method converges
+//! to the same unique optimum of the strictly convex QP: a wrong guess costs iterations, never
+//! the answer.
+//!
+//! ## Outcomes
+//! [`SolveStatus::Solved`] with a large `|w_div|` is the normal answer when the stance cannot
+//! produce `w_d`. [`SolveStatus::Failed`] is returned for non-finite input, more than
+//! [`MAX_CONTACTS`] contacts, inconsistent limits (no feasible wrench at all), a Hessian that is
+//! not positive definite (e.g. negative Q) or when the iteration cap (a guard against cycling on
+//! degenerate steps) is reached. No input makes the solver panic.
+
+mod cholesky;
+mod dual;
+mod factor;
+mod rows;
+mod warm;
+
+use nalgebra::{Matrix6, Vector6};
+
+#[cfg(doc)]
+use crate::problem::contact_constraints;
+use crate::problem::{
+    MAX_CONTACTS, SolveStatus, WrenchProblem, WrenchSolution, WrenchSolver, grasp_block,
+};
+
+use cholesky::{cholesky, solve_lower, solve_upper_t};
+use factor::Factor;
+use rows::{ConstraintRows, M_MAX, N_MAX};
+
+const _: () = assert!(M_MAX <= 64, "the active-row mask is a u64");
+
+/// Default relative regularisation ε_rel (see the module doc).
+const DEFAULT_EPS_REL: f64 = 1e-12;
+/// Default cap on Goldfarb–Idnani steps (adds plus drops) per solve. A typical solve takes
+/// fewer than 2 n steps; the cap only guards against cycling.
+const DEFAULT_MAX_ITERATIONS: usize = 500;
+/// A row counts as violated when its distance `(a_iᵀ w − b_i)/|a_i|` exceeds this (N or N·m).
+/// Rounding in `a_iᵀ w` is about 10⁻¹³ for wrenches of 10³, so this is well clear of noise and
+/// leaves every returned wrench within 10⁻⁹ of its limits.
+const FEAS_TOL: f64 = 1e-9;
+/// A row is linearly dependent on the active rows when `|d₂| ≤ DEP_TOL · |d|`.
+const DEP_TOL: f64 = 1e-10;
+
+/// The dense dual active-set (Goldfarb–Idnani) solver of the wrench QP, the fast path of the
+/// planner's feasibility test. See the module documentation for the method.
+#[derive(Debug, Clone)]
+pub struct ActiveSetSolver {
+    /// Relative regularisation ε_rel.
+    eps_rel: f64,
+    /// Cap on steps per solve.
+    max_iterations: usize,
+    /// Whether to start from the previous active set when the stance's rows are unchanged.
+    warm_start: bool,
+    /// Model: the constraint rows of the current stance.
+    rows: ConstraintRows,
+    /// Data: factorisations and iterates.
+    data: Data,
+    /// The active set of the previous successful solve.
+    memory: ActiveMemory,
+    /// Counters of the last solve.
+    stats: Stats,
+}
+
+/// Preallocated scratch of one solve.
+#[derive(Debug, Clone)]
+struct Data {
+    /// H, overwritten by its Cholesky factor L (row-major, lower triangle).
+    l: [[f64; N_MAX]; N_MAX],
+    /// Linear term g = −Gᵀ Q w_d.
+    g: [f64; N_MAX],
+    /// Primal iterate x (the stacked wrench).
+    x: [f64; N_MAX],
+    /// `J̃ᵀ a_p`, and other n-vectors.
+    d: [f64; N_MAX],
+    /// Primal step direction.
+    z: [f64; N_MAX],
+    /// Rates of change of the active multipliers.
+    r: [f64; N_MAX],
+    /// Scratch n-vector.
+    v: [f64; N_MAX],
+    /// Multipliers of the active rows, in `active` order.
+    lambda: [f64; N_MAX],
+    /// Indices of the active rows, in order of addition.
+    active: [u8; N_MAX],
+    /// Bit i set when row i is active.
+    is_active: u64,
+    /// The Goldfarb–Idnani factorisation.
+    factor: Factor,
+    /// The blocks G_k.
+    grasp: [Matrix6<f64>; MAX_CONTACTS],
+    /// Warm-start check: columns of `Y = L⁻¹ A_Sᵀ`.
+    y: [[f64; N_MAX]; N_MAX],
+    /// Warm-start check: the Schur complement `A_S H⁻¹ A_Sᵀ`, then its Cholesky factor.
+    schur: [[f64; N_MAX]; N_MAX],
+}
+
+/// What the warm start remembers.
+#[derive(Debug, Clone, Copy)]
+struct ActiveMemory {
+    /// Whether `active[..len]` is the optimal active set of the last solve with the current rows.
+    valid: bool,
+    active: [u8; N_MAX],
+    len: usize,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Stats {
+    iterations: usize,
+    active: usize,
+    warm_started: bool,
+    reused: bool,
+}
+
+/// debug
+#[allow(missing_docs)]
+pub fn debug_counts_free() -> ([usize; 3], f64) {
+    (
+        [0, 1, 2].map(|i| warm::DBG[i].load(std::sync::atomic::Ordering::Relaxed)),
+        *warm::DBGMAX.lock().unwrap(),
+    )
+}
+
+impl Default for ActiveSetSolver {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl ActiveSetSolver {
+    /// debug
+    pub fn debug_counts() -> ([usize; 3], f64) {
+        debug_counts_free()
+    }
+    /// A solver with the default settings: ε_rel = 10⁻¹⁰, warm start on.
+    pub fn new() -> Self {
+        Self {
+            eps_rel: DEFAULT_EPS_REL,
+            max_iterations: DEFAULT_MAX_ITERATIONS,
+            warm_start: true,
+            rows: ConstraintRows::new(),
+            data: Data {
+                l: [[0.0; N_MAX]; N_MAX],
+                g: [0.0; N_MAX],
+                x: [0.0; N_MAX],
+                d: [0.0; N_MAX],
+                z: [0.0; N_MAX],
+                r: [0.0; N_MAX],
+                v: [0.0; N_MAX],
+                lambda: [0.0; N_MAX],
+                active: [0; N_MAX],
+                is_active: 0,
+                factor: Factor::new(),
+                grasp: [Matrix6::zeros(); MAX_CONTACTS],
+                y: [[0.0; N_MAX]; N_MAX],
+                schur: [[0.0; N_MAX]; N_MAX],
+            },
+            memory: ActiveMemory {
+                valid: false,
+                active: [0; N_MAX],
+                len: 0,
+            },
+            stats: Stats::default(),
+        }
+    }
+
+    /// Switches the warm start from the previous active set on or off. Switching it off also
+    /// forgets the remembered set.
+    pub fn set_warm_start(&mut self, on: bool) {
+        self.warm_start = on;
+        if !on {
+            self.memory.valid = false;
+        }
+    }
+
+    /// Whether the warm start is on.
+    pub fn warm_start(&self) -> bool {
+        self.warm_start
+    }
+
+    /// Sets the relative regularisation ε_rel (ε = ε_rel · tr(GᵀQG)/n); must be > 0 for a
+    /// positive definite H when K ≥ 2. Default 10⁻¹⁰.
+    pub fn set_regularisation(&mut self, eps_rel: f64) {
+        self.eps_rel = eps_rel;
+    }
+
+    /// The relative regularisation ε_rel.
+    pub fn regularisation(&self) -> f64 {
+        self.eps_rel
+    }
+
+    /// Sets the cap on Goldfarb–Idnani steps per solve (default 500).
+    pub fn set_max_iterations(&mut self, cap: usize) {
+        self.max_iterations = cap;
+    }
+
+    /// Steps (adds plus drops) taken by the last solve, warm-start factorisation not counted.
+    pub fn last_iterations(&self) -> usize {
+        self.stats.iterations
+    }
+
+    /// Number of active rows at the end of the last solve.
+    pub fn last_active_count(&self) -> usize {
+        self.stats.active
+    }
+
+    /// Whether the last solve started from the remembered active set.
+    pub fn last_warm_started(&self) -> bool {
+        self.stats.warm_started
+    }
+
+    /// Whether the last solve confirmed the remembered active set as optimal directly (the
+    /// cheap warm-start path: no Goldfarb–Idnani factorisation or step).
+    pub fn last_reused_active_set(&self) -> bool {
+        self.stats.reused
+    }
+
+    /// The solution for the current iterate `x`.
+    fn solution(&self, problem: &WrenchProblem<'_>, status: SolveStatus) -> WrenchSolution {
+        let k_count = problem.contacts.len().min(MAX_CONTACTS);
+        let mut wrenches = [Vector6::zeros(); MAX_CONTACTS];
+        let mut w_div = -problem.w_d;
+        for k in 0..k_count {
+            let w = Vector6::from_column_slice(&self.data.x[6 * k..6 * k + 6]);
+            w_div += self.data.grasp[k] * w;
+            wrenches[k] = w;
+        }
+        let q = Vector6::from_column_slice(&problem.q_diag);
+        let objective = 0.5 * w_div.dot(&q.component_mul(&w_div));
+        let finite =
+            objective.is_finite() && wrenches.iter().all(|w| w.iter().all(|v| v.is_finite()));
+        WrenchSolution {
+            status: if finite { status } else { SolveStatus::Failed },
+            wrenches,
+            count: k_count,
+            w_div,
+            objective,
+        }
+    }
+
+    /// A failed solve: forget the warm start and report the current iterate.
+    fn fail(&mut self, problem: &WrenchProblem<'_>) -> WrenchSolution {
+        self.memory.valid = false;
+        self.stats.active = self.data.factor.q();
+        self.solution(problem, SolveStatus::Failed)
+    }
+
+    /// Builds H (in `data.l`) and g for the problem; returns n.
+    fn assemble(&mut self, problem: &WrenchProblem<'_>) -> usize {
+        let contacts = problem.contacts;
+        let n = 6 * contacts.len();
+        let data = &mut self.data;
+        let q = Vector6::from_column_slice(&problem.q_diag);
+        let qw = q.component_mul(&problem.w_d);
+        let mut qg = [Matrix6::zeros(); MAX_CONTACTS];
+        for (k, c) in contacts.iter().enumerate() {
+            data.grasp[k] = grasp_block(c, &problem.com);
+            // Q G_k: scale the rows of G_k.
+            let mut m = data.grasp[k];
+            for (i, mut row) in m.row_iter_mut().enumerate() {
+                row *= q[i];
+            }
+            qg[k] = m;
+            let gk = -(data.grasp[k].transpose() * qw);
+            data.g[6 * k..6 * k + 6].copy_from_slice(gk.as_slice());
+        }
+        let mut trace = 0.0;
+        for k in 0..contacts.len() {
+            for l in k..contacts.len() {
+                let block = data.grasp[l].transpose() * qg[k];
+                // H_lk = G_lᵀ Q G_k, l ≥ k: the lower triangle of H, row-major.
+                for i in 0..6 {
+                    for j in 0..6 {
+                        data.l[6 * l + i][6 * k + j] = block[(i, j)];
+                    }
+                }
+                if l == k {
+                    trace += block.trace();
+                }
+            }
+        }
+        let eps = self.eps_rel * (trace / n as f64).max(1.0);
+        for i in 0..n {
+            data.l[i][i] += eps;
+        }
+        n
+    }
+}
+
+/// Drops the active row at position k from the factorisation and the bookkeeping.
+fn remove_active(data: &mut Data, k: usize) {
+    let q = data.factor.q();
+    data.is_active &= !(1 << data.active[k]);
+    data.factor.remove(k);
+    data.active.copy_within(k + 1..q, k);
+    data.lambda.copy_within(k + 1..q, k);
+}
+
+/// Whether every number of the problem is finite.
+fn is_finite(problem: &WrenchProblem<'_>) -> bool {
+    let limits_finite = |c: &crate::problem::WrenchContact| {
+        let l = &c.limits;
+        [
+            l.mu,
+            l.fz_min,
+            l.fz_max,
+            l.tau_z_max,
+            l.cop_min[0],
+            l.cop_min[1],
+            l.cop_max[0],
+            l.cop_max[1],
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    };
+    problem.com.iter().all(|v| v.is_finite())
+        && problem.w_d.iter().all(|v| v.is_finite())
+        && problem.q_diag.iter().all(|v| v.is_finite())
+        && problem.contacts.iter().all(|c| {
+            c.position.iter().all(|v| v.is_finite())
+                && c.rotation.iter().all(|v| v.is_finite())
+                && limits_finite(c)
+        })
+}
+
+impl WrenchSolver for ActiveSetSolver {
+    fn name(&self) -> &'static str {
+        "active-set"
+    }
+
+    fn solve(&mut self, problem: &WrenchProblem<'_>) -> WrenchSolution {
+        self.stats = Stats::default();
+        self.data.x = [0.0; N_MAX];
+        self.data.is_active = 0;
+        self.data.factor.clear();
+        let k_count = problem.contacts.len();
+        if k_count > MAX_CONTACTS || !is_finite(problem) {
+            self.rows.invalidate();
+            self.data.grasp = [Matrix6::zeros(); MAX_CONTACTS];
+            return self.fail(problem);
+        }
+        if k_count == 0 {
+            // No variables: nothing balances w_d.
+            self.memory.valid = false;
+            return self.solution(problem, SolveStatus::Solved);
+        }
+        let same_rows = self.rows.update(problem.contacts);
+        let n = self.assemble(problem);
+        if !cholesky(&mut self.data.l, n) {
+            return self.fail(problem);
+        }
+        // Step 0: the unconstrained minimum x = −H⁻¹ g.
+        for i in 0..n {
+            self.data.x[i] = -self.data.g[i];
+        }
+        solve_lower(&self.data.l, n, &mut self.data.x);
+        solve_upper_t(&self.data.l, n, &mut self.data.x);
+        let warm = self.warm_start && same_rows && self.memory.valid;
+        self.stats.warm_started = warm;
+        if warm && self.try_remembered_optimum(n) {
+            // The previous active set is still optimal: nothing else to do.
+            self.stats.reused = true;
+            self.stats.active = self.memory.len;
+            let solution = self.solution(problem, SolveStatus::Solved);
+            self.memory.valid = solution.status == SolveStatus::Solved;
+            return solution;
+        }
+        self.data.is_active = 0;
+        self.data.factor.reset(&self.data.l, n);
+        if warm {
+            self.start_from_memory(n);
+        }
+        let status = self.iterate(n);
+        if status != SolveStatus::Solved {
+            return self.fail(problem);
+        }
+        let q = self.data.factor.q();
+        self.stats.active = q;
+        self.memory.active[..q].copy_from_slice(&self.data.active[..q]);
+        self.memory.len = q;
+        self.memory.valid = true;
+        let solution = self.solution(problem, SolveStatus::Solved);
+        if solution.status != SolveStatus::Solved {
+            self.memory.valid = false;
+        }
+        solution
+    }
+}
