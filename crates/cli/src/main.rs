@@ -36,7 +36,7 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
         /// Wrench QP solver.
-        #[arg(long, value_enum, default_value_t = Solver::Clarabel)]
+        #[arg(long, value_enum, default_value_t = Solver::ActiveSet)]
         solver: Solver,
         /// No progress messages.
         #[arg(long, short)]

@@ -18,9 +18,9 @@ use crate::timeline::Timeline;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolverKind {
     /// clarabel, the interior-point reference.
-    #[default]
     Clarabel,
-    /// The dense dual active-set solver.
+    /// The dense dual active-set solver, checked against clarabel on random instances.
+    #[default]
     ActiveSet,
 }
 

@@ -41,6 +41,8 @@ pub struct Timeline {
     /// Phases of each limb in time order, indexed by [`Limb::index`]. Before its first contact
     /// and after its last one a limb has no reference.
     pub phases: [Vec<LimbPhase>; LIMB_COUNT],
+    /// Number of stances N.
+    pub stance_count: usize,
 }
 
 impl Timeline {
@@ -51,7 +53,10 @@ impl Timeline {
         let n = stances.len();
         let stance_start = |i: usize| if i == 0 { 0.0 } else { transitions[i - 1] };
         let stance_end = |i: usize| if i + 1 == n { total } else { transitions[i] };
-        let mut timeline = Timeline::default();
+        let mut timeline = Timeline {
+            stance_count: n,
+            ..Timeline::default()
+        };
         for limb in Limb::ALL {
             let phases = &mut timeline.phases[limb.index()];
             let mut i = 0;
@@ -102,6 +107,8 @@ impl Timeline {
     }
 
     /// Reference position of `limb` at `t`, or `None` when the limb has no reference then.
+    /// Phases are half-open, [start, end), like the stances: at a transition time the later
+    /// stance is active. The last phase of the plan also covers its end.
     pub fn reference(&self, limb: Limb, t: f64) -> Option<Vector3<f64>> {
         for phase in &self.phases[limb.index()] {
             match phase {
@@ -109,14 +116,16 @@ impl Timeline {
                     position,
                     t_start,
                     t_end,
+                    last_stance,
                     ..
                 } => {
-                    if t >= *t_start && t <= *t_end {
+                    let open_end = *last_stance + 1 == self.stance_count;
+                    if t >= *t_start && (t < *t_end || (open_end && t <= *t_end)) {
                         return Some(*position);
                     }
                 }
                 LimbPhase::Swing { swing, .. } => {
-                    if t > swing.t_start && t < swing.t_end {
+                    if t >= swing.t_start && t < swing.t_end {
                         return Some(swing.position(t));
                     }
                 }

@@ -28,31 +28,40 @@
 //! weight (m g = 749 N, Q = 1e2), and its relative duality-gap test then accepts an absolute gap
 //! of ≈ 3·10⁻³ in J. Measured on 8000 random 1–4-contact problems at tolerance 1e-10, the
 //! condensed form left |w_div| up to 2.6e-5 where w_d is reachable, deviated by up to 1.9e-3
-//! from the optimum elsewhere, and stopped with `InsufficientProgress` in 8 cases; the lifted form
-//! has no offset (its cost is J itself), solved all 8000 and reached |w_div| ≈ 1e-7 or better. It
-//! costs 6 more unknowns and 6 equality rows, but P becomes diagonal and the KKT system stays
-//! sparse.
+//! from the lifted optimum elsewhere, and stopped with `InsufficientProgress` in 8 cases. The
+//! lifted cost is J itself (no offset); it costs 6 more unknowns and 6 equality rows, but P
+//! becomes diagonal and the KKT system stays sparse.
 //!
 //! ## Regularisation ε
 //! `Gᵀ Q G` has rank ≤ 6 while `w` has 6K entries, so for K ≥ 2 the optimal `w` is not unique.
-//! `ε I` (default [`ClarabelSolver::DEFAULT_REGULARISATION`], same units as Q) adds `½ ε |w|²`
-//! to the cost and pulls the solver towards the least-norm optimal wrenches. It moves the
-//! divergent wrench by about `ε |w| / Q` ≈ 1e-10 · 1e3 / 1e2 ≈ 1e-9 (N, N·m); the test
-//! `clarabel_regularisation_barely_moves_w_div.rs` measures it against ε = 0.
+//! `ε I` (default [`ClarabelSolver::DEFAULT_REGULARISATION`] = 1e-12, same units as Q) makes P
+//! positive definite in w on paper; it is far too small to make clarabel return the least-norm
+//! wrenches to any useful accuracy, so compare w_div or the objective, never `w`, between
+//! solvers. It moves w_div by ≈ 4·10⁻⁴ ε / 1e-9 (N, N·m) — linear in ε, measured: 4.2e-6 at
+//! ε = 1e-8, 4.2e-7 at 1e-9, 2.3e-10 at 1e-12 (the solver's own accuracy). Values in
+//! [1e-11, 1e-9] also made clarabel stall (MaxIterations, InsufficientProgress) in about 1 of
+//! 1000 problems, against 1 in 12000 for ε ≤ 1e-12 or ε = 0 (the cost's ε-part, ~1e-4, is then
+//! resolved only at the 1e-10 gap tolerance through a 10¹³-conditioned direction). The test
+//! `clarabel_regularisation_barely_moves_w_div.rs` compares ε = 1e-12 with ε = 0.
 //!
 //! ## Outputs
 //! `w_div = G w − w_d` and `objective = ½ w_divᵀ Q w_div` are recomputed here from the returned
-//! `w` (not taken from clarabel's `e` or cost), so they are consistent with the wrenches even to
-//! the last digits. ε's contribution is not part of `objective`.
+//! `w` (not taken from clarabel's `e` or cost), so they are consistent with the wrenches to the
+//! last digits. ε's contribution is not part of `objective`.
 //!
-//! ## Tolerances and status
+//! ## Tolerances, retry and status
 //! Being the oracle for faster solvers, clarabel runs with `tol_gap_abs = tol_gap_rel =
 //! tol_feas = 1e-10` (defaults 1e-8). If it stalls short of those it reports `AlmostSolved`
 //! against the *reduced* tolerances, which are tightened here from 5e-5 to 1e-8 (clarabel's
 //! default full tolerances), so `AlmostSolved` still means "converged to 1e-8" and maps to
-//! [`SolveStatus::Solved`]. Every other clarabel status (infeasible, iteration or time limit,
-//! numerical error, insufficient progress) maps to [`SolveStatus::Failed`], as does a set-up
-//! error, a panic inside clarabel, or a non-finite iterate.
+//! [`SolveStatus::Solved`]. A numerical stall (iteration limit, insufficient progress, numerical
+//! error, set-up error or panic) is retried once with `max_step_fraction` 0.95 instead of 0.99;
+//! a certified infeasibility is not. Whatever the last attempt ends with other than
+//! `Solved`/`AlmostSolved` maps to [`SolveStatus::Failed`], as does a non-finite iterate.
+//! Measured on 100 000 random 1–4-contact problems (tilted and flat frames, TORO's limits): no
+//! failure, 3 `AlmostSolved`, about 1 in 10⁴ retried, constraint violation ≤ 2e-8, |w_div| ≤
+//! 2e-10 where w_d is reachable, and w_div within 1e-9 (relative) of an independent lifted
+//! solve with ε = 0; 6–31 iterations (mean ≈ 11) without a retry.
 
 use std::panic::{self, AssertUnwindSafe};
 
@@ -84,8 +93,11 @@ const MAX_ROWS: usize = WRENCH_DIM + CONSTRAINTS_PER_CONTACT * MAX_CONTACTS;
 /// call: clarabel has no warm start, and in-place updates would save only about 20 %.
 #[derive(Debug, Clone)]
 pub struct ClarabelSolver {
-    /// Clarabel settings, cloned into each solve.
+    /// Clarabel settings of the first attempt, cloned into each solve.
     settings: DefaultSettings<f64>,
+    /// Settings of the retry after a numerical stall: shorter steps (0.95 of the way to the cone
+    /// boundary instead of 0.99).
+    retry_settings: DefaultSettings<f64>,
     /// Regularisation ε of the wrench unknowns.
     epsilon: f64,
     /// P = blockdiag(ε I_{6K}, Q), diagonal, in CSC.
@@ -106,7 +118,7 @@ pub struct ClarabelSolver {
 
 impl ClarabelSolver {
     /// Default regularisation ε of the wrench unknowns (same units as Q).
-    pub const DEFAULT_REGULARISATION: f64 = 1e-10;
+    pub const DEFAULT_REGULARISATION: f64 = 1e-12;
 
     /// A solver with the default regularisation [`Self::DEFAULT_REGULARISATION`].
     pub fn new() -> Self {
@@ -126,9 +138,14 @@ impl ClarabelSolver {
             reduced_tol_feas: 1e-8,
             ..DefaultSettings::default()
         };
+        let retry_settings = DefaultSettings {
+            max_step_fraction: 0.95,
+            ..settings.clone()
+        };
         let empty = || CscMatrix::new(0, 0, vec![0], Vec::new(), Vec::new());
         Self {
             settings,
+            retry_settings,
             epsilon,
             p: empty(),
             q: Vec::with_capacity(MAX_VARIABLES),
@@ -145,13 +162,15 @@ impl ClarabelSolver {
         self.epsilon
     }
 
-    /// Interior-point iterations of the last solve (0 if clarabel did not run).
+    /// Interior-point iterations of the last solve, summed over both attempts when the retry ran
+    /// (0 if clarabel did not run).
     pub fn last_iterations(&self) -> u32 {
         self.last_iterations
     }
 
-    /// Clarabel's own status of the last solve, finer than [`SolveStatus`] (e.g. `AlmostSolved`
-    /// or `MaxIterations`); `Unsolved` if clarabel did not run or panicked.
+    /// Clarabel's own status of the last solve (of the retry when it ran), finer than
+    /// [`SolveStatus`] (e.g. `AlmostSolved` or `MaxIterations`); `Unsolved` if clarabel did not
+    /// run or panicked.
     pub fn last_clarabel_status(&self) -> SolverStatus {
         self.last_status
     }
@@ -229,12 +248,13 @@ impl ClarabelSolver {
     fn run_clarabel(
         &self,
         count: usize,
+        settings: &DefaultSettings<f64>,
     ) -> Option<(SolverStatus, u32, [f64; MAX_WRENCH_VARIABLES])> {
         let cones = [
             SupportedConeT::ZeroConeT(WRENCH_DIM),
             SupportedConeT::NonnegativeConeT(CONSTRAINTS_PER_CONTACT * count),
         ];
-        let settings = self.settings.clone();
+        let settings = settings.clone();
         let run = || {
             let mut solver =
                 DefaultSolver::new(&self.p, &self.q, &self.a, &self.b, &cones, settings).ok()?;
@@ -284,7 +304,14 @@ impl WrenchSolver for ClarabelSolver {
         }
 
         self.assemble(problem, count);
-        let (status, w) = match self.run_clarabel(count) {
+        let mut attempt = self.run_clarabel(count, &self.settings);
+        if attempt.is_none_or(|(status, _, _)| needs_retry(status)) {
+            let first_iterations = attempt.map_or(0, |(_, iterations, _)| iterations);
+            attempt = self
+                .run_clarabel(count, &self.retry_settings)
+                .map(|(status, iterations, w)| (status, iterations + first_iterations, w));
+        }
+        let (status, w) = match attempt {
             Some((status, iterations, w)) => {
                 self.last_iterations = iterations;
                 self.last_status = status;
@@ -311,6 +338,18 @@ impl WrenchSolver for ClarabelSolver {
         };
         solution
     }
+}
+
+/// Whether a first attempt ended in a numerical stall worth one retry with shorter steps (not
+/// for a solution or an infeasibility certificate).
+fn needs_retry(status: SolverStatus) -> bool {
+    !matches!(
+        status,
+        SolverStatus::Solved
+            | SolverStatus::AlmostSolved
+            | SolverStatus::PrimalInfeasible
+            | SolverStatus::DualInfeasible
+    )
 }
 
 /// ½ vᵀ diag(q) v.

@@ -193,6 +193,24 @@ fn degenerate_limits_are_handled() {
 }
 
 #[test]
+fn a_frictionless_contact_only_pushes_along_its_normal() {
+    // μ = 0 turns the four pyramid rows into two pairs of opposite rows (f_x = f_y = 0): asked
+    // for 100 N sideways with the CoM at the contact, all 100 N diverge.
+    let limits = ContactLimits {
+        mu: 0.0,
+        ..foot_limits()
+    };
+    let foot = [flat([0.0, 0.0, 0.0], limits)];
+    let w_d = Vector6::new(100.0, 0.0, 500.0, 0.0, 0.0, 0.0);
+    let sol = solve_checked(&foot, [0.0, 0.0, 0.0], w_d);
+    assert!(
+        (sol.w_div - Vector6::new(-100.0, 0.0, 0.0, 0.0, 0.0, 0.0)).norm() <= 1e-6 * 100.0,
+        "w_div = {}",
+        sol.w_div
+    );
+}
+
+#[test]
 fn inconsistent_or_broken_input_fails_without_panicking() {
     let mut solver = ActiveSetSolver::new();
     let bad_limits = ContactLimits {

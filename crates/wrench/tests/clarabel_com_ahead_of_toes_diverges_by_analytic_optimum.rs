@@ -1,6 +1,6 @@
 //! With the CoM 30 cm ahead of the toes and no hand, the feet cannot cancel the gravity moment:
 //! the static w_d is infeasible and w_div equals the closed-form optimum
-//! (0.27, 0, −0.09, 0, 0.03, 0)·m g (|w_div| = m g √0.0819 ≈ 214.5, objective 4.5 (m g)²) to 1e-6
+//! (0.27, 0, −0.09, 0, 0.03, 0)·m g (|w_div| = m g √0.0819 ≈ 214.5, objective 4.5 (m g)²) to 1e-8
 //! relative.
 
 mod common_clarabel;
@@ -31,14 +31,14 @@ fn com_thirty_centimetres_ahead_of_the_toes_diverges_by_the_analytic_optimum() {
     assert!(!solution.is_feasible(W_DIV_MAX));
     let err = max_abs_diff(&solution.w_div, &expected);
     assert!(
-        err <= 1e-6 * mg,
+        err <= REL_TOL * mg,
         "w_div = {:?}, expected {expected:?}",
         solution.w_div
     );
     let norm = mg * 0.0819_f64.sqrt();
-    assert!((solution.w_div_norm() - norm).abs() <= 1e-6 * norm);
+    assert!((solution.w_div_norm() - norm).abs() <= REL_TOL * norm);
     let objective = 4.5 * mg * mg;
-    assert!((solution.objective - objective).abs() <= 1e-6 * objective);
+    assert!((solution.objective - objective).abs() <= REL_TOL * objective);
 
     // The optimum puts both CoPs on the toe line x = 0.11.
     for w in &solution.wrenches[..2] {

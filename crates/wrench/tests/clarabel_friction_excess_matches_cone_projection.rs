@@ -1,7 +1,7 @@
 //! A tangential demand of 0.6 m g against m g normal on a μ = 0.4 contact exceeds the friction
 //! pyramid: w_div is the Euclidean projection residual onto f_x = μ f_z,
 //! (−0.2, 0, 0.08)·m g / 1.16 (|w_div| = 0.2 m g / √1.16 ≈ 139.2 N), on a flat foot and, rotated
-//! by −90° about y, on a wall contact whose normal points along −x; to 1e-6 relative.
+//! by −90° about y, on a wall contact whose normal points along −x; to 1e-8 relative.
 //!
 //! The CoM is placed in the contact plane (0.03 m from the ankle along the sole's x axis, above
 //! the CoP box centre) so that the tangential force has no lever arm and friction alone binds.
@@ -27,16 +27,16 @@ fn expected_contact_frame_residual() -> (f64, f64) {
 
 fn check(solution: &mcdcm_wrench::WrenchSolution, expected: &Vector6<f64>) {
     assert_eq!(solution.status, SolveStatus::Solved);
-    let tolerance = 1e-6 * expected.norm();
+    let tolerance = REL_TOL * expected.norm();
     assert!(
         max_abs_diff(&solution.w_div, expected) <= tolerance,
         "w_div = {:?}, expected {expected:?}",
         solution.w_div
     );
     let norm = 0.2 * weight() / (1.0 + MU * MU).sqrt();
-    assert!((solution.w_div_norm() - norm).abs() <= 1e-6 * norm);
+    assert!((solution.w_div_norm() - norm).abs() <= REL_TOL * norm);
     assert!(
-        (solution.objective - weighted_half_square(expected)).abs() <= 1e-6 * solution.objective
+        (solution.objective - weighted_half_square(expected)).abs() <= REL_TOL * solution.objective
     );
 }
 

@@ -1,6 +1,6 @@
 //! A single hand must push with at least f_z,min = 20 N, so w_d = 0 is infeasible: with the CoM
 //! on the hand's normal line the optimum is the minimum push along the normal,
-//! w_div = (−20, 0, 0, 0, 0, 0) N (|w_div| = 20, objective ½·100·20² = 2e4), to 1e-6 relative.
+//! w_div = (−20, 0, 0, 0, 0, 0) N (|w_div| = 20, objective ½·100·20² = 2e4), to 1e-8 relative.
 
 mod common_clarabel;
 
@@ -22,12 +22,12 @@ fn single_hand_cannot_push_less_than_its_minimum_force() {
     assert!(!solution.is_feasible(W_DIV_MAX));
     let expected = Vector6::new(-20.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     assert!(
-        max_abs_diff(&solution.w_div, &expected) <= 1e-6 * 20.0,
+        max_abs_diff(&solution.w_div, &expected) <= REL_TOL * 20.0,
         "w_div = {:?}",
         solution.w_div
     );
-    assert!((solution.w_div_norm() - 20.0).abs() <= 1e-6 * 20.0);
-    assert!((solution.objective - 2e4).abs() <= 1e-6 * 2e4);
+    assert!((solution.w_div_norm() - 20.0).abs() <= REL_TOL * 20.0);
+    assert!((solution.objective - 2e4).abs() <= REL_TOL * 2e4);
     assert!((solution.wrenches[0][2] - 20.0).abs() <= 1e-6);
     assert!(max_violation(&hand, &solution) <= 1e-7);
 }

@@ -1,7 +1,7 @@
 //! Leaning forward with the CoM at (0.2, 0, 0.9), 9 cm ahead of the toes: with both hands pushing
 //! on a wall at x = 0.62 (normal −x) the static w_d is feasible (|w_div| ≤ 1e-6, constraints to
 //! 1e-7); without the hands it is infeasible with the closed-form toe-overhang optimum
-//! (|w_div| ≈ 66.9 N) to 1e-6 relative.
+//! (|w_div| ≈ 66.9 N) to 1e-8 relative.
 
 mod common_clarabel;
 
@@ -55,9 +55,9 @@ fn without_the_hands_the_forward_lean_diverges_by_the_analytic_optimum() {
         "hand-derived |w_div| = {norm}"
     );
     assert!(
-        max_abs_diff(&solution.w_div, &expected) <= 1e-6 * norm,
+        max_abs_diff(&solution.w_div, &expected) <= REL_TOL * norm,
         "w_div = {:?}, expected {expected:?}",
         solution.w_div
     );
-    assert!((solution.w_div_norm() - norm).abs() <= 1e-6 * norm);
+    assert!((solution.w_div_norm() - norm).abs() <= REL_TOL * norm);
 }

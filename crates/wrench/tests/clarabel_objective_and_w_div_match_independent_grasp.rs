@@ -6,10 +6,10 @@ mod common_clarabel;
 
 use common_clarabel::*;
 use mcdcm_wrench::{SolveStatus, WrenchContact, grasp_block};
-use nalgebra::{Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix6, Vector3};
 
 /// Four contacts with random frames near TORO's stance, a random CoM and a random demand.
-fn random_scene(rng: &mut Lcg) -> (Vec<WrenchContact>, Vector3<f64>, Vector6<f64>) {
+fn random_scene(rng: &mut Lcg) -> Scene {
     let mut contacts: Vec<WrenchContact> = two_feet().to_vec();
     contacts.extend(two_hands_on_wall());
     for c in &mut contacts {

@@ -1,14 +1,15 @@
-//! The regularisation ε = 1e-9 of P = Gᵀ Q G + ε I changes the optimal divergent wrench by far
-//! less than 1e-6 (N, N·m) relative to the unregularised QP (ε = 0), in reachable and in
-//! diverging scenes with one to four contacts.
+//! The default regularisation ε = 1e-12 of P = Gᵀ Q G + ε I changes the optimal divergent wrench
+//! by far less than 1e-6 (asserted ≤ 1e-8 N, N·m) relative to the unregularised QP (ε = 0), in
+//! reachable and in diverging scenes with one to four contacts; a large ε (1e-6) moves it by the
+//! hand-derived −ε (m g / 2) / Q_f ≈ −3.75e-6 N (to 1 %), so the comparison is not vacuous.
 
 mod common_clarabel;
 
 use common_clarabel::*;
 use mcdcm_wrench::{ClarabelSolver, SolveStatus, WrenchContact};
-use nalgebra::{Vector3, Vector6};
+use nalgebra::Vector3;
 
-fn scenes() -> Vec<(Vec<WrenchContact>, Vector3<f64>, Vector6<f64>)> {
+fn scenes() -> Vec<Scene> {
     let mut four: Vec<WrenchContact> = two_feet().to_vec();
     four.extend(two_hands_on_wall());
     vec![
@@ -41,9 +42,10 @@ fn scenes() -> Vec<(Vec<WrenchContact>, Vector3<f64>, Vector6<f64>)> {
 }
 
 #[test]
-fn default_regularisation_is_one_nano() {
-    assert_eq!(ClarabelSolver::DEFAULT_REGULARISATION, 1e-9);
-    assert_eq!(ClarabelSolver::new().regularisation(), 1e-9);
+fn default_regularisation_is_one_pico() {
+    assert_eq!(ClarabelSolver::DEFAULT_REGULARISATION, 1e-12);
+    assert_eq!(ClarabelSolver::new().regularisation(), 1e-12);
+    assert_eq!(ClarabelSolver::default().regularisation(), 1e-12);
     assert_eq!(
         ClarabelSolver::with_regularisation(0.0).regularisation(),
         0.0
@@ -70,28 +72,25 @@ fn regularisation_changes_w_div_by_far_less_than_a_micro_unit() {
 }
 
 #[test]
-fn regularisation_selects_small_wrenches_when_w_div_is_zero() {
-    // With ε = 0 any internal force between the feet is optimal; ε picks the least-norm wrenches,
-    // which for the symmetric centred stance carry no tangential force. A large ε shows that the
-    // term really acts on w: at ε = 1 it pulls w away from the target by a visible amount.
+fn a_large_regularisation_does_move_w_div() {
+    // ε = 1e-6 trades ½ ε |w|² against the divergence. For the reachable centred stance no limit
+    // binds; with per-foot f_z = f, stationarity in f of ½·Q_f (2f − m g)² + ε f² (+ the small
+    // τ_y = −0.03 f term) gives (w_div)_z = 2f − m g ≈ −ε (m g / 2) / Q_f ≈ −3.75e-6 N, while the
+    // default ε must stay below 1e-8 (asserted above).
     let feet = two_feet();
     let com = Vector3::new(0.03, 0.0, COM_HEIGHT);
-    let small = solve_with(&mut ClarabelSolver::new(), &feet, com, static_w_d());
-    for w in &small.wrenches[..2] {
-        assert!(
-            w[0].abs() <= 1e-4 && w[1].abs() <= 1e-4,
-            "tangential force {w:?}"
-        );
-    }
+    let epsilon = 1e-6;
     let large = solve_with(
-        &mut ClarabelSolver::with_regularisation(1.0),
+        &mut ClarabelSolver::with_regularisation(epsilon),
         &feet,
         com,
         static_w_d(),
     );
+    assert_eq!(large.status, SolveStatus::Solved);
+    let expected = -epsilon * (weight() / 2.0) / Q_DIAG[2];
     assert!(
-        large.w_div_norm() > 1e-3,
-        "|w_div| = {:e}",
-        large.w_div_norm()
+        (large.w_div[2] - expected).abs() <= 0.01 * expected.abs(),
+        "(w_div)_z = {:e}, expected {expected:e}",
+        large.w_div[2]
     );
 }

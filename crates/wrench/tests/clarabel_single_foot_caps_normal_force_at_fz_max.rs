@@ -1,7 +1,7 @@
 //! A single foot under a CoM above the centre of its CoP box holds m g exactly (the unique wrench
 //! f_z = m g, τ_y = −0.03 m g, |w_div| ≤ 1e-6); demanding f_z = m (g + 5) = 1131.484 N > 900 N
 //! leaves the hand-derived excess w_div = (0, 0, 900 − 1131.484, 0, 0, 0) N with objective
-//! ½·100·231.484², to 1e-6 relative.
+//! ½·100·231.484², to 1e-8 relative.
 
 mod common_clarabel;
 
@@ -52,12 +52,12 @@ fn upward_acceleration_beyond_fz_max_leaves_the_normal_force_excess() {
     let excess = 900.0 - demanded;
     let expected = Vector6::new(0.0, 0.0, excess, 0.0, 0.0, 0.0);
     assert!(
-        max_abs_diff(&solution.w_div, &expected) <= 1e-6 * excess.abs(),
+        max_abs_diff(&solution.w_div, &expected) <= REL_TOL * excess.abs(),
         "w_div = {:?}",
         solution.w_div
     );
     let objective = 0.5 * Q_DIAG[2] * excess * excess;
-    assert!((solution.objective - objective).abs() <= 1e-6 * objective);
+    assert!((solution.objective - objective).abs() <= REL_TOL * objective);
     assert!(!solution.is_feasible(W_DIV_MAX));
     assert!((solution.wrenches[0][2] - 900.0).abs() <= 1e-6);
     assert!(max_violation(&foot, &solution) <= 1e-7);

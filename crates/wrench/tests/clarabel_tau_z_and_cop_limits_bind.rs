@@ -1,4 +1,4 @@
-//! Torque limits bind as derived by hand, to 1e-6 relative: a 20 N·m yaw demand on a foot whose
+//! Torque limits bind as derived by hand, to 1e-8 relative: a 20 N·m yaw demand on a foot whose
 //! ankle is straight below the CoM leaves w_div = (0, 0, 0, 0, 0, −11) (τ_z capped at 9 N·m); a
 //! CoP demand at x = 0.2 m (beyond the toes at 0.11) with the CoM at the ankle (G = I) leaves the
 //! Q-weighted projection residual onto τ_y + 0.11 f_z ≥ 0.
@@ -23,12 +23,12 @@ fn yaw_demand_beyond_tau_z_max_leaves_the_excess() {
     assert_eq!(solution.status, SolveStatus::Solved);
     let expected = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, -11.0);
     assert!(
-        max_abs_diff(&solution.w_div, &expected) <= 1e-6 * 11.0,
+        max_abs_diff(&solution.w_div, &expected) <= REL_TOL * 11.0,
         "w_div = {:?}",
         solution.w_div
     );
     let objective = 0.5 * Q_DIAG[5] * 121.0;
-    assert!((solution.objective - objective).abs() <= 1e-6 * objective);
+    assert!((solution.objective - objective).abs() <= REL_TOL * objective);
     assert!((solution.wrenches[0][5] - 9.0).abs() <= 1e-6);
     assert!(max_violation(&foot, &solution) <= 1e-7);
 }
@@ -55,12 +55,12 @@ fn cop_demand_beyond_the_toes_leaves_the_weighted_projection_residual() {
     let expected = Vector6::new(0.0, 0.0, -v * qi_fz / c_qi_c, 0.0, -v * qi_ty / c_qi_c, 0.0);
     let scale = expected.norm();
     assert!(
-        max_abs_diff(&solution.w_div, &expected) <= 1e-6 * scale,
+        max_abs_diff(&solution.w_div, &expected) <= REL_TOL * scale,
         "w_div = {:?}, expected {expected:?}",
         solution.w_div
     );
     let objective = 0.5 * v * v / c_qi_c;
-    assert!((solution.objective - objective).abs() <= 1e-6 * objective);
+    assert!((solution.objective - objective).abs() <= REL_TOL * objective);
     let w = solution.wrenches[0];
     let cop_x = -w[4] / w[2];
     assert!(

@@ -1,7 +1,7 @@
 //! Cholesky factorisation `H = L Lᵀ` of the leading n × n block of a fixed-size array, and the
 //! triangular solves built on it. L is stored row-major in the lower triangle.
 
-use super::rows::{N_MAX, SparseRow};
+use super::rows::N_MAX;
 
 /// In-place Cholesky `H = L Lᵀ` of the leading `n × n` block of a row-major symmetric matrix
 /// (only the lower triangle is read and overwritten). Returns `false` when `H` is not
@@ -42,24 +42,6 @@ pub(super) fn axpy(alpha: f64, y: &[f64], x: &mut [f64]) {
 pub(super) fn solve_lower(l: &[[f64; N_MAX]; N_MAX], n: usize, x: &mut [f64; N_MAX]) {
     for i in 0..n {
         x[i] = (x[i] - dot(&l[i][..i], &x[..i])) / l[i][i];
-    }
-}
-
-/// Solves `L y = a` for a sparse row `a`, skipping the leading zeros of y.
-pub(super) fn solve_lower_sparse(
-    l: &[[f64; N_MAX]; N_MAX],
-    n: usize,
-    a: &SparseRow,
-    y: &mut [f64; N_MAX],
-) {
-    y[..n].fill(0.0);
-    let mut first = n;
-    for (i, v) in a.entries() {
-        y[i] = v;
-        first = first.min(i);
-    }
-    for i in first..n {
-        y[i] = (y[i] - dot(&l[i][first..i], &y[first..i])) / l[i][i];
     }
 }
 

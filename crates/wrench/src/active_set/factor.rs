@@ -118,7 +118,7 @@ impl Factor {
         let mut norm2 = 0.0;
         for c in 0..self.n {
             let col = &self.j[c];
-            let v: f64 = row.entries().map(|(i, a)| a * col[i]).sum();
+            let v = row.dot_slice(col);
             d[c] = v;
             norm2 += v * v;
         }

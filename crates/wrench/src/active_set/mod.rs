@@ -15,14 +15,17 @@
 //! `Gᵀ Q G` has rank 6, so for K ≥ 2 its null space (internal forces that cancel at the CoM) has
 //! dimension 6K − 6 and the optimal `w` is not unique, although the divergent wrench
 //! `w_div = G w* − w_d` is (it is the Q-projection of `w_d` onto the reachable wrench set). We
-//! take `ε = ε_rel · tr(Gᵀ Q G) / n` with `ε_rel = 1e-10` by default
+//! take `ε = ε_rel · tr(Gᵀ Q G) / n` with `ε_rel = 10⁻¹²` by default
 //! ([`set_regularisation`](ActiveSetSolver::set_regularisation)): with Q from Table I the
-//! diagonal of `Gᵀ Q G` is 10²…10³, so ε ≈ 10⁻⁸…10⁻⁷. Among the optimal wrench distributions it
-//! selects (to first order) the one of least norm, and it moves `w_div` by `O(ε |w| / σ²)` where σ
-//! is the smallest singular value of `Q^½ G` on the face the optimum lies on; over the random
-//! test set (`tests/active_set_agrees_with_clarabel.rs`) the change is below 10⁻⁶ N, far inside
-//! the 10⁻³ N / 10⁻⁶ relative agreement demanded of `|w_div|`. Smaller ε buys nothing measurable
-//! and costs conditioning (`cond H ≈ 1/ε_rel`).
+//! diagonal of `Gᵀ Q G` is 10²…10³, so ε ≈ 10⁻¹⁰…10⁻⁹ (clarabel's reference uses 10⁻⁹). Among the
+//! optimal wrench distributions it selects (to first order) the one of least norm, and it moves
+//! `w_div` by `O(ε |w| / σ²)`, σ the smallest singular value of `Q^½ G` on the optimal face, i.e.
+//! linearly in ε. Measured on 200,000 random instances against ε_rel = 10⁻¹⁴: |w_div| changes by
+//! at most 5·10⁻⁶ N, and by at most 4·10⁻⁹ relative where |w_div| > 1 (ε_rel = 10⁻¹⁰ gave 4·10⁻⁵ N
+//! and 4·10⁻⁷, ε_rel = 10⁻⁸ gave 4·10⁻³ N), far inside the 10⁻³ N / 10⁻⁶ relative agreement
+//! demanded of |w_div|. The price is cond H ≈ 1/ε_rel; the method stays accurate because the
+//! ill-conditioned directions are exactly those that do not change `G w`, and the returned
+//! wrenches still meet their rows within 10⁻⁸ (tests: ≤ 10⁻⁷).
 //!
 //! ## Algorithm (Goldfarb & Idnani 1983)
 //! The dual method of D. Goldfarb and A. Idnani, "A numerically stable dual method for solving
@@ -52,23 +55,31 @@
 //!
 //! ## Warm start
 //! With [`set_warm_start`](ActiveSetSolver::set_warm_start) on (the default), a solve whose
-//! contact count and limits equal the previous one's starts from the previous optimal active set
-//! S: it factors the independent rows of S, solves the equality-constrained problem on S and
-//! drops rows with negative multipliers until the point is dual feasible, then continues with
-//! step 1. The start is therefore a valid Goldfarb–Idnani starting pair and the method converges
-//! to the same unique optimum of the strictly convex QP: a wrong guess costs iterations, never
-//! the answer.
+//! contact count and limits equal the previous one's (so the rows are the same) starts from the
+//! previous optimal active set S ([`warm`]):
+//!
+//! 1. First a cheap check: solve the equality-constrained problem on S by the null-space method
+//!    (contact by contact, without forming H) and accept it if it satisfies the KKT conditions
+//!    of the whole QP (all multipliers ≥ 0, every row within tolerance). Along a trajectory this
+//!    confirms S in about four solves out of five, at a third of the cost of a cold solve.
+//! 2. Otherwise factor the independent rows of S, drop rows with negative multipliers until the
+//!    equality-constrained minimum is dual feasible, and continue with step 1 of the algorithm.
+//!
+//! Either way the start is a valid Goldfarb–Idnani starting pair (or already the KKT point), and
+//! the strictly convex QP has one optimum: a wrong guess costs time, never the answer.
 //!
 //! ## Outcomes
 //! [`SolveStatus::Solved`] with a large `|w_div|` is the normal answer when the stance cannot
 //! produce `w_d`. [`SolveStatus::Failed`] is returned for non-finite input, more than
 //! [`MAX_CONTACTS`] contacts, inconsistent limits (no feasible wrench at all), a Hessian that is
-//! not positive definite (e.g. negative Q) or when the iteration cap (a guard against cycling on
+//! not positive definite (e.g. negative Q), a row of [`contact_constraints`] with more than two
+//! nonzeros (not produced today; see [`rows`]) or when the iteration cap (a guard against cycling on
 //! degenerate steps) is reached. No input makes the solver panic.
 
 mod cholesky;
 mod dual;
 mod factor;
+mod null_space;
 mod rows;
 mod warm;
 
@@ -82,6 +93,7 @@ use crate::problem::{
 
 use cholesky::{cholesky, solve_lower, solve_upper_t};
 use factor::Factor;
+use null_space::ContactBasis;
 use rows::{ConstraintRows, M_MAX, N_MAX};
 
 const _: () = assert!(M_MAX <= 64, "the active-row mask is a u64");
@@ -91,10 +103,14 @@ const DEFAULT_EPS_REL: f64 = 1e-12;
 /// Default cap on Goldfarb–Idnani steps (adds plus drops) per solve. A typical solve takes
 /// fewer than 2 n steps; the cap only guards against cycling.
 const DEFAULT_MAX_ITERATIONS: usize = 500;
-/// A row counts as violated when its distance `(a_iᵀ w − b_i)/|a_i|` exceeds this (N or N·m).
-/// Rounding in `a_iᵀ w` is about 10⁻¹³ for wrenches of 10³, so this is well clear of noise and
-/// leaves every returned wrench within 10⁻⁹ of its limits.
+/// A row counts as violated when its distance `(a_iᵀ w − b_i)/|a_i|` exceeds
+/// `FEAS_TOL · max(1, s / FEAS_SCALE)`, s the largest |b_i| or |w_d| entry (N or N·m). For TORO
+/// (s ≤ 10³) that is 10⁻⁹: rounding in `a_iᵀ w` is about 10⁻¹³ for wrenches of 10³, so the
+/// threshold is well clear of noise, and the returned wrenches meet their rows within 10⁻⁸
+/// (rows held active drift a little over the iterations). Larger problems scale it.
 const FEAS_TOL: f64 = 1e-9;
+/// Problem size (N) up to which [`FEAS_TOL`] is absolute.
+const FEAS_SCALE: f64 = 1e3;
 /// A row is linearly dependent on the active rows when `|d₂| ≤ DEP_TOL · |d|`.
 const DEP_TOL: f64 = 1e-10;
 
@@ -141,14 +157,20 @@ struct Data {
     active: [u8; N_MAX],
     /// Bit i set when row i is active.
     is_active: u64,
+    /// Feasibility tolerance of this solve (see [`FEAS_TOL`]).
+    feas_tol: f64,
     /// The Goldfarb–Idnani factorisation.
     factor: Factor,
     /// The blocks G_k.
     grasp: [Matrix6<f64>; MAX_CONTACTS],
-    /// Warm-start check: columns of `Y = L⁻¹ A_Sᵀ`.
-    y: [[f64; N_MAX]; N_MAX],
-    /// Warm-start check: the Schur complement `A_S H⁻¹ A_Sᵀ`, then its Cholesky factor.
-    schur: [[f64; N_MAX]; N_MAX],
+    /// Q G_k (rows of G_k scaled by Q).
+    qg: [Matrix6<f64>; MAX_CONTACTS],
+    /// Warm-start check: per-contact bases of the active rows and their null spaces.
+    basis: [ContactBasis; MAX_CONTACTS],
+    /// Warm-start check: columns of `P = G Z` (world wrench per unit null-space coordinate).
+    p_cols: [Vector6<f64>; N_MAX],
+    /// Warm-start check: the reduced Hessian `Zᵀ H Z`, then its Cholesky factor.
+    reduced: [[f64; N_MAX]; N_MAX],
 }
 
 /// What the warm start remembers.
@@ -168,15 +190,6 @@ struct Stats {
     reused: bool,
 }
 
-/// debug
-#[allow(missing_docs)]
-pub fn debug_counts_free() -> ([usize; 3], f64) {
-    (
-        [0, 1, 2].map(|i| warm::DBG[i].load(std::sync::atomic::Ordering::Relaxed)),
-        *warm::DBGMAX.lock().unwrap(),
-    )
-}
-
 impl Default for ActiveSetSolver {
     fn default() -> Self {
         Self::new()
@@ -185,10 +198,8 @@ impl Default for ActiveSetSolver {
 
 impl ActiveSetSolver {
     /// debug
-    pub fn debug_counts() -> ([usize; 3], f64) {
-        debug_counts_free()
-    }
-    /// A solver with the default settings: ε_rel = 10⁻¹⁰, warm start on.
+    pub fn set_trace(on: bool) { dual::TRACE.store(on, std::sync::atomic::Ordering::Relaxed); }
+    /// A solver with the default settings: ε_rel = 10⁻¹², warm start on.
     pub fn new() -> Self {
         Self {
             eps_rel: DEFAULT_EPS_REL,
@@ -206,10 +217,13 @@ impl ActiveSetSolver {
                 lambda: [0.0; N_MAX],
                 active: [0; N_MAX],
                 is_active: 0,
+                feas_tol: FEAS_TOL,
                 factor: Factor::new(),
                 grasp: [Matrix6::zeros(); MAX_CONTACTS],
-                y: [[0.0; N_MAX]; N_MAX],
-                schur: [[0.0; N_MAX]; N_MAX],
+                qg: [Matrix6::zeros(); MAX_CONTACTS],
+                basis: [ContactBasis::new(); MAX_CONTACTS],
+                p_cols: [Vector6::zeros(); N_MAX],
+                reduced: [[0.0; N_MAX]; N_MAX],
             },
             memory: ActiveMemory {
                 valid: false,
@@ -235,7 +249,7 @@ impl ActiveSetSolver {
     }
 
     /// Sets the relative regularisation ε_rel (ε = ε_rel · tr(GᵀQG)/n); must be > 0 for a
-    /// positive definite H when K ≥ 2. Default 10⁻¹⁰.
+    /// positive definite H when K ≥ 2. Default 10⁻¹².
     pub fn set_regularisation(&mut self, eps_rel: f64) {
         self.eps_rel = eps_rel;
     }
@@ -301,45 +315,54 @@ impl ActiveSetSolver {
         self.solution(problem, SolveStatus::Failed)
     }
 
-    /// Builds H (in `data.l`) and g for the problem; returns n.
-    fn assemble(&mut self, problem: &WrenchProblem<'_>) -> usize {
+    /// Computes the blocks G_k and Q G_k, the linear term g and the regularisation ε.
+    /// Returns `(n, ε)`.
+    fn prepare(&mut self, problem: &WrenchProblem<'_>) -> (usize, f64) {
         let contacts = problem.contacts;
         let n = 6 * contacts.len();
         let data = &mut self.data;
         let q = Vector6::from_column_slice(&problem.q_diag);
         let qw = q.component_mul(&problem.w_d);
-        let mut qg = [Matrix6::zeros(); MAX_CONTACTS];
+        let mut trace = 0.0;
         for (k, c) in contacts.iter().enumerate() {
-            data.grasp[k] = grasp_block(c, &problem.com);
+            let g_k = grasp_block(c, &problem.com);
+            data.grasp[k] = g_k;
             // Q G_k: scale the rows of G_k.
-            let mut m = data.grasp[k];
+            let mut m = g_k;
             for (i, mut row) in m.row_iter_mut().enumerate() {
                 row *= q[i];
             }
-            qg[k] = m;
-            let gk = -(data.grasp[k].transpose() * qw);
+            // tr(G_kᵀ Q G_k) = Σ_ij q_i G_k,ij².
+            trace += m.component_mul(&g_k).sum();
+            data.qg[k] = m;
+            let gk = -(g_k.transpose() * qw);
             data.g[6 * k..6 * k + 6].copy_from_slice(gk.as_slice());
         }
-        let mut trace = 0.0;
-        for k in 0..contacts.len() {
-            for l in k..contacts.len() {
-                let block = data.grasp[l].transpose() * qg[k];
-                // H_lk = G_lᵀ Q G_k, l ≥ k: the lower triangle of H, row-major.
+        let scale = (0..self.rows.len())
+            .map(|i| self.rows.row(i).b.abs())
+            .chain(problem.w_d.iter().map(|v| v.abs()))
+            .fold(0.0, f64::max);
+        data.feas_tol = FEAS_TOL * (scale / FEAS_SCALE).max(1.0);
+        (n, self.eps_rel * (trace / n as f64).max(1.0))
+    }
+
+    /// Builds `H = Gᵀ Q G + ε I` (lower triangle, row-major) in `data.l`.
+    fn assemble_hessian(&mut self, n: usize, eps: f64) {
+        let data = &mut self.data;
+        let k_count = n / 6;
+        for k in 0..k_count {
+            for l in k..k_count {
+                // H_lk = G_lᵀ Q G_k, l ≥ k.
+                let block = data.grasp[l].transpose() * data.qg[k];
                 for i in 0..6 {
-                    for j in 0..6 {
-                        data.l[6 * l + i][6 * k + j] = block[(i, j)];
-                    }
-                }
-                if l == k {
-                    trace += block.trace();
+                    data.l[6 * l + i][6 * k..6 * k + 6]
+                        .copy_from_slice(block.row(i).transpose().as_slice());
                 }
             }
         }
-        let eps = self.eps_rel * (trace / n as f64).max(1.0);
         for i in 0..n {
             data.l[i][i] += eps;
         }
-        n
     }
 }
 
@@ -350,6 +373,37 @@ fn remove_active(data: &mut Data, k: usize) {
     data.factor.remove(k);
     data.active.copy_within(k + 1..q, k);
     data.lambda.copy_within(k + 1..q, k);
+}
+
+/// Sets x to the minimum of the objective with the active rows held as equalities and λ to their
+/// multipliers, from the factorisation: with `x = J̃ v`, `v₁ = R⁻ᵀ b_S`, `v₂ = −J₂ᵀ g` and
+/// `λ = −R⁻¹ (v₁ + J₁ᵀ g)`. Returns the position of the most negative multiplier, if any.
+fn equality_minimum(data: &mut Data, rows: &ConstraintRows, n: usize) -> Option<usize> {
+    let q = data.factor.q();
+    data.factor.project_dense(&data.g, &mut data.d);
+    for j in 0..q {
+        data.z[j] = rows.row(data.active[j] as usize).b;
+    }
+    data.factor.solve_rt(&data.z, &mut data.v);
+    for j in 0..q {
+        data.z[j] = data.v[j] + data.d[j];
+    }
+    data.factor.solve_r(&data.z, &mut data.r);
+    let mut worst = None;
+    let mut worst_lambda = 0.0;
+    for j in 0..q {
+        let lambda = -data.r[j];
+        data.lambda[j] = lambda;
+        if lambda < worst_lambda {
+            worst_lambda = lambda;
+            worst = Some(j);
+        }
+    }
+    for c in q..n {
+        data.v[c] = -data.d[c];
+    }
+    data.factor.combine(&data.v, &mut data.x);
+    worst
 }
 
 /// Whether every number of the problem is finite.
@@ -401,7 +455,22 @@ impl WrenchSolver for ActiveSetSolver {
             return self.solution(problem, SolveStatus::Solved);
         }
         let same_rows = self.rows.update(problem.contacts);
-        let n = self.assemble(problem);
+        if !self.rows.supported() {
+            self.rows.invalidate();
+            return self.fail(problem);
+        }
+        let (n, eps) = self.prepare(problem);
+        let warm = self.warm_start && same_rows && self.memory.valid;
+        self.stats.warm_started = warm;
+        if warm && self.try_remembered_optimum(problem, n, eps) {
+            // The previous active set is still optimal: nothing else to do.
+            self.stats.reused = true;
+            self.stats.active = self.memory.len;
+            let solution = self.solution(problem, SolveStatus::Solved);
+            self.memory.valid = solution.status == SolveStatus::Solved;
+            return solution;
+        }
+        self.assemble_hessian(n, eps);
         if !cholesky(&mut self.data.l, n) {
             return self.fail(problem);
         }
@@ -411,16 +480,6 @@ impl WrenchSolver for ActiveSetSolver {
         }
         solve_lower(&self.data.l, n, &mut self.data.x);
         solve_upper_t(&self.data.l, n, &mut self.data.x);
-        let warm = self.warm_start && same_rows && self.memory.valid;
-        self.stats.warm_started = warm;
-        if warm && self.try_remembered_optimum(n) {
-            // The previous active set is still optimal: nothing else to do.
-            self.stats.reused = true;
-            self.stats.active = self.memory.len;
-            let solution = self.solution(problem, SolveStatus::Solved);
-            self.memory.valid = solution.status == SolveStatus::Solved;
-            return solution;
-        }
         self.data.is_active = 0;
         self.data.factor.reset(&self.data.l, n);
         if warm {

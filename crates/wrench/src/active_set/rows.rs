@@ -1,8 +1,10 @@
 //! The constraint rows `a_iᵀ w ≤ b_i` of a stance, stored by their nonzeros.
 //!
 //! [`contact_constraints`] gives each contact 12 dense rows over its own 6-vector; every row
-//! touches at most two entries (f_z and one other). Storing the nonzeros turns a row product
-//! into one or two multiply-adds and `J̃ᵀ a_i` into two strided loads per column.
+//! touches at most two entries (f_z and one other). Storing the two turns a row product into two
+//! multiply-adds without branches and `J̃ᵀ a_i` into two loads per column. Should a future row
+//! have more nonzeros, [`ConstraintRows::update`] reports the stance as unsupported and the
+//! solver fails loudly rather than computing with a wrong row.
 
 use crate::problem::{
     CONSTRAINTS_PER_CONTACT, ContactLimits, MAX_CONTACTS, WrenchContact, contact_constraints,
@@ -13,18 +15,14 @@ pub(super) const N_MAX: usize = 6 * MAX_CONTACTS;
 /// Most inequality rows: 12 per contact.
 pub(super) const M_MAX: usize = CONSTRAINTS_PER_CONTACT * MAX_CONTACTS;
 
-/// Most nonzeros a row can have: all 6 entries of one contact (today's rows use ≤ 2).
-const NNZ_MAX: usize = 6;
-
-/// One inequality `a_iᵀ w ≤ b_i` of the stacked wrench `w` (N, N·m).
+/// One inequality `a_iᵀ w ≤ b_i` of the stacked wrench `w` (N, N·m), stored as its two
+/// nonzeros `a_i = c₀ e_{i₀} + c₁ e_{i₁}` (a row with a single nonzero has `c₁ = 0`).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct SparseRow {
-    /// Indices into the stacked wrench of the nonzeros of `a_i`.
-    idx: [u8; NNZ_MAX],
-    /// The nonzero coefficients (−, or m for the CoP rows).
-    val: [f64; NNZ_MAX],
-    /// Number of nonzeros.
-    nnz: u8,
+    /// Indices into the stacked wrench of the two entries.
+    idx: [usize; 2],
+    /// The coefficients (−, or m for the CoP rows).
+    val: [f64; 2],
     /// Right-hand side `b_i` (N or N·m).
     pub b: f64,
     /// `1 / |a_i|`, to rank violations by distance rather than by residual (1 for a zero row).
@@ -33,26 +31,28 @@ pub(super) struct SparseRow {
 
 impl SparseRow {
     const ZERO: Self = Self {
-        idx: [0; NNZ_MAX],
-        val: [0.0; NNZ_MAX],
-        nnz: 0,
+        idx: [0; 2],
+        val: [0.0; 2],
         b: 0.0,
         inv_norm: 1.0,
     };
 
-    /// The nonzeros `(index, coefficient)` of `a_i`.
+    /// The entries `(index, coefficient)` of `a_i` (the second may have coefficient 0).
     #[inline]
-    pub fn entries(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
-        self.idx[..self.nnz as usize]
-            .iter()
-            .zip(&self.val[..self.nnz as usize])
-            .map(|(&i, &v)| (i as usize, v))
+    pub fn entries(&self) -> [(usize, f64); 2] {
+        [(self.idx[0], self.val[0]), (self.idx[1], self.val[1])]
+    }
+
+    /// `aᵀ v` for any column-like slice indexed by the stacked wrench.
+    #[inline]
+    pub fn dot_slice(&self, v: &[f64]) -> f64 {
+        self.val[0] * v[self.idx[0]] + self.val[1] * v[self.idx[1]]
     }
 
     /// `a_iᵀ x`.
     #[inline]
     pub fn dot(&self, x: &[f64; N_MAX]) -> f64 {
-        self.entries().map(|(i, v)| v * x[i]).sum()
+        self.dot_slice(x)
     }
 
     /// The residual `a_iᵀ x − b_i` (> 0 when violated).
@@ -71,6 +71,8 @@ pub(super) struct ConstraintRows {
     count: usize,
     /// The limits the rows were built from.
     limits: [Option<ContactLimits>; MAX_CONTACTS],
+    /// Whether every row has at most two nonzeros.
+    supported: bool,
 }
 
 impl ConstraintRows {
@@ -79,7 +81,15 @@ impl ConstraintRows {
             rows: [SparseRow::ZERO; M_MAX],
             count: 0,
             limits: [None; MAX_CONTACTS],
+            supported: true,
         }
+    }
+
+    /// Whether the rows fit the two-nonzero storage (always, for today's
+    /// [`contact_constraints`]).
+    #[inline]
+    pub fn supported(&self) -> bool {
+        self.supported
     }
 
     /// Number of rows, 12 K.
@@ -105,21 +115,29 @@ impl ConstraintRows {
             return true;
         }
         self.limits = [None; MAX_CONTACTS];
+        self.supported = true;
         for (k, c) in contacts.iter().enumerate() {
             self.limits[k] = Some(c.limits);
             let (a, b) = contact_constraints(&c.limits);
             for (r, (a_r, b_r)) in a.iter().zip(b).enumerate() {
                 let row = &mut self.rows[k * CONSTRAINTS_PER_CONTACT + r];
                 *row = SparseRow::ZERO;
+                let mut nnz = 0;
                 let mut norm2 = 0.0;
                 for (j, &v) in a_r.iter().enumerate() {
                     if v != 0.0 {
-                        let slot = row.nnz as usize;
-                        row.idx[slot] = (6 * k + j) as u8;
-                        row.val[slot] = v;
-                        row.nnz += 1;
+                        if nnz == 2 {
+                            self.supported = false;
+                            break;
+                        }
+                        row.idx[nnz] = 6 * k + j;
+                        row.val[nnz] = v;
+                        nnz += 1;
                         norm2 += v * v;
                     }
+                }
+                if nnz == 1 {
+                    row.idx[1] = row.idx[0];
                 }
                 row.b = b_r;
                 if norm2 > 0.0 {

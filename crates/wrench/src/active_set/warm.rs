@@ -3,105 +3,140 @@
 //! Two paths, both exact in the sense that a wrong S costs time, never the answer:
 //!
 //! * [`try_remembered_optimum`](ActiveSetSolver::try_remembered_optimum): the cheap check. It
-//!   solves the equality-constrained problem on S through the Schur complement
-//!   `S_c = A_S H⁻¹ A_Sᵀ = Yᵀ Y`, `Y = L⁻¹ A_Sᵀ` (sparse right-hand sides), and accepts the point
-//!   only if it satisfies the KKT conditions of the full QP: every multiplier ≥ 0 and every row
-//!   within tolerance. Then no Goldfarb–Idnani factorisation is needed at all.
+//!   solves the equality-constrained problem on S by the null-space method, contact by contact
+//!   (the rows are block diagonal), and accepts the point only if it satisfies the KKT
+//!   conditions of the full QP: every multiplier ≥ 0 and every row within tolerance. The QP is
+//!   strictly convex, so that point is its unique optimum; no Hessian of size n and no
+//!   Goldfarb–Idnani factorisation is needed. (A range-space version through the Schur
+//!   complement `A_S H⁻¹ A_Sᵀ` was tried first: it inherits cond(H) ≈ 1/ε_rel and left the active
+//!   rows violated by up to 10⁻² N, so a third of the correct guesses were rejected.)
 //! * [`start_from_memory`](ActiveSetSolver::start_from_memory): otherwise, factor S into
 //!   `J̃`, `R`, drop rows with negative multipliers until the equality-constrained minimum is
 //!   dual feasible, and let the dual iteration continue from there.
 
-use super::cholesky::{axpy, cholesky, dot, solve_lower, solve_lower_sparse, solve_upper_t};
-use super::{ActiveSetSolver, DEP_TOL, FEAS_TOL, remove_active};
+use nalgebra::Vector6;
 
-/// Rounds of iterative refinement of the Schur-complement solve.
-const REFINEMENT_ROUNDS: usize = 3;
+use super::cholesky::{cholesky, solve_lower, solve_upper_t};
+#[cfg(doc)]
+use super::null_space::ContactBasis;
+use super::{ActiveSetSolver, DEP_TOL, equality_minimum, remove_active};
+use crate::problem::{CONSTRAINTS_PER_CONTACT, MAX_CONTACTS, WrenchProblem};
 
 impl ActiveSetSolver {
-    /// Checks whether the remembered active set is optimal for the current problem; if so,
-    /// installs its point and multipliers and returns `true`. Needs `data.l = L` and
-    /// `data.x = −H⁻¹ g`.
-    pub(super) fn try_remembered_optimum(&mut self, n: usize) -> bool {
-        let data = &mut self.data;
-        let q = self.memory.len;
-        let active = &self.memory.active[..q];
-        // Y = L⁻¹ A_Sᵀ, column by column.
-        for (c, &i) in active.iter().enumerate() {
-            solve_lower_sparse(&data.l, n, self.rows.row(i as usize), &mut data.y[c]);
-        }
-        // S_c = Yᵀ Y (lower triangle) and its Cholesky factor.
-        for a in 0..q {
-            for b in 0..=a {
-                data.schur[a][b] = dot(&data.y[a][..n], &data.y[b][..n]);
-            }
-        }
-        if !cholesky(&mut data.schur, q) {
+    /// Checks whether the remembered active set S is optimal for the current problem; if so,
+    /// installs its point and multipliers and returns `true`. Needs only the grasp blocks and
+    /// the rows (no Hessian): with the per-contact bases of [`ContactBasis`], `x = x_p + Z u`
+    /// satisfies `A_S x = b_S` exactly, `u` minimises the reduced objective with Hessian
+    /// `Zᵀ H Z = ε I + Pᵀ Q P`, `P = G Z` (6 × (n − q), so assembling it costs O((n − q)²)), and
+    /// the multipliers follow from the stationarity residual `ρ = ε x + Gᵀ Q w_div` contact by
+    /// contact.
+    pub(super) fn try_remembered_optimum(
+        &mut self,
+        problem: &WrenchProblem<'_>,
+        n: usize,
+        eps: f64,
+    ) -> bool {
+        if eps.is_nan() || eps <= 0.0 || problem.q_diag.iter().any(|&q| q.is_nan() || q <= 0.0) {
             return false;
         }
-        // λ = S_c⁻¹ (A_S x_u − b_S) and x = x_u − H⁻¹ A_Sᵀ λ = x_u − L⁻ᵀ (Y λ), with x_u = −H⁻¹ g
-        // the unconstrained minimum. S_c inherits cond(H) ≈ 1/ε_rel, so the first solve leaves
-        // A_S x − b_S at up to 10⁻² N; iterative refinement (solve again for the residual) removes
-        // it in one or two rounds.
-        data.d[..n].copy_from_slice(&data.x[..n]);
-        data.lambda[..q].fill(0.0);
-        for round in 0..=REFINEMENT_ROUNDS {
-            let mut worst = 0.0f64;
-            for (c, &i) in active.iter().enumerate() {
-                let row = self.rows.row(i as usize);
-                let residual = row.residual(&data.d);
-                worst = worst.max((residual * row.inv_norm).abs());
-                data.v[c] = residual;
-            }
-            if worst <= 0.1 * FEAS_TOL {
-                break;
-            }
-            if round == REFINEMENT_ROUNDS {
-                DBG[1].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let k_count = n / 6;
+        let data = &mut self.data;
+        let q_total = self.memory.len;
+        let active = &self.memory.active[..q_total];
+        // Group S by contact, remembering each row's position in S.
+        let mut count = [0usize; MAX_CONTACTS];
+        let mut position = [[0usize; 6]; MAX_CONTACTS];
+        for (pos, &i) in active.iter().enumerate() {
+            let k = i as usize / CONSTRAINTS_PER_CONTACT;
+            if k >= k_count || count[k] == 6 {
                 return false;
             }
-            solve_lower(&data.schur, q, &mut data.v);
-            solve_upper_t(&data.schur, q, &mut data.v);
-            data.z[..n].fill(0.0);
-            for c in 0..q {
-                data.lambda[c] += data.v[c];
-                axpy(data.v[c], &data.y[c][..n], &mut data.z[..n]);
+            position[k][count[k]] = pos;
+            count[k] += 1;
+        }
+        let q_diag = Vector6::from_column_slice(&problem.q_diag);
+        // Per contact: QR of the active rows, x_p, and the columns of P = G Z.
+        let mut x_p = [Vector6::zeros(); MAX_CONTACTS];
+        let mut offset = [0usize; MAX_CONTACTS];
+        let mut nr = 0;
+        let mut e = -problem.w_d;
+        for k in 0..k_count {
+            let mut a = [Vector6::zeros(); 6];
+            let mut b = [0.0; 6];
+            for s in 0..count[k] {
+                let row = self.rows.row(active[position[k][s]] as usize);
+                for (i, v) in row.entries() {
+                    a[s][i - 6 * k] += v;
+                }
+                b[s] = row.b;
             }
-            solve_upper_t(&data.l, n, &mut data.z);
-            for i in 0..n {
-                data.d[i] -= data.z[i];
+            let basis = &mut data.basis[k];
+            if !basis.factor(&a[..count[k]]) {
+                return false;
+            }
+            x_p[k] = basis.particular(&b[..count[k]]);
+            e += data.grasp[k] * x_p[k];
+            offset[k] = nr;
+            for c in count[k]..6 {
+                data.p_cols[nr] = data.grasp[k] * basis.q_mat.column(c);
+                nr += 1;
             }
         }
-        if data.lambda[..q].iter().any(|&l| !(l >= 0.0)) {
-            DBG[0].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        // Reduced problem (ε I + Pᵀ Q P) u = −Pᵀ Q e, e = G x_p − w_d (Zᵀ x_p = 0 as x_p is
+        // least-norm).
+        for a in 0..nr {
+            let qp = q_diag.component_mul(&data.p_cols[a]);
+            for b in 0..=a {
+                data.reduced[a][b] = qp.dot(&data.p_cols[b]);
+            }
+            data.reduced[a][a] += eps;
+            data.v[a] = -qp.dot(&e);
+        }
+        if !cholesky(&mut data.reduced, nr) {
             return false;
         }
-        // Primal feasibility of every row (the active ones hold as equalities up to rounding).
-        let m = self.rows.len();
+        solve_lower(&data.reduced, nr, &mut data.v);
+        solve_upper_t(&data.reduced, nr, &mut data.v);
+        // x = x_p + Z u, then w_div and the multipliers.
+        let mut w_div = -problem.w_d;
+        let mut x = [Vector6::zeros(); MAX_CONTACTS];
+        for k in 0..k_count {
+            let mut xk = x_p[k];
+            for (j, c) in (count[k]..6).enumerate() {
+                xk += data.basis[k].q_mat.column(c) * data.v[offset[k] + j];
+            }
+            w_div += data.grasp[k] * xk;
+            x[k] = xk;
+        }
+        let qw = q_diag.component_mul(&w_div);
+        let mut lambda_k = [0.0; 6];
+        for k in 0..k_count {
+            let rho = x[k] * eps + data.grasp[k].transpose() * qw;
+            data.basis[k].multipliers(&rho, &mut lambda_k);
+            for s in 0..count[k] {
+                if lambda_k[s].is_nan() || lambda_k[s] < 0.0 {
+                    return false;
+                }
+                data.lambda[position[k][s]] = lambda_k[s];
+            }
+            data.d[6 * k..6 * k + 6].copy_from_slice(x[k].as_slice());
+        }
+        // Primal feasibility: inactive rows hold, active rows hold as equalities.
         let mask = active.iter().fold(0u64, |mask, &i| mask | (1 << i));
-        for i in 0..m {
+        for i in 0..self.rows.len() {
             let row = self.rows.row(i);
             let distance = row.residual(&data.d) * row.inv_norm;
-            // Inactive rows must hold; active rows must hold as equalities (complementarity:
-            // the Schur solve is only as accurate as S_c is well conditioned).
             let ok = if mask & (1 << i) != 0 {
-                distance.abs() <= FEAS_TOL
+                distance.abs() <= data.feas_tol
             } else {
-                distance <= FEAS_TOL
+                distance <= data.feas_tol
             };
             if !ok {
-                let worst = if mask & (1 << i) != 0 { 1 } else { 2 };
-                DBG[worst].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                if worst == 1 {
-                    let mut w = DBGMAX.lock().unwrap();
-                    if distance.abs() > *w {
-                        *w = distance.abs();
-                    }
-                }
                 return false;
             }
         }
         data.x[..n].copy_from_slice(&data.d[..n]);
-        data.active[..q].copy_from_slice(active);
+        data.active[..q_total].copy_from_slice(active);
         data.is_active = mask;
         true
     }
@@ -121,51 +156,10 @@ impl ActiveSetSolver {
                 data.is_active |= 1 << i;
             }
         }
-        loop {
-            let q = data.factor.q();
-            if q == 0 {
-                // x is still the unconstrained minimum.
-                return;
-            }
-            // With x = J̃ v: v₁ = R⁻ᵀ b_S, v₂ = −J₂ᵀ g, λ = −R⁻¹ (v₁ + J₁ᵀ g).
-            data.factor.project_dense(&data.g, &mut data.d);
-            for j in 0..q {
-                data.z[j] = self.rows.row(data.active[j] as usize).b;
-            }
-            data.factor.solve_rt(&data.z, &mut data.v);
-            for j in 0..q {
-                data.z[j] = data.v[j] + data.d[j];
-            }
-            data.factor.solve_r(&data.z, &mut data.r);
-            let mut worst = None;
-            let mut worst_lambda = 0.0;
-            for j in 0..q {
-                let lambda = -data.r[j];
-                data.lambda[j] = lambda;
-                if lambda < worst_lambda {
-                    worst_lambda = lambda;
-                    worst = Some(j);
-                }
-            }
-            match worst {
-                Some(k) => remove_active(data, k),
-                None => {
-                    for c in q..n {
-                        data.v[c] = -data.d[c];
-                    }
-                    data.factor.combine(&data.v, &mut data.x);
-                    return;
-                }
-            }
+        // Drop the most negative multiplier until the equality-constrained minimum is dual
+        // feasible (each drop is a valid relaxation; with q = 0 it is the unconstrained minimum).
+        while let Some(k) = equality_minimum(data, &self.rows, n) {
+            remove_active(data, k);
         }
     }
 }
-
-/// debug
-pub static DBG: [std::sync::atomic::AtomicUsize; 3] = [
-    std::sync::atomic::AtomicUsize::new(0),
-    std::sync::atomic::AtomicUsize::new(0),
-    std::sync::atomic::AtomicUsize::new(0),
-];
-/// debug
-pub static DBGMAX: std::sync::Mutex<f64> = std::sync::Mutex::new(0.0);

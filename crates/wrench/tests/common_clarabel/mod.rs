@@ -18,10 +18,17 @@ pub const GRAVITY: f64 = 9.81;
 pub const Q_DIAG: [f64; 6] = [1e2, 1e2, 1e2, 1e3, 1e3, 1e3];
 /// w_div,max (Table I).
 pub const W_DIV_MAX: f64 = 1.0;
+/// Relative tolerance of comparisons with hand-derived optima. Measured errors are ≤ 1e-11
+/// relative (clarabel at tolerance 1e-10); 1e-8 leaves margin while still catching a solver
+/// that stops early or a wrong constraint row.
+pub const REL_TOL: f64 = 1e-8;
 /// Height of the reference CoM above the soles used by most scenes (m).
 pub const COM_HEIGHT: f64 = 0.9;
 /// Lateral offset of each ankle from the body's sagittal plane (m), Table I Δp_hip.
 pub const FOOT_Y: f64 = 0.113;
+
+/// A scene: the stance's contacts, the reference CoM x_d (m) and the reference wrench w_d.
+pub type Scene = (Vec<WrenchContact>, Vector3<f64>, Vector6<f64>);
 
 /// TORO's weight m g (N).
 pub fn weight() -> f64 {
@@ -215,7 +222,7 @@ pub fn rotate_scene(
     contacts: &[WrenchContact],
     com: &Vector3<f64>,
     w_d: &Vector6<f64>,
-) -> (Vec<WrenchContact>, Vector3<f64>, Vector6<f64>) {
+) -> Scene {
     let rotated = contacts
         .iter()
         .map(|c| WrenchContact {
