@@ -2,11 +2,14 @@
 //! (Sec. V-B) and dynamic (Sec. V-C) checks at every sample t_k = k Δt.
 
 use mcdcm_dcm::{DcmState, SegmentSpec, Trajectory};
-use mcdcm_robot::{Limb, inverse_kinematics};
-use mcdcm_wrench::{ContactLimits, WrenchContact, WrenchProblem, WrenchSolver};
+use mcdcm_robot::{LIMB_COUNT, Limb, LimitCheck, inverse_kinematics};
+use mcdcm_wrench::{
+    ContactLimits, MAX_CONTACTS, SolveStatus, WrenchContact, WrenchProblem, WrenchSolver,
+};
 use nalgebra::{Vector3, Vector6};
 
 use crate::failure::{Constraint, Failure};
+use crate::planner::SolverKind;
 use crate::scenario::Scenario;
 use crate::timeline::Timeline;
 
@@ -34,15 +37,33 @@ pub struct Evaluation {
     pub total: f64,
 }
 
-/// Checks candidate plans of one scenario. Holds the solver, the per-stance contact data and
-/// the trajectory storage, so repeated checks reuse them.
+/// Checks candidate plans of one scenario. Holds one solver per stance (so each keeps its own
+/// warm start), the per-stance contact data and the trajectory storage, so repeated checks
+/// reuse them.
+///
+/// With the fast path ([`Checker::set_fast`], on for the active-set solver) two savings apply
+/// that keep every decision:
+/// - **Certificate.** The last optimal wrenches w̃ found for a stance satisfy that stance's
+///   constraints, so at a new sample ‖w_div*‖_Q ≤ ‖G w̃ − w_d‖_Q for the optimum w*; and
+///   ‖·‖₂ ≤ ‖·‖_Q / √λ_min(Q). When ‖G w̃ − w_d‖²_Q ≤ λ_min(Q) w²_div,max the sample is
+///   feasible without a QP. Otherwise the QP decides.
+/// - **Last failure first.** In [`Mode::Decide`], the sample whose wrench failed in the previous
+///   rejected candidate is checked before the others.
 pub struct Checker<'s> {
     scenario: &'s Scenario,
-    solver: Box<dyn WrenchSolver + 's>,
+    solvers: Vec<Box<dyn WrenchSolver>>,
     stance_contacts: Vec<Vec<WrenchContact>>,
     segments: Vec<SegmentSpec>,
     trajectory: Option<Trajectory>,
     qp_count: u64,
+    certified: u64,
+    fast: bool,
+    last_wrenches: Vec<Option<[Vector6<f64>; MAX_CONTACTS]>>,
+    last_failed_sample: Option<usize>,
+    q_min: f64,
+    limit_checks: [LimitCheck; LIMB_COUNT],
+    states: Vec<DcmState>,
+    infeasible: Vec<bool>,
 }
 
 /// The VRP plan of Sec. V-D: ν_1, ν_1→ν_2, ν_2, …, ν_N (M = 2N − 1 segments).
@@ -75,8 +96,9 @@ pub fn reference_wrench(mass: f64, gravity: f64, com_acc: &Vector3<f64>) -> Vect
 }
 
 impl<'s> Checker<'s> {
-    /// A checker for `scenario` solving its wrench QPs with `solver`.
-    pub fn new(scenario: &'s Scenario, solver: Box<dyn WrenchSolver + 's>) -> Self {
+    /// A checker for `scenario` solving its wrench QPs with solvers of `kind`; the fast path is
+    /// on for [`SolverKind::ActiveSet`] and off for the clarabel reference.
+    pub fn new(scenario: &'s Scenario, kind: SolverKind) -> Self {
         let stance_contacts = scenario
             .stances
             .iter()
@@ -101,24 +123,43 @@ impl<'s> Checker<'s> {
                     .collect()
             })
             .collect();
+        let n = scenario.stances.len();
         Checker {
             scenario,
-            solver,
+            solvers: (0..n).map(|_| kind.make()).collect(),
             stance_contacts,
             segments: Vec::new(),
             trajectory: None,
             qp_count: 0,
+            certified: 0,
+            fast: kind == SolverKind::ActiveSet,
+            last_wrenches: vec![None; n],
+            last_failed_sample: None,
+            q_min: scenario.params.q_diag.iter().copied().fold(f64::INFINITY, f64::min),
+            limit_checks: Limb::ALL.map(|l| LimitCheck::new(scenario.robot.limb(l))),
+            states: Vec::new(),
+            infeasible: Vec::new(),
         }
+    }
+
+    /// Turns the fast path (certificates, last failure first) on or off.
+    pub fn set_fast(&mut self, fast: bool) {
+        self.fast = fast;
     }
 
     /// Name of the wrench solver.
     pub fn solver_name(&self) -> &'static str {
-        self.solver.name()
+        self.solvers[0].name()
     }
 
     /// Wrench QPs solved so far.
     pub fn qp_count(&self) -> u64 {
         self.qp_count
+    }
+
+    /// Samples found feasible by a certificate, without a QP, so far.
+    pub fn certified_count(&self) -> u64 {
+        self.certified
     }
 
     /// The trajectory of the last candidate set with [`Checker::set_durations`].
@@ -149,12 +190,24 @@ impl<'s> Checker<'s> {
             w_d: reference_wrench(robot.mass, robot.gravity, &state.com_acc),
             q_diag: self.scenario.params.q_diag,
         };
+        let w_div_max = self.scenario.params.w_div_max;
+        if self.fast {
+            if let Some(w) = &self.last_wrenches[stance] {
+                let d = certificate_divergence(problem.contacts, &problem.com, w, &problem.w_d);
+                let d_q: f64 = (0..6).map(|i| problem.q_diag[i] * d[i] * d[i]).sum();
+                if d_q <= self.q_min * w_div_max * w_div_max {
+                    self.certified += 1;
+                    // An upper bound of |w_div*|.
+                    return (true, (d_q / self.q_min).sqrt());
+                }
+            }
+        }
         self.qp_count += 1;
-        let sol = self.solver.solve(&problem);
-        (
-            sol.is_feasible(self.scenario.params.w_div_max),
-            sol.w_div_norm(),
-        )
+        let sol = self.solvers[stance].solve(&problem);
+        if self.fast && sol.status == SolveStatus::Solved {
+            self.last_wrenches[stance] = Some(sol.wrenches);
+        }
+        (sol.is_feasible(w_div_max), sol.w_div_norm())
     }
 
     /// Algorithm 1: the contact transition time t_{σi→σi+1} in the transition segment
@@ -185,6 +238,21 @@ impl<'s> Checker<'s> {
     /// Checks the candidate with segment durations `durations`.
     pub fn evaluate(&mut self, durations: &[f64], mode: Mode) -> Evaluation {
         self.set_durations(durations);
+        let mut states = std::mem::take(&mut self.states);
+        let mut infeasible = std::mem::take(&mut self.infeasible);
+        let e = self.evaluate_with(mode, &mut states, &mut infeasible);
+        self.states = states;
+        self.infeasible = infeasible;
+        e
+    }
+
+    /// [`Checker::evaluate`] with scratch storage for the sample states and verdicts.
+    fn evaluate_with(
+        &mut self,
+        mode: Mode,
+        states: &mut Vec<DcmState>,
+        infeasible: &mut Vec<bool>,
+    ) -> Evaluation {
         let scenario = self.scenario;
         let n = scenario.stance_count();
         let total = self.trajectory().duration();
@@ -193,7 +261,13 @@ impl<'s> Checker<'s> {
         let sample_time = |k: usize| k as f64 * dt;
 
         let mut failure: Option<Failure> = None;
-        let mut infeasible = vec![false; n_samples];
+        infeasible.clear();
+        infeasible.resize(n_samples, false);
+        states.clear();
+        {
+            let traj = self.trajectory();
+            states.extend((0..n_samples).map(|k| traj.eval(sample_time(k))));
+        }
         let note = |failure: &mut Option<Failure>, f: Failure| {
             if failure.is_none_or(|g| f.time < g.time) {
                 *failure = Some(f);
@@ -267,11 +341,14 @@ impl<'s> Checker<'s> {
             while stance < transitions.len() && t >= transitions[stance] {
                 stance += 1;
             }
-            let com = self.trajectory().eval(t).com;
+            let com = states[k].com;
             for limb in Limb::ALL {
                 let Some(p) = timeline.reference(limb, t) else {
                     continue;
                 };
+                if self.limit_checks[limb.index()].reaches(&com, &p) {
+                    continue;
+                }
                 let params = scenario.robot.limb(limb);
                 if let Some(v) = inverse_kinematics(&com, params, &p).violation(params) {
                     let f = Failure {
@@ -294,9 +371,26 @@ impl<'s> Checker<'s> {
             }
         }
 
+        let w_div_max = scenario.params.w_div_max;
+        let stance_at = |t: f64| transitions.iter().filter(|&&tr| t >= tr).count();
+
+        // The sample that failed the previous rejected candidate, first.
+        if mode == Mode::Decide && self.fast {
+            if let Some(k) = self.last_failed_sample.filter(|&k| k < n_samples) {
+                let t = sample_time(k);
+                let stance = stance_at(t);
+                let state = states[k];
+                let (ok, w_div) = self.wrench_feasible(stance, &state);
+                if !ok {
+                    let constraint = Constraint::Wrench { w_div, w_div_max };
+                    let f = Failure { time: t, stance, limb: None, constraint };
+                    return self.infeasible(f, transitions, total);
+                }
+            }
+        }
+
         // Dynamics at every sample not already known to be infeasible.
         let mut stance = 0;
-        let w_div_max = scenario.params.w_div_max;
         for k in 0..n_samples {
             let t = sample_time(k);
             while stance < transitions.len() && t >= transitions[stance] {
@@ -305,7 +399,7 @@ impl<'s> Checker<'s> {
             if infeasible[k] {
                 continue;
             }
-            let state = self.trajectory().eval(t);
+            let state = states[k];
             let (ok, w_div) = self.wrench_feasible(stance, &state);
             if !ok {
                 let f = Failure {
@@ -315,6 +409,7 @@ impl<'s> Checker<'s> {
                     constraint: Constraint::Wrench { w_div, w_div_max },
                 };
                 if mode == Mode::Decide {
+                    self.last_failed_sample = Some(k);
                     return self.infeasible(f, transitions, total);
                 }
                 note(&mut failure, f);
@@ -341,4 +436,22 @@ impl<'s> Checker<'s> {
             total,
         }
     }
+}
+
+/// G w̃ − w_d for contact wrenches `w` (contact frames) at the CoM `com` (Sec. V-C): the
+/// divergence a known constraint-satisfying distribution leaves.
+fn certificate_divergence(
+    contacts: &[WrenchContact],
+    com: &Vector3<f64>,
+    w: &[Vector6<f64>; MAX_CONTACTS],
+    w_d: &Vector6<f64>,
+) -> Vector6<f64> {
+    let mut f = Vector3::zeros();
+    let mut tau = Vector3::zeros();
+    for (c, wk) in contacts.iter().zip(w) {
+        let fk = c.rotation * wk.fixed_rows::<3>(0);
+        f += fk;
+        tau += (c.position - com).cross(&fk) + c.rotation * wk.fixed_rows::<3>(3);
+    }
+    Vector6::new(f.x, f.y, f.z, tau.x, tau.y, tau.z) - w_d
 }

@@ -92,7 +92,7 @@ pub fn plan(
     progress: &mut dyn FnMut(Progress),
 ) -> PlanOutcome {
     let seed = options.seed.unwrap_or(scenario.seed);
-    let mut checker = Checker::new(scenario, options.solver.make());
+    let mut checker = Checker::new(scenario, options.solver);
     let i_max = scenario.params.i_max;
 
     let start = Instant::now();

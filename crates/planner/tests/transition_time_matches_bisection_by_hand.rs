@@ -36,7 +36,7 @@ fn touchdown_is_found_at_a_quarter_of_the_segment() {
         [0.03, 0.0, 0.9],
     ))
     .unwrap();
-    let mut c = Checker::new(&s, SolverKind::Clarabel.make());
+    let mut c = Checker::new(&s, SolverKind::Clarabel);
     c.set_durations(&[4.0, 10.0, 4.0]);
     // Independent facts behind the expected answer: at T/2 the CoM is left of the sole's inner
     // edge, at T/4 it is above the sole.
@@ -61,7 +61,7 @@ fn lift_off_is_found_at_three_quarters_of_the_segment() {
         [0.03, 0.113, 0.9],
     ))
     .unwrap();
-    let mut c = Checker::new(&s, SolverKind::Clarabel.make());
+    let mut c = Checker::new(&s, SolverKind::Clarabel);
     c.set_durations(&[4.0, 10.0, 4.0]);
     assert_eq!(c.transition_time(0), Some(4.0 + 7.5));
 }
@@ -77,7 +77,7 @@ fn disjoint_stances_have_no_transition() {
         [0.93, -0.113, 0.9],
     ))
     .unwrap();
-    let mut c = Checker::new(&s, SolverKind::Clarabel.make());
+    let mut c = Checker::new(&s, SolverKind::Clarabel);
     c.set_durations(&[4.0, 10.0, 4.0]);
     assert_eq!(c.transition_time(0), None);
 }

@@ -96,3 +96,69 @@ impl IkSolution {
         None
     }
 }
+
+/// A precomputed joint-limit test of one limb that decides "within limits" without inverse
+/// trigonometry: d against [d_min, d_max] by squares, β by comparing r_y with d·sin β_lim
+/// (asin is monotonic on [−90°, 90°]), and α, when its range is narrower than 180°, by the
+/// signs of two cross products with the limit directions. It agrees with
+/// [`inverse_kinematics`] + [`IkSolution::violation`], which give the details of a failure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitCheck {
+    offset: Vector3<f64>,
+    d2_min: f64,
+    d2_max: f64,
+    sin_beta_min: f64,
+    sin_beta_max: f64,
+    /// (sin, cos) of α_min and α_max when the α range is narrower than 180°.
+    alpha_dirs: Option<[(f64, f64); 2]>,
+    /// Whether every α is allowed (range of 360° or more).
+    alpha_free: bool,
+    alpha_min: f64,
+    alpha_max: f64,
+}
+
+impl LimitCheck {
+    /// The test for a limb with `params`.
+    pub fn new(params: &LimbParams) -> Self {
+        let [a_min, b_min, d_min] = params.q_min;
+        let [a_max, b_max, d_max] = params.q_max;
+        let width = a_max - a_min;
+        LimitCheck {
+            offset: params.joint_offset,
+            d2_min: d_min * d_min,
+            d2_max: d_max * d_max,
+            sin_beta_min: b_min.max(-std::f64::consts::FRAC_PI_2).sin(),
+            sin_beta_max: b_max.min(std::f64::consts::FRAC_PI_2).sin(),
+            alpha_dirs: (width < std::f64::consts::PI).then(|| [a_min.sin_cos(), a_max.sin_cos()]),
+            alpha_free: width >= std::f64::consts::TAU,
+            alpha_min: a_min,
+            alpha_max: a_max,
+        }
+    }
+
+    /// Whether the limb reaches `target` from the CoM `com` within its limits.
+    pub fn reaches(&self, com: &Vector3<f64>, target: &Vector3<f64>) -> bool {
+        let r = target - com - self.offset;
+        let d2 = r.norm_squared();
+        if d2 < self.d2_min || d2 > self.d2_max || d2 == 0.0 {
+            return d2 == 0.0 && self.d2_min == 0.0;
+        }
+        let d = d2.sqrt();
+        if r.y < d * self.sin_beta_min || r.y > d * self.sin_beta_max {
+            return false;
+        }
+        let (sa, ca) = (-r.x, -r.z); // ∝ (sin α, cos α), with factor d cos β ≥ 0
+        if self.alpha_free || (sa * sa + ca * ca).sqrt() < COS_BETA_SINGULAR * d {
+            return true;
+        }
+        match self.alpha_dirs {
+            // α ≥ α_min ⟺ sin(α − α_min) ≥ 0 and α ≤ α_max ⟺ sin(α_max − α) ≥ 0, valid for a
+            // range narrower than 180°.
+            Some([(s0, c0), (s1, c1)]) => c0 * sa - s0 * ca >= 0.0 && s1 * ca - c1 * sa >= 0.0,
+            None => {
+                let alpha = sa.atan2(ca);
+                alpha >= self.alpha_min && alpha <= self.alpha_max
+            }
+        }
+    }
+}

@@ -124,3 +124,26 @@ fn alpha_is_ignored_at_beta_ninety_degrees() {
     assert!((ik.q[1] + std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     assert_eq!(ik.violation(p), None);
 }
+
+#[test]
+fn fast_limit_check_agrees_with_inverse_kinematics() {
+    use mcdcm_robot::LimitCheck;
+    let robot = toro();
+    let mut g = Gen(7);
+    let mut counts = [0usize; 2];
+    for limb in Limb::ALL {
+        let p = robot.limb(limb);
+        let check = LimitCheck::new(p);
+        for _ in 0..200_000 {
+            let com = Vector3::new(g.range(-0.5, 0.5), g.range(-0.5, 0.5), g.range(0.3, 1.5));
+            let target = com
+                + p.joint_offset
+                + Vector3::new(g.range(-1.2, 1.2), g.range(-1.2, 1.2), g.range(-1.2, 1.2));
+            let slow = inverse_kinematics(&com, p, &target).violation(p).is_none();
+            assert_eq!(check.reaches(&com, &target), slow, "{limb}: {com} → {target}");
+            counts[slow as usize] += 1;
+        }
+    }
+    // Both outcomes occur often enough for the comparison to mean something.
+    assert!(counts[0] > 100_000 && counts[1] > 50_000, "{counts:?}");
+}
