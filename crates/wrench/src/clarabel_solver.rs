@@ -37,11 +37,12 @@
 //! `ε I` (default [`ClarabelSolver::DEFAULT_REGULARISATION`] = 1e-12, same units as Q) makes P
 //! positive definite in w on paper; it is far too small to make clarabel return the least-norm
 //! wrenches to any useful accuracy, so compare w_div or the objective, never `w`, between
-//! solvers. It moves w_div by ≈ 4·10⁻⁴ ε / 1e-9 (N, N·m) — linear in ε, measured: 4.2e-6 at
-//! ε = 1e-8, 4.2e-7 at 1e-9, 2.3e-10 at 1e-12 (the solver's own accuracy). Values in
-//! [1e-11, 1e-9] also made clarabel stall (MaxIterations, InsufficientProgress) in about 1 of
-//! 1000 problems, against 1 in 12000 for ε ≤ 1e-12 or ε = 0 (the cost's ε-part, ~1e-4, is then
-//! resolved only at the 1e-10 gap tolerance through a 10¹³-conditioned direction). The test
+//! solvers. Its effect on w_div is linear in ε: on 12 000 random 1–4-contact problems the worst
+//! |w_div| where w_d is reachable was 4.2e-6 at ε = 1e-8, 4.2e-7 at 1e-9, 4.2e-8 at 1e-10 and
+//! 2.3e-10 at 1e-12 (≈ 1e-10 at ε = 0: the solver's own floor). ε = 1e-11 … 1e-9 also made the
+//! first attempt stall (MaxIterations, InsufficientProgress) in 3–11 of those 12 000 problems,
+//! against 1 for ε ≤ 1e-12 or ε = 0; presumably because the ε-part of the cost (~1e-4) must then
+//! be resolved to the 1e-10 gap tolerance along directions conditioned ~1e13. The test
 //! `clarabel_regularisation_barely_moves_w_div.rs` compares ε = 1e-12 with ε = 0.
 //!
 //! ## Outputs

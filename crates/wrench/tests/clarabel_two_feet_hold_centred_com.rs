@@ -35,8 +35,10 @@ fn two_feet_carry_the_weight_of_a_centred_com() {
 
 #[test]
 fn each_foot_carries_half_the_weight_with_its_cop_under_the_com() {
-    // By the y-mirror symmetry of the scene and the least-norm choice made by ε, the feet share
-    // the load equally (f_z = m g / 2) with the CoP at x = 0.03 (τ_y = −0.03 f_z).
+    // The scene is symmetric under the mirror y → −y, which swaps the feet; clarabel's
+    // interior-point iterates of a mirror-symmetric QP stay symmetric, so the feet share the load
+    // equally (f_z = m g / 2); no net f_x and equal f_x per foot then give f_x = 0, and the y
+    // moment balance puts each CoP under the CoM at x = 0.03 (τ_y = −0.03 f_z).
     let feet = two_feet();
     let solution = solve(&feet, Vector3::new(0.03, 0.0, COM_HEIGHT), static_w_d());
     let half = weight() / 2.0;
