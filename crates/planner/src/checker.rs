@@ -59,6 +59,9 @@ pub struct Checker<'s> {
     certified: u64,
     fast: bool,
     last_wrenches: Vec<Option<[Vector6<f64>; MAX_CONTACTS]>>,
+    /// Optimal wrenches last found at each sample index, with their stance: the previous
+    /// candidate's state at the same sample is usually close, so they make good certificates.
+    sample_wrenches: Vec<Option<(usize, [Vector6<f64>; MAX_CONTACTS])>>,
     last_failed_sample: Option<usize>,
     q_min: f64,
     limit_checks: [LimitCheck; LIMB_COUNT],
@@ -134,6 +137,7 @@ impl<'s> Checker<'s> {
             certified: 0,
             fast: kind == SolverKind::ActiveSet,
             last_wrenches: vec![None; n],
+            sample_wrenches: Vec::new(),
             last_failed_sample: None,
             q_min: scenario.params.q_diag.iter().copied().fold(f64::INFINITY, f64::min),
             limit_checks: Limb::ALL.map(|l| LimitCheck::new(scenario.robot.limb(l))),
@@ -183,6 +187,17 @@ impl<'s> Checker<'s> {
 
     /// Solves the wrench QP of `stance` at the reference `state`; returns (feasible, |w_div|).
     pub fn wrench_feasible(&mut self, stance: usize, state: &DcmState) -> (bool, f64) {
+        self.wrench_feasible_at(stance, state, None)
+    }
+
+    /// [`Checker::wrench_feasible`] at sample index `sample`, whose last optimum, if any, is
+    /// tried as a certificate too.
+    fn wrench_feasible_at(
+        &mut self,
+        stance: usize,
+        state: &DcmState,
+        sample: Option<usize>,
+    ) -> (bool, f64) {
         let robot = &self.scenario.robot;
         let problem = WrenchProblem {
             contacts: &self.stance_contacts[stance],
@@ -192,7 +207,11 @@ impl<'s> Checker<'s> {
         };
         let w_div_max = self.scenario.params.w_div_max;
         if self.fast {
-            if let Some(w) = &self.last_wrenches[stance] {
+            let at_sample = sample
+                .and_then(|k| self.sample_wrenches.get(k).copied().flatten())
+                .filter(|(s, _)| *s == stance)
+                .map(|(_, w)| w);
+            for w in [at_sample, self.last_wrenches[stance]].iter().flatten() {
                 let d = certificate_divergence(problem.contacts, &problem.com, w, &problem.w_d);
                 let d_q: f64 = (0..6).map(|i| problem.q_diag[i] * d[i] * d[i]).sum();
                 if d_q <= self.q_min * w_div_max * w_div_max {
@@ -206,6 +225,12 @@ impl<'s> Checker<'s> {
         let sol = self.solvers[stance].solve(&problem);
         if self.fast && sol.status == SolveStatus::Solved {
             self.last_wrenches[stance] = Some(sol.wrenches);
+            if let Some(k) = sample {
+                if self.sample_wrenches.len() <= k {
+                    self.sample_wrenches.resize(k + 1, None);
+                }
+                self.sample_wrenches[k] = Some((stance, sol.wrenches));
+            }
         }
         (sol.is_feasible(w_div_max), sol.w_div_norm())
     }
@@ -380,7 +405,7 @@ impl<'s> Checker<'s> {
                 let t = sample_time(k);
                 let stance = stance_at(t);
                 let state = states[k];
-                let (ok, w_div) = self.wrench_feasible(stance, &state);
+                let (ok, w_div) = self.wrench_feasible_at(stance, &state, Some(k));
                 if !ok {
                     let constraint = Constraint::Wrench { w_div, w_div_max };
                     let f = Failure { time: t, stance, limb: None, constraint };
@@ -400,7 +425,7 @@ impl<'s> Checker<'s> {
                 continue;
             }
             let state = states[k];
-            let (ok, w_div) = self.wrench_feasible(stance, &state);
+            let (ok, w_div) = self.wrench_feasible_at(stance, &state, Some(k));
             if !ok {
                 let f = Failure {
                     time: t,
