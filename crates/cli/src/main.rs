@@ -42,6 +42,14 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Benchmark the planner: the paper scenarios with both wrench solvers in one run.
+    Bench {
+        /// Scenarios to plan (default: scenarios/step_over.yaml and scenarios/wall_lean.yaml).
+        scenarios: Vec<PathBuf>,
+        /// Passes over each plan's samples when timing the per-sample check.
+        #[arg(long, default_value_t = 20)]
+        repeats: usize,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -75,7 +83,90 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Command::Bench { scenarios, repeats } => match run_bench(&scenarios, repeats) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(msg) => {
+                eprintln!("error: {msg}");
+                ExitCode::from(1)
+            }
+        },
     }
+}
+
+#[allow(clippy::print_stdout)]
+fn run_bench(paths: &[PathBuf], repeats: usize) -> Result<(), String> {
+    use mcdcm_planner::bench::{plan_run, sample_check_cost};
+    let default = [
+        PathBuf::from("scenarios/step_over.yaml"),
+        PathBuf::from("scenarios/wall_lean.yaml"),
+    ];
+    let paths = if paths.is_empty() {
+        &default[..]
+    } else {
+        paths
+    };
+    let mut scenarios = Vec::new();
+    for p in paths {
+        scenarios.push(load_scenario(p).map_err(|e| e.to_string())?);
+    }
+    println!(
+        "mcdcm bench: one thread, wall clock; the paper planned step_over in 0.345 s + 2.764 s\n"
+    );
+    println!(
+        "{:<11} {:<11} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}  decisions",
+        "scenario", "solver", "initial s", "improve s", "total s", "QPs", "µs/QP", "duration"
+    );
+    for s in &scenarios {
+        eprintln!("planning {} with active-set ...", s.name);
+        let fast = plan_run(s, SolverKind::ActiveSet);
+        eprintln!(
+            "planning {} with clarabel (the reference; slow) ...",
+            s.name
+        );
+        let slow = plan_run(s, SolverKind::Clarabel);
+        let same = fast.outcome.durations == slow.outcome.durations
+            && fast.outcome.transitions == slow.outcome.transitions
+            && fast.outcome.feasible == slow.outcome.feasible;
+        for r in [&fast, &slow] {
+            println!(
+                "{:<11} {:<11} {:>10.4} {:>10.4} {:>10.4} {:>9} {:>9.2} {:>8.3}s  {}",
+                r.scenario,
+                r.outcome.solver,
+                r.outcome.initial_s,
+                r.outcome.improve_s,
+                r.planning_s(),
+                r.outcome.qp_count,
+                r.us_per_qp(),
+                r.outcome.total,
+                if std::ptr::eq(r, &fast) {
+                    ""
+                } else if same {
+                    "identical"
+                } else {
+                    "DIFFERENT"
+                }
+            );
+        }
+        println!(
+            "{:<11} ratio clarabel / active-set: {:.1}x (total planning time)\n",
+            s.name,
+            slow.planning_s() / fast.planning_s()
+        );
+    }
+    println!("per-sample dynamic check on the final plan (µs per sample, mean over all samples):");
+    println!(
+        "{:<11} {:>6} {:>8} {:>12} {:>16} {:>12}",
+        "scenario", "max K", "samples", "fast path", "active-set QP", "clarabel QP"
+    );
+    for s in &scenarios {
+        let plan = plan_run(s, SolverKind::ActiveSet).outcome;
+        let c = sample_check_cost(s, &plan.durations, repeats);
+        println!(
+            "{:<11} {:>6} {:>8} {:>12.3} {:>16.3} {:>12.1}",
+            c.scenario, c.max_contacts, c.samples, c.fast_us, c.active_set_us, c.clarabel_us
+        );
+    }
+    Ok(())
 }
 
 fn run_plan(

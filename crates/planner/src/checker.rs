@@ -139,7 +139,12 @@ impl<'s> Checker<'s> {
             last_wrenches: vec![None; n],
             sample_wrenches: Vec::new(),
             last_failed_sample: None,
-            q_min: scenario.params.q_diag.iter().copied().fold(f64::INFINITY, f64::min),
+            q_min: scenario
+                .params
+                .q_diag
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min),
             limit_checks: Limb::ALL.map(|l| LimitCheck::new(scenario.robot.limb(l))),
             states: Vec::new(),
             infeasible: Vec::new(),
@@ -408,7 +413,12 @@ impl<'s> Checker<'s> {
                 let (ok, w_div) = self.wrench_feasible_at(stance, &state, Some(k));
                 if !ok {
                     let constraint = Constraint::Wrench { w_div, w_div_max };
-                    let f = Failure { time: t, stance, limb: None, constraint };
+                    let f = Failure {
+                        time: t,
+                        stance,
+                        limb: None,
+                        constraint,
+                    };
                     return self.infeasible(f, transitions, total);
                 }
             }

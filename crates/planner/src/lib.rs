@@ -20,6 +20,7 @@
 //! planner then only finds the transitions and checks feasibility. Infeasibility is an
 //! outcome ([`PlanOutcome::failure`]: time, stance, limb, constraint), never a panic.
 
+pub mod bench;
 pub mod checker;
 pub mod failure;
 pub mod improve;
@@ -37,4 +38,6 @@ pub use failure::{Constraint, Failure};
 pub use params::{ImproveOrder, PlannerParams};
 pub use plan_json::PlanJson;
 pub use planner::{PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan};
-pub use scenario::{EnvObject, Scenario, SwingSpec, load_scenario, parse_scenario};
+pub use scenario::{
+    EnvObject, Scenario, ScenarioSpec, SwingSpec, build_scenario, load_scenario, parse_scenario,
+};

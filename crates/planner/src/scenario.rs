@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use mcdcm_robot::{ConfigError, Contact, Limb, RobotModel, Stance, load_robot};
 use nalgebra::{Matrix3, Rotation3, Vector3};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::params::{ImproveOrder, PlannerParams};
 
@@ -106,103 +106,158 @@ impl Scenario {
     }
 }
 
-#[derive(Deserialize)]
+/// A scenario as written in its file, before validation (the YAML data model of
+/// `docs/scenario-format.md`). Scripts build one of these too, so both entry points share
+/// [`build_scenario`]'s checks.
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-struct ScenarioFile {
-    name: String,
+pub struct ScenarioSpec {
+    /// Scenario name.
+    pub name: String,
+    /// Free text.
     #[serde(default)]
-    description: Option<String>,
-    robot: String,
+    pub description: Option<String>,
+    /// Robot file, relative to the scenario's folder.
+    pub robot: String,
+    /// Search seed.
     #[serde(default)]
-    seed: u64,
+    pub seed: u64,
+    /// Planner parameter overrides.
     #[serde(default)]
-    planner: PlannerFile,
+    pub planner: PlannerSpec,
+    /// Environment objects.
     #[serde(default)]
-    environment: Vec<EnvFile>,
-    contacts: BTreeMap<String, ContactFile>,
-    stances: Vec<StanceFile>,
+    pub environment: Vec<EnvSpec>,
+    /// Contacts by name.
+    pub contacts: BTreeMap<String, ContactSpec>,
+    /// The stance sequence.
+    pub stances: Vec<StanceSpec>,
+    /// Initial CoM (m).
     #[serde(default)]
-    x0: Option<[f64; 3]>,
+    pub x0: Option<[f64; 3]>,
+    /// Final DCM (m).
     #[serde(default)]
-    xi_end: Option<[f64; 3]>,
+    pub xi_end: Option<[f64; 3]>,
+    /// Via points of swings.
     #[serde(default)]
-    swings: Vec<SwingFile>,
+    pub swings: Vec<SwingEntry>,
+    /// Hand-fixed segment durations (s).
     #[serde(default)]
-    durations: Option<Vec<f64>>,
+    pub durations: Option<Vec<f64>>,
 }
 
-#[derive(Deserialize, Default)]
+/// Planner parameter overrides; `None` keeps the default (Table I).
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-struct PlannerFile {
-    dt: Option<f64>,
-    t_min: Option<f64>,
-    t_max: Option<f64>,
-    w_div_max: Option<f64>,
-    i_max: Option<usize>,
-    q_diag: Option<[f64; 6]>,
-    candidates: Option<usize>,
-    elites: Option<usize>,
-    mutation: Option<f64>,
-    improve: Option<bool>,
-    improve_order: Option<ImproveOrderFile>,
+pub struct PlannerSpec {
+    /// Δt (s).
+    pub dt: Option<f64>,
+    /// T_min (s).
+    pub t_min: Option<f64>,
+    /// T_max (s).
+    pub t_max: Option<f64>,
+    /// w_div,max.
+    pub w_div_max: Option<f64>,
+    /// I_max.
+    pub i_max: Option<usize>,
+    /// diag(Q).
+    pub q_diag: Option<[f64; 6]>,
+    /// Candidates per search iteration.
+    pub candidates: Option<usize>,
+    /// Candidates kept per iteration.
+    pub elites: Option<usize>,
+    /// Log-normal step of the search.
+    pub mutation: Option<f64>,
+    /// Whether to run Algorithm 2.
+    pub improve: Option<bool>,
+    /// Order of Algorithm 2.
+    pub improve_order: Option<ImproveOrderSpec>,
 }
 
-#[derive(Deserialize, Clone, Copy)]
+/// Order of Algorithm 2 as written in files.
+#[derive(Debug, Deserialize, Serialize, Clone, Copy)]
 #[serde(rename_all = "snake_case")]
-enum ImproveOrderFile {
+pub enum ImproveOrderSpec {
+    /// j = 1 … M.
     Sequential,
+    /// Longest initial duration first.
     LongestFirst,
 }
 
-#[derive(Deserialize)]
+/// An environment object as written in files (m, degrees in `rpy_deg`).
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, tag = "type", rename_all = "lowercase")]
-enum EnvFile {
+pub enum EnvSpec {
+    /// The plane z = height.
     Ground {
+        /// Height (m).
         #[serde(default)]
         height: f64,
     },
+    /// An oriented box.
     Box {
+        /// Name.
         #[serde(default)]
         name: String,
+        /// Centre (m).
         center: [f64; 3],
+        /// Edge lengths (m).
         size: [f64; 3],
+        /// Roll, pitch, yaw (degrees).
         #[serde(default)]
         rpy_deg: [f64; 3],
     },
+    /// A sphere.
     Sphere {
+        /// Name.
         #[serde(default)]
         name: String,
+        /// Centre (m).
         center: [f64; 3],
+        /// Radius (m).
         radius: f64,
     },
 }
 
-#[derive(Deserialize)]
+/// A contact as written in files.
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-struct ContactFile {
-    limb: String,
-    position: [f64; 3],
+pub struct ContactSpec {
+    /// Limb name.
+    pub limb: String,
+    /// Contact point (m).
+    pub position: [f64; 3],
+    /// R_c row-major (9 numbers).
     #[serde(default)]
-    rotation: Option<Vec<f64>>,
+    pub rotation: Option<Vec<f64>>,
+    /// Roll, pitch, yaw (degrees), instead of `rotation`.
     #[serde(default)]
-    rpy_deg: Option<[f64; 3]>,
+    pub rpy_deg: Option<[f64; 3]>,
 }
 
-#[derive(Deserialize)]
+/// A stance as written in files.
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-struct StanceFile {
-    contacts: Vec<String>,
-    vrp: [f64; 3],
+pub struct StanceSpec {
+    /// Contact names.
+    pub contacts: Vec<String>,
+    /// Reference VRP (m).
+    pub vrp: [f64; 3],
 }
 
-#[derive(Deserialize)]
+/// A swing's via points as written in files.
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-struct SwingFile {
-    limb: String,
-    from: String,
-    to: String,
+pub struct SwingEntry {
+    /// Limb name.
+    pub limb: String,
+    /// Contact it leaves.
+    pub from: String,
+    /// Contact it reaches.
+    pub to: String,
+    /// Via points (m).
     #[serde(default)]
-    via: Vec<[f64; 3]>,
+    pub via: Vec<[f64; 3]>,
 }
 
 /// Rotation from roll, pitch, yaw in degrees: R = R_z(yaw) R_y(pitch) R_x(roll).
@@ -221,7 +276,13 @@ pub fn load_scenario(path: &Path) -> Result<Scenario, ConfigError> {
 /// Parses and validates a scenario from `text`; `path` names it in errors and anchors
 /// relative paths.
 pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, ConfigError> {
-    let file: ScenarioFile = serde_yaml::from_str(text).map_err(|e| ConfigError::yaml(path, &e))?;
+    let spec: ScenarioSpec = serde_yaml::from_str(text).map_err(|e| ConfigError::yaml(path, &e))?;
+    build_scenario(spec, path)
+}
+
+/// Validates a scenario given as data; `path` names it in errors, and relative paths in it
+/// (the robot file) are resolved against `path`'s folder.
+pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, ConfigError> {
     let bad = |field: &str, message: String| ConfigError::invalid(path, field, message);
     let _ = &file.description;
 
@@ -235,11 +296,11 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, ConfigError> 
     for (i, e) in file.environment.iter().enumerate() {
         let at = format!("environment[{i}]");
         environment.push(match e {
-            EnvFile::Ground { height } => {
+            EnvSpec::Ground { height } => {
                 finite(&bad, &format!("{at}.height"), &[*height])?;
                 EnvObject::Ground { height: *height }
             }
-            EnvFile::Box {
+            EnvSpec::Box {
                 name,
                 center,
                 size,
@@ -261,7 +322,7 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, ConfigError> 
                     rotation: rotation_from_rpy_deg(*rpy_deg),
                 }
             }
-            EnvFile::Sphere {
+            EnvSpec::Sphere {
                 name,
                 center,
                 radius,
@@ -516,7 +577,7 @@ fn rotation_from_rows(
 }
 
 fn planner_params(
-    p: &PlannerFile,
+    p: &PlannerSpec,
     bad: &dyn Fn(&str, String) -> ConfigError,
 ) -> Result<PlannerParams, ConfigError> {
     let d = PlannerParams::default();
@@ -533,8 +594,8 @@ fn planner_params(
         improve: p.improve.unwrap_or(d.improve),
         improve_order: match p.improve_order {
             None => d.improve_order,
-            Some(ImproveOrderFile::Sequential) => ImproveOrder::Sequential,
-            Some(ImproveOrderFile::LongestFirst) => ImproveOrder::LongestFirst,
+            Some(ImproveOrderSpec::Sequential) => ImproveOrder::Sequential,
+            Some(ImproveOrderSpec::LongestFirst) => ImproveOrder::LongestFirst,
         },
     };
     for (field, v) in [
