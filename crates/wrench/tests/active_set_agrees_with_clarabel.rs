@@ -2,8 +2,9 @@
 //! (K = 1..4 contacts, tilted frames and walls, limits around TORO's, swaying CoM with
 //! accelerations) `ActiveSetSolver` reproduces `ClarabelSolver`'s divergent-wrench norm within
 //! 1e-6 relative or 1e-3 N absolute, and hence the same feasibility decision |w_div| ≤ 1 outside
-//! a ±1e-6 band, both cold and warm-started along each trajectory. It takes about 3 s in a
-//! release build (`cargo test --release`, as CI runs it); clarabel dominates the time.
+//! a ±1e-6 band, both cold and warm-started along each trajectory. It takes 3–4 s in a release
+//! build and about as long in a debug one (the dev profile optimises dependencies); clarabel
+//! dominates the time.
 
 mod common_active_set;
 

@@ -2,7 +2,7 @@
 //! previous instance of the same stance taken out of order, or a stance with the same limits but
 //! other contact positions and frames) it returns the same divergent wrench as a cold solve,
 //! within 1e-9 relative (plus 1e-6 N), hence the same feasibility decision |w_div| ≤ 1 of
-//! Sec. V-C. About 1 s in a release build.
+//! Sec. V-C. Well under 1 s in a release build.
 
 mod common_active_set;
 

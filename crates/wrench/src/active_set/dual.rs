@@ -1,26 +1,26 @@
 //! The Goldfarb–Idnani iteration (steps 1–3 of the module doc), from any dual-feasible start.
 
-use super::{ActiveSetSolver, DEP_TOL, Data, equality_minimum, remove_active};
+use super::{ActiveSetSolver, DEP_TOL, remove_active};
 use crate::problem::SolveStatus;
+
+/// Relative size below which an entry of r = R⁻¹ d₁ of a dependent row counts as rounding.
+const R_NOISE: f64 = 1e-9;
 
 impl ActiveSetSolver {
     /// Runs the dual active-set iteration from the current pair (x, active set, λ), which must
     /// be dual feasible: x minimises the objective with the active rows as equalities and λ ≥ 0.
     ///
-    /// Two safeguards beyond the textbook method keep rounding from steering it:
-    /// * a violated row that depends linearly on the active rows (`d₂ = 0`) and holds wherever
-    ///   they hold (`a_p = Σ r_j a_j` with `Σ r_j b_j ≤ b_p`) is violated only by rounding drift
-    ///   of the active rows (typically the opposite row of a zero-width CoP box or f_z range).
-    ///   Rather than take a dual step of size drift / 0, x and λ are recomputed from the
-    ///   factorisation and the row is set aside until the active set changes;
-    /// * on termination x is recomputed once from the factorisation (removing drift, so the
-    ///   active rows hold to rounding) and checked again.
+    /// One safeguard beyond the textbook method keeps rounding from steering it: a violated row
+    /// that depends linearly on the active rows (`d₂ = 0`) is often violated only by rounding
+    /// drift of the active rows (typically the opposite row of a zero-width CoP box, f_z range or
+    /// τ_z range). If it holds wherever the active rows hold (`a_p = Σ r_j a_j` with
+    /// `Σ r_j b_j ≤ b_p`) it is set aside until the active set changes, instead of taking a dual
+    /// step of size drift / 0. (Recomputing x from the factorisation instead was tried: with
+    /// cond H ≈ 10¹² it is less accurate than the iterate itself.)
     pub(super) fn iterate(&mut self, n: usize) -> SolveStatus {
         let data = &mut self.data;
         let m = self.rows.len();
         let mut steps = 0;
-        // x recomputed from the factorisation since the active set last changed.
-        let mut refreshed = false;
         // Rows implied by the current active set (see above), skipped until it changes.
         let mut implied = 0u64;
         'outer: loop {
@@ -40,11 +40,6 @@ impl ActiveSetSolver {
                 }
             }
             if p == usize::MAX {
-                if !refreshed && data.factor.q() > 0 {
-                    refresh(data, &self.rows, n);
-                    refreshed = true;
-                    continue 'outer;
-                }
                 self.stats.iterations = steps;
                 return SolveStatus::Solved;
             }
@@ -64,15 +59,21 @@ impl ActiveSetSolver {
                 let independent = d2 > DEP_TOL * DEP_TOL * d_norm2;
                 if !independent {
                     // a_p = Σ r_j a_j: on the face of the active rows a_pᵀx − b_p = Σ r_j b_j − b_p.
-                    let on_face: f64 = (0..q)
-                        .map(|j| data.r[j] * self.rows.row(data.active[j] as usize).b)
-                        .sum::<f64>()
-                        - row_p.b;
-                    if on_face * row_p.inv_norm <= data.feas_tol {
-                        // Implied by the active rows: the violation is drift (and any dual
-                        // steps taken for p so far are undone by the recomputation).
-                        refresh(data, &self.rows, n);
-                        refreshed = true;
+                    // r comes from an ill-conditioned R, so entries below R_NOISE · max|r| are
+                    // rounding (typically 1e-11 where the exact r is a unit vector).
+                    let r_tol = R_NOISE * data.r[..q].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    let mut on_face = -row_p.b;
+                    for j in 0..q {
+                        if data.r[j].abs() > r_tol {
+                            on_face += data.r[j] * self.rows.row(data.active[j] as usize).b;
+                        } else {
+                            data.r[j] = 0.0;
+                        }
+                    }
+                    // (Only before any dual step for p: after one, skipping p would drop its
+                    // multiplier. In exact arithmetic that cannot happen, as x has not moved.)
+                    if lambda_p == 0.0 && on_face * row_p.inv_norm <= data.feas_tol {
+                        // Implied by the active rows: skip it until the active set changes.
                         implied |= 1 << p;
                         continue 'outer;
                     }
@@ -103,9 +104,6 @@ impl ActiveSetSolver {
                     self.stats.iterations = steps;
                     return SolveStatus::Failed;
                 }
-                if TRACE.load(std::sync::atomic::Ordering::Relaxed) {
-                    eprintln!("step {steps} p {p} res {:e} q {q} t1 {t1:e} k {} t2 {t2:e} indep {independent} d2 {d2:e} lam_p {lambda_p:e} active {:?} lam {:?}", row_p.residual(&data.x), if k_drop < q { data.active[k_drop] as i64 } else { -1 }, &data.active[..q], &data.lambda[..q]);
-                }
                 // Step 3: take the shorter step (only its dual part if p is dependent).
                 let t = t1.min(t2);
                 if independent {
@@ -117,7 +115,6 @@ impl ActiveSetSolver {
                     data.lambda[j] -= t * data.r[j];
                 }
                 lambda_p += t;
-                refreshed = false;
                 implied = 0;
                 if independent && t2 <= t1 {
                     data.factor.add(&mut data.d);
@@ -132,16 +129,3 @@ impl ActiveSetSolver {
         }
     }
 }
-
-/// Recomputes x and λ of the current active set from the factorisation ([`equality_minimum`]),
-/// clamping rounding-level negative multipliers to zero.
-fn refresh(data: &mut Data, rows: &super::ConstraintRows, n: usize) {
-    equality_minimum(data, rows, n);
-    let q = data.factor.q();
-    for l in &mut data.lambda[..q] {
-        *l = l.max(0.0);
-    }
-}
-
-/// debug
-pub static TRACE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);

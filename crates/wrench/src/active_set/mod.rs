@@ -21,11 +21,12 @@
 //! optimal wrench distributions it selects (to first order) the one of least norm, and it moves
 //! `w_div` by `O(ε |w| / σ²)`, σ the smallest singular value of `Q^½ G` on the optimal face, i.e.
 //! linearly in ε. Measured on 200,000 random instances against ε_rel = 10⁻¹⁴: |w_div| changes by
-//! at most 5·10⁻⁶ N, and by at most 4·10⁻⁹ relative where |w_div| > 1 (ε_rel = 10⁻¹⁰ gave 4·10⁻⁵ N
-//! and 4·10⁻⁷, ε_rel = 10⁻⁸ gave 4·10⁻³ N), far inside the 10⁻³ N / 10⁻⁶ relative agreement
-//! demanded of |w_div|. The price is cond H ≈ 1/ε_rel; the method stays accurate because the
-//! ill-conditioned directions are exactly those that do not change `G w`, and the returned
-//! wrenches still meet their rows within 10⁻⁸ (tests: ≤ 10⁻⁷).
+//! at most 4·10⁻⁶ N, and by at most 7·10⁻⁹ relative where |w_div| > 1 (ε_rel = 10⁻¹⁰ gave
+//! 4·10⁻⁴ N and 7·10⁻⁷, ε_rel = 10⁻⁸ gave 4·10⁻² N and 7·10⁻⁵), far inside the 10⁻³ N / 10⁻⁶
+//! relative agreement demanded of |w_div|. The price is cond H ≈ 1/ε_rel; the method stays
+//! accurate because the ill-conditioned directions are exactly those that do not change `G w`,
+//! and after the polish (step 4 below) the returned wrenches meet their rows within 10⁻¹²
+//! (the tests demand 10⁻⁷).
 //!
 //! ## Algorithm (Goldfarb & Idnani 1983)
 //! The dual method of D. Goldfarb and A. Idnani, "A numerically stable dual method for solving
@@ -46,6 +47,10 @@
 //!    step, add p (Givens update of `J̃`, new column of R) and go to 1. If p depends linearly on
 //!    the active rows (`d₂ = 0`) only the dual part of the step is taken; if in addition no
 //!    multiplier can fall (`t₁ = ∞`), the constraints are inconsistent.
+//! 4. (Not in the paper.) Polish: recompute the minimum on the final active set by the
+//!    null-space method of [`warm`] and keep it if it passes the KKT check. Over 200,000 random
+//!    instances this cut the largest row violation of the returned wrenches from 1e-8 to 1e-12,
+//!    because the Goldfarb–Idnani iterate drifts off its active rows when cond H ≈ 1e12.
 //!
 //! ## Structure
 //! Each row touches at most two entries of one contact's 6-vector, so a violation test costs one
@@ -106,16 +111,47 @@ const DEFAULT_MAX_ITERATIONS: usize = 500;
 /// A row counts as violated when its distance `(a_iᵀ w − b_i)/|a_i|` exceeds
 /// `FEAS_TOL · max(1, s / FEAS_SCALE)`, s the largest |b_i| or |w_d| entry (N or N·m). For TORO
 /// (s ≤ 10³) that is 10⁻⁹: rounding in `a_iᵀ w` is about 10⁻¹³ for wrenches of 10³, so the
-/// threshold is well clear of noise, and the returned wrenches meet their rows within 10⁻⁸
-/// (rows held active drift a little over the iterations). Larger problems scale it.
+/// threshold is well clear of noise. (After the polish, step 4, the returned wrenches meet their
+/// rows within about 10⁻¹²; larger problems scale the threshold.)
 const FEAS_TOL: f64 = 1e-9;
 /// Problem size (N) up to which [`FEAS_TOL`] is absolute.
 const FEAS_SCALE: f64 = 1e3;
 /// A row is linearly dependent on the active rows when `|d₂| ≤ DEP_TOL · |d|`.
 const DEP_TOL: f64 = 1e-10;
 
-/// The dense dual active-set (Goldfarb–Idnani) solver of the wrench QP, the fast path of the
-/// planner's feasibility test. See the module documentation for the method.
+/// The dense dual active-set solver of the wrench QP of Sec. V-C, the fast path of the planner's
+/// feasibility test.
+///
+/// It solves `min ½ wᵀ (Gᵀ Q G + ε I) w − (Gᵀ Q w_d)ᵀ w` subject to the 12 rows per contact of
+/// [`contact_constraints`](crate::contact_constraints) with the dual method of Goldfarb & Idnani
+/// (1983), ε = 10⁻¹² · tr(Gᵀ Q G)/n, and warm-starts from the previous active set when the
+/// contact count and limits are unchanged. All scratch is owned by the solver: a solve does not
+/// allocate. Typical release-build cost on this project's 2-core machine: about 2, 7, 15 and
+/// 30 µs cold and 1, 3, 6 and 10 µs warm (along a trajectory) for K = 1, 2, 3, 4.
+///
+/// ```
+/// use mcdcm_wrench::{ActiveSetSolver, ContactLimits, WrenchContact, WrenchProblem, WrenchSolver};
+/// use nalgebra::{Matrix3, Vector3, Vector6};
+///
+/// let foot = ContactLimits {
+///     mu: 0.4, fz_min: 50.0, fz_max: 900.0, tau_z_max: 9.0,
+///     cop_min: [-0.05, -0.035], cop_max: [0.11, 0.035],
+/// };
+/// let contacts = [-0.113, 0.113].map(|y| WrenchContact {
+///     position: Vector3::new(0.0, y, 0.0),
+///     rotation: Matrix3::identity(),
+///     limits: foot,
+/// });
+/// let problem = WrenchProblem {
+///     contacts: &contacts,
+///     com: Vector3::new(0.03, 0.0, 0.9),
+///     w_d: Vector6::new(0.0, 0.0, 76.4 * 9.81, 0.0, 0.0, 0.0),
+///     q_diag: [1e2, 1e2, 1e2, 1e3, 1e3, 1e3],
+/// };
+/// let mut solver = ActiveSetSolver::new();
+/// let solution = solver.solve(&problem);
+/// assert!(solution.is_feasible(1.0)); // |w_div| ≤ w_div,max of Table I
+/// ```
 #[derive(Debug, Clone)]
 pub struct ActiveSetSolver {
     /// Relative regularisation ε_rel.
@@ -197,8 +233,6 @@ impl Default for ActiveSetSolver {
 }
 
 impl ActiveSetSolver {
-    /// debug
-    pub fn set_trace(on: bool) { dual::TRACE.store(on, std::sync::atomic::Ordering::Relaxed); }
     /// A solver with the default settings: ε_rel = 10⁻¹², warm start on.
     pub fn new() -> Self {
         Self {
@@ -494,6 +528,11 @@ impl WrenchSolver for ActiveSetSolver {
         self.memory.active[..q].copy_from_slice(&self.data.active[..q]);
         self.memory.len = q;
         self.memory.valid = true;
+        // Polish: recompute the optimum on the final active set by the null-space method, which
+        // holds the active rows exactly (the iterate drifts from them by up to 1e-8 with
+        // cond H ≈ 1e12) and is the same computation as the warm start's check, so cold and
+        // warm solves agree to rounding. Kept only if it passes the KKT check.
+        self.try_remembered_optimum(problem, n, eps);
         let solution = self.solution(problem, SolveStatus::Solved);
         if solution.status != SolveStatus::Solved {
             self.memory.valid = false;

@@ -323,3 +323,45 @@ pub fn random_set(seed: u64, scenarios: usize, samples: usize) -> Vec<Scenario> 
         .map(|_| random_scenario(&mut rng, samples, 0.02))
         .collect()
 }
+
+/// Limits with each field degenerate with probability 1/8.
+pub fn degenerate_limits(rng: &mut SplitMix64) -> ContactLimits {
+    let mut l = if rng.unit() < 0.5 {
+        foot_limits()
+    } else {
+        hand_limits()
+    };
+    let mut odd = || rng.unit() < 0.125;
+    if odd() {
+        l.mu = 0.0;
+    }
+    if odd() {
+        l.fz_max = l.fz_min;
+    }
+    if odd() {
+        l.tau_z_max = 0.0;
+    }
+    if odd() {
+        l.cop_max[0] = l.cop_min[0];
+    }
+    if odd() {
+        l.cop_min[1] = 0.0;
+        l.cop_max[1] = 0.0;
+    }
+    // Inconsistent limits, rarer.
+    if rng.unit() < 1.0 / 32.0 {
+        l.fz_min = 1.5 * l.fz_max;
+    }
+    if rng.unit() < 1.0 / 32.0 {
+        l.cop_min[0] = l.cop_max[0] + 0.01;
+    }
+    l
+}
+
+/// Whether the limits admit any wrench: f_z range, CoP box and τ_z range non-empty.
+pub fn consistent(l: &ContactLimits) -> bool {
+    l.fz_min <= l.fz_max
+        && l.cop_min[0] <= l.cop_max[0]
+        && l.cop_min[1] <= l.cop_max[1]
+        && l.tau_z_max >= 0.0
+}
