@@ -36,6 +36,8 @@ mod model;
 pub use config::{load_robot, parse_robot};
 pub use contact::{Contact, Stance};
 pub use error::{ConfigError, ConfigErrorKind};
-pub use kinematics::{IkSolution, JointViolation, LimitCheck, forward_kinematics, inverse_kinematics};
+pub use kinematics::{
+    IkSolution, JointViolation, LimitCheck, forward_kinematics, inverse_kinematics,
+};
 pub use limb::{Joint, LIMB_COUNT, Limb, LimbParams};
 pub use model::RobotModel;

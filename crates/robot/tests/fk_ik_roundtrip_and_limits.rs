@@ -140,7 +140,11 @@ fn fast_limit_check_agrees_with_inverse_kinematics() {
                 + p.joint_offset
                 + Vector3::new(g.range(-1.2, 1.2), g.range(-1.2, 1.2), g.range(-1.2, 1.2));
             let slow = inverse_kinematics(&com, p, &target).violation(p).is_none();
-            assert_eq!(check.reaches(&com, &target), slow, "{limb}: {com} → {target}");
+            assert_eq!(
+                check.reaches(&com, &target),
+                slow,
+                "{limb}: {com} → {target}"
+            );
             counts[slow as usize] += 1;
         }
     }
