@@ -32,7 +32,7 @@ enum Command {
         /// Seed of the randomized search (default: the scenario's `seed`).
         #[arg(long)]
         seed: Option<u64>,
-        /// Where to write the plan JSON (default: out/<scenario name>.plan.json).
+        /// Where to write the plan JSON (default: out/NAME.plan.json, NAME the scenario name).
         #[arg(long)]
         json: Option<PathBuf>,
         /// Wrench QP solver.
