@@ -6,11 +6,12 @@
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::rc::Rc;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use mcdcm_planner::{
-    PlanOptions, PlanOutcome, Progress, Scenario, SolverKind, load_scenario, plan,
-};
+
+use mcdcm_planner::{PlanOptions, PlanOutcome, Progress, Scenario, SolverKind, plan};
+use mcdcm_script::{Params, ScriptOptions, load_any, load_any_with};
 
 #[derive(Parser)]
 #[command(
@@ -27,8 +28,11 @@ struct Cli {
 enum Command {
     /// Plan a scenario: find segment durations and contact transition times (Sec. V).
     Plan {
-        /// Scenario file (YAML).
+        /// Scenario file (YAML, possibly naming a `script:`) or Rhai script (.rhai).
         scenario: PathBuf,
+        /// Script parameter NAME=VALUE (repeatable); read by the script's `param(NAME, default)`.
+        #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_param)]
+        params: Vec<(String, String)>,
         /// Seed of the randomized search (default: the scenario's `seed`).
         #[arg(long)]
         seed: Option<u64>,
@@ -65,6 +69,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Plan {
             scenario,
+            params,
             seed,
             json,
             solver,
@@ -74,7 +79,8 @@ fn main() -> ExitCode {
                 Solver::Clarabel => SolverKind::Clarabel,
                 Solver::ActiveSet => SolverKind::ActiveSet,
             };
-            match run_plan(&scenario, seed, json, solver, quiet) {
+            let params: Params = params.into_iter().collect();
+            match run_plan(&scenario, &params, seed, json, solver, quiet) {
                 Ok(true) => ExitCode::SUCCESS,
                 Ok(false) => ExitCode::from(2),
                 Err(msg) => {
@@ -107,7 +113,7 @@ fn run_bench(paths: &[PathBuf], repeats: usize) -> Result<(), String> {
     };
     let mut scenarios = Vec::new();
     for p in paths {
-        scenarios.push(load_scenario(p).map_err(|e| e.to_string())?);
+        scenarios.push(load_any(p, &Params::new()).map_err(|e| e.to_string())?);
     }
     println!(
         "mcdcm bench: one thread, wall clock; the paper planned step_over in 0.345 s + 2.764 s\n"
@@ -169,14 +175,24 @@ fn run_bench(paths: &[PathBuf], repeats: usize) -> Result<(), String> {
     Ok(())
 }
 
+fn parse_param(text: &str) -> Result<(String, String), String> {
+    mcdcm_script::parse_param(text).map_err(|e| e.to_string())
+}
+
 fn run_plan(
     path: &Path,
+    params: &Params,
     seed: Option<u64>,
     json: Option<PathBuf>,
     solver: SolverKind,
     quiet: bool,
 ) -> Result<bool, String> {
-    let scenario = load_scenario(path).map_err(|e| e.to_string())?;
+    // The script's print() and debug() go to stderr, like the progress messages.
+    let options = ScriptOptions {
+        on_print: Some(Rc::new(|line: &str| eprintln!("{line}"))),
+        ..ScriptOptions::default()
+    };
+    let scenario = load_any_with(path, params, &options).map_err(|e| e.to_string())?;
     let json_path =
         json.unwrap_or_else(|| PathBuf::from(format!("out/{}.plan.json", scenario.name)));
     let tty = std::io::stderr().is_terminal();

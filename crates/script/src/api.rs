@@ -1,0 +1,499 @@
+//! The scenario API registered into the engine: `scenario(name)` and the `Scenario` methods,
+//! limb helpers, `param(...)` and `s.plan()`. Every function returns
+//! `Result<_, Box<EvalAltResult>>`, so no error leaves a script as a panic.
+
+use std::cell::RefCell;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::PathBuf;
+use std::rc::Rc;
+use std::time::Instant;
+
+use mcdcm_planner::scenario::EnvSpec;
+use mcdcm_planner::{PlanOptions, SolverKind, plan};
+use rhai::{
+    Array, Dynamic, Engine, EvalAltResult, FLOAT, INT, ImmutableString, Map, NativeCallContext,
+};
+
+use crate::builder::{ScenarioBuilder, rpy_deg_of};
+use crate::geometry::{Orientation, Vec3, finite, num, rt, type_err};
+use crate::limits::Limits;
+use crate::plan_result::PlanResult;
+
+/// State shared by the functions of one script run.
+#[derive(Debug)]
+pub(crate) struct RunState {
+    /// The script file (anchors the robot path, names the scenario's file).
+    pub path: PathBuf,
+    /// `--param` values by name.
+    pub params: BTreeMap<String, String>,
+    /// Names the script asked for with `param(...)`.
+    pub asked: BTreeSet<String>,
+    /// `plan()` calls so far.
+    pub plans: usize,
+    /// The limits in force.
+    pub limits: Limits,
+    /// When the run started.
+    pub start: Instant,
+}
+
+pub(crate) type Shared = Rc<RefCell<RunState>>;
+
+fn strings(a: &Array, what: &str) -> Result<Vec<String>, Box<EvalAltResult>> {
+    a.iter()
+        .map(|v| {
+            v.clone()
+                .into_string()
+                .map_err(|t| type_err(&format!("a contact name (string) in {what}"), t))
+        })
+        .collect()
+}
+
+fn points(a: &Array) -> Result<Vec<Vec3>, Box<EvalAltResult>> {
+    a.iter()
+        .map(|v| {
+            v.clone()
+                .try_cast::<Vec3>()
+                .ok_or_else(|| type_err("a Vec3 via point", v.type_name()))
+        })
+        .collect()
+}
+
+/// The limb of the other side: `foot_r` ↔ `foot_l`, `hand_r` ↔ `hand_l`.
+pub fn other_side(limb: &str) -> Option<&'static str> {
+    Some(match limb {
+        "foot_r" => "foot_l",
+        "foot_l" => "foot_r",
+        "hand_r" => "hand_l",
+        "hand_l" => "hand_r",
+        _ => return None,
+    })
+}
+
+type R<T> = Result<T, Box<EvalAltResult>>;
+
+/// Registers the scenario API.
+pub(crate) fn register(engine: &mut Engine, state: &Shared) {
+    engine.register_type_with_name::<ScenarioBuilder>("Scenario");
+
+    engine.register_fn(
+        "scenario",
+        |ctx: NativeCallContext, name: &str| -> R<ScenarioBuilder> {
+            if name.is_empty() {
+                return Err(rt("a scenario needs a non-empty name"));
+            }
+            Ok(ScenarioBuilder::new(name, ctx.call_position()))
+        },
+    );
+    engine.register_fn("describe", |s: &mut ScenarioBuilder, text: &str| {
+        s.spec.description = Some(text.to_string());
+    });
+    engine.register_fn(
+        "robot",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, path: &str| -> R<()> {
+            let p = std::path::Path::new(path);
+            if p.is_absolute()
+                || !matches!(p.extension().and_then(|e| e.to_str()), Some("yaml" | "yml"))
+            {
+                return Err(rt(format!(
+                    "robot file '{path}': give a relative path to a .yaml robot file \
+                     (relative to the script's folder)"
+                )));
+            }
+            s.spec.robot = path.to_string();
+            s.origins.retain(|(f, _)| f != "robot");
+            s.origins.push(("robot".into(), ctx.call_position()));
+            Ok(())
+        },
+    );
+    engine.register_fn("seed", |s: &mut ScenarioBuilder, seed: INT| -> R<()> {
+        if seed < 0 {
+            return Err(rt(format!("the seed must be ≥ 0, got {seed}")));
+        }
+        s.spec.seed = seed as u64;
+        Ok(())
+    });
+    engine.register_fn(
+        "planner",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, m: Map| -> R<()> {
+            s.set_planner(ctx.call_position(), m)
+        },
+    );
+    engine.register_fn(
+        "robot_param",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, key: &str, v: Dynamic| -> R<()> {
+            let v = num(&v, key)?;
+            s.set_robot_param(ctx.call_position(), None, key, v)
+        },
+    );
+    engine.register_fn(
+        "limb_param",
+        |ctx: NativeCallContext,
+         s: &mut ScenarioBuilder,
+         limb: &str,
+         key: &str,
+         v: Dynamic|
+         -> R<()> {
+            let v = num(&v, key)?;
+            s.set_robot_param(ctx.call_position(), Some(limb), key, v)
+        },
+    );
+
+    // Environment.
+    engine.register_fn(
+        "ground",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, h: Dynamic| -> R<()> {
+            let height = num(&h, "the ground height")?;
+            s.add_env(ctx.call_position(), EnvSpec::Ground { height })
+        },
+    );
+    engine.register_fn(
+        "box",
+        |ctx: NativeCallContext,
+         s: &mut ScenarioBuilder,
+         name: &str,
+         center: Vec3,
+         size: Vec3|
+         -> R<()> {
+            s.add_env(
+                ctx.call_position(),
+                EnvSpec::Box {
+                    name: name.into(),
+                    center: center.0.into(),
+                    size: size.0.into(),
+                    rpy_deg: [0.0; 3],
+                },
+            )
+        },
+    );
+    engine.register_fn(
+        "box",
+        |ctx: NativeCallContext,
+         s: &mut ScenarioBuilder,
+         name: &str,
+         center: Vec3,
+         size: Vec3,
+         o: Orientation|
+         -> R<()> {
+            s.add_env(
+                ctx.call_position(),
+                EnvSpec::Box {
+                    name: name.into(),
+                    center: center.0.into(),
+                    size: size.0.into(),
+                    rpy_deg: rpy_deg_of(&o),
+                },
+            )
+        },
+    );
+    engine.register_fn(
+        "sphere",
+        |ctx: NativeCallContext,
+         s: &mut ScenarioBuilder,
+         name: &str,
+         center: Vec3,
+         radius: Dynamic|
+         -> R<()> {
+            let radius = num(&radius, "the radius")?;
+            s.add_env(
+                ctx.call_position(),
+                EnvSpec::Sphere {
+                    name: name.into(),
+                    center: center.0.into(),
+                    radius,
+                },
+            )
+        },
+    );
+    engine.register_fn("top_of", |center: Vec3, size: Vec3| {
+        Vec3(center.0 + nalgebra::Vector3::new(0.0, 0.0, size.0.z / 2.0))
+    });
+
+    // Contacts and stances.
+    engine.register_fn(
+        "contact",
+        |ctx: NativeCallContext,
+         s: &mut ScenarioBuilder,
+         name: &str,
+         limb: &str,
+         p: Vec3|
+         -> R<ImmutableString> {
+            s.add_contact(ctx.call_position(), name, limb, p, None)
+                .map(Into::into)
+        },
+    );
+    engine.register_fn(
+        "contact",
+        |ctx: NativeCallContext,
+         s: &mut ScenarioBuilder,
+         name: &str,
+         limb: &str,
+         p: Vec3,
+         o: Orientation|
+         -> R<ImmutableString> {
+            s.add_contact(ctx.call_position(), name, limb, p, Some(o))
+                .map(Into::into)
+        },
+    );
+    engine.register_fn(
+        "position_of",
+        |s: &mut ScenarioBuilder, name: &str| -> R<Vec3> {
+            Ok(Vec3(s.contact(name)?.position.into()))
+        },
+    );
+    engine.register_fn(
+        "limb_of",
+        |s: &mut ScenarioBuilder, name: &str| -> R<ImmutableString> {
+            Ok(s.contact(name)?.limb.clone().into())
+        },
+    );
+    engine.register_fn(
+        "stance",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, names: Array, vrp: Vec3| -> R<()> {
+            let names = strings(&names, "a stance")?;
+            s.add_stance(ctx.call_position(), names, vrp)
+        },
+    );
+    engine.register_fn(
+        "release",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, name: &str, vrp: Vec3| -> R<()> {
+            s.release(ctx.call_position(), name, vrp)
+        },
+    );
+    engine.register_fn(
+        "attach",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, name: &str, vrp: Vec3| -> R<()> {
+            s.attach(ctx.call_position(), name, vrp)
+        },
+    );
+    engine.register_fn(
+        "step",
+        |ctx: NativeCallContext,
+         s: &mut ScenarioBuilder,
+         from: &str,
+         to: &str,
+         vrp_swing: Vec3,
+         vrp_after: Vec3|
+         -> R<()> { s.step(ctx.call_position(), from, to, vrp_swing, vrp_after) },
+    );
+    engine.register_fn(
+        "swing",
+        |ctx: NativeCallContext,
+         s: &mut ScenarioBuilder,
+         from: &str,
+         to: &str,
+         via: Array|
+         -> R<()> {
+            let via = points(&via)?;
+            s.add_swing(ctx.call_position(), from, to, via)
+        },
+    );
+    engine.register_fn(
+        "swing_lift",
+        |ctx: NativeCallContext,
+         s: &mut ScenarioBuilder,
+         from: &str,
+         to: &str,
+         height: Dynamic|
+         -> R<()> {
+            let h = finite(num(&height, "the lift height")?, "the lift height")?;
+            let up = nalgebra::Vector3::new(0.0, 0.0, h);
+            let a = Vec3(nalgebra::Vector3::from(s.contact(from)?.position) + up);
+            let b = Vec3(nalgebra::Vector3::from(s.contact(to)?.position) + up);
+            s.add_swing(ctx.call_position(), from, to, vec![a, b])
+        },
+    );
+    engine.register_fn(
+        "x0",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, v: Vec3| {
+            s.spec.x0 = Some(v.0.into());
+            s.origins.push(("x0".into(), ctx.call_position()));
+        },
+    );
+    engine.register_fn(
+        "xi_end",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, v: Vec3| {
+            s.spec.xi_end = Some(v.0.into());
+            s.origins.push(("xi_end".into(), ctx.call_position()));
+        },
+    );
+    engine.register_fn(
+        "durations",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, d: Array| -> R<()> {
+            let d = d
+                .iter()
+                .map(|v| num(v, "a duration (s)"))
+                .collect::<R<Vec<f64>>>()?;
+            s.spec.durations = Some(d);
+            s.origins.push(("durations".into(), ctx.call_position()));
+            Ok(())
+        },
+    );
+    engine.register_get("stance_count", |s: &mut ScenarioBuilder| {
+        s.spec.stances.len() as INT
+    });
+    engine.register_get("name", |s: &mut ScenarioBuilder| s.spec.name.clone());
+    engine.register_fn("vrp", |s: &mut ScenarioBuilder, i: INT| -> R<Vec3> {
+        let n = s.spec.stances.len();
+        usize::try_from(i)
+            .ok()
+            .and_then(|i| s.spec.stances.get(i))
+            .map(|st| Vec3(st.vrp.into()))
+            .ok_or_else(|| rt(format!("stance index {i} is out of range 0..{n}")))
+    });
+    engine.register_fn(
+        "set_vrp",
+        |s: &mut ScenarioBuilder, i: INT, v: Vec3| -> R<()> {
+            let n = s.spec.stances.len();
+            let st = usize::try_from(i)
+                .ok()
+                .and_then(|i| s.spec.stances.get_mut(i))
+                .ok_or_else(|| rt(format!("stance index {i} is out of range 0..{n}")))?;
+            st.vrp = v.0.into();
+            Ok(())
+        },
+    );
+    engine.register_fn("to_string", |s: &mut ScenarioBuilder| {
+        format!(
+            "scenario '{}' ({} stances)",
+            s.spec.name,
+            s.spec.stances.len()
+        )
+    });
+    engine.register_fn("to_debug", |s: &mut ScenarioBuilder| {
+        format!(
+            "scenario '{}' ({} stances)",
+            s.spec.name,
+            s.spec.stances.len()
+        )
+    });
+
+    // Limbs.
+    engine.register_fn("other_side", |limb: &str| -> R<ImmutableString> {
+        other_side(limb).map(Into::into).ok_or_else(|| {
+            rt(format!(
+                "unknown limb '{limb}' (expected foot_r, foot_l, hand_r or hand_l)"
+            ))
+        })
+    });
+    engine.register_fn("side_sign", |limb: &str| -> R<FLOAT> {
+        match limb {
+            "foot_r" | "hand_r" => Ok(-1.0),
+            "foot_l" | "hand_l" => Ok(1.0),
+            _ => Err(rt(format!(
+                "unknown limb '{limb}' (expected foot_r, foot_l, hand_r or hand_l)"
+            ))),
+        }
+    });
+
+    // Parameters.
+    let st = state.clone();
+    engine.register_fn("param", move |name: &str, default: INT| -> R<INT> {
+        match take_param(&st, name) {
+            None => Ok(default),
+            Some(v) => v.trim().parse::<INT>().map_err(|_| {
+                rt(format!(
+                    "parameter '{name}': expected an integer, got '{v}'"
+                ))
+            }),
+        }
+    });
+    let st = state.clone();
+    engine.register_fn("param", move |name: &str, default: FLOAT| -> R<FLOAT> {
+        match take_param(&st, name) {
+            None => Ok(default),
+            Some(v) => match v.trim().parse::<FLOAT>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                _ => Err(rt(format!(
+                    "parameter '{name}': expected a finite number, got '{v}'"
+                ))),
+            },
+        }
+    });
+    let st = state.clone();
+    engine.register_fn("param", move |name: &str, default: bool| -> R<bool> {
+        match take_param(&st, name) {
+            None => Ok(default),
+            Some(v) => v.trim().parse::<bool>().map_err(|_| {
+                rt(format!(
+                    "parameter '{name}': expected true or false, got '{v}'"
+                ))
+            }),
+        }
+    });
+    let st = state.clone();
+    engine.register_fn(
+        "param",
+        move |name: &str, default: ImmutableString| -> R<ImmutableString> {
+            Ok(take_param(&st, name).map_or(default, Into::into))
+        },
+    );
+
+    // Planning.
+    let st = state.clone();
+    engine.register_fn("plan", move |s: &mut ScenarioBuilder| -> R<PlanResult> {
+        plan_from_script(&st, s, None)
+    });
+    let st = state.clone();
+    engine.register_fn(
+        "plan",
+        move |s: &mut ScenarioBuilder, seed: INT| -> R<PlanResult> {
+            if seed < 0 {
+                return Err(rt(format!("the seed must be ≥ 0, got {seed}")));
+            }
+            plan_from_script(&st, s, Some(seed as u64))
+        },
+    );
+}
+
+fn take_param(state: &Shared, name: &str) -> Option<String> {
+    let mut st = state.borrow_mut();
+    st.asked.insert(name.to_string());
+    st.params.get(name).cloned()
+}
+
+fn plan_from_script(state: &Shared, s: &ScenarioBuilder, seed: Option<u64>) -> R<PlanResult> {
+    let (path, limits, elapsed, plans) = {
+        let mut st = state.borrow_mut();
+        st.plans += 1;
+        (
+            st.path.clone(),
+            st.limits,
+            st.start.elapsed().as_secs_f64(),
+            st.plans,
+        )
+    };
+    if plans > limits.max_plans {
+        return Err(EvalAltResult::ErrorTerminated(
+            format!(
+                "the script called plan() more than {} times (limit max_plans)",
+                limits.max_plans
+            )
+            .into(),
+            rhai::Position::NONE,
+        )
+        .into());
+    }
+    if elapsed > limits.max_seconds {
+        return Err(EvalAltResult::ErrorTerminated(
+            format!(
+                "the script ran longer than {} s (limit max_seconds)",
+                limits.max_seconds
+            )
+            .into(),
+            rhai::Position::NONE,
+        )
+        .into());
+    }
+    let scenario = s.build(&path).map_err(|e| {
+        let line =
+            e.at.line()
+                .map_or(String::new(), |l| format!(" (entry made at line {l})"));
+        rt(format!("{}{line}", e.message))
+    })?;
+    let options = PlanOptions {
+        seed,
+        solver: SolverKind::ActiveSet,
+    };
+    let outcome = plan(&scenario, &options, &mut |_| {});
+    Ok(PlanResult { outcome })
+}

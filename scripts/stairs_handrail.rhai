@@ -1,0 +1,86 @@
+// Up a flight of stairs with the left hand on a rail. Step-to gait: on each stair the right
+// foot steps up, then the left foot joins it; the hand then slides forward along the rail
+// (released, moved, placed again) while both feet stand. SI units (m); angles via deg()/rad().
+//
+//   mcdcm plan scripts/stairs_handrail.rhai [--param stairs=3] [--param rise=0.10] [--param run=0.30]
+
+let stairs = param("stairs", 3);      // number of stairs
+let rise = param("rise", 0.10);       // m, height of each stair
+let run = param("run", 0.30);         // m, depth of each tread
+let clearance = param("clearance", 0.05); // m, sole above the stair edge during a swing
+if stairs < 1 { throw `stairs must be ≥ 1, got ${stairs}`; }
+
+const COM_Z = 0.9;        // m, CoM above the feet
+const HIP_Y = 0.113;      // m
+const SOLE_X = 0.03;      // m, sole centre ahead of the ankle
+const RAIL_Y = 0.45;      // m, the rail runs along x at this y (left side)
+const HAND_AHEAD = 0.25;  // m, hand this far ahead of the ankles
+const HAND_N = 25.0;      // N, the hand's expected share of the support (20 … 50 N)
+const WEIGHT = 749.5;     // N, m g of TORO
+
+// CoM rest position over the feet, pulled towards the hand by its share of the weight.
+fn rest(feet, hand) {
+    let sum = vec3(0, 0, 0);
+    for p in feet { sum += p; }
+    let c = sum / feet.len() + vec3(global::SOLE_X, 0, global::COM_Z);
+    if hand == () { return c; }
+    let k = global::HAND_N / global::WEIGHT;
+    let shifted = c + (hand - c) * k;
+    vec3(shifted.x, shifted.y, c.z)
+}
+
+let slope = rad(atan(rise / run));
+// The rail's top surface: its height over x follows the stairs, 0.85 m above the treads.
+fn rail_z(x, rise, run) { 0.85 + (x - global::HAND_AHEAD) * rise / run }
+
+let s = scenario("stairs_handrail");
+s.describe(`${stairs} stairs of ${rise} m × ${run} m, left hand on a rail`);
+s.robot("../scenarios/robots/toro.yaml");
+s.seed(1);
+s.planner(#{ improve_order: "longest_first" });
+s.ground(0.0);
+for k in 1..=stairs {
+    // Stair k: tread centred 3 cm ahead of the ankle position k·run, top at k·rise.
+    s.box(`stair_${k}`, vec3(k * run + SOLE_X, 0.0, k * rise / 2.0), vec3(run, 1.2, k * rise));
+}
+let rail_len = (stairs + 2) * run;
+let rail_mid_x = rail_len / 2.0;
+s.box("rail", vec3(rail_mid_x, RAIL_Y, rail_z(rail_mid_x, rise, run) - 0.02),
+      vec3(rail_len / cos(slope.rad), 0.04, 0.04), rpy(deg(0), -slope, deg(0)));
+// The hand frame on the rail: its normal is the rail's top-surface normal.
+let on_rail = normal(vec3(-sin(slope.rad), 0, cos(slope.rad)));
+
+let r = vec3(0, -HIP_Y, 0);
+let l = vec3(0, HIP_Y, 0);
+let foot_r = s.contact("foot_r_0", "foot_r", r);
+let foot_l = s.contact("foot_l_0", "foot_l", l);
+let h = vec3(HAND_AHEAD, RAIL_Y, rail_z(HAND_AHEAD, rise, run));
+let hand = s.contact("hand_l_0", "hand_l", h, on_rail);
+
+s.stance([foot_r, foot_l], rest([r, l], ()));
+s.attach(hand, rest([r, l], h));
+
+for k in 1..=stairs {
+    let z = k * rise;
+    let edge = vec3(0, 0, z + clearance);   // swings cross the stair edge this high
+    // Right foot up.
+    let r2 = vec3(k * run, -HIP_Y, z);
+    let next_r = s.contact(`foot_r_${k}`, "foot_r", r2);
+    s.step(foot_r, next_r, rest([l], h), rest([r2, l], h));
+    s.swing(foot_r, next_r, [vec3(r.x, r.y, 0) + edge, r2 + vec3(0, 0, clearance)]);
+    // Left foot joins it.
+    let l2 = mirror(r2);
+    let next_l = s.contact(`foot_l_${k}`, "foot_l", l2);
+    s.step(foot_l, next_l, rest([r2], h), rest([r2, l2], h));
+    s.swing(foot_l, next_l, [vec3(l.x, l.y, 0) + edge, l2 + vec3(0, 0, clearance)]);
+    r = r2; l = l2; foot_r = next_r; foot_l = next_l;
+    // The hand slides forward along the rail.
+    let h2 = vec3(k * run + HAND_AHEAD, RAIL_Y, rail_z(k * run + HAND_AHEAD, rise, run));
+    let next_h = s.contact(`hand_l_${k}`, "hand_l", h2, on_rail);
+    s.release(hand, rest([r, l], ()));
+    s.attach(next_h, rest([r, l], h2));
+    s.swing_lift(hand, next_h, 0.05);
+    h = h2; hand = next_h;
+}
+s.release(hand, rest([r, l], ()));
+s
