@@ -4,8 +4,15 @@
 use mcdcm_dcm::{DcmState, SegmentSpec, Trajectory};
 use mcdcm_robot::{LIMB_COUNT, Limb, LimitCheck, inverse_kinematics};
 use mcdcm_wrench::{
-    ContactLimits, MAX_CONTACTS, SolveStatus, WrenchContact, WrenchProblem, WrenchSolver,
+    CONSTRAINTS_PER_CONTACT, ContactLimits, MAX_CONTACTS, SolveStatus, WrenchContact,
+    WrenchProblem, WrenchSolver, contact_constraints,
 };
+
+/// The rows (A, b) of one contact's inequalities A w ≤ b.
+type ContactRows = (
+    [[f64; 6]; CONSTRAINTS_PER_CONTACT],
+    [f64; CONSTRAINTS_PER_CONTACT],
+);
 use nalgebra::{Vector3, Vector6};
 
 use crate::failure::{Constraint, Failure};
@@ -65,6 +72,8 @@ pub struct Checker<'s> {
     last_failed_sample: Option<usize>,
     q_min: f64,
     limit_checks: [LimitCheck; LIMB_COUNT],
+    /// The 12 rows A_k w_k ≤ b_k of each contact of each stance.
+    stance_rows: Vec<Vec<ContactRows>>,
     states: Vec<DcmState>,
     infeasible: Vec<bool>,
 }
@@ -102,7 +111,7 @@ impl<'s> Checker<'s> {
     /// A checker for `scenario` solving its wrench QPs with solvers of `kind`; the fast path is
     /// on for [`SolverKind::ActiveSet`] and off for the clarabel reference.
     pub fn new(scenario: &'s Scenario, kind: SolverKind) -> Self {
-        let stance_contacts = scenario
+        let stance_contacts: Vec<Vec<WrenchContact>> = scenario
             .stances
             .iter()
             .map(|s| {
@@ -127,9 +136,16 @@ impl<'s> Checker<'s> {
             })
             .collect();
         let n = scenario.stances.len();
+        let stance_rows = stance_contacts
+            .iter()
+            .map(|cs: &Vec<WrenchContact>| {
+                cs.iter().map(|c| contact_constraints(&c.limits)).collect()
+            })
+            .collect();
         Checker {
             scenario,
             solvers: (0..n).map(|_| kind.make()).collect(),
+            stance_rows,
             stance_contacts,
             segments: Vec::new(),
             trajectory: None,
@@ -146,6 +162,7 @@ impl<'s> Checker<'s> {
                 .copied()
                 .fold(f64::INFINITY, f64::min),
             limit_checks: Limb::ALL.map(|l| LimitCheck::new(scenario.robot.limb(l))),
+
             states: Vec::new(),
             infeasible: Vec::new(),
         }
@@ -213,17 +230,51 @@ impl<'s> Checker<'s> {
         let w_div_max = self.scenario.params.w_div_max;
         if self.fast {
             let at_sample = sample
-                .and_then(|k| self.sample_wrenches.get(k).copied().flatten())
+                .and_then(|k| self.sample_wrenches.get(k))
+                .and_then(|e| e.as_ref())
                 .filter(|(s, _)| *s == stance)
                 .map(|(_, w)| w);
-            for w in [at_sample, self.last_wrenches[stance]].iter().flatten() {
-                let d = certificate_divergence(problem.contacts, &problem.com, w, &problem.w_d);
-                let d_q: f64 = (0..6).map(|i| problem.q_diag[i] * d[i] * d[i]).sum();
-                if d_q <= self.q_min * w_div_max * w_div_max {
-                    self.certified += 1;
-                    // An upper bound of |w_div*|.
-                    return (true, (d_q / self.q_min).sqrt());
+            let trials = [at_sample, self.last_wrenches[stance].as_ref()];
+            let rows = &self.stance_rows[stance];
+            let q = &problem.q_diag;
+            let limit = self.q_min * w_div_max * w_div_max;
+            let q_norm = |d: &Vector6<f64>| -> f64 { (0..6).map(|i| q[i] * d[i] * d[i]).sum() };
+            // Plain certificates first (cheap), then the corrected ones.
+            let mut divergences = [None; 2];
+            let mut verdict = None;
+            for (slot, w) in trials.iter().enumerate() {
+                if let Some(w) = w {
+                    let d = certificate_divergence(problem.contacts, &problem.com, w, &problem.w_d);
+                    let d_q = q_norm(&d);
+                    if d_q <= limit {
+                        verdict = Some(d_q);
+                        break;
+                    }
+                    divergences[slot] = Some(d);
                 }
+            }
+            if verdict.is_none() {
+                for (w, d) in trials.iter().zip(&divergences) {
+                    if let (Some(w), Some(d)) = (w, d) {
+                        let c = corrected_certificate(
+                            problem.contacts,
+                            rows,
+                            &problem.com,
+                            w,
+                            &problem.w_d,
+                            d,
+                        );
+                        if let Some(b_q) = c.map(|b| q_norm(&b)).filter(|&b_q| b_q <= limit) {
+                            verdict = Some(b_q);
+                            break;
+                        }
+                    }
+                }
+            }
+            if let Some(d_q) = verdict {
+                self.certified += 1;
+                // An upper bound of |w_div*|.
+                return (true, (d_q / self.q_min).sqrt());
             }
         }
         self.qp_count += 1;
@@ -489,4 +540,54 @@ fn certificate_divergence(
         tau += (c.position - com).cross(&fk) + c.rotation * wk.fixed_rows::<3>(3);
     }
     Vector6::new(f.x, f.y, f.z, tau.x, tau.y, tau.z) - w_d
+}
+
+/// Rows may be exceeded by this much (N, N·m) in a corrected certificate: the size of the
+/// solvers' own primal tolerance, so the certificate is no looser than a solve.
+const CERTIFICATE_ROW_TOLERANCE: f64 = 1e-9;
+
+/// A second certificate: the divergence `d` of the known wrenches `w` is shared among the
+/// contacts in proportion to their normal forces, force first, then the torque that remains
+/// about the CoM, so that G w' = w_d up to rounding. If every w'_k still satisfies its rows,
+/// w' is a feasible distribution with (almost) no divergence, and the optimum can only do as
+/// well: returns the divergence G w' − w_d, to be bounded by the caller. `None` when w'
+/// leaves a row.
+fn corrected_certificate(
+    contacts: &[WrenchContact],
+    rows: &[ContactRows],
+    com: &Vector3<f64>,
+    w: &[Vector6<f64>; MAX_CONTACTS],
+    w_d: &Vector6<f64>,
+    d: &Vector6<f64>,
+) -> Option<Vector6<f64>> {
+    let fz_sum: f64 = w.iter().take(contacts.len()).map(|wk| wk[2]).sum();
+    if fz_sum <= 0.0 {
+        return None;
+    }
+    let shares: [f64; MAX_CONTACTS] = std::array::from_fn(|k| w[k][2] / fz_sum);
+    let mut w2 = *w;
+    let df = -d.fixed_rows::<3>(0);
+    for ((c, wk), share) in contacts.iter().zip(w2.iter_mut()).zip(shares) {
+        let f_local = c.rotation.transpose() * (share * df);
+        wk[0] += f_local.x;
+        wk[1] += f_local.y;
+        wk[2] += f_local.z;
+    }
+    let d2 = certificate_divergence(contacts, com, &w2, w_d);
+    let dtau = -d2.fixed_rows::<3>(3);
+    for ((c, wk), share) in contacts.iter().zip(w2.iter_mut()).zip(shares) {
+        let t_local = c.rotation.transpose() * (share * dtau);
+        wk[3] += t_local.x;
+        wk[4] += t_local.y;
+        wk[5] += t_local.z;
+    }
+    for ((a, b), wk) in rows.iter().zip(&w2) {
+        for (row, &bound) in a.iter().zip(b) {
+            let lhs: f64 = (0..6).map(|i| row[i] * wk[i]).sum();
+            if lhs > bound + CERTIFICATE_ROW_TOLERANCE {
+                return None;
+            }
+        }
+    }
+    Some(certificate_divergence(contacts, com, &w2, w_d))
 }
