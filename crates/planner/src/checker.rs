@@ -95,6 +95,34 @@ pub fn vrp_segments(vrps: &[Vector3<f64>], durations: &[f64], out: &mut Vec<Segm
     }
 }
 
+/// The contacts of every stance with their limits (Table I), as the wrench QP takes them.
+pub fn stance_wrench_contacts(scenario: &Scenario) -> Vec<Vec<WrenchContact>> {
+    scenario
+        .stances
+        .iter()
+        .map(|s| {
+            s.contacts
+                .iter()
+                .map(|c| {
+                    let p = scenario.robot.limb(c.limb);
+                    WrenchContact {
+                        position: c.position,
+                        rotation: c.rotation,
+                        limits: ContactLimits {
+                            mu: p.mu,
+                            fz_min: p.fz_min,
+                            fz_max: p.fz_max,
+                            tau_z_max: p.tau_z_max,
+                            cop_min: p.cop_min,
+                            cop_max: p.cop_max,
+                        },
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// The reference wrench at the CoM, w_d = (m ẍ_d − m g, 0) with g = (0, 0, −g) (Sec. V-C).
 pub fn reference_wrench(mass: f64, gravity: f64, com_acc: &Vector3<f64>) -> Vector6<f64> {
     Vector6::new(
@@ -111,30 +139,7 @@ impl<'s> Checker<'s> {
     /// A checker for `scenario` solving its wrench QPs with solvers of `kind`; the fast path is
     /// on for [`SolverKind::ActiveSet`] and off for the clarabel reference.
     pub fn new(scenario: &'s Scenario, kind: SolverKind) -> Self {
-        let stance_contacts: Vec<Vec<WrenchContact>> = scenario
-            .stances
-            .iter()
-            .map(|s| {
-                s.contacts
-                    .iter()
-                    .map(|c| {
-                        let p = scenario.robot.limb(c.limb);
-                        WrenchContact {
-                            position: c.position,
-                            rotation: c.rotation,
-                            limits: ContactLimits {
-                                mu: p.mu,
-                                fz_min: p.fz_min,
-                                fz_max: p.fz_max,
-                                tau_z_max: p.tau_z_max,
-                                cop_min: p.cop_min,
-                                cop_max: p.cop_max,
-                            },
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
+        let stance_contacts = stance_wrench_contacts(scenario);
         let n = scenario.stances.len();
         let stance_rows = stance_contacts
             .iter()

@@ -33,7 +33,9 @@ pub mod search;
 pub mod swing;
 pub mod timeline;
 
-pub use checker::{Checker, Evaluation, Mode, reference_wrench, vrp_segments};
+pub use checker::{
+    Checker, Evaluation, Mode, reference_wrench, stance_wrench_contacts, vrp_segments,
+};
 pub use failure::{Constraint, Failure};
 pub use params::{ImproveOrder, PlannerParams};
 pub use plan_json::PlanJson;
