@@ -1,0 +1,36 @@
+//! The rapier plant of the simplified TORO (Mesesan et al., Sec. V, Table I): the simulated robot
+//! the controllers drive.
+//!
+//! One reduced-coordinate multibody: the torso is the floating base (6 DoF), each of the four
+//! limbs l ∈ {foot_r, foot_l, hand_r, hand_l} is the planning model's RRP chain of eq. (23),
+//!
+//! p_l = x_base + Δp_l + R_y(α) R_x(β) (0, 0, −d)ᵀ        (m),
+//!
+//! followed by three end-effector rotations γ₁ (x), γ₂ (y), γ₃ (z); γ = (−β, −α, 0) keeps the end
+//! effector level with the base. Joint `6 l + k` is joint `k` ∈ (α, β, d, γ₁, γ₂, γ₃) of limb `l`,
+//! limbs in the order above (as in `scenarios/robots/toro.yaml`). Inputs are joint torques τ
+//! (N·m, N for `d`); outputs are the base pose and twist, joint positions (rad, m) and velocities,
+//! the whole-body CoM and its velocity, and the contact wrench (N, N·m about the end-effector
+//! point) on each end effector. The base origin is the planning CoM: in the nominal posture
+//! ([`PlantConfig::nominal_posture`]) the whole-body CoM coincides with it. SI units, world z up,
+//! gravity along −z.
+//!
+//! The environment ([`Environment`]: ground, boxes, spheres) becomes fixed colliders with
+//! friction μ. Contacts are rapier's soft contacts (≈ 0.5 mm penetration).
+
+mod config;
+mod convert;
+mod environment;
+mod error;
+mod kinematics;
+mod plant;
+mod wrench;
+
+pub use config::{
+    JOINTS_PER_LIMB, LimbKind, LimbSpec, LinkSpec, NUM_JOINTS, NUM_LIMBS, PlantConfig, Posture,
+};
+pub use environment::{EnvBox, EnvSphere, Environment};
+pub use error::PlantError;
+pub use kinematics::limb_link_frames;
+pub use plant::Plant;
+pub use wrench::ContactWrench;
