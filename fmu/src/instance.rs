@@ -1,0 +1,716 @@
+//! The safe instance type behind the `extern "C"` layer: a checked state machine (FMI 2.0
+//! co-simulation, §4.2.4) holding the parameters, inputs, plan and controller.
+//!
+//! Every function names the states it is allowed in; any other state is an illegal call
+//! sequence, answered with fmi2Error, a log line "illegal call sequence: expected X, got Y" and
+//! the Error state. Every fmi2Error puts the instance in the Error state, from which Reset,
+//! SetFMUstate, the getters, the FMU-state functions and FreeInstance lead on.
+//!
+//! **When the planner runs.** The plan is made when the outputs are first needed: at
+//! fmi2ExitInitializationMode, or at a getter of an output during initialization mode. It
+//! depends on `scenario` and `seed` only; changing one of them in initialization mode plans
+//! again.
+//!
+//! **Sampled-data controller.** The controller ticks at t_k = startTime + k controlPeriod. The
+//! outputs after a step to t are those of the last tick t_k ≤ t (zero-order hold), computed with
+//! the inputs as they are at the first getter call after the step (so a plant that sets its
+//! measured state at the communication point and then reads the wrenches closes the loop
+//! without delay); setting an input recomputes them. Any step size h > 0 is accepted: steps that
+//! are not multiples of controlPeriod simply end between ticks and keep the last tick's outputs.
+//! Ticks strictly inside a step leave no trace, since a tick is a function of t_k and the
+//! inputs alone.
+
+use std::ffi::CString;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use nalgebra::Vector3;
+
+use crate::controller::{ControllerData, Outputs};
+use crate::fmi2_types::{Status, status_kind};
+use crate::logger::{Category, Logger};
+use crate::plan_data::PlanData;
+use crate::snapshot::{PlanRef, Snapshot};
+use crate::variables::{
+    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_SCENARIO, DEFAULT_SEED, INPUT_COUNT,
+    INPUT_X_START, Param, Slot, VarType, by_vr,
+};
+
+/// States of the FMI 2.0 co-simulation state machine, as bits so a function lists its allowed
+/// states as a mask.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum State {
+    /// After fmi2Instantiate or fmi2Reset.
+    Instantiated = 1,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    InitializationMode = 2,
+    /// Initialized, between steps.
+    StepComplete = 4,
+    /// After fmi2Terminate.
+    Terminated = 8,
+    /// After an fmi2Error.
+    Error = 16,
+    /// After a caught panic.
+    Fatal = 32,
+}
+
+impl State {
+    fn name(self) -> &'static str {
+        match self {
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepComplete => "StepComplete",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+        }
+    }
+
+    /// From its bit.
+    pub fn from_bits(b: u8) -> Option<State> {
+        [
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::Terminated,
+            State::Error,
+            State::Fatal,
+        ]
+        .into_iter()
+        .find(|s| *s as u8 == b)
+    }
+}
+
+const INST: u8 = State::Instantiated as u8;
+const INIT: u8 = State::InitializationMode as u8;
+const STEP: u8 = State::StepComplete as u8;
+const TERM: u8 = State::Terminated as u8;
+const ERR: u8 = State::Error as u8;
+const FATAL: u8 = State::Fatal as u8;
+const ANY_BUT_FATAL: u8 = INST | INIT | STEP | TERM | ERR;
+const GETTERS: u8 = INIT | STEP | TERM | ERR;
+const SETTERS: u8 = INST | INIT | STEP;
+
+fn mask_names(mask: u8) -> String {
+    [INST, INIT, STEP, TERM, ERR, FATAL]
+        .into_iter()
+        .filter(|b| mask & b != 0)
+        .filter_map(State::from_bits)
+        .map(State::name)
+        .collect::<Vec<_>>()
+        .join(" or ")
+}
+
+/// The parameter values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Params {
+    /// `scenario` (kept as a C string so fmi2GetString can hand out a pointer into it).
+    pub scenario: CString,
+    /// `seed`.
+    pub seed: i32,
+    /// `K_xi` (1/s).
+    pub k_xi: f64,
+    /// `useInternalPlant`.
+    pub use_internal_plant: bool,
+    /// `controlPeriod` (s).
+    pub control_period: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            scenario: CString::new(DEFAULT_SCENARIO).expect("no NUL"),
+            seed: DEFAULT_SEED,
+            k_xi: DEFAULT_K_XI,
+            use_internal_plant: false,
+            control_period: DEFAULT_CONTROL_PERIOD,
+        }
+    }
+}
+
+/// Start values of the inputs.
+pub fn input_start() -> [f64; INPUT_COUNT] {
+    let [x, y, z] = INPUT_X_START;
+    [x, y, z, 0.0, 0.0, 0.0]
+}
+
+/// The time and stop time of the experiment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clock {
+    /// startTime of fmi2SetupExperiment (s).
+    pub start_time: f64,
+    /// stopTime, when defined (s).
+    pub stop_time: Option<f64>,
+    /// The current communication point (s).
+    pub time: f64,
+}
+
+impl Default for Clock {
+    fn default() -> Self {
+        Clock {
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+        }
+    }
+}
+
+type Res = Result<Status, String>;
+
+/// One FMU instance.
+pub struct Instance {
+    pub(crate) log: Logger,
+    resources: Option<PathBuf>,
+    pub(crate) state: State,
+    pub(crate) params: Params,
+    pub(crate) inputs: [f64; INPUT_COUNT],
+    pub(crate) clock: Clock,
+    pub(crate) plan: Option<Arc<PlanData>>,
+    pub(crate) outputs: Outputs,
+    /// Whether `outputs` belong to the current tick and inputs.
+    pub(crate) outputs_valid: bool,
+    controller: ControllerData,
+}
+
+/// Relative tolerance of time comparisons (communication points, stop time, tick grid).
+const TIME_EPS: f64 = 1e-9;
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TIME_EPS * a.abs().max(b.abs()).max(1.0)
+}
+
+impl Instance {
+    /// A new instance in the Instantiated state.
+    pub fn new(log: Logger, resources: Option<PathBuf>) -> Instance {
+        Instance {
+            log,
+            resources,
+            state: State::Instantiated,
+            params: Params::default(),
+            inputs: input_start(),
+            clock: Clock::default(),
+            plan: None,
+            outputs: Outputs::default(),
+            outputs_valid: false,
+            controller: ControllerData::default(),
+        }
+    }
+
+    /// The state.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// The resources folder, if the importer gave one.
+    pub fn resources(&self) -> Option<&PathBuf> {
+        self.resources.as_ref()
+    }
+
+    /// Logs an error of `function` and enters the Error state.
+    fn fail(&mut self, function: &str, message: &str) -> Status {
+        self.log.log(
+            Status::Error,
+            Category::Error,
+            &format!("{function}: {message}"),
+        );
+        if self.state != State::Fatal {
+            self.state = State::Error;
+        }
+        Status::Error
+    }
+
+    /// Runs `body` when the state is in `mask`; maps an `Err` to fmi2Error in the log.
+    fn call(&mut self, function: &str, mask: u8, body: impl FnOnce(&mut Self) -> Res) -> Status {
+        if self.state as u8 & mask == 0 {
+            let msg = format!(
+                "illegal call sequence: expected {}, got {}",
+                mask_names(mask),
+                self.state.name()
+            );
+            return self.fail(function, &msg);
+        }
+        match body(self) {
+            Ok(s) => s,
+            Err(m) => self.fail(function, &m),
+        }
+    }
+
+    /// After a caught panic.
+    pub fn on_panic(&mut self, function: &str, message: &str) {
+        self.state = State::Fatal;
+        self.log.log(
+            Status::Fatal,
+            Category::Fatal,
+            &format!("{function}: internal error (panic caught at the FMI boundary): {message}"),
+        );
+    }
+
+    /// fmi2SetDebugLogging.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
+        self.call("fmi2SetDebugLogging", ANY_BUT_FATAL, |s| {
+            s.log.set_debug_logging(on, categories).map(|_| Status::Ok)
+        })
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
+        self.call("fmi2SetupExperiment", INST, |s| {
+            if !start_time.is_finite() {
+                return Err(format!("startTime {start_time} s is not finite"));
+            }
+            if let Some(stop) = stop_time {
+                if stop.is_nan() || stop < start_time {
+                    return Err(format!(
+                        "stopTime {stop} s is before startTime {start_time} s"
+                    ));
+                }
+            }
+            s.clock = Clock {
+                start_time,
+                stop_time,
+                time: start_time,
+            };
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.call("fmi2EnterInitializationMode", INST, |s| {
+            s.state = State::InitializationMode;
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2ExitInitializationMode: plans (when not done yet) and enters StepComplete.
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        self.call("fmi2ExitInitializationMode", INIT, |s| {
+            s.ensure_plan()?;
+            s.state = State::StepComplete;
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    /// Checks the parameters and makes the plan unless the current one fits them.
+    fn ensure_plan(&mut self) -> Result<(), String> {
+        if self.params.use_internal_plant {
+            return Err(
+                "useInternalPlant = true, but the built-in rapier plant is not \
+                        implemented yet; set useInternalPlant = false and feed the measured CoM \
+                        inputs x.* and xdot.*"
+                    .into(),
+            );
+        }
+        let scenario = self
+            .params
+            .scenario
+            .to_str()
+            .map_err(|_| "scenario is not UTF-8".to_string())?
+            .to_string();
+        if let Some(p) = &self.plan {
+            let seed_ok = self.params.seed < 0 || p.key.seed == self.params.seed as u64;
+            if p.key.scenario == scenario && seed_ok {
+                return Ok(());
+            }
+        }
+        self.plan = None;
+        let start = Instant::now();
+        let (data, line) = PlanData::plan(&scenario, self.resources.as_deref(), self.params.seed)?;
+        self.log.log(
+            Status::Ok,
+            Category::Planner,
+            &format!(
+                "{line}; planning call took {:.3} s",
+                start.elapsed().as_secs_f64()
+            ),
+        );
+        self.plan = Some(Arc::new(data));
+        self.outputs_valid = false;
+        Ok(())
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Status {
+        self.call("fmi2Terminate", STEP, |s| {
+            s.state = State::Terminated;
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2Reset: back to Instantiated with the start values, the start time and no plan.
+    pub fn reset(&mut self) -> Status {
+        self.call("fmi2Reset", ANY_BUT_FATAL, |s| {
+            s.state = State::Instantiated;
+            s.params = Params::default();
+            s.inputs = input_start();
+            s.clock = Clock::default();
+            s.plan = None;
+            s.outputs = Outputs::default();
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    /// Time of the tick whose outputs hold now: the last t_k = startTime + k controlPeriod ≤ t.
+    fn tick_time(&self) -> f64 {
+        let t0 = self.clock.start_time;
+        let period = self.params.control_period;
+        let k = ((self.clock.time - t0) / period + 1e-6).floor().max(0.0);
+        t0 + k * period
+    }
+
+    /// Computes the outputs of the current tick unless they are up to date.
+    fn ensure_outputs(&mut self) -> Result<(), String> {
+        // In the Error state the outputs stay as they were (there may be no plan).
+        if self.outputs_valid || self.state == State::Error {
+            return Ok(());
+        }
+        if self.state == State::InitializationMode {
+            self.ensure_plan()?;
+        }
+        let Some(plan) = self.plan.clone() else {
+            return Err("no plan: initialization has not completed".into());
+        };
+        let x = Vector3::new(self.inputs[0], self.inputs[1], self.inputs[2]);
+        let v = Vector3::new(self.inputs[3], self.inputs[4], self.inputs[5]);
+        let t_k = self.tick_time();
+        self.controller
+            .tick(&plan, self.params.k_xi, t_k, &x, &v, &mut self.outputs);
+        self.outputs_valid = true;
+        Ok(())
+    }
+
+    fn var_checked(vr: u32, ty: VarType) -> Result<&'static crate::variables::Var, String> {
+        let v = by_vr(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+        if v.ty != ty {
+            return Err(format!(
+                "value reference {vr} ('{}') is a {}, not a {}",
+                v.name,
+                v.ty.name(),
+                ty.name()
+            ));
+        }
+        Ok(v)
+    }
+
+    fn needs_outputs(vrs: &[u32]) -> bool {
+        vrs.iter().any(|&vr| {
+            matches!(
+                by_vr(vr).map(|v| v.slot),
+                Some(Slot::RealOut(_) | Slot::IntOut(_) | Slot::BoolOut(_))
+            )
+        })
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        self.call("fmi2GetReal", GETTERS, |s| {
+            if Self::needs_outputs(vrs) {
+                s.ensure_outputs()?;
+            }
+            for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+                let v = Self::var_checked(*vr, VarType::Real)?;
+                *out = match v.slot {
+                    Slot::Param(Param::KXi) => s.params.k_xi,
+                    Slot::Param(Param::ControlPeriod) => s.params.control_period,
+                    Slot::Input(i) => s.inputs[i],
+                    Slot::RealOut(i) => s.outputs.reals[i],
+                    _ => unreachable!("the table gives Real variables only these slots"),
+                };
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2GetInteger.
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Status {
+        self.call("fmi2GetInteger", GETTERS, |s| {
+            if Self::needs_outputs(vrs) {
+                s.ensure_outputs()?;
+            }
+            for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+                let v = Self::var_checked(*vr, VarType::Integer)?;
+                *out = match v.slot {
+                    Slot::Param(Param::Seed) => s.params.seed,
+                    Slot::IntOut(i) => s.outputs.ints[i],
+                    _ => unreachable!("the table gives Integer variables only these slots"),
+                };
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2GetBoolean.
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Status {
+        self.call("fmi2GetBoolean", GETTERS, |s| {
+            if Self::needs_outputs(vrs) {
+                s.ensure_outputs()?;
+            }
+            for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+                let v = Self::var_checked(*vr, VarType::Boolean)?;
+                *out = match v.slot {
+                    Slot::Param(Param::UseInternalPlant) => s.params.use_internal_plant,
+                    Slot::BoolOut(i) => s.outputs.bools[i],
+                    _ => unreachable!("the table gives Boolean variables only these slots"),
+                };
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2GetString: the values stay valid until the string is set again, Reset or FreeInstance.
+    pub fn get_string(&mut self, vrs: &[u32], values: &mut [*const std::ffi::c_char]) -> Status {
+        self.call("fmi2GetString", GETTERS, |s| {
+            for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+                let v = Self::var_checked(*vr, VarType::String)?;
+                *out = match v.slot {
+                    Slot::Param(Param::Scenario) => s.params.scenario.as_ptr(),
+                    _ => unreachable!("the table gives String variables only this slot"),
+                };
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    /// Whether variable `v` may be set in the current state.
+    fn settable(&self, v: &crate::variables::Var) -> Result<(), String> {
+        match v.slot {
+            Slot::Param(_) if self.state == State::StepComplete => Err(format!(
+                "parameter '{}' is fixed after initialization; set it before \
+                 fmi2ExitInitializationMode",
+                v.name
+            )),
+            Slot::Param(_) | Slot::Input(_) => Ok(()),
+            _ => Err(format!("'{}' is an output; outputs cannot be set", v.name)),
+        }
+    }
+
+    /// fmi2SetReal.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        self.call("fmi2SetReal", SETTERS, |s| {
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = Self::var_checked(vr, VarType::Real)?;
+                s.settable(v)?;
+                if !x.is_finite() {
+                    return Err(format!("'{}' = {x} is not finite", v.name));
+                }
+                match v.slot {
+                    Slot::Param(Param::KXi) => {
+                        if x <= 0.0 {
+                            return Err(format!("K_xi = {x} 1/s must be positive (eq. 8)"));
+                        }
+                        s.params.k_xi = x;
+                    }
+                    Slot::Param(Param::ControlPeriod) => {
+                        if x <= 0.0 {
+                            return Err(format!("controlPeriod = {x} s must be positive"));
+                        }
+                        s.params.control_period = x;
+                    }
+                    Slot::Input(i) => s.inputs[i] = x,
+                    _ => unreachable!("settable() admits only these slots"),
+                }
+                s.outputs_valid = false;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2SetInteger.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        self.call("fmi2SetInteger", SETTERS, |s| {
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = Self::var_checked(vr, VarType::Integer)?;
+                s.settable(v)?;
+                if x < -1 {
+                    return Err(format!("seed = {x} must be -1 (the scenario's) or >= 0"));
+                }
+                s.params.seed = x;
+                s.outputs_valid = false;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
+        self.call("fmi2SetBoolean", SETTERS, |s| {
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = Self::var_checked(vr, VarType::Boolean)?;
+                s.settable(v)?;
+                s.params.use_internal_plant = x;
+                s.outputs_valid = false;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2SetString: the value is copied (`None` is a NULL pointer).
+    pub fn set_string(&mut self, vrs: &[u32], values: &[Option<&[u8]>]) -> Status {
+        self.call("fmi2SetString", SETTERS, |s| {
+            for (&vr, x) in vrs.iter().zip(values) {
+                let v = Self::var_checked(vr, VarType::String)?;
+                s.settable(v)?;
+                let bytes = x.ok_or_else(|| format!("'{}' set to a NULL string", v.name))?;
+                if bytes.is_empty() {
+                    return Err(format!("'{}' set to an empty string", v.name));
+                }
+                std::str::from_utf8(bytes).map_err(|_| format!("'{}' is not UTF-8", v.name))?;
+                s.params.scenario = CString::new(bytes).expect("a C string has no NUL");
+                s.outputs_valid = false;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        self.call("fmi2DoStep", STEP, |s| {
+            if !(h > 0.0 && h.is_finite()) {
+                return Err(format!(
+                    "communication step size h = {h} s must be positive"
+                ));
+            }
+            if !close(t, s.clock.time) {
+                return Err(format!(
+                    "currentCommunicationPoint = {t} s, but the FMU is at {} s",
+                    s.clock.time
+                ));
+            }
+            let end = t + h;
+            if let Some(stop) = s.clock.stop_time {
+                if end > stop && !close(end, stop) {
+                    return Err(format!(
+                        "a step from {t} s by {h} s ends past stopTime = {stop} s"
+                    ));
+                }
+            }
+            if s.log.enabled(Status::Ok, Category::Events) {
+                if let Some(p) = &s.plan {
+                    let (a, b) = (p.stance_at(t.min(p.total)), p.stance_at(end.min(p.total)));
+                    if a != b {
+                        let msg = format!("stance {a} -> {b} in the step ({t} s, {end} s]");
+                        s.log.log(Status::Ok, Category::Events, &msg);
+                    }
+                    if t <= p.total && end > p.total {
+                        let msg = format!("the plan ends at {} s", p.total);
+                        s.log.log(Status::Ok, Category::Events, &msg);
+                    }
+                }
+            }
+            s.clock.time = end;
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2CancelStep: steps are synchronous, so there is never one to cancel.
+    pub fn cancel_step(&mut self) -> Status {
+        self.call("fmi2CancelStep", 0, |_| Ok(Status::Ok))
+    }
+
+    /// An optional function this FMU does not provide (its capability flag says so).
+    pub fn unsupported(&mut self, function: &str, mask: u8, why: &str) -> Status {
+        let why = why.to_string();
+        self.call(function, mask, move |_| Err(why))
+    }
+
+    /// fmi2GetStatus / fmi2GetIntegerStatus / fmi2GetStringStatus: nothing is ever pending.
+    pub fn get_status_discard(&mut self, function: &str, kind: i32) -> Status {
+        self.call(function, STEP | TERM, |s| {
+            s.log.log(
+                Status::Discard,
+                Category::Warning,
+                &format!("{function}: status kind {kind} is not available (no asynchronous steps)"),
+            );
+            Ok(Status::Discard)
+        })
+    }
+
+    /// fmi2GetRealStatus.
+    pub fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status {
+        self.call("fmi2GetRealStatus", STEP | TERM, |s| {
+            if kind != status_kind::LAST_SUCCESSFUL_TIME {
+                return Ok(Status::Discard);
+            }
+            *value = s.clock.time;
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2GetBooleanStatus: fmi2Terminated is always false (the FMU never asks to stop).
+    pub fn get_boolean_status(&mut self, kind: i32, value: &mut bool) -> Status {
+        self.call("fmi2GetBooleanStatus", STEP | TERM, |s| {
+            let _ = s;
+            if kind != status_kind::TERMINATED {
+                return Ok(Status::Discard);
+            }
+            *value = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    /// fmi2GetFMUstate: `reuse` is a snapshot to overwrite.
+    pub fn get_fmu_state(
+        &mut self,
+        reuse: Option<&mut Snapshot>,
+    ) -> Result<Option<Snapshot>, Status> {
+        let mut made = None;
+        let status = self.call("fmi2GetFMUstate", ANY_BUT_FATAL, |s| {
+            let snap = Snapshot::of(s);
+            match reuse {
+                Some(r) => *r = snap,
+                None => made = Some(snap),
+            }
+            Ok(Status::Ok)
+        });
+        if status == Status::Ok {
+            Ok(made)
+        } else {
+            Err(status)
+        }
+    }
+
+    /// fmi2SetFMUstate.
+    pub fn set_fmu_state(&mut self, snap: &mut Snapshot) -> Status {
+        self.call("fmi2SetFMUstate", ANY_BUT_FATAL, |s| {
+            let plan = match &snap.plan {
+                PlanRef::None => None,
+                PlanRef::Built(p) => Some(p.clone()),
+                PlanRef::Saved(saved) => {
+                    let p = Arc::new(PlanData::rebuild(
+                        saved.key.clone(),
+                        s.resources.as_deref(),
+                        saved.durations.clone(),
+                        saved.transitions.clone(),
+                        saved.total,
+                    )?);
+                    snap.plan = PlanRef::Built(p.clone());
+                    Some(p)
+                }
+            };
+            snap.restore_into(s, plan);
+            Ok(Status::Ok)
+        })
+    }
+
+    /// The checks of fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate and
+    /// fmi2DeSerializeFMUstate, whose work needs no instance.
+    pub fn state_function(
+        &mut self,
+        function: &str,
+        body: impl FnOnce() -> Result<(), String>,
+    ) -> Status {
+        self.call(function, ANY_BUT_FATAL, |_| body().map(|_| Status::Ok))
+    }
+
+    /// Mask of the functions that need an initialized instance for the getters.
+    pub const GETTER_MASK: u8 = GETTERS;
+    /// Mask of the setters.
+    pub const SETTER_MASK: u8 = SETTERS;
+    /// Mask for fmi2GetRealOutputDerivatives.
+    pub const OUTPUT_DERIVATIVE_MASK: u8 = STEP | TERM | ERR;
+}

@@ -1,0 +1,35 @@
+//! # MultiContactDcm: an FMI 2.0 co-simulation FMU of the multi-contact DCM planner and controller
+//!
+//! At initialization the FMU plans the scenario given by the `scenario` parameter (Mesesan et
+//! al., Sec. V: randomized search and Algorithm 2). While stepping it is a sampled-data
+//! controller with period `controlPeriod`: at each tick t_k it outputs the reference
+//! x_d, ẋ_d, ẍ_d, ξ_d, ν_d (eqs. 15-21), reads the measured CoM x, ẋ (inputs), and outputs the
+//! measured DCM ξ = x + b ẋ (1), the error e_ξ = ξ − ξ_d, the CoM force of the DCM controller
+//!
+//! ```text
+//! f = K_c (x_d − x) + D_c (ẋ_d − ẋ) + m ẍ_d,   K_c = (m/b) K_ξ,   D_c = (m/b)(I + b K_ξ)   (13), (14)
+//! ```
+//!
+//! which makes ė_ξ = −K_ξ e_ξ (8) for a point mass m ẍ = f, and the distribution of
+//! w_des = (f − m g, 0) over the active contacts by the planner's wrench QP (Sec. V-C), each
+//! contact's wrench given in world axes as a force and a torque about the contact point.
+//! Per limb it also outputs the end-effector reference p_d (22) and whether the limb is in
+//! contact; further the active stance, the plan's duration and a status.
+//!
+//! Layers: [`ffi`] (the 34 `extern "C"` functions, panics caught) over [`instance::Instance`]
+//! (state machine, getters and setters through [`variables`]), [`plan_data`] (the plan),
+//! [`controller`] (the tick), [`snapshot`] (FMU states), [`model_description`] (the XML and
+//! GUID, from the same variable table), [`package`] (the `.fmu` archive).
+#![allow(non_snake_case)] // the crate is named after the model identifier, as FMI requires
+
+pub mod controller;
+pub mod ffi;
+pub mod fmi2_types;
+pub mod instance;
+pub mod logger;
+pub mod model_description;
+pub mod package;
+pub mod plan_data;
+pub mod resource;
+pub mod snapshot;
+pub mod variables;

@@ -1,0 +1,218 @@
+//! modelDescription.xml, written from the variable table ([`crate::variables`]).
+//!
+//! The GUID is a 128-bit FNV-1a hash of the document written with an empty GUID and without
+//! its DefaultExperiment: it identifies the interface (variables, units, capabilities, log
+//! categories, structure), which the library knows at compile time, while the default stop
+//! time (the default scenario's plan duration) is measured when the FMU is packaged.
+
+use std::fmt::Write as _;
+use std::sync::OnceLock;
+
+use crate::logger::LOG_CATEGORIES;
+use crate::variables::{Feedthrough, Param, ParamDeps, Slot, UNITS, Var, variables};
+
+/// The model identifier (and the shared library's name).
+pub const MODEL_IDENTIFIER: &str = "MultiContactDcm";
+
+/// The suggested experiment of the DefaultExperiment element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    /// Start time (s).
+    pub start_time: f64,
+    /// Stop time (s): the default scenario's plan duration.
+    pub stop_time: f64,
+    /// Communication step (s).
+    pub step_size: f64,
+}
+
+/// The GUID the library accepts in fmi2Instantiate.
+pub fn guid() -> &'static str {
+    static GUID: OnceLock<String> = OnceLock::new();
+    GUID.get_or_init(|| {
+        let h = fnv1a_128(write("", None).as_bytes());
+        let hex = format!("{h:032x}");
+        format!(
+            "{{{}-{}-{}-{}-{}}}",
+            &hex[0..8],
+            &hex[8..12],
+            &hex[12..16],
+            &hex[16..20],
+            &hex[20..32]
+        )
+    })
+}
+
+/// The whole modelDescription.xml.
+pub fn model_description(experiment: &DefaultExperiment) -> String {
+    write(guid(), Some(experiment))
+}
+
+fn fnv1a_128(bytes: &[u8]) -> u128 {
+    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
+    const PRIME: u128 = 0x0000000001000000000000000000013B;
+    bytes
+        .iter()
+        .fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// 1-based ModelStructure index of a variable.
+fn index(v: &Var) -> usize {
+    v.vr as usize + 1
+}
+
+fn param_index(p: Param) -> usize {
+    variables()
+        .iter()
+        .find(|v| v.slot == Slot::Param(p))
+        .map(index)
+        .expect("every parameter is in the table")
+}
+
+fn input_indices(ft: Feedthrough) -> Vec<usize> {
+    variables()
+        .iter()
+        .filter_map(|v| match (v.slot, ft) {
+            (Slot::Input(_), Feedthrough::All) => Some(index(v)),
+            (Slot::Input(i), Feedthrough::Axis(a)) if i % 3 == a => Some(index(v)),
+            _ => None,
+        })
+        .collect()
+}
+
+fn join(ix: &[usize]) -> String {
+    ix.iter()
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
+    let mut x = String::with_capacity(64 * 1024);
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Multi-contact DCM planner (Mesesan et al., ICRA 2017) and DCM tracking controller, eqs. (7), (13), (14), with the desired contact wrenches" generationTool="mcdcm-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
+    );
+    x.push_str("  <UnitDefinitions>\n");
+    for (name, [kg, m, s]) in UNITS {
+        let mut attrs = String::new();
+        for (sym, e) in [("kg", kg), ("m", m), ("s", s)] {
+            if e != 0 {
+                let _ = write!(attrs, r#" {sym}="{e}""#);
+            }
+        }
+        let _ = writeln!(x, r#"    <Unit name="{name}"><BaseUnit{attrs}/></Unit>"#);
+    }
+    x.push_str("  </UnitDefinitions>\n  <LogCategories>\n");
+    for (name, d) in LOG_CATEGORIES {
+        let _ = writeln!(
+            x,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            esc(d)
+        );
+    }
+    x.push_str("  </LogCategories>\n");
+    if let Some(e) = experiment {
+        let _ = writeln!(
+            x,
+            r#"  <DefaultExperiment startTime="{:?}" stopTime="{:?}" stepSize="{:?}"/>"#,
+            e.start_time, e.stop_time, e.step_size
+        );
+    }
+    x.push_str("  <ModelVariables>\n");
+    for v in variables() {
+        let _ = writeln!(
+            x,
+            r#"    <!-- index {} -->
+    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}"{}>"#,
+            index(v),
+            esc(&v.name),
+            v.vr,
+            esc(&v.description),
+            v.causality,
+            v.variability,
+            v.initial
+                .map(|i| format!(r#" initial="{i}""#))
+                .unwrap_or_default()
+        );
+        let mut attrs = String::new();
+        if let Some(u) = v.unit {
+            let _ = write!(attrs, r#" unit="{u}""#);
+        }
+        if let Some(s) = &v.start {
+            let _ = write!(attrs, r#" start="{}""#, esc(s));
+        }
+        let _ = writeln!(x, "      <{}{attrs}/>\n    </ScalarVariable>", v.ty.name());
+    }
+    x.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
+    let outputs: Vec<&Var> = variables()
+        .iter()
+        .filter(|v| v.causality == "output")
+        .collect();
+    for v in &outputs {
+        let _ = writeln!(
+            x,
+            r#"      <Unknown index="{}" dependencies="{}"/>"#,
+            index(v),
+            join(&input_indices(v.feedthrough))
+        );
+    }
+    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
+    for v in &outputs {
+        let mut deps: Vec<usize> = match v.param_deps {
+            ParamDeps::Model => vec![param_index(Param::Scenario)],
+            ParamDeps::Plan => vec![param_index(Param::Scenario), param_index(Param::Seed)],
+            ParamDeps::PlanAndGain => vec![
+                param_index(Param::Scenario),
+                param_index(Param::Seed),
+                param_index(Param::KXi),
+            ],
+        };
+        deps.extend(input_indices(v.feedthrough));
+        deps.sort_unstable();
+        let _ = writeln!(
+            x,
+            r#"      <Unknown index="{}" dependencies="{}"/>"#,
+            index(v),
+            join(&deps)
+        );
+    }
+    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn guid_ignores_the_default_experiment_but_not_the_interface() {
+        let a = model_description(&DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 7.0,
+            step_size: 1e-3,
+        });
+        let b = model_description(&DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 8.0,
+            step_size: 1e-3,
+        });
+        assert_ne!(a, b);
+        assert!(a.contains(guid()) && b.contains(guid()));
+        assert_ne!(fnv1a_128(b"a"), fnv1a_128(b"b"));
+        // FNV-1a 128 of the empty input is its offset basis.
+        assert_eq!(fnv1a_128(b""), 0x6c62272e07bb014262b821756295c58d);
+    }
+}

@@ -1,0 +1,199 @@
+//! The plan an instance follows: the scenario, its segment durations and transition times, and
+//! what the control tick needs from them, built once at initialization and then read only.
+
+use std::path::{Path, PathBuf};
+
+use mcdcm_dcm::{SegmentSpec, Trajectory};
+use mcdcm_planner::{
+    PlanOptions, Scenario, plan, stance_wrench_contacts, timeline::Timeline, vrp_segments,
+};
+use mcdcm_robot::{LIMB_COUNT, Limb};
+use mcdcm_wrench::WrenchContact;
+
+/// What identifies a plan: the scenario parameter as given and the seed used.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanKey {
+    /// The `scenario` parameter.
+    pub scenario: String,
+    /// The seed the search used.
+    pub seed: u64,
+}
+
+/// A built plan.
+pub struct PlanData {
+    /// What it was planned from.
+    pub key: PlanKey,
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Segment durations T_j (s).
+    pub durations: Vec<f64>,
+    /// Transition times t_{σi→σi+1} (s).
+    pub transitions: Vec<f64>,
+    /// Total duration (s).
+    pub total: f64,
+    /// The reference trajectory (15-21).
+    pub trajectory: Trajectory,
+    /// End-effector references.
+    pub timeline: Timeline,
+    /// Contacts of each stance with their limits, for the wrench QP.
+    pub stance_contacts: Vec<Vec<WrenchContact>>,
+    /// Limb of each of those contacts.
+    pub stance_limbs: Vec<Vec<Limb>>,
+    /// Which limbs are in contact in each stance.
+    pub stance_active: Vec<[bool; LIMB_COUNT]>,
+}
+
+/// The scenario file the `scenario` parameter names.
+pub fn scenario_path(param: &str, resources: Option<&Path>) -> Result<PathBuf, String> {
+    let p = Path::new(param);
+    if p.is_absolute() {
+        return Ok(p.to_path_buf());
+    }
+    match resources {
+        Some(r) => Ok(r.join(p)),
+        None => Err(format!(
+            "scenario '{param}' is a relative path but the importer gave no resource location; \
+             give an absolute path"
+        )),
+    }
+}
+
+/// A scenario YAML, a YAML naming a `script:`, or a Rhai script (`.rhai`), as the CLI reads
+/// them (`mcdcm_script::load_any`, no script parameters).
+fn load_scenario_or_script(path: &Path) -> Result<Scenario, String> {
+    mcdcm_script::load_any(path, &mcdcm_script::Params::new())
+        .map_err(|e| format!("scenario error: {e}"))
+}
+
+impl PlanData {
+    /// Loads the scenario and runs the planner (search and Algorithm 2). `seed` < 0 takes the
+    /// scenario's. Returns the plan and the planner's log line, or the error for the log.
+    pub fn plan(
+        param: &str,
+        resources: Option<&Path>,
+        seed: i32,
+    ) -> Result<(PlanData, String), String> {
+        let path = scenario_path(param, resources)?;
+        let scenario = load_scenario_or_script(&path)?;
+        let options = PlanOptions {
+            seed: (seed >= 0).then_some(seed as u64),
+            ..PlanOptions::default()
+        };
+        let outcome = plan(&scenario, &options, &mut |_| {});
+        if !outcome.feasible {
+            let why = outcome
+                .failure
+                .map(|f| f.to_string())
+                .unwrap_or_else(|| "no failure recorded".into());
+            return Err(format!(
+                "scenario '{}' ({}) is infeasible: {why} (planned in {:.3} s)",
+                scenario.name,
+                path.display(),
+                outcome.initial_s + outcome.improve_s
+            ));
+        }
+        let line = format!(
+            "planned scenario '{}' ({}), seed {}: total {:.4} s over {} stances, {} QPs, in {:.3} s \
+             (search {:.3} s + Algorithm 2 {:.3} s)",
+            scenario.name,
+            path.display(),
+            outcome.seed,
+            outcome.total,
+            scenario.stance_count(),
+            outcome.qp_count,
+            outcome.initial_s + outcome.improve_s,
+            outcome.initial_s,
+            outcome.improve_s
+        );
+        let key = PlanKey {
+            scenario: param.to_string(),
+            seed: outcome.seed,
+        };
+        let data = PlanData::build(
+            key,
+            scenario,
+            outcome.durations,
+            outcome.transitions,
+            outcome.total,
+        )?;
+        Ok((data, line))
+    }
+
+    /// Rebuilds a plan from its durations and transitions (a deserialized FMU state).
+    pub fn rebuild(
+        key: PlanKey,
+        resources: Option<&Path>,
+        durations: Vec<f64>,
+        transitions: Vec<f64>,
+        total: f64,
+    ) -> Result<PlanData, String> {
+        let path = scenario_path(&key.scenario, resources)?;
+        let scenario = load_scenario_or_script(&path)?;
+        if durations.len() != scenario.segment_count()
+            || transitions.len() + 1 != scenario.stance_count()
+        {
+            return Err(format!(
+                "the saved plan has {} durations and {} transitions, scenario '{}' needs {} and {}",
+                durations.len(),
+                transitions.len(),
+                scenario.name,
+                scenario.segment_count(),
+                scenario.stance_count() - 1
+            ));
+        }
+        PlanData::build(key, scenario, durations, transitions, total)
+    }
+
+    fn build(
+        key: PlanKey,
+        scenario: Scenario,
+        durations: Vec<f64>,
+        transitions: Vec<f64>,
+        total: f64,
+    ) -> Result<PlanData, String> {
+        let mut segments: Vec<SegmentSpec> = Vec::new();
+        vrp_segments(&scenario.vrps, &durations, &mut segments);
+        let trajectory = Trajectory::new(
+            scenario.robot.time_constant(),
+            scenario.x0,
+            scenario.xi_end,
+            &segments,
+        )
+        .map_err(|e| format!("trajectory error: {e}"))?;
+        let timeline = Timeline::build(&scenario, &transitions, total);
+        let stance_contacts = stance_wrench_contacts(&scenario);
+        let stance_limbs = scenario
+            .stances
+            .iter()
+            .map(|s| s.contacts.iter().map(|c| c.limb).collect())
+            .collect();
+        let stance_active = scenario
+            .stances
+            .iter()
+            .map(|s| {
+                let mut active = [false; LIMB_COUNT];
+                for c in &s.contacts {
+                    active[c.limb.index()] = true;
+                }
+                active
+            })
+            .collect();
+        Ok(PlanData {
+            key,
+            scenario,
+            durations,
+            transitions,
+            total,
+            trajectory,
+            timeline,
+            stance_contacts,
+            stance_limbs,
+            stance_active,
+        })
+    }
+
+    /// Index of the stance active at `t`: the number of transitions at or before `t`.
+    pub fn stance_at(&self, t: f64) -> usize {
+        self.transitions.iter().take_while(|&&tr| t >= tr).count()
+    }
+}

@@ -1,0 +1,285 @@
+//! FMU states (fmi2GetFMUstate and friends): a copy of everything that makes the instance's
+//! future — state machine, parameters, inputs, clock, plan and outputs — and its byte form.
+//!
+//! In memory a snapshot shares the built plan (`Arc`). Serialized, the plan is its scenario
+//! parameter, seed, durations, transitions and total; a fresh instance rebuilds the trajectory
+//! and timeline from them (closed forms, no planning) when the state is set. The controller has
+//! no memory beyond that (its QP runs without warm start), so a restored instance continues
+//! bit-identically.
+
+use std::ffi::CString;
+use std::sync::Arc;
+
+use crate::controller::Outputs;
+use crate::instance::{Clock, Instance, Params, State};
+use crate::model_description::guid;
+use crate::plan_data::{PlanData, PlanKey};
+use crate::variables::{INPUT_COUNT, bool_out, int_out, real_out};
+
+/// A plan as saved in a snapshot.
+#[derive(Clone)]
+pub enum PlanRef {
+    /// No plan yet.
+    None,
+    /// A built plan.
+    Built(Arc<PlanData>),
+    /// A deserialized plan, built at fmi2SetFMUstate.
+    Saved(SavedPlan),
+}
+
+/// The data a plan is rebuilt from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SavedPlan {
+    /// Scenario and seed.
+    pub key: PlanKey,
+    /// Segment durations (s).
+    pub durations: Vec<f64>,
+    /// Transition times (s).
+    pub transitions: Vec<f64>,
+    /// Total (s).
+    pub total: f64,
+}
+
+/// Tells a pointer handed out as fmi2FMUstate from garbage.
+pub const SNAPSHOT_MAGIC: u64 = 0x4d43_4443_4d53_5431; // "MCDCMST1"
+
+/// A saved FMU state.
+#[derive(Clone)]
+pub struct Snapshot {
+    /// [`SNAPSHOT_MAGIC`].
+    pub magic: u64,
+    state: State,
+    params: Params,
+    inputs: [f64; INPUT_COUNT],
+    clock: Clock,
+    /// The plan.
+    pub plan: PlanRef,
+    outputs: Outputs,
+    outputs_valid: bool,
+}
+
+impl Snapshot {
+    /// The state of `inst`.
+    pub fn of(inst: &Instance) -> Snapshot {
+        Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            state: inst.state,
+            params: inst.params.clone(),
+            inputs: inst.inputs,
+            clock: inst.clock,
+            plan: inst.plan.clone().map_or(PlanRef::None, PlanRef::Built),
+            outputs: inst.outputs,
+            outputs_valid: inst.outputs_valid,
+        }
+    }
+
+    /// Puts this state into `inst`, with the plan already resolved.
+    pub fn restore_into(&self, inst: &mut Instance, plan: Option<Arc<PlanData>>) {
+        inst.state = self.state;
+        inst.params = self.params.clone();
+        inst.inputs = self.inputs;
+        inst.clock = self.clock;
+        inst.plan = plan;
+        inst.outputs = self.outputs;
+        inst.outputs_valid = self.outputs_valid;
+    }
+
+    /// The byte form (little endian).
+    pub fn serialize(&self) -> Vec<u8> {
+        let mut w = Writer(Vec::with_capacity(2048));
+        w.0.extend_from_slice(b"MCDCMST1");
+        w.str(guid());
+        w.0.push(self.state as u8);
+        w.str(self.params.scenario.to_str().unwrap_or(""));
+        w.i32(self.params.seed);
+        w.f64(self.params.k_xi);
+        w.0.push(self.params.use_internal_plant as u8);
+        w.f64(self.params.control_period);
+        for x in self.inputs {
+            w.f64(x);
+        }
+        w.f64(self.clock.start_time);
+        w.0.push(self.clock.stop_time.is_some() as u8);
+        w.f64(self.clock.stop_time.unwrap_or(0.0));
+        w.f64(self.clock.time);
+        let saved = match &self.plan {
+            PlanRef::None => None,
+            PlanRef::Built(p) => Some(SavedPlan {
+                key: p.key.clone(),
+                durations: p.durations.clone(),
+                transitions: p.transitions.clone(),
+                total: p.total,
+            }),
+            PlanRef::Saved(s) => Some(s.clone()),
+        };
+        w.0.push(saved.is_some() as u8);
+        if let Some(s) = saved {
+            w.str(&s.key.scenario);
+            w.0.extend_from_slice(&s.key.seed.to_le_bytes());
+            w.vec(&s.durations);
+            w.vec(&s.transitions);
+            w.f64(s.total);
+        }
+        for x in self.outputs.reals {
+            w.f64(x);
+        }
+        for x in self.outputs.ints {
+            w.i32(x);
+        }
+        for x in self.outputs.bools {
+            w.0.push(x as u8);
+        }
+        w.0.push(self.outputs_valid as u8);
+        w.0
+    }
+
+    /// Parses [`Snapshot::serialize`]'s bytes.
+    pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
+        let mut r = Reader { b: bytes, at: 0 };
+        if r.take(8)? != b"MCDCMST1" {
+            return Err("not a serialized MultiContactDcm state (bad header)".into());
+        }
+        let g = r.str()?;
+        if g != guid() {
+            return Err(format!(
+                "serialized state of another FMU version (GUID {g}, this is {})",
+                guid()
+            ));
+        }
+        let state = State::from_bits(r.u8()?).ok_or("bad state byte")?;
+        let scenario = CString::new(r.str()?).map_err(|_| "NUL in scenario")?;
+        let params = Params {
+            scenario,
+            seed: r.i32()?,
+            k_xi: r.f64()?,
+            use_internal_plant: r.u8()? != 0,
+            control_period: r.f64()?,
+        };
+        let mut inputs = [0.0; INPUT_COUNT];
+        for x in &mut inputs {
+            *x = r.f64()?;
+        }
+        let start_time = r.f64()?;
+        let has_stop = r.u8()? != 0;
+        let stop = r.f64()?;
+        let time = r.f64()?;
+        let clock = Clock {
+            start_time,
+            stop_time: has_stop.then_some(stop),
+            time,
+        };
+        let plan = if r.u8()? != 0 {
+            let scenario = r.str()?.to_string();
+            let seed = u64::from_le_bytes(r.take(8)?.try_into().expect("8 bytes"));
+            PlanRef::Saved(SavedPlan {
+                key: PlanKey { scenario, seed },
+                durations: r.vec()?,
+                transitions: r.vec()?,
+                total: r.f64()?,
+            })
+        } else {
+            PlanRef::None
+        };
+        let mut outputs = Outputs::default();
+        for x in outputs.reals.iter_mut().take(real_out::COUNT) {
+            *x = r.f64()?;
+        }
+        for x in outputs.ints.iter_mut().take(int_out::COUNT) {
+            *x = r.i32()?;
+        }
+        for x in outputs.bools.iter_mut().take(bool_out::COUNT) {
+            *x = r.u8()? != 0;
+        }
+        let outputs_valid = r.u8()? != 0;
+        if r.at != bytes.len() {
+            return Err(format!(
+                "{} trailing bytes after the state",
+                bytes.len() - r.at
+            ));
+        }
+        Ok(Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            state,
+            params,
+            inputs,
+            clock,
+            plan,
+            outputs,
+            outputs_valid,
+        })
+    }
+}
+
+struct Writer(Vec<u8>);
+
+impl Writer {
+    fn f64(&mut self, x: f64) {
+        self.0.extend_from_slice(&x.to_le_bytes());
+    }
+    fn i32(&mut self, x: i32) {
+        self.0.extend_from_slice(&x.to_le_bytes());
+    }
+    fn str(&mut self, s: &str) {
+        self.0.extend_from_slice(&(s.len() as u32).to_le_bytes());
+        self.0.extend_from_slice(s.as_bytes());
+    }
+    fn vec(&mut self, v: &[f64]) {
+        self.0.extend_from_slice(&(v.len() as u32).to_le_bytes());
+        for &x in v {
+            self.f64(x);
+        }
+    }
+}
+
+struct Reader<'a> {
+    b: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&e| e <= self.b.len())
+            .ok_or_else(|| {
+                format!(
+                    "serialized state truncated at byte {} of {}",
+                    self.at,
+                    self.b.len()
+                )
+            })?;
+        let s = &self.b[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+    fn u8(&mut self) -> Result<u8, String> {
+        Ok(self.take(1)?[0])
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().expect("4 bytes"),
+        ))
+    }
+    fn i32(&mut self) -> Result<i32, String> {
+        Ok(i32::from_le_bytes(
+            self.take(4)?.try_into().expect("4 bytes"),
+        ))
+    }
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
+    }
+    fn str(&mut self) -> Result<&'a str, String> {
+        let n = self.u32()? as usize;
+        std::str::from_utf8(self.take(n)?).map_err(|_| "string not UTF-8".to_string())
+    }
+    fn vec(&mut self) -> Result<Vec<f64>, String> {
+        let n = self.u32()? as usize;
+        if n > 1 << 20 {
+            return Err(format!("implausible length {n}"));
+        }
+        (0..n).map(|_| self.f64()).collect()
+    }
+}

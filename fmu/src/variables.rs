@@ -1,0 +1,569 @@
+//! The one table of model variables. modelDescription.xml is written from it and the getters
+//! and setters dispatch through it, so the two cannot disagree. The value reference of a
+//! variable is its position in [`variables`]; its ModelStructure index is that plus one.
+
+use std::sync::OnceLock;
+
+use mcdcm_robot::{LIMB_COUNT, Limb};
+
+/// The scalar type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    /// fmi2Real.
+    Real,
+    /// fmi2Integer.
+    Integer,
+    /// fmi2Boolean.
+    Boolean,
+    /// fmi2String.
+    String,
+}
+
+impl VarType {
+    /// The XML element name.
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+/// The parameters of the FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Param {
+    /// `scenario`: the scenario file.
+    Scenario,
+    /// `seed`: seed of the planner's randomized search (−1: the scenario's own).
+    Seed,
+    /// `K_xi`: DCM gain (1/s).
+    KXi,
+    /// `useInternalPlant`.
+    UseInternalPlant,
+    /// `controlPeriod` (s).
+    ControlPeriod,
+}
+
+/// Where a variable's value lives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Slot {
+    /// A parameter.
+    Param(Param),
+    /// Input `i` of [`INPUT_COUNT`]: measured x (0..3, m), ẋ (3..6, m/s).
+    Input(usize),
+    /// A Real output, index into [`crate::controller::Outputs::reals`].
+    RealOut(usize),
+    /// An Integer output, index into `ints`.
+    IntOut(usize),
+    /// A Boolean output, index into `bools`.
+    BoolOut(usize),
+}
+
+/// Which inputs an output depends on directly (the ModelStructure's `dependencies`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Feedthrough {
+    /// Only on time (the references).
+    None,
+    /// On measured x and ẋ of one axis (0, 1, 2).
+    Axis(usize),
+    /// On all six inputs (through the wrench QP).
+    All,
+}
+
+/// Which parameters an output's initial value depends on (the InitialUnknowns' dependencies,
+/// besides its inputs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParamDeps {
+    /// The plan: `scenario`, `seed`.
+    Plan,
+    /// The robot model only (b): `scenario`.
+    Model,
+    /// The plan and the controller gain: `scenario`, `seed`, `K_xi`.
+    PlanAndGain,
+}
+
+/// One model variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Var {
+    /// Structured name.
+    pub name: String,
+    /// Value reference (= index in [`variables`]).
+    pub vr: u32,
+    /// Type.
+    pub ty: VarType,
+    /// `parameter`, `input` or `output`.
+    pub causality: &'static str,
+    /// `fixed`, `continuous` or `discrete`.
+    pub variability: &'static str,
+    /// `exact` (parameters), `calculated` (outputs), none for inputs (FMI 2.0 forbids the
+    /// attribute there: an input has a start value and its initial is implied).
+    pub initial: Option<&'static str>,
+    /// The start value as written in the XML (parameters and inputs).
+    pub start: Option<String>,
+    /// Unit, one of [`UNITS`].
+    pub unit: Option<&'static str>,
+    /// Description.
+    pub description: String,
+    /// Where the value lives.
+    pub slot: Slot,
+    /// Direct input dependencies (outputs).
+    pub feedthrough: Feedthrough,
+    /// Parameter dependencies of the initial value (outputs).
+    pub param_deps: ParamDeps,
+}
+
+/// Units with their SI base-unit exponents (kg, m, s).
+pub const UNITS: [(&str, [i32; 3]); 7] = [
+    ("m", [0, 1, 0]),
+    ("m/s", [0, 1, -1]),
+    ("m/s2", [0, 1, -2]),
+    ("N", [1, 1, -2]),
+    ("N.m", [1, 2, -2]),
+    ("s", [0, 0, 1]),
+    ("1/s", [0, 0, -1]),
+];
+
+/// Default of `scenario`, relative to resources/.
+pub const DEFAULT_SCENARIO: &str = "scenarios/step_over.yaml";
+/// Default of `K_xi` (1/s), the paper's value.
+pub const DEFAULT_K_XI: f64 = 0.3;
+/// Default of `controlPeriod` (s).
+pub const DEFAULT_CONTROL_PERIOD: f64 = 0.001;
+/// Default of `seed`: −1 takes the scenario's own seed.
+pub const DEFAULT_SEED: i32 = -1;
+/// Start value of the measured CoM input x (m): the default scenario's initial CoM x_0.
+pub const INPUT_X_START: [f64; 3] = [0.03, 0.0, 0.9];
+/// Number of inputs (x, ẋ).
+pub const INPUT_COUNT: usize = 6;
+
+/// Real outputs: x_d (0..3), ẋ_d, ẍ_d, ξ_d, ν_d, ξ, e_ξ, f, then per limb 9 (wrench 6, p_d 3),
+/// then `total`, `w_div`.
+pub mod real_out {
+    /// x_d.
+    pub const X_D: usize = 0;
+    /// ẋ_d.
+    pub const XDOT_D: usize = 3;
+    /// ẍ_d.
+    pub const XDDOT_D: usize = 6;
+    /// ξ_d.
+    pub const XI_D: usize = 9;
+    /// ν_d.
+    pub const NU_D: usize = 12;
+    /// measured ξ.
+    pub const XI: usize = 15;
+    /// e_ξ = ξ − ξ_d.
+    pub const E_XI: usize = 18;
+    /// f of eq. (13).
+    pub const F: usize = 21;
+    /// First limb block.
+    pub const LIMBS: usize = 24;
+    /// Size of one limb block.
+    pub const LIMB_STRIDE: usize = 9;
+    /// Offset of p_d in a limb block.
+    pub const P_D: usize = 6;
+    /// `total`.
+    pub const TOTAL: usize = LIMBS + 4 * LIMB_STRIDE;
+    /// `w_div`.
+    pub const W_DIV: usize = TOTAL + 1;
+    /// Number of Real outputs.
+    pub const COUNT: usize = W_DIV + 1;
+}
+
+/// Integer outputs.
+pub mod int_out {
+    /// `stance`.
+    pub const STANCE: usize = 0;
+    /// `status`.
+    pub const STATUS: usize = 1;
+    /// Number of Integer outputs.
+    pub const COUNT: usize = 2;
+}
+
+/// Boolean outputs: `<limb>.active` (0..4), `<limb>.hasReference` (4..8).
+pub mod bool_out {
+    /// First `active`.
+    pub const ACTIVE: usize = 0;
+    /// First `hasReference`.
+    pub const HAS_REFERENCE: usize = 4;
+    /// Number of Boolean outputs.
+    pub const COUNT: usize = 8;
+}
+
+/// `status` bit: the time is past the plan's end (the references rest at the last VRP).
+pub const STATUS_PLAN_ENDED: i32 = 1;
+/// `status` bit: the desired wrench is not realisable, |w_div| > w_div,max.
+pub const STATUS_WRENCH_DIVERGENT: i32 = 2;
+/// `status` bit: the wrench QP stopped without an optimum.
+pub const STATUS_QP_FAILED: i32 = 4;
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+const WRENCH: [&str; 6] = ["fx", "fy", "fz", "tx", "ty", "tz"];
+
+/// The variable table, built once.
+pub fn variables() -> &'static [Var] {
+    static TABLE: OnceLock<Vec<Var>> = OnceLock::new();
+    TABLE.get_or_init(build)
+}
+
+/// The variable with value reference `vr`, if any.
+pub fn by_vr(vr: u32) -> Option<&'static Var> {
+    variables().get(vr as usize)
+}
+
+/// The variable named `name`, if any.
+pub fn by_name(name: &str) -> Option<&'static Var> {
+    variables().iter().find(|v| v.name == name)
+}
+
+struct Builder(Vec<Var>);
+
+impl Builder {
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        name: String,
+        ty: VarType,
+        causality: &'static str,
+        variability: &'static str,
+        start: Option<String>,
+        unit: Option<&'static str>,
+        description: String,
+        slot: Slot,
+        feedthrough: Feedthrough,
+        param_deps: ParamDeps,
+    ) {
+        let initial = match causality {
+            "output" => Some("calculated"),
+            "input" => None,
+            _ => Some("exact"),
+        };
+        let vr = self.0.len() as u32;
+        self.0.push(Var {
+            name,
+            vr,
+            ty,
+            causality,
+            variability,
+            initial,
+            start,
+            unit,
+            description,
+            slot,
+            feedthrough,
+            param_deps,
+        });
+    }
+
+    fn param(
+        &mut self,
+        name: &str,
+        ty: VarType,
+        start: String,
+        unit: Option<&'static str>,
+        d: &str,
+        p: Param,
+    ) {
+        self.push(
+            name.into(),
+            ty,
+            "parameter",
+            "fixed",
+            Some(start),
+            unit,
+            d.into(),
+            Slot::Param(p),
+            Feedthrough::None,
+            ParamDeps::Plan,
+        );
+    }
+
+    fn out_real(
+        &mut self,
+        name: String,
+        unit: &'static str,
+        d: String,
+        slot: usize,
+        ft: Feedthrough,
+        pd: ParamDeps,
+    ) {
+        self.push(
+            name,
+            VarType::Real,
+            "output",
+            "continuous",
+            None,
+            Some(unit),
+            d,
+            Slot::RealOut(slot),
+            ft,
+            pd,
+        );
+    }
+
+    fn out_discrete(
+        &mut self,
+        name: String,
+        ty: VarType,
+        unit: Option<&'static str>,
+        d: String,
+        slot: Slot,
+        ft: Feedthrough,
+        pd: ParamDeps,
+    ) {
+        self.push(name, ty, "output", "discrete", None, unit, d, slot, ft, pd);
+    }
+}
+
+fn build() -> Vec<Var> {
+    use Feedthrough as Ft;
+    use ParamDeps as Pd;
+    let mut b = Builder(Vec::new());
+    b.param(
+        "scenario",
+        VarType::String,
+        DEFAULT_SCENARIO.into(),
+        None,
+        "Scenario file: an absolute path, or relative to the FMU's resources/ folder",
+        Param::Scenario,
+    );
+    b.param(
+        "seed",
+        VarType::Integer,
+        DEFAULT_SEED.to_string(),
+        None,
+        "Seed of the planner's randomized search; -1 takes the scenario's own seed",
+        Param::Seed,
+    );
+    b.param(
+        "K_xi",
+        VarType::Real,
+        format!("{DEFAULT_K_XI:?}"),
+        Some("1/s"),
+        "DCM feedback gain K_xi (the same on all three axes), eqs. (7), (13), (14)",
+        Param::KXi,
+    );
+    b.param("useInternalPlant", VarType::Boolean, "false".into(), None,
+        "Simulate the built-in plant instead of reading the measured CoM inputs (not implemented yet: true is an error)", Param::UseInternalPlant);
+    b.param(
+        "controlPeriod",
+        VarType::Real,
+        format!("{DEFAULT_CONTROL_PERIOD:?}"),
+        Some("s"),
+        "Period of the sampled-data controller: it ticks at startTime + k controlPeriod",
+        Param::ControlPeriod,
+    );
+    for (i, ax) in AXES.iter().enumerate() {
+        b.push(
+            format!("x.{ax}"),
+            VarType::Real,
+            "input",
+            "continuous",
+            Some(format!("{:?}", INPUT_X_START[i])),
+            Some("m"),
+            format!("Measured CoM position x, {ax} (world frame)"),
+            Slot::Input(i),
+            Ft::None,
+            Pd::Plan,
+        );
+    }
+    for (i, ax) in AXES.iter().enumerate() {
+        b.push(
+            format!("xdot.{ax}"),
+            VarType::Real,
+            "input",
+            "continuous",
+            Some("0.0".into()),
+            Some("m/s"),
+            format!("Measured CoM velocity, {ax} (world frame)"),
+            Slot::Input(3 + i),
+            Ft::None,
+            Pd::Plan,
+        );
+    }
+    let vectors: [(&str, &str, &str, usize); 5] = [
+        (
+            "x_d",
+            "m",
+            "Reference CoM position x_d, eq. (20)",
+            real_out::X_D,
+        ),
+        (
+            "xdot_d",
+            "m/s",
+            "Reference CoM velocity, eq. (9)",
+            real_out::XDOT_D,
+        ),
+        (
+            "xddot_d",
+            "m/s2",
+            "Reference CoM acceleration, eq. (12)",
+            real_out::XDDOT_D,
+        ),
+        ("xi_d", "m", "Reference DCM xi_d, eq. (16)", real_out::XI_D),
+        ("nu_d", "m", "Reference VRP nu_d, eq. (15)", real_out::NU_D),
+    ];
+    for (name, unit, d, slot) in vectors {
+        for (i, ax) in AXES.iter().enumerate() {
+            b.out_real(
+                format!("{name}.{ax}"),
+                unit,
+                format!("{d}, {ax}"),
+                slot + i,
+                Ft::None,
+                Pd::Plan,
+            );
+        }
+    }
+    for (i, ax) in AXES.iter().enumerate() {
+        b.out_real(
+            format!("xi.{ax}"),
+            "m",
+            format!("Measured DCM xi = x + b xdot, eq. (1), {ax}"),
+            real_out::XI + i,
+            Ft::Axis(i),
+            Pd::Model,
+        );
+    }
+    for (i, ax) in AXES.iter().enumerate() {
+        b.out_real(
+            format!("e_xi.{ax}"),
+            "m",
+            format!("DCM error xi - xi_d, {ax}"),
+            real_out::E_XI + i,
+            Ft::Axis(i),
+            Pd::Plan,
+        );
+    }
+    for (i, ax) in AXES.iter().enumerate() {
+        b.out_real(
+            format!("f.{ax}"),
+            "N",
+            format!("Desired CoM force f of eq. (13) with the gains (14), {ax}"),
+            real_out::F + i,
+            Ft::Axis(i),
+            Pd::PlanAndGain,
+        );
+    }
+    for limb in Limb::ALL {
+        let l = limb.name();
+        let base = real_out::LIMBS + limb.index() * real_out::LIMB_STRIDE;
+        for (k, c) in WRENCH.iter().enumerate() {
+            let (unit, what) = if k < 3 {
+                ("N", "force")
+            } else {
+                ("N.m", "torque about the contact point")
+            };
+            b.out_real(format!("{l}.wrench.{c}"), unit,
+                format!("Desired contact wrench of {l}, {what}, world axes (zero when the limb has no contact)"),
+                base + k, Ft::All, Pd::PlanAndGain);
+        }
+        for (i, ax) in AXES.iter().enumerate() {
+            b.out_real(
+                format!("{l}.p_d.{ax}"),
+                "m",
+                format!("End-effector reference p_d of {l}, {ax} (0 when hasReference is false)"),
+                base + real_out::P_D + i,
+                Ft::None,
+                Pd::Plan,
+            );
+        }
+    }
+    for limb in Limb::ALL {
+        let l = limb.name();
+        b.out_discrete(
+            format!("{l}.active"),
+            VarType::Boolean,
+            None,
+            format!("Whether {l} is in contact in the active stance"),
+            Slot::BoolOut(bool_out::ACTIVE + limb.index()),
+            Ft::None,
+            Pd::Plan,
+        );
+    }
+    for limb in Limb::ALL {
+        let l = limb.name();
+        b.out_discrete(
+            format!("{l}.hasReference"),
+            VarType::Boolean,
+            None,
+            format!("Whether {l} has an end-effector reference now"),
+            Slot::BoolOut(bool_out::HAS_REFERENCE + limb.index()),
+            Ft::None,
+            Pd::Plan,
+        );
+    }
+    b.out_discrete(
+        "stance".into(),
+        VarType::Integer,
+        None,
+        "Index of the active stance (0-based): the number of contact transitions at or before now"
+            .into(),
+        Slot::IntOut(int_out::STANCE),
+        Ft::None,
+        Pd::Plan,
+    );
+    b.out_discrete("status".into(), VarType::Integer, None,
+        "Status bits: 1 past the plan's end, 2 desired wrench not realisable (|w_div| > w_div_max), 4 wrench QP failed".into(),
+        Slot::IntOut(int_out::STATUS), Ft::All, Pd::PlanAndGain);
+    b.out_discrete(
+        "total".into(),
+        VarType::Real,
+        Some("s"),
+        "Total duration of the plan".into(),
+        Slot::RealOut(real_out::TOTAL),
+        Ft::None,
+        Pd::Plan,
+    );
+    b.out_real(
+        "w_div".into(),
+        "N",
+        "Norm of the divergent wrench |G w - w_des| left by the wrench QP".into(),
+        real_out::W_DIV,
+        Ft::All,
+        Pd::PlanAndGain,
+    );
+    debug_assert_eq!(LIMB_COUNT, 4);
+    b.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_output_slot_is_used_exactly_once() {
+        let mut reals = [0; real_out::COUNT];
+        let mut ints = [0; int_out::COUNT];
+        let mut bools = [0; bool_out::COUNT];
+        for v in variables() {
+            match v.slot {
+                Slot::RealOut(i) => reals[i] += 1,
+                Slot::IntOut(i) => ints[i] += 1,
+                Slot::BoolOut(i) => bools[i] += 1,
+                _ => {}
+            }
+        }
+        assert!(reals.iter().chain(&ints).chain(&bools).all(|&n| n == 1));
+    }
+
+    #[test]
+    fn names_are_unique_and_vr_is_the_position() {
+        let vars = variables();
+        for (i, v) in vars.iter().enumerate() {
+            assert_eq!(v.vr as usize, i);
+            assert_eq!(by_name(&v.name).map(|w| w.vr), Some(v.vr), "{}", v.name);
+        }
+        assert_eq!(
+            by_name("f.y").map(|v| v.slot),
+            Some(Slot::RealOut(real_out::F + 1))
+        );
+        assert_eq!(
+            by_name("hand_l.p_d.z").map(|v| v.slot),
+            Some(Slot::RealOut(
+                real_out::LIMBS + 3 * real_out::LIMB_STRIDE + real_out::P_D + 2
+            ))
+        );
+    }
+}

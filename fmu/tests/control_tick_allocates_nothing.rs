@@ -1,0 +1,107 @@
+//! The control loop of an initialized instance — set the measured CoM, read every output (which
+//! runs the tick: reference, eq. (13), wrench QP), fmi2DoStep — allocates nothing once warm,
+//! through a whole plan including its stance transitions. A counting global allocator checks it;
+//! the measured cost per 1 ms step is printed.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::ffi::CString;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use MultiContactDcm::fmi2_types::{Fmi2CallbackFunctions, Status};
+use MultiContactDcm::instance::Instance;
+use MultiContactDcm::logger::Logger;
+use MultiContactDcm::variables::{VarType, by_name, variables};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator; only counts.
+#[allow(unsafe_code)]
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn control_tick_allocates_nothing_and_costs_microseconds() {
+    let callbacks = Fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let log = Logger::new(callbacks, CString::new("alloc").unwrap(), false);
+    let mut inst = Instance::new(log, Some(root));
+    let h = 0.001;
+    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    let scenario = by_name("scenario").unwrap().vr;
+    assert_eq!(
+        inst.set_string(&[scenario], &[Some(b"scenarios/step_over.yaml".as_slice())]),
+        Status::Ok
+    );
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    let inputs: Vec<u32> = ["x.x", "x.y", "x.z", "xdot.x", "xdot.y", "xdot.z"]
+        .iter()
+        .map(|n| by_name(n).unwrap().vr)
+        .collect();
+    let reals: Vec<u32> = variables()
+        .iter()
+        .filter(|v| v.causality == "output" && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let stance = by_name("stance").unwrap().vr;
+    let mut out = vec![0.0; reals.len()];
+    let mut s = [0];
+    let mut step = |inst: &mut Instance, k: usize| {
+        let t = k as f64 * h;
+        let u = [0.03 + 0.01 * t.sin(), 0.01 * t.cos(), 0.9, 0.0, 0.01, 0.0];
+        assert_eq!(inst.set_real(&inputs, &u), Status::Ok);
+        assert_eq!(inst.get_real(&reals, &mut out), Status::Ok);
+        assert_eq!(inst.get_integer(&[stance], &mut s), Status::Ok);
+        assert_eq!(inst.do_step(t, h), Status::Ok);
+        s[0]
+    };
+    // Warm up in the first stance (the solver sizes its scratch).
+    for k in 0..10 {
+        step(&mut inst, k);
+    }
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let start = Instant::now();
+    let n = 7400;
+    let mut stances = [false; 8];
+    for k in 10..n {
+        stances[step(&mut inst, k) as usize] = true;
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    eprintln!(
+        "control loop: {:.2} us per 1 ms step (set 6 inputs, get {} outputs with the tick, \
+         doStep), {allocations} allocations, stances {stances:?}",
+        elapsed / (n - 10) as f64 * 1e6,
+        reals.len()
+    );
+    assert_eq!(
+        stances,
+        [true, true, true, true, true, true, true, false],
+        "every stance"
+    );
+    assert_eq!(allocations, 0);
+}

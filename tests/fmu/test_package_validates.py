@@ -1,0 +1,80 @@
+"""The packaged FMU: fmpy's validation is clean, the archive is self-contained, the library
+exports exactly the 34 FMI 2.0 common and co-simulation functions, and the modelDescription
+says what FMI 2.0 requires (ModelStructure, DefaultExperiment from the default plan)."""
+
+import subprocess
+import zipfile
+
+from fmpy.validation import validate_fmu
+
+FMI2_CS_FUNCTIONS = sorted("""
+fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
+fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean
+fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
+fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative
+fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelStep fmi2GetStatus
+fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus
+""".split())
+
+
+def test_validate_fmu_finds_no_problem(fmu_path):
+    problems = validate_fmu(str(fmu_path))
+    print("validate_fmu:", problems)
+    assert problems == []
+
+
+def test_archive_holds_everything_the_fmu_needs(fmu_path):
+    names = set(zipfile.ZipFile(fmu_path).namelist())
+    for n in ["modelDescription.xml", "binaries/linux64/MultiContactDcm.so",
+              "resources/scenarios/step_over.yaml", "resources/scenarios/wall_lean.yaml",
+              "resources/scenarios/robots/toro.yaml"]:
+        assert n in names, n
+
+
+def test_library_exports_exactly_the_34_functions(unzipped):
+    so = unzipped / "binaries" / "linux64" / "MultiContactDcm.so"
+    out = subprocess.run(["nm", "-D", "--defined-only", str(so)], check=True,
+                         capture_output=True, text=True).stdout
+    symbols = sorted(line.split()[-1] for line in out.splitlines()
+                     if len(line.split()) == 3 and line.split()[1] in "TtDdBbRr")
+    assert len(FMI2_CS_FUNCTIONS) == 34
+    assert symbols == FMI2_CS_FUNCTIONS
+
+
+def test_model_description_structure(model, cli_plan):
+    assert model.fmiVersion == "2.0"
+    assert model.coSimulation.modelIdentifier == "MultiContactDcm"
+    assert model.coSimulation.canGetAndSetFMUstate and model.coSimulation.canSerializeFMUstate
+    # DefaultExperiment: the default scenario's plan duration, as the CLI plans it.
+    assert abs(float(model.defaultExperiment.stopTime) - cli_plan("step_over")["total"]) < 1e-12
+    assert float(model.defaultExperiment.stepSize) == 0.001
+    outputs = [v for v in model.modelVariables if v.causality == "output"]
+    assert {u.variable.name for u in model.outputs} == {v.name for v in outputs}
+    assert {u.variable.name for u in model.initialUnknowns} == {v.name for v in outputs}
+    by_name = {u.variable.name: u for u in model.outputs}
+    # References do not depend on the inputs; the measured DCM of one axis depends on that
+    # axis's inputs only; the wrenches on all six.
+    assert by_name["x_d.x"].dependencies == []
+    assert sorted(d.name for d in by_name["xi.y"].dependencies) == ["x.y", "xdot.y"]
+    assert len(by_name["foot_l.wrench.fz"].dependencies) == 6
+    units = {u.name for u in model.unitDefinitions}
+    assert {"m", "m/s", "m/s2", "N", "N.m", "s", "1/s"} <= units
+    assert {c.name for c in model.logCategories} >= {"logEvents", "logPlanner", "logStatusError"}
+    k = next(v for v in model.modelVariables if v.name == "K_xi")
+    assert (k.causality, k.unit, float(k.start)) == ("parameter", "1/s", 0.3)
+
+
+def test_raw_xml_follows_fmi2_attribute_rules(fmu_path):
+    """What fmpy's parser hides by filling in defaults: inputs carry a start value but no
+    `initial` (FMI 2.0 forbids it there), outputs carry `initial="calculated"` and no start."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(zipfile.ZipFile(fmu_path).read("modelDescription.xml"))
+    for sv in root.iter("ScalarVariable"):
+        typ = list(sv)[0]
+        if sv.get("causality") == "input":
+            assert "initial" not in sv.attrib and "start" in typ.attrib, sv.get("name")
+        if sv.get("causality") == "output":
+            assert sv.get("initial") == "calculated" and "start" not in typ.attrib, sv.get("name")
+    assert root.get("generationDateAndTime") is None  # the GUID hashes the content: no clock in it
