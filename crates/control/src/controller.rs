@@ -1,0 +1,360 @@
+//! The balance controller: one tick = DCM force (13) + torso PD → wrench QP → τ = −Σ J_kᵀ F_k.
+
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
+
+use mcdcm_dcm::{DcmController, DcmState};
+use mcdcm_plant::{JOINTS_PER_LIMB, LimbKind, NUM_JOINTS, NUM_LIMBS, PlantConfig};
+use mcdcm_wrench::{
+    ActiveSetSolver, ContactLimits, MAX_CONTACTS, WrenchContact, WrenchProblem, WrenchSolution,
+    WrenchSolver,
+};
+
+use crate::error::ControlError;
+use crate::gains::BalanceGains;
+use crate::jacobian::LimbKinematics;
+use crate::state::RobotState;
+
+/// The CoM reference of one tick: x_d (m), ẋ_d (m/s), ẍ_d (m/s²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComReference {
+    /// Reference CoM x_d (m).
+    pub position: Vector3<f64>,
+    /// Reference CoM velocity ẋ_d (m/s).
+    pub velocity: Vector3<f64>,
+    /// Reference CoM acceleration ẍ_d (m/s²).
+    pub acceleration: Vector3<f64>,
+}
+
+impl ComReference {
+    /// A constant reference at `position` (m), at rest.
+    pub fn constant(position: Vector3<f64>) -> Self {
+        Self {
+            position,
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+        }
+    }
+
+    /// The CoM part of a planned DCM state (`dcm::Trajectory::eval`).
+    pub fn from_dcm_state(s: &DcmState) -> Self {
+        Self {
+            position: s.com,
+            velocity: s.com_vel,
+            acceleration: s.com_acc,
+        }
+    }
+}
+
+/// What does not change while the controller runs (crocoddyl's "model"): robot parameters,
+/// gains, the DCM law and the posture reference of free limbs.
+#[derive(Debug, Clone)]
+pub struct BalanceModel {
+    /// Mass, kinematics and link masses of the robot (the plant's model of TORO).
+    pub config: PlantConfig,
+    /// Gains.
+    pub gains: BalanceGains,
+    /// The DCM controller (13), (14) with m, b and K_ξ from `gains`.
+    pub dcm: DcmController,
+    /// Joint positions free limbs hold (rad, m); the nominal posture by default.
+    pub q_ref: [f64; NUM_JOINTS],
+    /// Desired torso orientation (world); upright by default.
+    pub torso_ref: UnitQuaternion<f64>,
+}
+
+/// Preallocated scratch and the last tick's results (crocoddyl's "data").
+#[derive(Debug, Clone)]
+pub struct BalanceData {
+    solver: ActiveSetSolver,
+    /// Limits of each limb's contact in the current stance; `None` for a free limb.
+    stance: [Option<ContactLimits>; NUM_LIMBS],
+    /// Contact geometry of the last tick, stance limbs in limb order.
+    contacts: [WrenchContact; MAX_CONTACTS],
+    /// Limb index of each entry of `contacts`.
+    contact_limb: [usize; MAX_CONTACTS],
+    count: usize,
+    /// Desired wrench at the CoM W = (f − m g, τ_torso) of the last tick (N, N·m).
+    w_desired: Vector6<f64>,
+    /// The last QP solution.
+    solution: Option<WrenchSolution>,
+    /// World wrench (force, torque about the end-effector point) the ground is to exert on each
+    /// limb in the last tick (N, N·m); zero for free limbs.
+    limb_wrench: [Vector6<f64>; NUM_LIMBS],
+    /// Frames, Jacobian and gravity force of each limb at the last tick's state.
+    kinematics: [LimbKinematics; NUM_LIMBS],
+    tau: [f64; NUM_JOINTS],
+}
+
+/// The passivity-based whole-body balance controller of Henze, Roa and Ott (2016) with the DCM
+/// controller of Mesesan et al. Sec. IV. See the crate docs for the law.
+#[derive(Debug, Clone)]
+pub struct BalanceController {
+    model: BalanceModel,
+    data: BalanceData,
+}
+
+impl BalanceController {
+    /// A controller for the robot `config` with `gains`, all four limbs free until
+    /// [`Self::set_stance`], free limbs holding the nominal posture.
+    pub fn new(config: &PlantConfig, gains: BalanceGains) -> Result<Self, ControlError> {
+        gains.validate()?;
+        // The gains are validated above, so the DCM controller can only reject the mass.
+        let dcm = DcmController::try_new(config.total_mass, gains.b, gains.k_xi).map_err(|_| {
+            ControlError::InvalidGain {
+                name: "total_mass",
+                value: config.total_mass,
+            }
+        })?;
+        let mut solver = ActiveSetSolver::new();
+        solver.set_regularisation(gains.eps_rel);
+        let unused = WrenchContact {
+            position: Vector3::zeros(),
+            rotation: nalgebra::Matrix3::identity(),
+            limits: ContactLimits {
+                mu: 0.0,
+                fz_min: 0.0,
+                fz_max: 0.0,
+                tau_z_max: 0.0,
+                cop_min: [0.0; 2],
+                cop_max: [0.0; 2],
+            },
+        };
+        Ok(Self {
+            model: BalanceModel {
+                config: config.clone(),
+                gains,
+                dcm,
+                q_ref: config.nominal_posture().q,
+                torso_ref: UnitQuaternion::identity(),
+            },
+            data: BalanceData {
+                solver,
+                stance: [None; NUM_LIMBS],
+                contacts: [unused; MAX_CONTACTS],
+                contact_limb: [0; MAX_CONTACTS],
+                count: 0,
+                w_desired: Vector6::zeros(),
+                solution: None,
+                limb_wrench: [Vector6::zeros(); NUM_LIMBS],
+                kinematics: std::array::from_fn(|l| {
+                    let mut q = [0.0; JOINTS_PER_LIMB];
+                    q.copy_from_slice(
+                        &config.nominal_posture().q[JOINTS_PER_LIMB * l..JOINTS_PER_LIMB * (l + 1)],
+                    );
+                    LimbKinematics::new(
+                        &config.limbs[l],
+                        q,
+                        &nalgebra::Isometry3::identity(),
+                        config.gravity,
+                    )
+                }),
+                tau: [0.0; NUM_JOINTS],
+            },
+        })
+    }
+
+    /// The parameters.
+    pub fn model(&self) -> &BalanceModel {
+        &self.model
+    }
+
+    /// Sets the supporting limbs (index 0 = foot_r … 3 = hand_l) and their contact limits (the
+    /// planner's, e.g. from `planner::stance_wrench_contacts`; made conservative for the plant
+    /// by [`BalanceGains::friction_scale`], [`BalanceGains::tau_z_scale`] and
+    /// [`BalanceGains::cop_margin`]). The contact frames are taken each tick from the measured
+    /// end-effector poses (their z axis is the surface normal).
+    pub fn set_stance(&mut self, contacts: &[(usize, ContactLimits)]) -> Result<(), ControlError> {
+        if contacts.is_empty() {
+            return Err(ControlError::EmptyStance);
+        }
+        let mut stance = [None; NUM_LIMBS];
+        for &(limb, limits) in contacts {
+            if limb >= NUM_LIMBS {
+                return Err(ControlError::NoSuchLimb {
+                    limb,
+                    limbs: NUM_LIMBS,
+                });
+            }
+            if stance[limb].is_some() {
+                return Err(ControlError::DuplicateLimb { limb });
+            }
+            stance[limb] = Some(conservative_limits(limits, &self.model.gains));
+        }
+        self.data.stance = stance;
+        Ok(())
+    }
+
+    /// Sets the joint positions free limbs hold (rad, m).
+    pub fn set_posture_reference(&mut self, q_ref: &[f64; NUM_JOINTS]) {
+        self.model.q_ref = *q_ref;
+    }
+
+    /// Frames, Jacobian and gravity force of `limb` computed in the last tick (world frame).
+    /// Panics if `limb >= NUM_LIMBS`.
+    pub fn limb_kinematics(&self, limb: usize) -> &LimbKinematics {
+        &self.data.kinematics[limb]
+    }
+
+    /// Sets the desired torso (base) orientation in the world.
+    pub fn set_torso_reference(&mut self, orientation: UnitQuaternion<f64>) {
+        self.model.torso_ref = orientation;
+    }
+
+    /// Desired wrench at the CoM W = (f − m g, τ_torso) of the last tick (N, N·m, world axes).
+    pub fn desired_wrench(&self) -> Vector6<f64> {
+        self.data.w_desired
+    }
+
+    /// The wrench QP's solution of the last tick (contact-frame wrenches, divergent wrench).
+    pub fn last_solution(&self) -> Option<&WrenchSolution> {
+        self.data.solution.as_ref()
+    }
+
+    /// The wrench (force (N), torque about the end-effector point (N·m), world axes) the ground
+    /// is to exert on `limb` according to the last tick; zero for a free limb. Panics if
+    /// `limb >= NUM_LIMBS`.
+    pub fn commanded_limb_wrench(&self, limb: usize) -> Vector6<f64> {
+        self.data.limb_wrench[limb]
+    }
+
+    /// One control tick: joint torques τ (N·m; N for each `d`) for the measured `state` and the
+    /// CoM `reference`. Allocates nothing.
+    ///
+    /// 1. f from eq. (13) with K_c, D_c of eq. (14); W = (f − m g, τ_torso), g = (0, 0, −g),
+    ///    τ_torso = −K_o log(R R_dᵀ) − D_o ω.
+    /// 2. W distributed over the stance's contacts by the contact-wrench QP (Sec. V-C), torques
+    ///    about the measured CoM.
+    /// 3. Supporting limb k: τ_k = −Q_g,k − J_kᵀ F_k (F_k the wrench the ground exerts, so the
+    ///    limb pushes with −F_k; Q_g,k the generalized gravity force of its links). Free limb:
+    ///    τ_k = −Q_g,k + K_p (q_ref − q) − K_d q̇.
+    pub fn tick(&mut self, state: &RobotState, reference: &ComReference) -> &[f64; NUM_JOINTS] {
+        let model = &self.model;
+        let data = &mut self.data;
+        let gravity = model.config.gravity;
+        let mass = model.config.total_mass;
+
+        // 1. Desired CoM wrench.
+        let f = model.dcm.force(
+            &state.com,
+            &state.com_velocity,
+            &reference.position,
+            &reference.velocity,
+            &reference.acceleration,
+        ); // (13)
+        let f_contacts = f + Vector3::new(0.0, 0.0, mass * gravity); // f − m g
+        let error = (state.base.rotation * model.torso_ref.inverse()).scaled_axis();
+        let tau_torso =
+            -model.gains.k_torso * error - model.gains.d_torso * state.base_angular_velocity;
+        let w = Vector6::new(
+            f_contacts.x,
+            f_contacts.y,
+            f_contacts.z,
+            tau_torso.x,
+            tau_torso.y,
+            tau_torso.z,
+        );
+        data.w_desired = w;
+
+        // Limb kinematics at the measured state.
+        let mut count = 0;
+        for (l, limb) in model.config.limbs.iter().enumerate() {
+            let mut q = [0.0; JOINTS_PER_LIMB];
+            q.copy_from_slice(&state.q[JOINTS_PER_LIMB * l..JOINTS_PER_LIMB * (l + 1)]);
+            let k = LimbKinematics::new(limb, q, &state.base, gravity);
+            if let Some(limits) = data.stance[l] {
+                let ee = k.end_effector();
+                data.contacts[count] = WrenchContact {
+                    position: ee.translation.vector,
+                    rotation: ee.rotation.to_rotation_matrix().into_inner(),
+                    limits,
+                };
+                data.contact_limb[count] = l;
+                count += 1;
+            }
+            data.kinematics[l] = k;
+        }
+        data.count = count;
+
+        // 2. Wrench distribution.
+        data.limb_wrench = [Vector6::zeros(); NUM_LIMBS];
+        if count > 0 {
+            let solution = data.solver.solve(&WrenchProblem {
+                contacts: &data.contacts[..count],
+                com: state.com,
+                w_d: w,
+                q_diag: model.gains.q_diag,
+            });
+            for i in 0..count {
+                let r = data.contacts[i].rotation;
+                let wc = solution.wrenches[i];
+                let force = r * Vector3::new(wc[0], wc[1], wc[2]);
+                let torque = r * Vector3::new(wc[3], wc[4], wc[5]);
+                data.limb_wrench[data.contact_limb[i]] =
+                    Vector6::new(force.x, force.y, force.z, torque.x, torque.y, torque.z);
+            }
+            data.solution = Some(solution);
+        } else {
+            data.solution = None;
+        }
+
+        // 3. Joint torques.
+        for (l, limb) in model.config.limbs.iter().enumerate() {
+            let k = &data.kinematics[l];
+            let base = JOINTS_PER_LIMB * l;
+            let tau_l: Vector6<f64> = if data.stance[l].is_some() {
+                // Twist of the end effector in the world: base motion plus J q̇.
+                let mut q_dot = Vector6::zeros();
+                q_dot
+                    .as_mut_slice()
+                    .copy_from_slice(&state.q_dot[base..base + JOINTS_PER_LIMB]);
+                let twist = k.jacobian * q_dot;
+                let lever = k.end_effector().translation.vector - state.base.translation.vector;
+                let v = state.base_linear_velocity
+                    + state.base_angular_velocity.cross(&lever)
+                    + twist.fixed_rows::<3>(0);
+                let w = state.base_angular_velocity + twist.fixed_rows::<3>(3);
+                let damping = -model.gains.d_contact_linear * v;
+                let damping_t = -model.gains.d_contact_angular * w;
+                let push = Vector6::new(
+                    damping.x,
+                    damping.y,
+                    damping.z,
+                    damping_t.x,
+                    damping_t.y,
+                    damping_t.z,
+                );
+                // The limb exerts −F_k on the ground, plus a damper on the end effector:
+                // τ = −Q_g − Jᵀ F_k + Jᵀ (−D v_ee).
+                -k.gravity - k.jacobian.transpose() * (data.limb_wrench[l] - push)
+            } else {
+                let (kp, kd) = match limb.kind {
+                    LimbKind::Foot => (&model.gains.kp_free_foot, &model.gains.kd_free_foot),
+                    LimbKind::Hand => (&model.gains.kp_free_hand, &model.gains.kd_free_hand),
+                };
+                let mut pd = Vector6::zeros();
+                for j in 0..JOINTS_PER_LIMB {
+                    pd[j] = kp[j] * (model.q_ref[base + j] - state.q[base + j])
+                        - kd[j] * state.q_dot[base + j];
+                }
+                pd - k.gravity
+            };
+            data.tau[base..base + JOINTS_PER_LIMB].copy_from_slice(tau_l.as_slice());
+        }
+        &data.tau
+    }
+}
+
+/// `limits` made safe for the plant: μ and τ_z,max scaled by [`BalanceGains::friction_scale`]
+/// and [`BalanceGains::tau_z_scale`], the CoP box shrunk by [`BalanceGains::cop_margin`] (m) on
+/// every side, each side by at most 45 % of the box's extent along that axis.
+fn conservative_limits(mut limits: ContactLimits, gains: &BalanceGains) -> ContactLimits {
+    limits.mu *= gains.friction_scale;
+    limits.tau_z_max *= gains.tau_z_scale;
+    let margin = gains.cop_margin;
+    for i in 0..2 {
+        let extent = limits.cop_max[i] - limits.cop_min[i];
+        let m = margin.min(0.45 * extent.max(0.0));
+        limits.cop_min[i] += m;
+        limits.cop_max[i] -= m;
+    }
+    limits
+}

@@ -1,0 +1,141 @@
+//! Controller parameters: the DCM gain K_ξ of (7)/(13)/(14), the torso orientation PD, the
+//! joint PD of free limbs and the wrench QP's weights.
+
+use mcdcm_plant::JOINTS_PER_LIMB;
+use nalgebra::Vector3;
+
+use crate::error::ControlError;
+
+/// Gains of [`crate::BalanceController`]. SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BalanceGains {
+    /// Diagonal of K_ξ (1/s), eqs. (7), (13), (14). The paper uses 0.3 on TORO.
+    pub k_xi: Vector3<f64>,
+    /// DCM time constant b = √(Δz_vrp / g) (s), Sec. III.
+    pub b: f64,
+    /// Torso orientation stiffness (N·m/rad), world axes.
+    pub k_torso: f64,
+    /// Torso angular damping (N·m·s/rad).
+    pub d_torso: f64,
+    /// Joint stiffness of a free foot, per joint (α, β, d, γ₁, γ₂, γ₃) (N·m/rad, N/m for d).
+    pub kp_free_foot: [f64; JOINTS_PER_LIMB],
+    /// Joint damping of a free foot (N·m·s/rad, N·s/m for d).
+    pub kd_free_foot: [f64; JOINTS_PER_LIMB],
+    /// Joint stiffness of a free hand (N·m/rad, N/m for d).
+    pub kp_free_hand: [f64; JOINTS_PER_LIMB],
+    /// Joint damping of a free hand (N·m·s/rad, N·s/m for d).
+    pub kd_free_hand: [f64; JOINTS_PER_LIMB],
+    /// Diagonal of the wrench QP's weight Q (Table I: 10² on forces, 10³ on torques).
+    pub q_diag: [f64; 6],
+    /// Relative regularisation ε_rel of the active-set QP (ε = ε_rel · tr(GᵀQG)/n): large
+    /// enough to make the contact wrenches unique (least norm) and smooth from tick to tick,
+    /// small enough not to move the resulting wrench at the CoM measurably.
+    pub eps_rel: f64,
+    /// Safety margin (m) by which the controller shrinks each contact's CoP box on every side
+    /// before the QP: rapier's soft contacts let a foot roll onto its edge when the CoP reaches
+    /// the boundary. Never shrinks a box below a tenth of its size.
+    pub cop_margin: f64,
+    /// Factor on each contact's μ in the controller's QP (−): the planner's friction pyramid
+    /// |f_x|, |f_y| ≤ μ f_z reaches √2 μ f_z on its diagonals, outside the plant's Coulomb cone;
+    /// 0.7 ≈ 1/√2 inscribes it.
+    pub friction_scale: f64,
+    /// Factor on each contact's τ_z,max (−): a 16 × 7 cm sole under 375 N at μ = 0.4 holds only
+    /// about 6 N·m of torsion before it spins, less than Table I's 9 N·m.
+    pub tau_z_scale: f64,
+    /// Translational damping of a supporting end effector against the world (N·s/m): a virtual
+    /// damper −D v_ee added to the contact wrench the limb exerts. Zero while the contact holds,
+    /// it resists a foot that starts to slide or roll on rapier's soft contacts.
+    pub d_contact_linear: f64,
+    /// Rotational damping of a supporting end effector (N·m·s/rad).
+    pub d_contact_angular: f64,
+}
+
+impl Default for BalanceGains {
+    /// K_ξ = 0.3 1/s (the paper's value), b for Δz_vrp = 0.9 m, torso PD 400 N·m/rad and
+    /// 80 N·m·s/rad (about 6 rad/s, ζ ≈ 0.6 with the ≈ 12 kg·m² whole-body pitch inertia about the
+    /// CoM), the free-limb PD of the plant's standing tests (within K_d Δt / (I + armature) < 2 at
+    /// 1 kHz), Table I's Q, ε_rel = 10⁻⁵ (with 10⁻⁸ the internal forces between the feet swung
+    /// by ±150 N from tick to tick when the CoP saturated during a push, and the feet slid), a
+    /// 1 cm CoP margin, μ × 0.7, τ_z,max × 0.5 and end-effector dampers of 500 N·s/m and
+    /// 10 N·m·s/rad (K_d Δt / (m + armature) ≈ 0.1 for the foot links at 1 kHz).
+    fn default() -> Self {
+        Self {
+            k_xi: Vector3::repeat(0.3),
+            b: (0.9f64 / 9.81).sqrt(),
+            k_torso: 400.0,
+            d_torso: 80.0,
+            kp_free_foot: [2000.0, 2000.0, 30000.0, 500.0, 500.0, 500.0],
+            kd_free_foot: [50.0, 50.0, 500.0, 10.0, 10.0, 10.0],
+            kp_free_hand: [300.0, 300.0, 3000.0, 50.0, 50.0, 50.0],
+            kd_free_hand: [10.0, 10.0, 50.0, 1.0, 1.0, 1.0],
+            q_diag: [1e2, 1e2, 1e2, 1e3, 1e3, 1e3],
+            eps_rel: 1e-5,
+            cop_margin: 0.01,
+            friction_scale: 0.7,
+            tau_z_scale: 0.5,
+            d_contact_linear: 500.0,
+            d_contact_angular: 10.0,
+        }
+    }
+}
+
+impl BalanceGains {
+    /// The default gains with K_ξ = diag(`k_xi`) (1/s).
+    pub fn with_k_xi(k_xi: f64) -> Self {
+        Self {
+            k_xi: Vector3::repeat(k_xi),
+            ..Self::default()
+        }
+    }
+
+    /// Rejects non-positive or non-finite gains (K_ξ, b, torso PD, Q, ε_rel) and negative or
+    /// non-finite joint gains.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        let positive = |name: &'static str, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(ControlError::InvalidGain { name, value })
+            }
+        };
+        for &k in self.k_xi.iter() {
+            positive("k_xi", k)?;
+        }
+        positive("b", self.b)?;
+        positive("k_torso", self.k_torso)?;
+        positive("d_torso", self.d_torso)?;
+        positive("eps_rel", self.eps_rel)?;
+        positive("friction_scale", self.friction_scale)?;
+        positive("tau_z_scale", self.tau_z_scale)?;
+        if !(self.cop_margin.is_finite() && self.cop_margin >= 0.0) {
+            return Err(ControlError::InvalidGain {
+                name: "cop_margin",
+                value: self.cop_margin,
+            });
+        }
+        for &q in &self.q_diag {
+            positive("q_diag", q)?;
+        }
+        for (name, value) in [
+            ("d_contact_linear", self.d_contact_linear),
+            ("d_contact_angular", self.d_contact_angular),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ControlError::InvalidGain { name, value });
+            }
+        }
+        for (name, gains) in [
+            ("kp_free_foot", &self.kp_free_foot),
+            ("kd_free_foot", &self.kd_free_foot),
+            ("kp_free_hand", &self.kp_free_hand),
+            ("kd_free_hand", &self.kd_free_hand),
+        ] {
+            for &value in gains {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(ControlError::InvalidGain { name, value });
+                }
+            }
+        }
+        Ok(())
+    }
+}

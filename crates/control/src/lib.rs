@@ -1,0 +1,44 @@
+//! # Whole-body balance control (Mesesan et al., Sec. IV, after Henze, Roa and Ott 2016)
+//!
+//! The passivity-based balancing controller of B. Henze, M. A. Roa and C. Ott, "Passivity-based
+//! whole-body balancing for torque-controlled humanoid robots in multi-contact scenarios",
+//! IJRR 35(12), 2016, with the CoM spring-damper replaced by the DCM controller of the paper.
+//! One tick at 1 kHz:
+//!
+//! 1. Desired CoM force, eq. (13) with the gains (14),
+//!    f = K_c (x_d − x) + D_c (ẋ_d − ẋ) + m ẍ_d,  K_c = (m/b) K_ξ,  D_c = (m/b)(I + b K_ξ) (N),
+//!    and the desired wrench the contacts must exert at the CoM,
+//!    W = (f − m g, τ_torso),  g = (0, 0, −g),  τ_torso = −K_o log(R R_dᵀ) − D_o ω (N·m),
+//!    a PD keeping the torso (base) upright.
+//! 2. W is distributed over the active contacts by the contact-wrench QP of Sec. V-C
+//!    (`mcdcm_wrench::ActiveSetSolver`: friction pyramid, f_z limits, |τ_z|, CoP box; weight Q;
+//!    small regularisation), torques taken about the measured CoM x:
+//!    min ½ (G F − W)ᵀ Q (G F − W) over feasible F = (F_1 … F_K). The planner's limits are made
+//!    conservative for the simulated contacts (μ and τ_z,max scaled down, CoP box shrunk by a
+//!    margin; [`BalanceGains`]); contact frames come from the measured end-effector poses.
+//! 3. Joint torques, supporting limb k: τ_k = −Q_g,k(q) − J_kᵀ F_k, with F_k the wrench the
+//!    ground exerts on the end effector (world axes, torque about the end-effector point), so the
+//!    limb pushes on the ground with −F_k, J_k the 6 × 6 geometric Jacobian from the base to the
+//!    end effector and Q_g,k the generalized gravity force of the limb's links; plus a damper
+//!    τ += J_kᵀ (−D v_ee) on the end effector's world twist, zero while the contact holds. A free
+//!    limb holds a reference posture with a joint PD plus the same gravity compensation.
+//!
+//! With the paper's K_ξ = 0.3 1/s the CoM returns from a 15 N·s push in about 4 s (the slow
+//! closed-loop pole is −K_ξ); the plant tests use K_ξ = 2 1/s for the push and keep 0.3 for
+//! standing and tracking.
+//!
+//! [`BalanceModel`] holds the parameters, [`BalanceData`] the preallocated scratch; a tick
+//! allocates nothing. Joint order and units are the plant's (`mcdcm_plant`): joint `6 l + k` is
+//! joint `k` ∈ (α, β, d, γ₁, γ₂, γ₃) of limb `l` ∈ (foot_r, foot_l, hand_r, hand_l); SI units.
+
+mod controller;
+mod error;
+mod gains;
+mod jacobian;
+mod state;
+
+pub use controller::{BalanceController, BalanceData, BalanceModel, ComReference};
+pub use error::ControlError;
+pub use gains::BalanceGains;
+pub use jacobian::LimbKinematics;
+pub use state::RobotState;
