@@ -3,10 +3,8 @@
 //! through a whole plan including its stance transitions. A counting global allocator checks it;
 //! the measured cost per 1 ms step is printed.
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::CString;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use MultiContactDcm::fmi2_types::{Fmi2CallbackFunctions, Status};
@@ -14,28 +12,8 @@ use MultiContactDcm::instance::Instance;
 use MultiContactDcm::logger::Logger;
 use MultiContactDcm::variables::{VarType, by_name, variables};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator; only counts.
-#[allow(unsafe_code)]
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: mcdcm_testkit::CountingAllocator = mcdcm_testkit::CountingAllocator;
 
 #[test]
 fn control_tick_allocates_nothing_and_costs_microseconds() {
@@ -83,7 +61,7 @@ fn control_tick_allocates_nothing_and_costs_microseconds() {
     for k in 0..10 {
         step(&mut inst, k);
     }
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = mcdcm_testkit::allocations();
     let start = Instant::now();
     let n = 7400;
     let mut stances = [false; 8];
@@ -91,7 +69,7 @@ fn control_tick_allocates_nothing_and_costs_microseconds() {
         stances[step(&mut inst, k) as usize] = true;
     }
     let elapsed = start.elapsed().as_secs_f64();
-    let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    let allocations = mcdcm_testkit::allocations() - before;
     eprintln!(
         "control loop: {:.2} us per 1 ms step (set 6 inputs, get {} outputs with the tick, \
          doStep), {allocations} allocations, stances {stances:?}",

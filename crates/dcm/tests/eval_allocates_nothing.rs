@@ -1,49 +1,16 @@
 //! `Trajectory::eval` performs zero heap allocations (real-time path), and `rebuild` of a plan
 //! that fits the existing capacity performs zero allocations too; counted with a global
-//! allocator wrapper on the test thread.
-
-// A counting allocator needs `unsafe impl GlobalAlloc`; it only forwards to `System`.
-#![allow(unsafe_code)]
+//! allocator wrapper on the test thread (`mcdcm_testkit::CountingAllocator`).
 
 mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
 use common::{b_paper, plan_60s};
 use mcdcm_dcm::Trajectory;
 
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-struct Counting;
-
-// SAFETY: every call is forwarded unchanged to the system allocator; the thread-local counter
-// has a const initialiser and no destructor, so touching it never allocates.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: mcdcm_testkit::CountingAllocator = mcdcm_testkit::CountingAllocator;
 
-fn allocations() -> usize {
-    ALLOCATIONS.with(|c| c.get())
-}
+use mcdcm_testkit::allocations;
 
 #[test]
 fn eval_and_rebuild_in_capacity_do_not_allocate() {

@@ -1,0 +1,64 @@
+//! Test helpers shared by the workspace's crates.
+//!
+//! [`CountingAllocator`] is a global allocator for test binaries that forwards every call to the
+//! system allocator and counts, per thread, the allocations and reallocations it serves. Tests of
+//! the real-time paths (DCM evaluation, the wrench QP, the controller tick, the FMU's doStep) read
+//! [`allocations`] before and after the code under test:
+//!
+//! ```ignore
+//! #[global_allocator]
+//! static GLOBAL: mcdcm_testkit::CountingAllocator = mcdcm_testkit::CountingAllocator;
+//!
+//! let before = mcdcm_testkit::allocations();
+//! tick();
+//! assert_eq!(mcdcm_testkit::allocations() - before, 0);
+//! ```
+#![allow(unsafe_code)] // GlobalAlloc is an unsafe trait; every call is forwarded unchanged.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // During thread teardown the counter may be gone; such allocations are not counted.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+/// A global allocator that counts the allocations of each thread; see the crate docs.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CountingAllocator;
+
+// SAFETY: every method forwards to `System` with the caller's arguments unchanged.
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        // SAFETY: the caller's contract for `alloc` is passed on unchanged.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count();
+        // SAFETY: as for `alloc`.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System` through this allocator with this `layout`.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        // SAFETY: as for `dealloc`, with the caller's `new_size`.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+/// Allocations and reallocations served to the current thread so far (when
+/// [`CountingAllocator`] is the global allocator; 0 otherwise).
+pub fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
