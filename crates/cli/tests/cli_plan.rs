@@ -2,27 +2,9 @@
 //! plan file (exit 0); an infeasible one writes the plan with its failure (exit 2); bad input
 //! prints the file with the line/column or field and writes nothing (exit 1).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("mcdcm-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn mcdcm(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mcdcm"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
+use common::{mcdcm, root, scratch};
 
 #[test]
 fn feasible_plan_prints_summary_and_writes_json() {

@@ -2,31 +2,13 @@
 //! writes the plan; a broken script exits 1 with file:line:column on stderr, writes nothing
 //! and does not panic; a YAML naming a script runs it.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("mcdcm-cli-script-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn mcdcm(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mcdcm"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
+use common::{mcdcm, root, scratch};
 
 #[test]
 fn walk_script_with_six_steps_plans_feasibly() {
-    let dir = scratch("walk");
+    let dir = scratch("script-walk");
     let json = dir.join("walk.json");
     let out = mcdcm(&[
         "plan",
@@ -52,7 +34,7 @@ fn walk_script_with_six_steps_plans_feasibly() {
 
 #[test]
 fn a_broken_script_exits_1_with_its_position() {
-    let dir = scratch("broken");
+    let dir = scratch("script-broken");
     let json = dir.join("p.json");
     let cases = [
         (
@@ -107,7 +89,7 @@ fn a_broken_script_exits_1_with_its_position() {
 
 #[test]
 fn a_yaml_naming_a_script_runs_it() {
-    let dir = scratch("yaml");
+    let dir = scratch("script-yaml");
     let yaml = dir.join("lean.yaml");
     std::fs::write(
         &yaml,
