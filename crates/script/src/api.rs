@@ -388,37 +388,17 @@ pub(crate) fn register(engine: &mut Engine, state: &Shared) {
     // Parameters.
     let st = state.clone();
     engine.register_fn("param", move |name: &str, default: INT| -> R<INT> {
-        match take_param(&st, name) {
-            None => Ok(default),
-            Some(v) => v.trim().parse::<INT>().map_err(|_| {
-                rt(format!(
-                    "parameter '{name}': expected an integer, got '{v}'"
-                ))
-            }),
-        }
+        typed_param(&st, name, default, "an integer", |_: &INT| true)
     });
     let st = state.clone();
     engine.register_fn("param", move |name: &str, default: FLOAT| -> R<FLOAT> {
-        match take_param(&st, name) {
-            None => Ok(default),
-            Some(v) => match v.trim().parse::<FLOAT>() {
-                Ok(x) if x.is_finite() => Ok(x),
-                _ => Err(rt(format!(
-                    "parameter '{name}': expected a finite number, got '{v}'"
-                ))),
-            },
-        }
+        typed_param(&st, name, default, "a finite number", |x: &FLOAT| {
+            x.is_finite()
+        })
     });
     let st = state.clone();
     engine.register_fn("param", move |name: &str, default: bool| -> R<bool> {
-        match take_param(&st, name) {
-            None => Ok(default),
-            Some(v) => v.trim().parse::<bool>().map_err(|_| {
-                rt(format!(
-                    "parameter '{name}': expected true or false, got '{v}'"
-                ))
-            }),
-        }
+        typed_param(&st, name, default, "true or false", |_: &bool| true)
     });
     let st = state.clone();
     engine.register_fn(
@@ -443,6 +423,26 @@ pub(crate) fn register(engine: &mut Engine, state: &Shared) {
             plan_from_script(&st, s, Some(seed as u64))
         },
     );
+}
+
+/// The script parameter `name` parsed as the type of `default` (the default when it was not
+/// given), or an error naming what was expected.
+fn typed_param<T: std::str::FromStr>(
+    state: &Shared,
+    name: &str,
+    default: T,
+    expected: &str,
+    valid: impl Fn(&T) -> bool,
+) -> R<T> {
+    match take_param(state, name) {
+        None => Ok(default),
+        Some(v) => match v.trim().parse::<T>() {
+            Ok(x) if valid(&x) => Ok(x),
+            _ => Err(rt(format!(
+                "parameter '{name}': expected {expected}, got '{v}'"
+            ))),
+        },
+    }
 }
 
 fn take_param(state: &Shared, name: &str) -> Option<String> {
