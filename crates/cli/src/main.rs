@@ -1,7 +1,8 @@
 //! `mcdcm`: plan dynamic multi-contact motions with the DCM from the command line.
 //!
-//! Exit codes: 0 success (feasible plan), 2 the scenario is infeasible (the plan file is still
-//! written, with `feasible: false` and the failure), 1 bad input or I/O error (nothing written).
+//! Exit codes: 0 success (feasible plan; for `run`, executed without a fall), 2 the scenario is
+//! infeasible (the plan file is still written, with `feasible: false` and the failure), 3 (`run`)
+//! the robot fell (the results are still written), 1 bad input or I/O error (nothing written).
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -12,6 +13,8 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 use mcdcm_planner::{PlanOptions, PlanOutcome, Progress, Scenario, SolverKind, plan};
 use mcdcm_script::{Params, ScriptOptions, load_any, load_any_with};
+
+mod run;
 
 #[derive(Parser)]
 #[command(
@@ -42,6 +45,27 @@ enum Command {
         /// Wrench QP solver.
         #[arg(long, value_enum, default_value_t = Solver::ActiveSet)]
         solver: Solver,
+        /// No progress messages.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Plan a scenario, then execute it closed loop on the built-in rapier TORO until 1 s after
+    /// the plan ends; write DIR/plan.json, DIR/summary.json and DIR/trajectory.csv.
+    Run {
+        /// Scenario file (YAML, possibly naming a `script:`) or Rhai script (.rhai).
+        scenario: PathBuf,
+        /// Script parameter NAME=VALUE (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_param)]
+        params: Vec<(String, String)>,
+        /// Seed of the randomized search (default: the scenario's `seed`).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Output folder (default: out/NAME, NAME the scenario name).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// DCM gain K_ξ of (7), (13), (14) (1/s); see mcdcm_sim::DEFAULT_K_XI for the default.
+        #[arg(long, default_value_t = mcdcm_sim::DEFAULT_K_XI)]
+        k_xi: f64,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -83,6 +107,25 @@ fn main() -> ExitCode {
             match run_plan(&scenario, &params, seed, json, solver, quiet) {
                 Ok(true) => ExitCode::SUCCESS,
                 Ok(false) => ExitCode::from(2),
+                Err(msg) => {
+                    eprintln!("error: {msg}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::Run {
+            scenario,
+            params,
+            seed,
+            out,
+            k_xi,
+            quiet,
+        } => {
+            let params: Params = params.into_iter().collect();
+            match run::run_scenario(&scenario, &params, seed, out, k_xi, quiet) {
+                Ok(run::RunStatus::Completed) => ExitCode::SUCCESS,
+                Ok(run::RunStatus::Infeasible) => ExitCode::from(2),
+                Ok(run::RunStatus::Fell) => ExitCode::from(3),
                 Err(msg) => {
                     eprintln!("error: {msg}");
                     ExitCode::from(1)

@@ -45,6 +45,39 @@ impl ComReference {
     }
 }
 
+/// The pose reference of an end effector tracked by the Cartesian impedance (world frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseReference {
+    /// Reference end-effector point p_d (m).
+    pub position: Vector3<f64>,
+    /// Its velocity ṗ_d (m/s).
+    pub velocity: Vector3<f64>,
+    /// Its acceleration p̈_d (m/s²).
+    pub acceleration: Vector3<f64>,
+    /// Reference end-effector orientation R_d (its z axis the normal of the surface it heads
+    /// for).
+    pub orientation: UnitQuaternion<f64>,
+}
+
+/// What one limb does in a tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LimbTask {
+    /// Free: holds the joint posture reference with the free-limb joint PD.
+    Posture,
+    /// Supporting: its contact enters the wrench QP with `limits` (made conservative, see
+    /// [`BalanceController::set_stance`]), the bounds on f_z and |τ_z| multiplied by `scale`
+    /// ∈ [0, 1] — the force ramp that lets a contact take up or give away its load gradually.
+    /// With `scale` = 0 the contact carries nothing and the limb only holds its place.
+    Contact {
+        /// The planner's limits of the contact.
+        limits: ContactLimits,
+        /// Ramp factor on the normal-force and torsion bounds (−).
+        scale: f64,
+    },
+    /// Moving: Cartesian impedance towards a pose reference.
+    Track(PoseReference),
+}
+
 /// What does not change while the controller runs (crocoddyl's "model"): robot parameters,
 /// gains, the DCM law and the posture reference of free limbs.
 #[derive(Debug, Clone)]
@@ -59,14 +92,18 @@ pub struct BalanceModel {
     pub q_ref: [f64; NUM_JOINTS],
     /// Desired torso orientation (world); upright by default.
     pub torso_ref: UnitQuaternion<f64>,
+    /// Lower joint limits kept by free and tracking limbs (rad, m); −∞ by default.
+    pub q_min: [f64; NUM_JOINTS],
+    /// Upper joint limits (rad, m); +∞ by default.
+    pub q_max: [f64; NUM_JOINTS],
 }
 
 /// Preallocated scratch and the last tick's results (crocoddyl's "data").
 #[derive(Debug, Clone)]
 pub struct BalanceData {
     solver: ActiveSetSolver,
-    /// Limits of each limb's contact in the current stance; `None` for a free limb.
-    stance: [Option<ContactLimits>; NUM_LIMBS],
+    /// The task of each limb; supporting limbs' limits are stored conservative.
+    tasks: [LimbTask; NUM_LIMBS],
     /// Contact geometry of the last tick, stance limbs in limb order.
     contacts: [WrenchContact; MAX_CONTACTS],
     /// Limb index of each entry of `contacts`.
@@ -125,10 +162,12 @@ impl BalanceController {
                 dcm,
                 q_ref: config.nominal_posture().q,
                 torso_ref: UnitQuaternion::identity(),
+                q_min: [f64::NEG_INFINITY; NUM_JOINTS],
+                q_max: [f64::INFINITY; NUM_JOINTS],
             },
             data: BalanceData {
                 solver,
-                stance: [None; NUM_LIMBS],
+                tasks: [LimbTask::Posture; NUM_LIMBS],
                 contacts: [unused; MAX_CONTACTS],
                 contact_limb: [0; MAX_CONTACTS],
                 count: 0,
@@ -166,7 +205,8 @@ impl BalanceController {
         if contacts.is_empty() {
             return Err(ControlError::EmptyStance);
         }
-        let mut stance = [None; NUM_LIMBS];
+        let mut tasks = [LimbTask::Posture; NUM_LIMBS];
+        let mut seen = [false; NUM_LIMBS];
         for &(limb, limits) in contacts {
             if limb >= NUM_LIMBS {
                 return Err(ControlError::NoSuchLimb {
@@ -174,12 +214,86 @@ impl BalanceController {
                     limbs: NUM_LIMBS,
                 });
             }
-            if stance[limb].is_some() {
+            if seen[limb] {
                 return Err(ControlError::DuplicateLimb { limb });
             }
-            stance[limb] = Some(conservative_limits(limits, &self.model.gains));
+            seen[limb] = true;
+            tasks[limb] = LimbTask::Contact { limits, scale: 1.0 };
         }
-        self.data.stance = stance;
+        for (l, task) in tasks.iter().enumerate() {
+            self.set_limb_task(l, *task)?;
+        }
+        Ok(())
+    }
+
+    /// Sets what `limb` does from the next tick on: hold a posture, support (with a force-ramp
+    /// factor), or track a pose. A contact's limits are made conservative here (see
+    /// [`Self::set_stance`]); `scale` is clamped to [0, 1]. Rejects a limb index out of range and
+    /// non-finite references or scales, and then changes nothing. Allocates nothing.
+    pub fn set_limb_task(&mut self, limb: usize, task: LimbTask) -> Result<(), ControlError> {
+        if limb >= NUM_LIMBS {
+            return Err(ControlError::NoSuchLimb {
+                limb,
+                limbs: NUM_LIMBS,
+            });
+        }
+        let task = match task {
+            LimbTask::Posture => LimbTask::Posture,
+            LimbTask::Contact { limits, scale } => {
+                if !scale.is_finite() {
+                    return Err(ControlError::NonFiniteReference {
+                        what: "contact scale",
+                    });
+                }
+                LimbTask::Contact {
+                    limits: conservative_limits(limits, &self.model.gains),
+                    scale: scale.clamp(0.0, 1.0),
+                }
+            }
+            LimbTask::Track(r) => {
+                let finite = r
+                    .position
+                    .iter()
+                    .chain(r.velocity.iter())
+                    .chain(r.acceleration.iter())
+                    .chain(r.orientation.coords.iter())
+                    .all(|v| v.is_finite());
+                if !finite {
+                    return Err(ControlError::NonFiniteReference {
+                        what: "pose reference",
+                    });
+                }
+                LimbTask::Track(r)
+            }
+        };
+        self.data.tasks[limb] = task;
+        Ok(())
+    }
+
+    /// The task of `limb` (contact limits as made conservative). Panics if `limb >= NUM_LIMBS`.
+    pub fn limb_task(&self, limb: usize) -> &LimbTask {
+        &self.data.tasks[limb]
+    }
+
+    /// Sets the joint ranges (rad; m for `d`) that free and tracking limbs are kept inside by
+    /// [`BalanceGains::joint_limit_stiffness`]; joint `6 l + k` as everywhere. Unlimited (±∞) by
+    /// default. Rejects NaN and lower > upper.
+    pub fn set_joint_limits(
+        &mut self,
+        lower: &[f64; NUM_JOINTS],
+        upper: &[f64; NUM_JOINTS],
+    ) -> Result<(), ControlError> {
+        for j in 0..NUM_JOINTS {
+            if lower[j].is_nan() || upper[j].is_nan() || lower[j] > upper[j] {
+                return Err(ControlError::InvalidJointLimits {
+                    joint: j,
+                    lower: lower[j],
+                    upper: upper[j],
+                });
+            }
+        }
+        self.model.q_min = *lower;
+        self.model.q_max = *upper;
         Ok(())
     }
 
@@ -260,8 +374,14 @@ impl BalanceController {
             let mut q = [0.0; JOINTS_PER_LIMB];
             q.copy_from_slice(&state.q[JOINTS_PER_LIMB * l..JOINTS_PER_LIMB * (l + 1)]);
             let k = LimbKinematics::new(limb, q, &state.base, gravity);
-            if let Some(limits) = data.stance[l] {
+            if let LimbTask::Contact { limits, scale } = data.tasks[l]
+                && scale > 0.0
+            {
                 let ee = k.end_effector();
+                let mut limits = limits;
+                limits.fz_min *= scale;
+                limits.fz_max *= scale;
+                limits.tau_z_max *= scale;
                 data.contacts[count] = WrenchContact {
                     position: ee.translation.vector,
                     rotation: ee.rotation.to_rotation_matrix().into_inner(),
@@ -300,43 +420,76 @@ impl BalanceController {
         for (l, limb) in model.config.limbs.iter().enumerate() {
             let k = &data.kinematics[l];
             let base = JOINTS_PER_LIMB * l;
-            let tau_l: Vector6<f64> = if data.stance[l].is_some() {
-                // Twist of the end effector in the world: base motion plus J q̇.
-                let mut q_dot = Vector6::zeros();
-                q_dot
-                    .as_mut_slice()
-                    .copy_from_slice(&state.q_dot[base..base + JOINTS_PER_LIMB]);
-                let twist = k.jacobian * q_dot;
-                let lever = k.end_effector().translation.vector - state.base.translation.vector;
-                let v = state.base_linear_velocity
-                    + state.base_angular_velocity.cross(&lever)
-                    + twist.fixed_rows::<3>(0);
-                let w = state.base_angular_velocity + twist.fixed_rows::<3>(3);
-                let damping = -model.gains.d_contact_linear * v;
-                let damping_t = -model.gains.d_contact_angular * w;
-                let push = Vector6::new(
-                    damping.x,
-                    damping.y,
-                    damping.z,
-                    damping_t.x,
-                    damping_t.y,
-                    damping_t.z,
-                );
-                // The limb exerts −F_k on the ground, plus a damper on the end effector:
-                // τ = −Q_g − Jᵀ F_k + Jᵀ (−D v_ee).
-                -k.gravity - k.jacobian.transpose() * (data.limb_wrench[l] - push)
-            } else {
-                let (kp, kd) = match limb.kind {
-                    LimbKind::Foot => (&model.gains.kp_free_foot, &model.gains.kd_free_foot),
-                    LimbKind::Hand => (&model.gains.kp_free_hand, &model.gains.kd_free_hand),
-                };
-                let mut pd = Vector6::zeros();
-                for j in 0..JOINTS_PER_LIMB {
-                    pd[j] = kp[j] * (model.q_ref[base + j] - state.q[base + j])
-                        - kd[j] * state.q_dot[base + j];
-                }
-                pd - k.gravity
+            let mut q_dot = Vector6::zeros();
+            q_dot
+                .as_mut_slice()
+                .copy_from_slice(&state.q_dot[base..base + JOINTS_PER_LIMB]);
+            // World twist of the end effector: base motion plus J q̇.
+            let ee = k.end_effector();
+            let relative = k.jacobian * q_dot;
+            let lever = ee.translation.vector - state.base.translation.vector;
+            let v = state.base_linear_velocity
+                + state.base_angular_velocity.cross(&lever)
+                + relative.fixed_rows::<3>(0);
+            let w = state.base_angular_velocity + relative.fixed_rows::<3>(3);
+            let gains = match limb.kind {
+                LimbKind::Foot => &model.gains.foot,
+                LimbKind::Hand => &model.gains.hand,
             };
+            let mut tau_l: Vector6<f64> = match &data.tasks[l] {
+                LimbTask::Contact { .. } => {
+                    let damping = -model.gains.d_contact_linear * v;
+                    let damping_t = -model.gains.d_contact_angular * w;
+                    let push = Vector6::new(
+                        damping.x,
+                        damping.y,
+                        damping.z,
+                        damping_t.x,
+                        damping_t.y,
+                        damping_t.z,
+                    );
+                    // The limb exerts −F_k on the ground, plus a damper on the end effector:
+                    // τ = −Q_g − Jᵀ F_k + Jᵀ (−D v_ee).
+                    -k.gravity - k.jacobian.transpose() * (data.limb_wrench[l] - push)
+                }
+                LimbTask::Track(r) => {
+                    // Cartesian impedance: F = K (p_d − p) + D (ṗ_d − v) + m_eff p̈_d,
+                    // M = −K_R log(R R_dᵀ) − D_R ω; τ = Jᵀ (F, M) − Q_g.
+                    let force = gains.k_linear * (r.position - ee.translation.vector)
+                        + gains.d_linear * (r.velocity - v)
+                        + gains.effective_mass * r.acceleration;
+                    let error = (ee.rotation * r.orientation.inverse()).scaled_axis();
+                    let moment = -gains.k_angular * error - gains.d_angular * w;
+                    let wrench =
+                        Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
+                    k.jacobian.transpose() * wrench - k.gravity
+                }
+                LimbTask::Posture => {
+                    let mut pd = Vector6::zeros();
+                    for j in 0..JOINTS_PER_LIMB {
+                        pd[j] = gains.kp_joint[j] * (model.q_ref[base + j] - state.q[base + j])
+                            - gains.kd_joint[j] * state.q_dot[base + j];
+                    }
+                    pd - k.gravity
+                }
+            };
+            if !matches!(data.tasks[l], LimbTask::Contact { .. }) {
+                // Joint-limit avoidance: a one-sided spring inside the margin of each limit.
+                for j in 0..JOINTS_PER_LIMB {
+                    let (q, lo, hi) = (state.q[base + j], model.q_min[base + j], model.q_max[base + j]);
+                    let margin = if j == 2 {
+                        model.gains.joint_limit_margin_linear
+                    } else {
+                        model.gains.joint_limit_margin_angular
+                    };
+                    let stiffness = gains.kp_joint[j].max(0.0) * model.gains.joint_limit_stiffness;
+                    if q < lo + margin {
+                        tau_l[j] += stiffness * (lo + margin - q);
+                    } else if q > hi - margin {
+                        tau_l[j] -= stiffness * (q - (hi - margin));
+                    }
+                }
+            }
             data.tau[base..base + JOINTS_PER_LIMB].copy_from_slice(tau_l.as_slice());
         }
         &data.tau

@@ -31,4 +31,20 @@ pub enum ControlError {
         /// Its value.
         value: f64,
     },
+    /// A reference or ramp factor given to a limb task is NaN or infinite.
+    #[error("the {what} has a non-finite value")]
+    NonFiniteReference {
+        /// Which input.
+        what: &'static str,
+    },
+    /// A joint range with NaN bounds or lower > upper.
+    #[error("joint {joint}: limits [{lower}, {upper}] are not a range")]
+    InvalidJointLimits {
+        /// Joint index `6 l + k`.
+        joint: usize,
+        /// Lower bound given.
+        lower: f64,
+        /// Upper bound given.
+        upper: f64,
+    },
 }

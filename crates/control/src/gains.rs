@@ -17,14 +17,17 @@ pub struct BalanceGains {
     pub k_torso: f64,
     /// Torso angular damping (N·m·s/rad).
     pub d_torso: f64,
-    /// Joint stiffness of a free foot, per joint (α, β, d, γ₁, γ₂, γ₃) (N·m/rad, N/m for d).
-    pub kp_free_foot: [f64; JOINTS_PER_LIMB],
-    /// Joint damping of a free foot (N·m·s/rad, N·s/m for d).
-    pub kd_free_foot: [f64; JOINTS_PER_LIMB],
-    /// Joint stiffness of a free hand (N·m/rad, N/m for d).
-    pub kp_free_hand: [f64; JOINTS_PER_LIMB],
-    /// Joint damping of a free hand (N·m·s/rad, N·s/m for d).
-    pub kd_free_hand: [f64; JOINTS_PER_LIMB],
+    /// Gains of the feet when free or swinging.
+    pub foot: LimbGains,
+    /// Gains of the hands when free or moving.
+    pub hand: LimbGains,
+    /// Joint-limit avoidance: within this margin (rad) of a revolute joint's limit a free or
+    /// tracking limb meets a one-sided spring.
+    pub joint_limit_margin_angular: f64,
+    /// The same for the prismatic `d` (m).
+    pub joint_limit_margin_linear: f64,
+    /// Stiffness of that spring as a multiple of the limb's joint stiffness `kp_joint` (−).
+    pub joint_limit_stiffness: f64,
     /// Diagonal of the wrench QP's weight Q (Table I: 10² on forces, 10³ on torques).
     pub q_diag: [f64; 6],
     /// Relative regularisation ε_rel of the active-set QP (ε = ε_rel · tr(GᵀQG)/n): large
@@ -50,6 +53,27 @@ pub struct BalanceGains {
     pub d_contact_angular: f64,
 }
 
+/// Gains of one kind of limb (feet or hands) while it does not support: the joint PD that holds
+/// a posture and the Cartesian impedance that tracks a pose. SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimbGains {
+    /// Joint stiffness per joint (α, β, d, γ₁, γ₂, γ₃) (N·m/rad; N/m for d).
+    pub kp_joint: [f64; JOINTS_PER_LIMB],
+    /// Joint damping per joint (N·m·s/rad; N·s/m for d).
+    pub kd_joint: [f64; JOINTS_PER_LIMB],
+    /// Translational stiffness of the end-effector impedance (N/m).
+    pub k_linear: f64,
+    /// Translational damping (N·s/m).
+    pub d_linear: f64,
+    /// Rotational stiffness (N·m/rad).
+    pub k_angular: f64,
+    /// Rotational damping (N·m·s/rad).
+    pub d_angular: f64,
+    /// Effective mass for the acceleration feed-forward m_eff p̈_d (kg): roughly the limb's
+    /// mass seen at the end effector.
+    pub effective_mass: f64,
+}
+
 impl Default for BalanceGains {
     /// K_ξ = 0.3 1/s (the paper's value), b for Δz_vrp = 0.9 m, torso PD 400 N·m/rad and
     /// 80 N·m·s/rad (about 6 rad/s, ζ ≈ 0.6 with the ≈ 12 kg·m² whole-body pitch inertia about the
@@ -64,10 +88,27 @@ impl Default for BalanceGains {
             b: (0.9f64 / 9.81).sqrt(),
             k_torso: 400.0,
             d_torso: 80.0,
-            kp_free_foot: [2000.0, 2000.0, 30000.0, 500.0, 500.0, 500.0],
-            kd_free_foot: [50.0, 50.0, 500.0, 10.0, 10.0, 10.0],
-            kp_free_hand: [300.0, 300.0, 3000.0, 50.0, 50.0, 50.0],
-            kd_free_hand: [10.0, 10.0, 50.0, 1.0, 1.0, 1.0],
+            foot: LimbGains {
+                kp_joint: [2000.0, 2000.0, 30000.0, 500.0, 500.0, 500.0],
+                kd_joint: [50.0, 50.0, 500.0, 10.0, 10.0, 10.0],
+                k_linear: 4000.0,
+                d_linear: 250.0,
+                k_angular: 60.0,
+                d_angular: 2.0,
+                effective_mass: 4.0,
+            },
+            hand: LimbGains {
+                kp_joint: [300.0, 300.0, 3000.0, 50.0, 50.0, 50.0],
+                kd_joint: [10.0, 10.0, 50.0, 1.0, 1.0, 1.0],
+                k_linear: 1500.0,
+                d_linear: 80.0,
+                k_angular: 20.0,
+                d_angular: 0.8,
+                effective_mass: 1.5,
+            },
+            joint_limit_margin_angular: 0.05,
+            joint_limit_margin_linear: 0.02,
+            joint_limit_stiffness: 1.0,
             q_diag: [1e2, 1e2, 1e2, 1e3, 1e3, 1e3],
             eps_rel: 1e-5,
             cop_margin: 0.01,
@@ -124,18 +165,55 @@ impl BalanceGains {
                 return Err(ControlError::InvalidGain { name, value });
             }
         }
-        for (name, gains) in [
-            ("kp_free_foot", &self.kp_free_foot),
-            ("kd_free_foot", &self.kd_free_foot),
-            ("kp_free_hand", &self.kp_free_hand),
-            ("kd_free_hand", &self.kd_free_hand),
+        for (name, value) in [
+            ("joint_limit_margin_angular", self.joint_limit_margin_angular),
+            ("joint_limit_margin_linear", self.joint_limit_margin_linear),
+            ("joint_limit_stiffness", self.joint_limit_stiffness),
         ] {
-            for &value in gains {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ControlError::InvalidGain { name, value });
+            }
+        }
+        for (prefix, g) in [("foot", &self.foot), ("hand", &self.hand)] {
+            let scalars = [
+                ("k_linear", g.k_linear),
+                ("d_linear", g.d_linear),
+                ("k_angular", g.k_angular),
+                ("d_angular", g.d_angular),
+                ("effective_mass", g.effective_mass),
+            ];
+            let joints = g.kp_joint.iter().chain(g.kd_joint.iter());
+            for (name, value) in scalars.into_iter().chain(joints.map(|v| ("kp_joint/kd_joint", *v))) {
                 if !(value.is_finite() && value >= 0.0) {
-                    return Err(ControlError::InvalidGain { name, value });
+                    return Err(ControlError::InvalidGain {
+                        name: if prefix == "foot" { foot_name(name) } else { hand_name(name) },
+                        value,
+                    });
                 }
             }
         }
         Ok(())
+    }
+}
+
+fn foot_name(name: &'static str) -> &'static str {
+    match name {
+        "k_linear" => "foot.k_linear",
+        "d_linear" => "foot.d_linear",
+        "k_angular" => "foot.k_angular",
+        "d_angular" => "foot.d_angular",
+        "effective_mass" => "foot.effective_mass",
+        _ => "foot.kp_joint/kd_joint",
+    }
+}
+
+fn hand_name(name: &'static str) -> &'static str {
+    match name {
+        "k_linear" => "hand.k_linear",
+        "d_linear" => "hand.d_linear",
+        "k_angular" => "hand.k_angular",
+        "d_angular" => "hand.d_angular",
+        "effective_mass" => "hand.effective_mass",
+        _ => "hand.kp_joint/kd_joint",
     }
 }

@@ -37,8 +37,10 @@ mod gains;
 mod jacobian;
 mod state;
 
-pub use controller::{BalanceController, BalanceData, BalanceModel, ComReference};
+pub use controller::{
+    BalanceController, BalanceData, BalanceModel, ComReference, LimbTask, PoseReference,
+};
 pub use error::ControlError;
-pub use gains::BalanceGains;
+pub use gains::{BalanceGains, LimbGains};
 pub use jacobian::LimbKinematics;
 pub use state::RobotState;

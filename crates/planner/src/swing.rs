@@ -89,6 +89,25 @@ impl Swing {
         *self.points.last().expect("a swing has two points at least")
     }
 
+    /// Reference acceleration p̈_d(t) (m/s²): s''(τ) / T_k² · Δp_k with
+    /// s''(τ) = 60τ − 180τ² + 120τ³; zero outside the swing.
+    pub fn acceleration(&self, t: f64) -> Vector3<f64> {
+        let mut t0 = self.t_start;
+        let last = self.piece_durations.len() - 1;
+        for (k, &tk) in self.piece_durations.iter().enumerate() {
+            if t < t0 + tk || k == last {
+                if tk <= 0.0 || t < t0 || t > t0 + tk {
+                    return Vector3::zeros();
+                }
+                let tau = (t - t0) / tk;
+                let dds = tau * (60.0 - 180.0 * tau + 120.0 * tau * tau);
+                return dds / (tk * tk) * (self.points[k + 1] - self.points[k]);
+            }
+            t0 += tk;
+        }
+        Vector3::zeros()
+    }
+
     /// Reference velocity ṗ_d(t) (m/s).
     pub fn velocity(&self, t: f64) -> Vector3<f64> {
         let mut t0 = self.t_start;

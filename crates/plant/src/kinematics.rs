@@ -52,3 +52,38 @@ pub fn limb_link_frames(
     }
     frames
 }
+
+/// Joint positions (α, β, d, γ₁, γ₂, γ₃) that put the end effector of `limb` at `target`, a pose
+/// in the base frame: the inverse of eq. (23) for the position,
+///
+/// r = p − Δp,  d = |r|,  β = asin(r_y / d),  α = atan2(−r_x, −r_z),
+///
+/// and the x-y-z angles of M = (R_y(α) R_x(β))ᵀ R for the orientation,
+/// M = R_x(γ₁) R_y(γ₂) R_z(γ₃): γ₂ = asin(M₀₂), γ₁ = atan2(−M₁₂, M₂₂), γ₃ = atan2(−M₀₁, M₀₀).
+/// `None` when the point is at the hip/shoulder (d = 0) or γ₂ is within 10⁻⁶ of ±90° (the x-y-z
+/// angles are singular there). Joint limits are not checked.
+pub fn limb_inverse_kinematics(
+    limb: &LimbSpec,
+    target: &Isometry3<f64>,
+) -> Option<[f64; JOINTS_PER_LIMB]> {
+    let r = target.translation.vector - limb.joint_offset;
+    let d = r.norm();
+    if !(d > 1e-9) {
+        return None;
+    }
+    let beta = (r.y / d).clamp(-1.0, 1.0).asin();
+    let alpha = (-r.x).atan2(-r.z);
+    let limb_rotation = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), alpha)
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), beta);
+    let m = (limb_rotation.inverse() * target.rotation)
+        .to_rotation_matrix()
+        .into_inner();
+    let s = m[(0, 2)].clamp(-1.0, 1.0);
+    if s.abs() > 1.0 - 1e-6 {
+        return None;
+    }
+    let g2 = s.asin();
+    let g1 = (-m[(1, 2)]).atan2(m[(2, 2)]);
+    let g3 = (-m[(0, 1)]).atan2(m[(0, 0)]);
+    Some([alpha, beta, d, g1, g2, g3])
+}

@@ -31,6 +31,6 @@ pub use config::{
 };
 pub use environment::{EnvBox, EnvSphere, Environment};
 pub use error::PlantError;
-pub use kinematics::limb_link_frames;
+pub use kinematics::{limb_inverse_kinematics, limb_link_frames};
 pub use plant::Plant;
 pub use wrench::ContactWrench;

@@ -159,6 +159,7 @@ impl Plant {
             base_force: Vector3::zeros(),
             ee_colliders,
             env_colliders,
+            has_ground: env.ground_height.is_some(),
             loose: Vec::new(),
             multibody: root.multibody,
             last_dt: 1e-3,

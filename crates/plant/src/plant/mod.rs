@@ -40,6 +40,8 @@ pub struct Plant {
     base_force: Vector3<f64>,
     ee_colliders: [ColliderHandle; NUM_LIMBS],
     env_colliders: Vec<ColliderHandle>,
+    /// Whether `env_colliders[0]` is the ground plane.
+    has_ground: bool,
     /// Free boxes added with [`Plant::add_loose_box`].
     loose: Vec<RigidBodyHandle>,
     multibody: MultibodyIndex,
@@ -300,6 +302,33 @@ impl Plant {
             .filter(|&l| self.config.limbs[l].kind == LimbKind::Foot)
             .map(|l| self.contact_wrench(l).normal_force)
             .sum()
+    }
+
+    /// Smallest distance (m) between the contact box of end effector `limb` and the environment
+    /// objects other than the ground (boxes, then spheres, in [`crate::Environment`] order), with
+    /// the index of the nearest one; 0 when they touch or overlap. `None` when there are no such
+    /// objects. Panics if `limb >= NUM_LIMBS`.
+    pub fn end_effector_clearance(&self, limb: usize) -> Option<(f64, usize)> {
+        let ee = self.colliders.get(self.ee_colliders[limb])?;
+        let skip = usize::from(self.has_ground);
+        let mut best: Option<(f64, usize)> = None;
+        for (i, h) in self.env_colliders.iter().enumerate().skip(skip) {
+            let Some(obj) = self.colliders.get(*h) else {
+                continue;
+            };
+            let Ok(d) = rapier3d_f64::parry::query::distance(
+                ee.position(),
+                ee.shape(),
+                obj.position(),
+                obj.shape(),
+            ) else {
+                continue;
+            };
+            if best.is_none_or(|(b, _)| d.distance < b) {
+                best = Some((d.distance, i - skip));
+            }
+        }
+        best
     }
 
     /// Number of fixed environment colliders (ground, boxes, spheres).

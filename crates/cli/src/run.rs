@@ -1,0 +1,189 @@
+//! `mcdcm run`: plan, then execute closed loop on the built-in plant.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use mcdcm_control::BalanceGains;
+use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
+use mcdcm_script::{Params, ScriptOptions, load_any_with};
+use mcdcm_sim::{ExecutionPlan, RunOutput, SimOptions, Summary};
+
+/// How a run ended.
+pub enum RunStatus {
+    /// Executed to the end without a fall.
+    Completed,
+    /// No feasible plan (plan.json written).
+    Infeasible,
+    /// The robot fell (results written).
+    Fell,
+}
+
+/// Plans `path` and runs it; see the `run` subcommand.
+pub fn run_scenario(
+    path: &Path,
+    params: &Params,
+    seed: Option<u64>,
+    out: Option<PathBuf>,
+    k_xi: f64,
+    quiet: bool,
+) -> Result<RunStatus, String> {
+    if !(k_xi.is_finite() && k_xi > 0.0) {
+        return Err(format!("--k-xi {k_xi}: must be a positive number (1/s)"));
+    }
+    let options = ScriptOptions {
+        on_print: Some(Rc::new(|line: &str| eprintln!("{line}"))),
+        ..ScriptOptions::default()
+    };
+    let scenario = load_any_with(path, params, &options).map_err(|e| e.to_string())?;
+    let dir = out.unwrap_or_else(|| PathBuf::from(format!("out/{}", scenario.name)));
+    let tty = std::io::stderr().is_terminal();
+    let say = |line: &str| {
+        if quiet {
+            return;
+        }
+        if tty {
+            eprint!("\r\x1b[2K{line}");
+        } else {
+            eprintln!("{line}");
+        }
+    };
+    let mut on_plan = |p: Progress| match p {
+        Progress::Search(i, n, best) => say(&format!(
+            "plan: search iteration {i}/{n}, fewest infeasible samples {best}"
+        )),
+        Progress::Improve(j, m) => say(&format!("plan: Algorithm 2, segment {j}/{m}")),
+    };
+    let outcome = plan(
+        &scenario,
+        &PlanOptions {
+            seed,
+            solver: SolverKind::ActiveSet,
+        },
+        &mut on_plan,
+    );
+    if tty && !quiet {
+        eprintln!();
+    }
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let plan_path = dir.join("plan.json");
+    let text = serde_json::to_string_pretty(&outcome.to_json(&scenario))
+        .map_err(|e| e.to_string())?;
+    std::fs::write(&plan_path, text).map_err(|e| format!("{}: {e}", plan_path.display()))?;
+    if !outcome.feasible {
+        let why = outcome.failure.map(|f| f.to_string()).unwrap_or_default();
+        print_lines(&[
+            format!("scenario   {} ({})", scenario.name, path.display()),
+            format!("result     INFEASIBLE: {why}"),
+            format!("plan       {}", plan_path.display()),
+        ]);
+        return Ok(RunStatus::Infeasible);
+    }
+    let planned = format!(
+        "plan       {:.3} s over {} stances, planned in {:.3} s (seed {})",
+        outcome.total,
+        scenario.stance_count(),
+        outcome.initial_s + outcome.improve_s,
+        outcome.seed
+    );
+    let exec = ExecutionPlan::from_outcome(scenario, &outcome).map_err(|e| e.to_string())?;
+    let options = SimOptions {
+        gains: BalanceGains::with_k_xi(k_xi),
+        ..SimOptions::default()
+    };
+    let width = 40;
+    let mut on_step = |t: f64, t_end: f64| {
+        if quiet {
+            return;
+        }
+        let f = if t_end > 0.0 { (t / t_end).clamp(0.0, 1.0) } else { 1.0 };
+        let filled = (f * width as f64).round() as usize;
+        let bar = format!(
+            "simulate [{}{}] {:5.1}% t = {t:.2} / {t_end:.2} s",
+            "#".repeat(filled),
+            " ".repeat(width - filled),
+            100.0 * f
+        );
+        if tty {
+            eprint!("\r\x1b[2K{bar}");
+        } else if (t * 1000.0).round() as u64 % 1000 == 0 || f >= 1.0 {
+            eprintln!("{bar}");
+        }
+    };
+    let result = mcdcm_sim::run(
+        exec,
+        options,
+        RunOutput {
+            dir: Some(&dir),
+            keep_samples: false,
+        },
+        &mut on_step,
+    )
+    .map_err(|e| e.to_string())?;
+    if tty && !quiet {
+        eprintln!();
+    }
+    let s = &result.summary;
+    print_lines(&summary_lines(path, &planned, s, &dir));
+    Ok(if s.fallen {
+        RunStatus::Fell
+    } else {
+        RunStatus::Completed
+    })
+}
+
+fn opt(v: Option<f64>, scale: f64, unit: &str) -> String {
+    v.map_or_else(|| "n/a".to_string(), |v| format!("{:.2} {unit}", v * scale))
+}
+
+fn summary_lines(path: &Path, planned: &str, s: &Summary, dir: &Path) -> Vec<String> {
+    vec![
+        format!("scenario   {} ({})", s.scenario, path.display()),
+        planned.to_string(),
+        format!(
+            "simulated  {:.3} s in {:.2} s wall clock ({:.1}x real time), {} ticks of {} ms",
+            s.simulated_s,
+            s.wall_s,
+            s.real_time_factor,
+            s.ticks,
+            s.dt_s * 1e3
+        ),
+        match s.fall_time_s {
+            Some(t) => format!("result     FELL at t = {t:.3} s"),
+            None => "result     completed, not fallen".to_string(),
+        },
+        format!(
+            "CoM error  rms {:.2} mm, max {:.2} mm, final {:.2} mm",
+            s.com_rms_m * 1e3,
+            s.com_max_m * 1e3,
+            s.final_com_error_m * 1e3
+        ),
+        format!(
+            "torso      max tilt {:.2} deg; slip feet {:.2} mm, hands {:.2} mm",
+            s.max_torso_tilt_deg,
+            s.max_foot_slip_m * 1e3,
+            s.max_hand_slip_m * 1e3
+        ),
+        format!(
+            "contacts   timing error {} ({} events, {} missed); swing clearance {}; max force / f_z,max {:.2}",
+            opt(s.contact_timing_error_s, 1e3, "ms"),
+            s.contact_events_planned,
+            s.contact_events_missed,
+            opt(s.min_swing_clearance_m, 1e3, "mm"),
+            s.max_contact_force_ratio
+        ),
+        format!(
+            "results    {}/summary.json, {}/trajectory.csv, {}/plan.json",
+            dir.display(),
+            dir.display(),
+            dir.display()
+        ),
+    ]
+}
+
+#[allow(clippy::print_stdout)]
+fn print_lines(lines: &[String]) {
+    let mut text = lines.join("\n");
+    text.push('\n');
+    let _ = std::io::stdout().write_all(text.as_bytes());
+}

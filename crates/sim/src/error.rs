@@ -1,0 +1,52 @@
+//! Errors of setting up or running the closed loop. A fall is an outcome, not an error.
+
+use thiserror::Error;
+
+/// Why a closed loop could not be set up or run.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The plan to execute is infeasible or inconsistent with its scenario.
+    #[error("cannot execute the plan: {0}")]
+    Plan(String),
+    /// An environment object the plant cannot represent.
+    #[error("environment object {index}: {reason}")]
+    Environment {
+        /// Index in the scenario's `environment` list.
+        index: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The plant rejected its configuration or an input.
+    #[error("plant: {0}")]
+    Plant(#[from] mcdcm_plant::PlantError),
+    /// The controller rejected its configuration or an input.
+    #[error("controller: {0}")]
+    Control(#[from] mcdcm_control::ControlError),
+    /// The initial posture cannot be reached (a contact out of reach).
+    #[error("initial posture: limb {limb} cannot reach its first pose {target:?} (m)")]
+    Unreachable {
+        /// Limb name.
+        limb: &'static str,
+        /// Target end-effector point in the world (m).
+        target: [f64; 3],
+    },
+    /// A simulation option is out of range.
+    #[error("option {name} = {value}: {reason}")]
+    Option {
+        /// Which option.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The allowed range.
+        reason: &'static str,
+    },
+    /// Writing a result file failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}

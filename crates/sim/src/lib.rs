@@ -1,0 +1,41 @@
+//! # The closed loop: a plan executed on the simulated TORO
+//!
+//! [`ExecutionPlan`] rebuilds a plan's reference trajectory (15-21) and limb timeline from its
+//! durations; [`Schedule`] completes the timeline for a robot (approaches to first contacts,
+//! retreats from last ones, force ramps at touch-down and lift-off); [`ClosedLoop`] runs, at
+//! each t_k = k Δt (1 ms by default),
+//!
+//! 1. the measured state of the rapier plant (`mcdcm_plant`),
+//! 2. each limb's task at t_k — support with its ramp factor, Cartesian impedance along p_d(t)
+//!    oriented to the target surface, or a posture,
+//! 3. the whole-body balance controller (`mcdcm_control`: DCM force (13)/(14) at x_d(t_k),
+//!    ẋ_d, ẍ_d; torso PD; wrench QP; τ = −Σ J_kᵀ F_k − Q_g and the impedances),
+//! 4. one plant step of Δt under τ,
+//!
+//! and records a [`Sample`] per tick and the [`Summary`] metrics. [`run`] does a whole run
+//! and writes `summary.json` and `trajectory.csv`. Everything is deterministic: the same plan
+//! and options give the same samples bit for bit.
+
+mod closed_loop;
+mod environment;
+mod error;
+mod initial;
+mod metrics;
+mod plan;
+mod record;
+mod run;
+mod sample;
+mod schedule;
+
+pub use closed_loop::{ClosedLoop, DEFAULT_K_XI, SimOptions};
+pub use environment::plant_environment;
+pub use error::SimError;
+pub use initial::place_robot;
+pub use metrics::{EVENT_MATCH_WINDOW, Metrics, Summary};
+pub use plan::ExecutionPlan;
+pub use record::{CsvRecorder, csv_columns};
+pub use run::{RunOutput, RunResult, run};
+pub use sample::Sample;
+pub use schedule::{
+    LimbCommand, Phase, PhaseKind, PlannedEvent, Schedule, ScheduleOptions, ScheduledContact,
+};

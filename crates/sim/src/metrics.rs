@@ -1,0 +1,231 @@
+//! How well a run went: the numbers of `summary.json`, accumulated tick by tick.
+
+use mcdcm_plant::NUM_LIMBS;
+use mcdcm_robot::Limb;
+use nalgebra::Vector3;
+use serde::Serialize;
+
+use crate::sample::Sample;
+use crate::schedule::{PlannedEvent, Schedule};
+
+/// A measured touch-down or lift-off is matched to a planned one of the same limb and kind
+/// only within this window (s).
+pub const EVENT_MATCH_WINDOW: f64 = 0.5;
+
+/// The metrics of a run, as written to `summary.json`. SI units; angles in degrees where the
+/// key says so.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Planner seed.
+    pub seed: u64,
+    /// Whether the robot fell (torso tilt or CoM error past the fall thresholds).
+    pub fallen: bool,
+    /// When it fell (s), if it did.
+    pub fall_time_s: Option<f64>,
+    /// RMS of |x − x_d| over all ticks (m).
+    pub com_rms_m: f64,
+    /// Largest |x − x_d| (m).
+    pub com_max_m: f64,
+    /// |x − x_d| at the last tick (m).
+    pub final_com_error_m: f64,
+    /// Largest angle between the torso's z axis and the vertical (degrees).
+    pub max_torso_tilt_deg: f64,
+    /// Largest tangential displacement of a foot while it holds a contact and measures force,
+    /// from where it first measured force in that hold (m).
+    pub max_foot_slip_m: f64,
+    /// The same for the hands (m).
+    pub max_hand_slip_m: f64,
+    /// Smallest distance between a swinging end effector's contact box and an environment
+    /// object other than the ground (m); `null` when the plan has no swings.
+    pub min_swing_clearance_m: Option<f64>,
+    /// Largest |measured − planned| time of a touch-down or lift-off (s); `null` when the plan
+    /// has no contact changes.
+    pub contact_timing_error_s: Option<f64>,
+    /// Planned contact events.
+    pub contact_events_planned: usize,
+    /// Planned events with no measured event of the same limb and kind within ±0.5 s.
+    pub contact_events_missed: usize,
+    /// Largest measured normal force over the limb's f_z,max (−).
+    pub max_contact_force_ratio: f64,
+    /// Simulated time over wall-clock time of the loop (−).
+    pub real_time_factor: f64,
+    /// Simulated time (s).
+    pub simulated_s: f64,
+    /// Wall-clock time of the loop (s).
+    pub wall_s: f64,
+    /// Control and plant step Δt (s).
+    pub dt_s: f64,
+    /// Duration of the plan (s).
+    pub plan_total_s: f64,
+    /// Control ticks run.
+    pub ticks: u64,
+    /// Normal force above which an end effector counts as in contact (N).
+    pub contact_threshold_n: f64,
+}
+
+/// Running sums and extremes.
+#[derive(Debug, Clone)]
+pub struct Metrics {
+    ticks: u64,
+    sum_sq: f64,
+    com_max: f64,
+    last_error: f64,
+    tilt_max: f64,
+    foot_slip: f64,
+    hand_slip: f64,
+    clearance: Option<f64>,
+    force_ratio: f64,
+    anchor: [Option<Vector3<f64>>; NUM_LIMBS],
+    in_contact: [bool; NUM_LIMBS],
+    /// Measured events: limb index, time, touch-down.
+    measured: Vec<(usize, f64, bool)>,
+    fall_time: Option<f64>,
+}
+
+impl Metrics {
+    /// Empty metrics; `initial_contact` is the plan's contact state at t = 0 (so the contacts
+    /// the robot starts in are no events).
+    pub fn new(initial_contact: [bool; NUM_LIMBS]) -> Self {
+        Self {
+            ticks: 0,
+            sum_sq: 0.0,
+            com_max: 0.0,
+            last_error: 0.0,
+            tilt_max: 0.0,
+            foot_slip: 0.0,
+            hand_slip: 0.0,
+            clearance: None,
+            force_ratio: 0.0,
+            anchor: [None; NUM_LIMBS],
+            in_contact: initial_contact,
+            measured: Vec::with_capacity(64),
+            fall_time: None,
+        }
+    }
+
+    /// Adds one tick. `normals` are the contact normals of the limbs' planned contacts,
+    /// `fz_max` their limits, `clearance` the swinging limbs' distance to obstacles.
+    pub fn add(
+        &mut self,
+        s: &Sample,
+        normals: &[Option<Vector3<f64>>; NUM_LIMBS],
+        fz_max: &[f64; NUM_LIMBS],
+        clearance: Option<f64>,
+    ) {
+        self.ticks += 1;
+        let e = (s.com - s.com_ref).norm();
+        self.sum_sq += e * e;
+        self.com_max = self.com_max.max(e);
+        self.last_error = e;
+        self.tilt_max = self.tilt_max.max(s.torso_tilt);
+        if let Some(c) = clearance {
+            self.clearance = Some(self.clearance.map_or(c, |m: f64| m.min(c)));
+        }
+        for (l, limb) in Limb::ALL.into_iter().enumerate() {
+            if fz_max[l] > 0.0 {
+                self.force_ratio = self.force_ratio.max(s.normal_force[l] / fz_max[l]);
+            }
+            let touching = s.measured_contact[l];
+            if touching != self.in_contact[l] {
+                self.measured.push((l, s.t, touching));
+                self.in_contact[l] = touching;
+            }
+            match (s.planned_contact[l] && touching, normals[l]) {
+                (true, Some(n)) => {
+                    let anchor = *self.anchor[l].get_or_insert(s.ee_position[l]);
+                    let d = s.ee_position[l] - anchor;
+                    let slip = (d - n * n.dot(&d)).norm();
+                    if limb.is_foot() {
+                        self.foot_slip = self.foot_slip.max(slip);
+                    } else {
+                        self.hand_slip = self.hand_slip.max(slip);
+                    }
+                }
+                _ => {
+                    if !s.planned_contact[l] {
+                        self.anchor[l] = None;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Records a fall at `t` (s).
+    pub fn fell(&mut self, t: f64) {
+        self.fall_time.get_or_insert(t);
+    }
+
+    /// Whether a fall was recorded.
+    pub fn fallen(&self) -> bool {
+        self.fall_time.is_some()
+    }
+
+    /// Largest timing error over the planned events, and how many found no measured match.
+    fn timing(&self, planned: &[PlannedEvent]) -> (Option<f64>, usize) {
+        let mut worst: Option<f64> = None;
+        let mut missed = 0;
+        for e in planned {
+            let best = self
+                .measured
+                .iter()
+                .filter(|(l, _, td)| *l == e.limb.index() && *td == e.touch_down)
+                .map(|(_, t, _)| (t - e.time).abs())
+                .fold(f64::INFINITY, f64::min);
+            if best <= EVENT_MATCH_WINDOW {
+                worst = Some(worst.map_or(best, |w: f64| w.max(best)));
+            } else {
+                missed += 1;
+            }
+        }
+        (worst, missed)
+    }
+
+    /// The summary of the run so far.
+    pub fn summary(
+        &self,
+        scenario: &str,
+        seed: u64,
+        schedule: &Schedule,
+        dt: f64,
+        plan_total: f64,
+        wall_s: f64,
+        contact_threshold: f64,
+    ) -> Summary {
+        let (timing, missed) = self.timing(&schedule.events);
+        let simulated = self.ticks as f64 * dt;
+        Summary {
+            scenario: scenario.to_string(),
+            seed,
+            fallen: self.fallen(),
+            fall_time_s: self.fall_time,
+            com_rms_m: if self.ticks > 0 {
+                (self.sum_sq / self.ticks as f64).sqrt()
+            } else {
+                0.0
+            },
+            com_max_m: self.com_max,
+            final_com_error_m: self.last_error,
+            max_torso_tilt_deg: self.tilt_max.to_degrees(),
+            max_foot_slip_m: self.foot_slip,
+            max_hand_slip_m: self.hand_slip,
+            min_swing_clearance_m: self.clearance,
+            contact_timing_error_s: timing,
+            contact_events_planned: schedule.events.len(),
+            contact_events_missed: missed,
+            max_contact_force_ratio: self.force_ratio,
+            real_time_factor: if wall_s > 0.0 {
+                simulated / wall_s
+            } else {
+                f64::INFINITY
+            },
+            simulated_s: simulated,
+            wall_s,
+            dt_s: dt,
+            plan_total_s: plan_total,
+            ticks: self.ticks,
+            contact_threshold_n: contact_threshold,
+        }
+    }
+}

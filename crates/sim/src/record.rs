@@ -1,0 +1,116 @@
+//! `trajectory.csv`: one row per control tick, every value in SI units, written as Rust's
+//! shortest round-trip decimal form (so reading a value back gives the same f64).
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use mcdcm_plant::NUM_LIMBS;
+use mcdcm_robot::Limb;
+
+use crate::error::SimError;
+use crate::sample::Sample;
+
+const JOINT_NAMES: [&str; 6] = ["alpha", "beta", "d", "gamma1", "gamma2", "gamma3"];
+
+/// The column names of `trajectory.csv`, in order.
+pub fn csv_columns() -> Vec<String> {
+    let mut c: Vec<String> = vec!["t".into(), "stance".into()];
+    for group in ["com_ref", "com", "dcm_ref", "dcm", "vrp_ref", "vrp"] {
+        for axis in ["x", "y", "z"] {
+            c.push(format!("{group}_{axis}"));
+        }
+    }
+    c.push("torso_tilt".into());
+    for limb in Limb::ALL {
+        let n = limb.name();
+        for kind in ["", "cmd_"] {
+            for q in ["fx", "fy", "fz", "tx", "ty", "tz"] {
+                c.push(format!("{n}_{kind}{q}"));
+            }
+        }
+        c.push(format!("{n}_fn"));
+        c.push(format!("{n}_planned_contact"));
+        c.push(format!("{n}_measured_contact"));
+    }
+    for limb in Limb::ALL {
+        for j in JOINT_NAMES {
+            c.push(format!("tau_{}_{j}", limb.name()));
+        }
+    }
+    for limb in Limb::ALL {
+        for j in JOINT_NAMES {
+            c.push(format!("q_{}_{j}", limb.name()));
+        }
+    }
+    c
+}
+
+/// Writes `trajectory.csv` row by row.
+pub struct CsvRecorder {
+    out: BufWriter<File>,
+    path: PathBuf,
+    line: String,
+}
+
+impl CsvRecorder {
+    /// Creates (truncates) `path` and writes the header.
+    pub fn create(path: &Path) -> Result<Self, SimError> {
+        let io = |source| SimError::Io {
+            path: path.display().to_string(),
+            source,
+        };
+        let file = File::create(path).map_err(io)?;
+        let mut out = BufWriter::new(file);
+        writeln!(out, "{}", csv_columns().join(",")).map_err(io)?;
+        Ok(Self {
+            out,
+            path: path.to_path_buf(),
+            line: String::with_capacity(4096),
+        })
+    }
+
+    /// Appends one sample.
+    pub fn write(&mut self, s: &Sample) -> Result<(), SimError> {
+        use std::fmt::Write as _;
+        let line = &mut self.line;
+        line.clear();
+        let _ = write!(line, "{},{}", s.t, s.stance);
+        for v in [s.com_ref, s.com, s.dcm_ref, s.dcm, s.vrp_ref, s.vrp] {
+            let _ = write!(line, ",{},{},{}", v.x, v.y, v.z);
+        }
+        let _ = write!(line, ",{}", s.torso_tilt);
+        for l in 0..NUM_LIMBS {
+            for w in [&s.wrench[l], &s.wrench_cmd[l]] {
+                for v in w.iter() {
+                    let _ = write!(line, ",{v}");
+                }
+            }
+            let _ = write!(
+                line,
+                ",{},{},{}",
+                s.normal_force[l],
+                u8::from(s.planned_contact[l]),
+                u8::from(s.measured_contact[l])
+            );
+        }
+        for v in s.tau.iter().chain(s.q.iter()) {
+            let _ = write!(line, ",{v}");
+        }
+        line.push('\n');
+        self.out
+            .write_all(line.as_bytes())
+            .map_err(|source| SimError::Io {
+                path: self.path.display().to_string(),
+                source,
+            })
+    }
+
+    /// Flushes the file.
+    pub fn finish(mut self) -> Result<(), SimError> {
+        self.out.flush().map_err(|source| SimError::Io {
+            path: self.path.display().to_string(),
+            source,
+        })
+    }
+}

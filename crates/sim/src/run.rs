@@ -1,0 +1,84 @@
+//! A whole run: the closed loop from t = 0 until `settle_time` after the plan, with progress
+//! reports, written to a folder (`summary.json`, `trajectory.csv`).
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::closed_loop::{ClosedLoop, SimOptions};
+use crate::error::SimError;
+use crate::metrics::Summary;
+use crate::plan::ExecutionPlan;
+use crate::record::CsvRecorder;
+use crate::sample::Sample;
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// The metrics.
+    pub summary: Summary,
+    /// Every tick's record, when asked for.
+    pub samples: Vec<Sample>,
+}
+
+/// Where a run writes and what it keeps.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunOutput<'a> {
+    /// Folder for `summary.json` and `trajectory.csv` (created if missing); `None` writes
+    /// nothing.
+    pub dir: Option<&'a Path>,
+    /// Keep every sample in [`RunResult::samples`].
+    pub keep_samples: bool,
+}
+
+/// Runs `plan` closed loop with `options`. `progress(t, t_end)` is called every 100 ticks and at
+/// the end (s). A fall ends the run early and is reported in the summary, not as an error.
+pub fn run(
+    plan: ExecutionPlan,
+    options: SimOptions,
+    output: RunOutput<'_>,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<RunResult, SimError> {
+    let mut sim = ClosedLoop::new(plan, options)?;
+    let mut csv = match output.dir {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|source| SimError::Io {
+                path: dir.display().to_string(),
+                source,
+            })?;
+            Some(CsvRecorder::create(&dir.join("trajectory.csv"))?)
+        }
+        None => None,
+    };
+    let t_end = sim.total_ticks() as f64 * sim.options().dt;
+    let mut samples = Vec::new();
+    if output.keep_samples {
+        samples.reserve(sim.total_ticks() as usize);
+    }
+    let mut wall = 0.0;
+    while !sim.finished() {
+        let start = Instant::now();
+        let sample = *sim.step()?;
+        wall += start.elapsed().as_secs_f64();
+        if let Some(csv) = csv.as_mut() {
+            csv.write(&sample)?;
+        }
+        if output.keep_samples {
+            samples.push(sample);
+        }
+        if sim.ticks() % 100 == 0 {
+            progress(sim.time(), t_end);
+        }
+    }
+    progress(sim.time(), t_end);
+    let summary = sim.summary(wall);
+    if let (Some(dir), Some(csv)) = (output.dir, csv) {
+        csv.finish()?;
+        let path = dir.join("summary.json");
+        let text = serde_json::to_string_pretty(&summary).expect("the summary serializes");
+        std::fs::write(&path, text + "\n").map_err(|source| SimError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+    }
+    Ok(RunResult { summary, samples })
+}
