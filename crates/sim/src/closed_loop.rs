@@ -271,6 +271,7 @@ impl ClosedLoop {
         let total_force: Vector3<f64> = s.wrench.iter().map(|w| w.fixed_rows::<3>(0).into_owned()).sum();
         let com_acc = total_force / self.mass - Vector3::new(0.0, 0.0, self.gravity);
         s.vrp = state.com - self.b * self.b * com_acc;
+        s.base_position = state.base.translation.vector;
         s.torso = state.base.rotation;
         s.torso_tilt = (state.base.rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos();
         s.q = state.q;

@@ -26,6 +26,9 @@ pub struct Sample {
     pub vrp_ref: Vector3<f64>,
     /// VRP of the measured contact forces, ν = x − b² ẍ with m ẍ = Σ f_k + m g (m).
     pub vrp: Vector3<f64>,
+    /// Base (torso) frame position in the world (m); its origin is the planning CoM in the
+    /// nominal posture.
+    pub base_position: Vector3<f64>,
     /// Torso orientation.
     pub torso: UnitQuaternion<f64>,
     /// Angle between the torso's z axis and the world's (rad).
@@ -63,6 +66,7 @@ impl Default for Sample {
             dcm: Vector3::zeros(),
             vrp_ref: Vector3::zeros(),
             vrp: Vector3::zeros(),
+            base_position: Vector3::zeros(),
             torso: UnitQuaternion::identity(),
             torso_tilt: 0.0,
             q: [0.0; NUM_JOINTS],
