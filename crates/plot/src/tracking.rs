@@ -1,0 +1,252 @@
+//! Tracking plots of a closed-loop run: CoM and DCM reference against measured, contact
+//! forces and joint torques.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::error::{PlotError, drawing};
+use crate::info::{PlotInfo, Span};
+use crate::legend::{self, Entry, Swatch};
+use crate::output;
+use crate::panel::{self, Band, Panel, Stances, Trace};
+use crate::preview::POSITION_MIN_SPAN;
+use crate::style::{self, DCM, INK, LIMB, STANCE_BG, TITLE_SIZE, TRANSITION};
+use crate::validate;
+
+/// The limbs, in the order of [`TrackingData::normal_force`], [`TrackingData::normal_force_limit`]
+/// and the joint blocks of [`TrackingData::tau`].
+pub const LIMBS: [&str; 4] = style::LIMB_NAMES;
+
+/// Image size (pixels).
+pub const TRACKING_SIZE: (u32, u32) = (1800, 1900);
+/// Smallest vertical axis range of a force panel (N).
+pub const FORCE_MIN_SPAN: f64 = 10.0;
+/// Smallest vertical axis range of a torque panel (N·m).
+pub const TORQUE_MIN_SPAN: f64 = 1.0;
+
+/// Measured CoM line colour (the reference is dashed black).
+const COM_MEAS: RGBColor = RGBColor(0x00, 0x9E, 0x73);
+const REFERENCE: RGBColor = RGBColor(0x10, 0x10, 0x10);
+
+/// A recorded closed-loop run, one entry per time sample (SI units).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TrackingData {
+    /// Run name for the title (may be empty).
+    pub name: String,
+    /// Sample times (s), increasing.
+    pub t: Vec<f64>,
+    /// CoM reference x_d (m).
+    pub com_ref: Vec<[f64; 3]>,
+    /// Measured CoM x (m).
+    pub com_meas: Vec<[f64; 3]>,
+    /// DCM reference ξ_d (m).
+    pub dcm_ref: Vec<[f64; 3]>,
+    /// Measured DCM ξ (m).
+    pub dcm_meas: Vec<[f64; 3]>,
+    /// Normal contact force per limb in the order of [`LIMBS`] (N; 0 when not in contact).
+    pub normal_force: [Vec<f64>; 4],
+    /// f_z,max per limb in the order of [`LIMBS`] (N), drawn as dashed lines.
+    pub normal_force_limit: [f64; 4],
+    /// Joint torques (N·m): joints `6 l .. 6 l + 6` belong to limb `l` of [`LIMBS`].
+    pub tau: Vec<[f64; 24]>,
+    /// Start time of each stance (s); the first is usually `t[0]`.
+    pub stance_start_times: Vec<f64>,
+}
+
+impl TrackingData {
+    fn validate(&self) -> Result<(), PlotError> {
+        let n = self.t.len();
+        validate::non_empty("tracking.t", n)?;
+        validate::finite("tracking.t", self.t.iter().map(std::slice::from_ref))?;
+        for (name, v) in [
+            ("tracking.com_ref", &self.com_ref),
+            ("tracking.com_meas", &self.com_meas),
+            ("tracking.dcm_ref", &self.dcm_ref),
+            ("tracking.dcm_meas", &self.dcm_meas),
+        ] {
+            validate::same_len(name, v.len(), n)?;
+            validate::finite(name, v.iter().map(|x| &x[..]))?;
+        }
+        for (l, f) in self.normal_force.iter().enumerate() {
+            let name = format!("tracking.normal_force.{}", LIMBS[l]);
+            validate::same_len(&name, f.len(), n)?;
+            validate::finite(&name, f.iter().map(std::slice::from_ref))?;
+        }
+        validate::finite(
+            "tracking.normal_force_limit",
+            self.normal_force_limit.iter().map(std::slice::from_ref),
+        )?;
+        validate::same_len("tracking.tau", self.tau.len(), n)?;
+        validate::finite("tracking.tau", self.tau.iter().map(|x| &x[..]))?;
+        validate::finite(
+            "tracking.stance_start_times",
+            self.stance_start_times.iter().map(std::slice::from_ref),
+        )
+    }
+
+    /// Per-limb joint-torque envelope: (min, max) over the limb's six joints at each sample (N·m).
+    pub fn torque_envelope(&self, limb: usize) -> (Vec<f64>, Vec<f64>) {
+        let joints = 6 * limb..6 * limb + 6;
+        self.tau
+            .iter()
+            .map(|tau| {
+                tau[joints.clone()]
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                        (lo.min(v), hi.max(v))
+                    })
+            })
+            .unzip()
+    }
+}
+
+/// Draws the tracking plots of `data` into the PNG file `path`.
+///
+/// Ten panels in five rows: CoM x, y, z (m) and DCM x, y, z (m), reference dashed and
+/// measured solid (`com_x` … `dcm_z`); normal contact forces of the feet and of the hands (N)
+/// with each limb's f_z,max dashed (`force_feet`, `force_hands`); the joint-torque envelopes of
+/// the legs and of the arms (N·m), a band from the minimum to the maximum over the limb's six
+/// joints at each time (`torque_legs`, `torque_arms`). Stances are background bands starting at
+/// `stance_start_times`, with a vertical line at each later start.
+///
+/// # Errors
+/// [`PlotError::EmptyData`] without samples, [`PlotError::LengthMismatch`] when a series does
+/// not have one value per sample, [`PlotError::NonFinite`] naming the series
+/// (`tracking.dcm_meas`, `tracking.normal_force.hand_l`, `tracking.tau`, …) and the index,
+/// [`PlotError::Io`] when `path` cannot be created, [`PlotError::Drawing`] from plotters.
+pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError> {
+    data.validate()?;
+    let t = &data.t;
+    let t_axis = Span {
+        min: t[0],
+        max: t[t.len() - 1],
+    };
+    let mut starts: Vec<f64> = data
+        .stance_start_times
+        .iter()
+        .map(|&s| s.clamp(t_axis.min, t_axis.max))
+        .collect();
+    starts.dedup();
+    let stances = Stances::from_starts(&starts, t_axis.max);
+
+    let root = output::png_root(path, TRACKING_SIZE)?;
+    let title = if data.name.is_empty() {
+        "Tracking: reference against measured".to_string()
+    } else {
+        format!("{}: tracking, reference against measured", data.name)
+    };
+    let body = root
+        .titled(&title, style::text_colored(TITLE_SIZE, INK))
+        .map_err(drawing)?;
+    let (legend_area, panels_area) = body.split_vertically(76);
+    let mut entries = vec![
+        Entry::new(Swatch::Dashed(REFERENCE, 2), "reference"),
+        Entry::new(Swatch::Line(COM_MEAS, 2), "CoM measured"),
+        Entry::new(Swatch::Line(DCM, 2), "DCM measured"),
+    ];
+    for (l, name) in LIMBS.iter().enumerate() {
+        entries.push(Entry::new(Swatch::Fill(LIMB[l], 0.3), *name));
+    }
+    entries.push(Entry::new(Swatch::Dashed(INK, 2), "f_z,max"));
+    entries.push(Entry::new(Swatch::Line(TRANSITION, 1), "transition"));
+    entries.push(Entry::new(
+        Swatch::Fill(STANCE_BG[1], 1.0),
+        "stances σ1, σ2, …",
+    ));
+    legend::draw_rows(&legend_area, &entries)?;
+
+    let line = |points: Vec<(f64, f64)>, color, dashed| Trace {
+        points,
+        color,
+        width: 2,
+        dashed,
+    };
+    let axis_panel = |what: &str, r: &[[f64; 3]], m: &[[f64; 3]], color, axis: usize| Panel {
+        name: format!("{}_{}", what.to_lowercase(), ["x", "y", "z"][axis]),
+        y_label: format!("{what} {} (m)", ["x", "y", "z"][axis]),
+        time_label: false,
+        stance_labels: axis == 0,
+        min_span: POSITION_MIN_SPAN,
+        traces: vec![
+            line(
+                t.iter().zip(m).map(|(&t, v)| (t, v[axis])).collect(),
+                color,
+                false,
+            ),
+            line(
+                t.iter().zip(r).map(|(&t, v)| (t, v[axis])).collect(),
+                REFERENCE,
+                true,
+            ),
+        ],
+        bands: vec![],
+    };
+    let force_panel = |name: &str, label: &str, limbs: [usize; 2]| Panel {
+        name: name.into(),
+        y_label: label.into(),
+        time_label: false,
+        stance_labels: false,
+        min_span: FORCE_MIN_SPAN,
+        traces: limbs
+            .iter()
+            .flat_map(|&l| {
+                let f = &data.normal_force[l];
+                let lim = data.normal_force_limit[l];
+                [
+                    line(
+                        t.iter().copied().zip(f.iter().copied()).collect(),
+                        LIMB[l],
+                        false,
+                    ),
+                    line(vec![(t_axis.min, lim), (t_axis.max, lim)], LIMB[l], true),
+                ]
+            })
+            .collect(),
+        bands: vec![],
+    };
+    let torque_panel = |name: &str, label: &str, limbs: [usize; 2]| Panel {
+        name: name.into(),
+        y_label: label.into(),
+        time_label: true,
+        stance_labels: false,
+        min_span: TORQUE_MIN_SPAN,
+        traces: vec![],
+        bands: limbs
+            .iter()
+            .map(|&l| {
+                let (lo, hi) = data.torque_envelope(l);
+                Band {
+                    t: t.clone(),
+                    lo,
+                    hi,
+                    color: LIMB[l],
+                }
+            })
+            .collect(),
+    };
+    let panels = [
+        axis_panel("CoM", &data.com_ref, &data.com_meas, COM_MEAS, 0),
+        axis_panel("DCM", &data.dcm_ref, &data.dcm_meas, DCM, 0),
+        axis_panel("CoM", &data.com_ref, &data.com_meas, COM_MEAS, 1),
+        axis_panel("DCM", &data.dcm_ref, &data.dcm_meas, DCM, 1),
+        axis_panel("CoM", &data.com_ref, &data.com_meas, COM_MEAS, 2),
+        axis_panel("DCM", &data.dcm_ref, &data.dcm_meas, DCM, 2),
+        force_panel("force_feet", "feet f_z (N)", [0, 1]),
+        force_panel("force_hands", "hands f_z (N)", [2, 3]),
+        torque_panel("torque_legs", "leg torques τ (N·m)", [0, 1]),
+        torque_panel("torque_arms", "arm torques τ (N·m)", [2, 3]),
+    ];
+    let areas = panels_area.split_evenly((5, 2));
+    let infos = panels
+        .iter()
+        .zip(&areas)
+        .map(|(p, a)| panel::draw(a, p, &stances, t_axis))
+        .collect::<Result<Vec<_>, _>>()?;
+    output::finish(root)?;
+    Ok(PlotInfo {
+        width: TRACKING_SIZE.0,
+        height: TRACKING_SIZE.1,
+        panels: infos,
+    })
+}
