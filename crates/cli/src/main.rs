@@ -77,6 +77,9 @@ enum Command {
         /// Passes over each plan's samples when timing the per-sample check.
         #[arg(long, default_value_t = 20)]
         repeats: usize,
+        /// Only the closed-loop real-time factor (skip the planner and its clarabel reference).
+        #[arg(long)]
+        closed_loop_only: bool,
     },
 }
 
@@ -132,7 +135,11 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Command::Bench { scenarios, repeats } => match run_bench(&scenarios, repeats) {
+        Command::Bench {
+            scenarios,
+            repeats,
+            closed_loop_only,
+        } => match run_bench(&scenarios, repeats, closed_loop_only) {
             Ok(()) => ExitCode::SUCCESS,
             Err(msg) => {
                 eprintln!("error: {msg}");
@@ -143,7 +150,7 @@ fn main() -> ExitCode {
 }
 
 #[allow(clippy::print_stdout)]
-fn run_bench(paths: &[PathBuf], repeats: usize) -> Result<(), String> {
+fn run_bench(paths: &[PathBuf], repeats: usize, closed_loop_only: bool) -> Result<(), String> {
     use mcdcm_planner::bench::{plan_run, sample_check_cost};
     let default = [
         PathBuf::from("scenarios/step_over.yaml"),
@@ -157,6 +164,9 @@ fn run_bench(paths: &[PathBuf], repeats: usize) -> Result<(), String> {
     let mut scenarios = Vec::new();
     for p in paths {
         scenarios.push(load_any(p, &Params::new()).map_err(|e| e.to_string())?);
+    }
+    if closed_loop_only {
+        return run::bench_closed_loop(&scenarios);
     }
     println!(
         "mcdcm bench: one thread, wall clock; the paper planned step_over in 0.345 s + 2.764 s\n"
@@ -215,7 +225,8 @@ fn run_bench(paths: &[PathBuf], repeats: usize) -> Result<(), String> {
             c.scenario, c.max_contacts, c.samples, c.fast_us, c.active_set_us, c.clarabel_us
         );
     }
-    Ok(())
+    println!();
+    run::bench_closed_loop(&scenarios)
 }
 
 fn parse_param(text: &str) -> Result<(String, String), String> {

@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use mcdcm_control::BalanceGains;
+use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
 use mcdcm_script::{Params, ScriptOptions, load_any_with};
-use mcdcm_sim::{ExecutionPlan, RunOutput, SimOptions, Summary};
+use mcdcm_sim::{ClosedLoop, ExecutionPlan, RunOutput, SimOptions, Summary};
 
 /// How a run ended.
 pub enum RunStatus {
@@ -67,8 +68,8 @@ pub fn run_scenario(
     }
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let plan_path = dir.join("plan.json");
-    let text = serde_json::to_string_pretty(&outcome.to_json(&scenario))
-        .map_err(|e| e.to_string())?;
+    let text =
+        serde_json::to_string_pretty(&outcome.to_json(&scenario)).map_err(|e| e.to_string())?;
     std::fs::write(&plan_path, text).map_err(|e| format!("{}: {e}", plan_path.display()))?;
     if !outcome.feasible {
         let why = outcome.failure.map(|f| f.to_string()).unwrap_or_default();
@@ -96,7 +97,11 @@ pub fn run_scenario(
         if quiet {
             return;
         }
-        let f = if t_end > 0.0 { (t / t_end).clamp(0.0, 1.0) } else { 1.0 };
+        let f = if t_end > 0.0 {
+            (t / t_end).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
         let filled = (f * width as f64).round() as usize;
         let bar = format!(
             "simulate [{}{}] {:5.1}% t = {t:.2} / {t_end:.2} s",
@@ -186,4 +191,53 @@ fn print_lines(lines: &[String]) {
     let mut text = lines.join("\n");
     text.push('\n');
     let _ = std::io::stdout().write_all(text.as_bytes());
+}
+
+/// `mcdcm bench`'s closed-loop part: each scenario planned, then run closed loop on the plant
+/// with the default options, one thread; real-time factor = simulated / wall-clock time of the
+/// ticks (plant step, controller, schedule, metrics), best of three runs.
+#[allow(clippy::print_stdout)]
+pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
+    println!("closed loop on the rapier plant (1 kHz, default gains), one thread, best of 3 runs:");
+    println!(
+        "{:<11} {:>10} {:>8} {:>11} {:>11} {:>10}  target",
+        "scenario", "simulated", "ticks", "wall s", "µs/tick", "real time"
+    );
+    for scenario in scenarios {
+        let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
+        let exec =
+            ExecutionPlan::from_outcome(scenario.clone(), &outcome).map_err(|e| e.to_string())?;
+        let mut best = f64::INFINITY;
+        let mut ticks = 0;
+        let mut fallen = false;
+        for _ in 0..3 {
+            let mut sim =
+                ClosedLoop::new(exec.clone(), SimOptions::default()).map_err(|e| e.to_string())?;
+            let start = std::time::Instant::now();
+            while !sim.finished() {
+                sim.step().map_err(|e| e.to_string())?;
+            }
+            best = best.min(start.elapsed().as_secs_f64());
+            ticks = sim.ticks();
+            fallen = sim.fallen();
+        }
+        let simulated = ticks as f64 * SimOptions::default().dt;
+        let factor = simulated / best;
+        println!(
+            "{:<11} {:>9.3}s {:>8} {:>11.3} {:>11.1} {:>9.2}x  {}{}",
+            scenario.name,
+            simulated,
+            ticks,
+            best,
+            best / ticks as f64 * 1e6,
+            factor,
+            if factor >= 3.0 {
+                "≥ 3x met"
+            } else {
+                "≥ 3x NOT met"
+            },
+            if fallen { " (fell)" } else { "" }
+        );
+    }
+    Ok(())
 }

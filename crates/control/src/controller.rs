@@ -476,7 +476,11 @@ impl BalanceController {
             if !matches!(data.tasks[l], LimbTask::Contact { .. }) {
                 // Joint-limit avoidance: a one-sided spring inside the margin of each limit.
                 for j in 0..JOINTS_PER_LIMB {
-                    let (q, lo, hi) = (state.q[base + j], model.q_min[base + j], model.q_max[base + j]);
+                    let (q, lo, hi) = (
+                        state.q[base + j],
+                        model.q_min[base + j],
+                        model.q_max[base + j],
+                    );
                     let margin = if j == 2 {
                         model.gains.joint_limit_margin_linear
                     } else {

@@ -166,7 +166,10 @@ impl BalanceGains {
             }
         }
         for (name, value) in [
-            ("joint_limit_margin_angular", self.joint_limit_margin_angular),
+            (
+                "joint_limit_margin_angular",
+                self.joint_limit_margin_angular,
+            ),
             ("joint_limit_margin_linear", self.joint_limit_margin_linear),
             ("joint_limit_stiffness", self.joint_limit_stiffness),
         ] {
@@ -174,46 +177,55 @@ impl BalanceGains {
                 return Err(ControlError::InvalidGain { name, value });
             }
         }
-        for (prefix, g) in [("foot", &self.foot), ("hand", &self.hand)] {
-            let scalars = [
-                ("k_linear", g.k_linear),
-                ("d_linear", g.d_linear),
-                ("k_angular", g.k_angular),
-                ("d_angular", g.d_angular),
-                ("effective_mass", g.effective_mass),
-            ];
-            let joints = g.kp_joint.iter().chain(g.kd_joint.iter());
-            for (name, value) in scalars.into_iter().chain(joints.map(|v| ("kp_joint/kd_joint", *v))) {
-                if !(value.is_finite() && value >= 0.0) {
-                    return Err(ControlError::InvalidGain {
-                        name: if prefix == "foot" { foot_name(name) } else { hand_name(name) },
-                        value,
-                    });
-                }
-            }
-        }
+        self.foot.validate(FOOT_NAMES)?;
+        self.hand.validate(HAND_NAMES)?;
         Ok(())
     }
 }
 
-fn foot_name(name: &'static str) -> &'static str {
-    match name {
-        "k_linear" => "foot.k_linear",
-        "d_linear" => "foot.d_linear",
-        "k_angular" => "foot.k_angular",
-        "d_angular" => "foot.d_angular",
-        "effective_mass" => "foot.effective_mass",
-        _ => "foot.kp_joint/kd_joint",
-    }
-}
+/// Names of the foot gains in errors: k_linear, d_linear, k_angular, d_angular,
+/// effective_mass, kp_joint, kd_joint.
+const FOOT_NAMES: [&str; 7] = [
+    "foot.k_linear",
+    "foot.d_linear",
+    "foot.k_angular",
+    "foot.d_angular",
+    "foot.effective_mass",
+    "foot.kp_joint",
+    "foot.kd_joint",
+];
 
-fn hand_name(name: &'static str) -> &'static str {
-    match name {
-        "k_linear" => "hand.k_linear",
-        "d_linear" => "hand.d_linear",
-        "k_angular" => "hand.k_angular",
-        "d_angular" => "hand.d_angular",
-        "effective_mass" => "hand.effective_mass",
-        _ => "hand.kp_joint/kd_joint",
+/// Names of the hand gains in errors, as [`FOOT_NAMES`].
+const HAND_NAMES: [&str; 7] = [
+    "hand.k_linear",
+    "hand.d_linear",
+    "hand.k_angular",
+    "hand.d_angular",
+    "hand.effective_mass",
+    "hand.kp_joint",
+    "hand.kd_joint",
+];
+
+impl LimbGains {
+    /// Rejects negative or non-finite gains, naming them with `names`.
+    fn validate(&self, names: [&'static str; 7]) -> Result<(), ControlError> {
+        let scalars = [
+            self.k_linear,
+            self.d_linear,
+            self.k_angular,
+            self.d_angular,
+            self.effective_mass,
+        ];
+        let named = scalars
+            .into_iter()
+            .zip(names)
+            .chain(self.kp_joint.iter().map(|&v| (v, names[5])))
+            .chain(self.kd_joint.iter().map(|&v| (v, names[6])));
+        for (value, name) in named {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ControlError::InvalidGain { name, value });
+            }
+        }
+        Ok(())
     }
 }

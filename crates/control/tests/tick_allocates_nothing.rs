@@ -1,12 +1,14 @@
 //! The real-time contract of `BalanceController::tick` (Model/Data split): after construction
 //! and `set_stance`, a tick (kinematics, Jacobians, DCM force, wrench QP, torques) allocates no
-//! heap memory, in double support (feet supporting, hands free) and on one foot. Checked with a
-//! counting global allocator on the ticking thread over states recorded from the plant.
+//! heap memory, in double support (feet supporting, hands free), on one foot, and with a foot
+//! tracking a pose (impedance) while the other's contact ramps; setting limb tasks allocates
+//! nothing either. Checked with a counting global allocator on the ticking thread over states
+//! recorded from the plant.
 
 mod common;
 
-use mcdcm_control::{BalanceGains, ComReference, RobotState};
-use nalgebra::Vector3;
+use mcdcm_control::{BalanceGains, ComReference, LimbTask, PoseReference, RobotState};
+use nalgebra::{UnitQuaternion, Vector3};
 
 use mcdcm_testkit::allocations;
 
@@ -28,11 +30,27 @@ fn ticks_allocate_nothing() {
     one_foot
         .set_stance(&common::double_support_limits()[..1])
         .expect("stance");
+    let mut swinging = controller.clone();
+    let limits = common::double_support_limits()[1].1;
     let mut checksum = 0.0;
     let before = allocations();
-    for state in &states {
+    for (k, state) in states.iter().enumerate() {
         checksum += controller.tick(state, &reference).iter().sum::<f64>();
         checksum += one_foot.tick(state, &reference).iter().sum::<f64>();
+        let lift = PoseReference {
+            position: Vector3::new(0.0, -0.113, 0.001 * k as f64),
+            velocity: Vector3::new(0.0, 0.0, 1.0),
+            acceleration: Vector3::zeros(),
+            orientation: UnitQuaternion::identity(),
+        };
+        swinging
+            .set_limb_task(0, LimbTask::Track(lift))
+            .expect("task");
+        let scale = k as f64 / states.len() as f64;
+        swinging
+            .set_limb_task(1, LimbTask::Contact { limits, scale })
+            .expect("task");
+        checksum += swinging.tick(state, &reference).iter().sum::<f64>();
     }
     let during = allocations() - before;
     assert!(checksum.is_finite());

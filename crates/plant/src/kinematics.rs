@@ -68,7 +68,7 @@ pub fn limb_inverse_kinematics(
 ) -> Option<[f64; JOINTS_PER_LIMB]> {
     let r = target.translation.vector - limb.joint_offset;
     let d = r.norm();
-    if !(d > 1e-9) {
+    if d.is_nan() || d <= 1e-9 {
         return None;
     }
     let beta = (r.y / d).clamp(-1.0, 1.0).asin();

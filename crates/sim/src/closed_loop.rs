@@ -71,9 +71,24 @@ impl SimOptions {
                 })
             }
         };
-        check("dt", self.dt, self.dt > 0.0 && self.dt <= 0.01, "must be in (0, 0.01] s")?;
-        check("settle_time", self.settle_time, self.settle_time >= 0.0, "must be ≥ 0 s")?;
-        check("fall_tilt", self.fall_tilt, self.fall_tilt > 0.0, "must be > 0 rad")?;
+        check(
+            "dt",
+            self.dt,
+            self.dt > 0.0 && self.dt <= 0.01,
+            "must be in (0, 0.01] s",
+        )?;
+        check(
+            "settle_time",
+            self.settle_time,
+            self.settle_time >= 0.0,
+            "must be ≥ 0 s",
+        )?;
+        check(
+            "fall_tilt",
+            self.fall_tilt,
+            self.fall_tilt > 0.0,
+            "must be > 0 rad",
+        )?;
         check(
             "fall_com_error",
             self.fall_com_error,
@@ -88,8 +103,18 @@ impl SimOptions {
         )?;
         let s = &self.schedule;
         check("standoff", s.standoff, s.standoff >= 0.0, "must be ≥ 0 m")?;
-        check("approach_time", s.approach_time, s.approach_time > 0.0, "must be > 0 s")?;
-        check("retreat_time", s.retreat_time, s.retreat_time > 0.0, "must be > 0 s")?;
+        check(
+            "approach_time",
+            s.approach_time,
+            s.approach_time > 0.0,
+            "must be > 0 s",
+        )?;
+        check(
+            "retreat_time",
+            s.retreat_time,
+            s.retreat_time > 0.0,
+            "must be > 0 s",
+        )?;
         check(
             "force_ramp_time",
             s.force_ramp_time,
@@ -268,12 +293,19 @@ impl ClosedLoop {
         s.dcm_ref = reference.dcm;
         s.dcm = state.com + self.b * state.com_velocity; // (1)
         s.vrp_ref = reference.vrp;
-        let total_force: Vector3<f64> = s.wrench.iter().map(|w| w.fixed_rows::<3>(0).into_owned()).sum();
+        let total_force: Vector3<f64> = s
+            .wrench
+            .iter()
+            .map(|w| w.fixed_rows::<3>(0).into_owned())
+            .sum();
         let com_acc = total_force / self.mass - Vector3::new(0.0, 0.0, self.gravity);
         s.vrp = state.com - self.b * self.b * com_acc;
         s.base_position = state.base.translation.vector;
         s.torso = state.base.rotation;
-        s.torso_tilt = (state.base.rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos();
+        s.torso_tilt = (state.base.rotation * Vector3::z())
+            .z
+            .clamp(-1.0, 1.0)
+            .acos();
         s.q = state.q;
         s.tau = tau;
         for l in 0..NUM_LIMBS {

@@ -33,9 +33,9 @@ pub fn plant_environment(objects: &[EnvObject]) -> Result<Environment, SimError>
             } => env.boxes.push(EnvBox {
                 center: *center,
                 size: *size,
-                rotation: UnitQuaternion::from_rotation_matrix(
-                    &Rotation3::from_matrix_unchecked(*rotation),
-                ),
+                rotation: UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+                    *rotation,
+                )),
             }),
             EnvObject::Sphere { center, radius, .. } => env.spheres.push(EnvSphere {
                 center: *center,

@@ -30,12 +30,11 @@ pub fn place_robot(
                 continue;
             };
             let local = base.inverse() * target;
-            let joints = limb_inverse_kinematics(&config.limbs[l], &local).ok_or(
-                SimError::Unreachable {
+            let joints =
+                limb_inverse_kinematics(&config.limbs[l], &local).ok_or(SimError::Unreachable {
                     limb: limb.name(),
                     target: target.translation.vector.into(),
-                },
-            )?;
+                })?;
             q[JOINTS_PER_LIMB * l..JOINTS_PER_LIMB * (l + 1)].copy_from_slice(&joints);
         }
         plant.set_configuration(&base, &q)?;

@@ -194,9 +194,8 @@ impl Schedule {
                     holds.push((contacts.len() - 1, *t_start, end));
                 }
             }
-            let standoff = |c: &ScheduledContact| {
-                c.position + options.standoff * (c.rotation * Vector3::z())
-            };
+            let standoff =
+                |c: &ScheduledContact| c.position + options.standoff * (c.rotation * Vector3::z());
             // Approach to the first contact.
             let (first, first_start, _) = holds[0];
             if first_start > 0.0 {
@@ -310,7 +309,10 @@ impl Schedule {
             PhaseKind::Free => None,
             PhaseKind::Hold { contact, .. } => {
                 let c = &self.contacts[*contact];
-                Some(Isometry3::from_parts(Translation3::from(c.position), c.rotation))
+                Some(Isometry3::from_parts(
+                    Translation3::from(c.position),
+                    c.rotation,
+                ))
             }
             PhaseKind::Move { path, from, .. } => Some(Isometry3::from_parts(
                 Translation3::from(path.position(0.0)),
@@ -391,7 +393,11 @@ fn park(
     t_end: f64,
     v_max: &Vector3<f64>,
 ) -> Phase {
-    let end = if t_end.is_finite() { t_end } else { t_start + 1.0 };
+    let end = if t_end.is_finite() {
+        t_end
+    } else {
+        t_start + 1.0
+    };
     Phase {
         t_start,
         t_end,

@@ -17,7 +17,10 @@ fn robot_starts_where_the_plan_does() {
     assert!((plant.com() - x0).norm() < 1e-9, "CoM {:?}", plant.com());
     assert!(plant.com_velocity().norm() < 1e-12);
     for limb in Limb::ALL {
-        let want = sim.schedule().initial_pose(limb).expect("every limb has contacts");
+        let want = sim
+            .schedule()
+            .initial_pose(limb)
+            .expect("every limb has contacts");
         let got = plant.end_effector_pose(limb.index());
         let dp = (got.translation.vector - want.translation.vector).norm();
         let dr = got.rotation.angle_to(&want.rotation);

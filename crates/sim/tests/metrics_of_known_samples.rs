@@ -26,7 +26,11 @@ fn metrics_match_hand_computed_values() {
             ..Sample::default()
         };
         // CoM error 3 mm for the first half, 4 mm for the second: RMS √12.5 mm, max 4 mm.
-        s.com = Vector3::new(if k < n / 2 { 0.003 } else { 0.0 }, if k < n / 2 { 0.0 } else { 0.004 }, 0.0);
+        s.com = Vector3::new(
+            if k < n / 2 { 0.003 } else { 0.0 },
+            if k < n / 2 { 0.0 } else { 0.004 },
+            0.0,
+        );
         s.torso_tilt = if k == 10 { 2f64.to_radians() } else { 0.0 };
         for l in 0..2 {
             s.planned_contact[l] = true;
@@ -41,10 +45,16 @@ fn metrics_match_hand_computed_values() {
         s.planned_contact[2] = planned;
         s.measured_contact[2] = on;
         s.normal_force[2] = if on { 60.0 } else { 0.0 };
-        s.ee_position[2] = Vector3::new(0.62, -0.3, 1.2 + if on { 0.001 * (t - 1.76) } else { 0.0 });
+        s.ee_position[2] =
+            Vector3::new(0.62, -0.3, 1.2 + if on { 0.001 * (t - 1.76) } else { 0.0 });
         // The left hand never touches: two missed events.
         s.planned_contact[3] = planned;
-        let normals = [up, up, if planned { wall } else { None }, if planned { wall } else { None }];
+        let normals = [
+            up,
+            up,
+            if planned { wall } else { None },
+            if planned { wall } else { None },
+        ];
         m.add(&s, &normals, &fz_max, None);
     }
     let s = m.summary("test", 0, &schedule, dt, 7.0, 1.5, 10.0);
@@ -53,13 +63,23 @@ fn metrics_match_hand_computed_values() {
     assert_eq!(s.com_max_m, 0.004);
     assert_eq!(s.final_com_error_m, 0.004);
     assert!((s.max_torso_tilt_deg - 2.0).abs() < 1e-12);
-    assert!((s.max_foot_slip_m - 0.002 * 5.999 / 6.0).abs() < 1e-12, "{}", s.max_foot_slip_m);
+    assert!(
+        (s.max_foot_slip_m - 0.002 * 5.999 / 6.0).abs() < 1e-12,
+        "{}",
+        s.max_foot_slip_m
+    );
     // The hand moved 3.47 mm up the wall while loaded, all of it tangential.
-    assert!((s.max_hand_slip_m - 0.001 * (5.229 - 1.76)).abs() < 1e-9, "{}", s.max_hand_slip_m);
+    assert!(
+        (s.max_hand_slip_m - 0.001 * (5.229 - 1.76)).abs() < 1e-9,
+        "{}",
+        s.max_hand_slip_m
+    );
     assert!((s.max_contact_force_ratio - 1.2).abs() < 1e-12);
     assert_eq!(s.contact_events_planned, 4);
     assert_eq!(s.contact_events_missed, 2);
-    let timing = s.contact_timing_error_s.expect("the right hand's events match");
+    let timing = s
+        .contact_timing_error_s
+        .expect("the right hand's events match");
     assert!((timing - 0.02).abs() < 1e-9, "{timing}");
     assert_eq!(s.min_swing_clearance_m, None);
     assert!((s.real_time_factor - 6.0 / 1.5).abs() < 1e-12);

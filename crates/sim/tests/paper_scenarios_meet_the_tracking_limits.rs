@@ -11,11 +11,20 @@ use mcdcm_sim::{RunOutput, SimOptions, Summary, run};
 fn execute(name: &str) -> Summary {
     let plan = common::planned(name);
     let total = plan.total;
-    let result = run(plan, SimOptions::default(), RunOutput::default(), &mut |_, _| {})
-        .expect("the run starts");
+    let result = run(
+        plan,
+        SimOptions::default(),
+        RunOutput::default(),
+        &mut |_, _| {},
+    )
+    .expect("the run starts");
     let s = result.summary;
     eprintln!("{name}: {s:#?}");
-    assert_eq!(s.ticks, ((total + 1.0) / 1e-3).round() as u64, "ran to the end");
+    assert_eq!(
+        s.ticks,
+        ((total + 1.0) / 1e-3).round() as u64,
+        "ran to the end"
+    );
     s
 }
 
@@ -23,9 +32,21 @@ fn check(s: &Summary) {
     assert!(!s.fallen, "fell at {:?}", s.fall_time_s);
     assert!(s.com_rms_m <= 0.02, "CoM RMS {} m", s.com_rms_m);
     assert!(s.com_max_m <= 0.05, "CoM max {} m", s.com_max_m);
-    assert!(s.final_com_error_m <= 0.02, "final CoM {} m", s.final_com_error_m);
-    assert!(s.max_torso_tilt_deg <= 5.0, "tilt {} deg", s.max_torso_tilt_deg);
-    assert!(s.max_foot_slip_m <= 0.01, "foot slip {} m", s.max_foot_slip_m);
+    assert!(
+        s.final_com_error_m <= 0.02,
+        "final CoM {} m",
+        s.final_com_error_m
+    );
+    assert!(
+        s.max_torso_tilt_deg <= 5.0,
+        "tilt {} deg",
+        s.max_torso_tilt_deg
+    );
+    assert!(
+        s.max_foot_slip_m <= 0.01,
+        "foot slip {} m",
+        s.max_foot_slip_m
+    );
     assert!(s.contact_events_planned > 0);
     assert_eq!(s.contact_events_missed, 0, "every planned event measured");
     let timing = s.contact_timing_error_s.expect("events were matched");
@@ -38,7 +59,9 @@ fn step_over_is_executed_within_the_limits() {
     check(&s);
     // Right foot lift-off, touch-down, lift-off, touch-down; left hand touch-down, lift-off.
     assert_eq!(s.contact_events_planned, 6);
-    let clearance = s.min_swing_clearance_m.expect("step_over swings over the sphere");
+    let clearance = s
+        .min_swing_clearance_m
+        .expect("step_over swings over the sphere");
     assert!(clearance > 0.0, "swing clearance {clearance} m");
 }
 

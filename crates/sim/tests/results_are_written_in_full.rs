@@ -58,7 +58,12 @@ fn summary_and_trajectory_files_hold_every_tick() {
         .collect();
     assert_eq!(rows.len(), result.samples.len());
     let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
-    let (t, cx, fz, tau) = (col("t"), col("com_x"), col("hand_l_fz"), col("tau_foot_l_d"));
+    let (t, cx, fz, tau) = (
+        col("t"),
+        col("com_x"),
+        col("hand_l_fz"),
+        col("tau_foot_l_d"),
+    );
     for (row, s) in rows.iter().zip(&result.samples) {
         assert_eq!(row.len(), header.len());
         assert_eq!(row[t], s.t);

@@ -54,7 +54,9 @@ fn hands_approach_hold_and_retreat() {
     );
     let contact = Vector3::new(0.62, -0.30, 1.20);
     let standoff = contact - Vector3::new(0.05, 0.0, 0.0); // normal −x, towards the robot
-    let pose = schedule.initial_pose(hand).expect("a hand with contacts has a pose");
+    let pose = schedule
+        .initial_pose(hand)
+        .expect("a hand with contacts has a pose");
     assert!((pose.translation.vector - standoff).norm() < 1e-12);
     assert!((pose.rotation * Vector3::z() - Vector3::new(-1.0, 0.0, 0.0)).norm() < 1e-12);
     assert!((reference(&schedule, hand, 0.6) - standoff).norm() < 1e-12);
@@ -99,7 +101,10 @@ fn planned_swings_follow_the_timeline() {
         .map(|p| match &p.kind {
             PhaseKind::Free => "free",
             PhaseKind::Hold { .. } => "hold",
-            PhaseKind::Move { planned_swing: true, .. } => "swing",
+            PhaseKind::Move {
+                planned_swing: true,
+                ..
+            } => "swing",
             PhaseKind::Move { .. } => "move",
         })
         .collect();
