@@ -70,6 +70,15 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Draw a plan file (from `mcdcm plan` or `mcdcm run`): the plan preview (x, y, z of VRP,
+    /// DCM and CoM references with stance bands) and the top view of the stances, as PNG.
+    Plot {
+        /// The plan JSON.
+        plan: PathBuf,
+        /// Output folder (default: the plan file's folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Benchmark the planner: the paper scenarios with both wrench solvers in one run.
     Bench {
         /// Scenarios to plan (default: scenarios/step_over.yaml and scenarios/wall_lean.yaml).
@@ -135,6 +144,13 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Command::Plot { plan, out } => match run::plot_plan(&plan, out) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(msg) => {
+                eprintln!("error: {msg}");
+                ExitCode::from(1)
+            }
+        },
         Command::Bench {
             scenarios,
             repeats,

@@ -71,6 +71,7 @@ pub fn run_scenario(
     let text =
         serde_json::to_string_pretty(&outcome.to_json(&scenario)).map_err(|e| e.to_string())?;
     std::fs::write(&plan_path, text).map_err(|e| format!("{}: {e}", plan_path.display()))?;
+    let plan_json = outcome.to_json(&scenario);
     if !outcome.feasible {
         let why = outcome.failure.map(|f| f.to_string()).unwrap_or_default();
         print_lines(&[
@@ -120,7 +121,7 @@ pub fn run_scenario(
         options,
         RunOutput {
             dir: Some(&dir),
-            keep_samples: false,
+            keep_samples: true,
         },
         &mut on_step,
     )
@@ -128,8 +129,11 @@ pub fn run_scenario(
     if tty && !quiet {
         eprintln!();
     }
+    let pngs = draw_plots(&plan_json, &result, &dir)?;
     let s = &result.summary;
-    print_lines(&summary_lines(path, &planned, s, &dir));
+    let mut lines = summary_lines(path, &planned, s, &dir);
+    lines.push(format!("plots      {}", pngs.join(", ")));
+    print_lines(&lines);
     Ok(if s.fallen {
         RunStatus::Fell
     } else {
@@ -239,5 +243,75 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
             if fallen { " (fell)" } else { "" }
         );
     }
+    Ok(())
+}
+
+/// The plan preview, top view and tracking plots of a run, into `dir`; returns their paths.
+fn draw_plots(
+    plan: &mcdcm_planner::PlanJson,
+    result: &mcdcm_sim::RunResult,
+    dir: &Path,
+) -> Result<Vec<String>, String> {
+    let preview = dir.join("plan_preview.png");
+    let top = dir.join("top_view.png");
+    let track = dir.join("tracking.png");
+    mcdcm_plot::plan_preview(plan, &preview).map_err(|e| e.to_string())?;
+    mcdcm_plot::top_view(plan, &top).map_err(|e| e.to_string())?;
+    mcdcm_plot::tracking(&tracking_data(plan, result), &track).map_err(|e| e.to_string())?;
+    Ok([preview, top, track]
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect())
+}
+
+/// The signals of the tracking plot from a run's samples.
+fn tracking_data(
+    plan: &mcdcm_planner::PlanJson,
+    result: &mcdcm_sim::RunResult,
+) -> mcdcm_plot::TrackingData {
+    let samples = &result.samples;
+    let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
+    let limit = |name: &str| plan.robot.limbs.get(name).map_or(0.0, |l| l.fz_max);
+    let mut stance_start_times = vec![0.0];
+    stance_start_times.extend_from_slice(&plan.transitions);
+    mcdcm_plot::TrackingData {
+        name: plan.scenario.clone(),
+        t: samples.iter().map(|s| s.t).collect(),
+        com_ref: samples.iter().map(|s| v3(&s.com_ref)).collect(),
+        com_meas: samples.iter().map(|s| v3(&s.com)).collect(),
+        dcm_ref: samples.iter().map(|s| v3(&s.dcm_ref)).collect(),
+        dcm_meas: samples.iter().map(|s| v3(&s.dcm)).collect(),
+        normal_force: std::array::from_fn(|l| samples.iter().map(|s| s.normal_force[l]).collect()),
+        normal_force_limit: mcdcm_plot::LIMBS.map(limit),
+        tau: samples.iter().map(|s| s.tau).collect(),
+        stance_start_times,
+    }
+}
+
+/// `mcdcm plot PLAN.json`: the plan preview and the top view into `out` (default: the plan
+/// file's folder).
+pub fn plot_plan(plan_path: &Path, out: Option<PathBuf>) -> Result<(), String> {
+    let plan = mcdcm_plot::load_plan(plan_path).map_err(|e| e.to_string())?;
+    let dir = out.unwrap_or_else(|| {
+        plan_path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+    });
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let stem = plan_path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .map_or("plan", |n| {
+            n.trim_end_matches(".json").trim_end_matches(".plan")
+        });
+    let preview = dir.join(format!("{stem}.preview.png"));
+    let top = dir.join(format!("{stem}.top_view.png"));
+    mcdcm_plot::plan_preview(&plan, &preview).map_err(|e| e.to_string())?;
+    mcdcm_plot::top_view(&plan, &top).map_err(|e| e.to_string())?;
+    print_lines(&[
+        format!("plan preview  {}", preview.display()),
+        format!("top view      {}", top.display()),
+    ]);
     Ok(())
 }

@@ -120,3 +120,34 @@ fn bad_input_writes_nothing() {
         assert!(!out_dir.exists(), "{args:?} wrote {}", out_dir.display());
     }
 }
+
+#[test]
+fn plot_draws_a_plan_file_and_rejects_a_missing_one() {
+    let dir = scratch("plot");
+    let plan = dir.join("w.plan.json");
+    let out = mcdcm(&[
+        "plan",
+        "scenarios/wall_lean.yaml",
+        "--json",
+        plan.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let out = mcdcm(&["plot", plan.to_str().unwrap()]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for name in ["w.preview.png", "w.top_view.png"] {
+        let bytes = std::fs::read(dir.join(name)).expect(name);
+        assert!(
+            bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"),
+            "{name}"
+        );
+    }
+    let out = mcdcm(&["plot", dir.join("missing.json").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing.json"));
+}
