@@ -20,8 +20,15 @@
 //!    ground exerts on the end effector (world axes, torque about the end-effector point), so the
 //!    limb pushes on the ground with −F_k, J_k the 6 × 6 geometric Jacobian from the base to the
 //!    end effector and Q_g,k the generalized gravity force of the limb's links; plus a damper
-//!    τ += J_kᵀ (−D v_ee) on the end effector's world twist, zero while the contact holds. A free
-//!    limb holds a reference posture with a joint PD plus the same gravity compensation.
+//!    τ += J_kᵀ (−D v_ee) on the end effector's world twist, zero while the contact holds.
+//! 4. Each limb has a task ([`LimbTask`]), set per tick with
+//!    [`BalanceController::set_limb_task`]: *support* — its contact enters the QP, the bounds on
+//!    f_z and |τ_z| multiplied by a ramp factor s ∈ [0, 1] so that a contact takes up or gives
+//!    away its load gradually; *track* — a Cartesian impedance to a pose reference,
+//!    τ = Jᵀ (F, M) − Q_g with F = K (p_d − p) + D (ṗ_d − v) + m_eff p̈_d and
+//!    M = −K_R log(R R_dᵀ) − D_R ω ([`LimbGains`]); *posture* — a joint PD to a reference
+//!    posture. Tracking and free limbs meet a one-sided joint spring inside a margin of their
+//!    joint limits ([`BalanceController::set_joint_limits`]).
 //!
 //! With the paper's K_ξ = 0.3 1/s the CoM returns from a 15 N·s push in about 4 s (the slow
 //! closed-loop pole is −K_ξ); the plant tests use K_ξ = 2 1/s for the push and keep 0.3 for
