@@ -204,8 +204,8 @@ fn print_lines(lines: &[String]) {
 pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
     println!("closed loop on the rapier plant (1 kHz, default gains), one thread, best of 3 runs:");
     println!(
-        "{:<11} {:>10} {:>8} {:>11} {:>11} {:>10}  target",
-        "scenario", "simulated", "ticks", "wall s", "µs/tick", "real time"
+        "{:<11} {:>10} {:>8} {:>9} {:>9} {:>12} {:>10}  target",
+        "scenario", "simulated", "ticks", "wall s", "µs/tick", "plant µs", "real time"
     );
     for scenario in scenarios {
         let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
@@ -214,6 +214,7 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
         let mut best = f64::INFINITY;
         let mut ticks = 0;
         let mut fallen = false;
+        let mut plant = 0.0;
         for _ in 0..3 {
             let mut sim =
                 ClosedLoop::new(exec.clone(), SimOptions::default()).map_err(|e| e.to_string())?;
@@ -221,19 +222,24 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
             while !sim.finished() {
                 sim.step().map_err(|e| e.to_string())?;
             }
-            best = best.min(start.elapsed().as_secs_f64());
+            let wall = start.elapsed().as_secs_f64();
+            if wall < best {
+                best = wall;
+                plant = sim.plant_seconds();
+            }
             ticks = sim.ticks();
             fallen = sim.fallen();
         }
         let simulated = ticks as f64 * SimOptions::default().dt;
         let factor = simulated / best;
         println!(
-            "{:<11} {:>9.3}s {:>8} {:>11.3} {:>11.1} {:>9.2}x  {}{}",
+            "{:<11} {:>9.3}s {:>8} {:>9.3} {:>9.1} {:>12.1} {:>9.2}x  {}{}",
             scenario.name,
             simulated,
             ticks,
             best,
             best / ticks as f64 * 1e6,
+            plant / ticks as f64 * 1e6,
             factor,
             if factor >= 3.0 {
                 "≥ 3x met"

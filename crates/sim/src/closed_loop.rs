@@ -139,6 +139,7 @@ pub struct ClosedLoop {
     sample: Sample,
     metrics: Metrics,
     fz_max: [f64; NUM_LIMBS],
+    plant_seconds: f64,
 }
 
 impl ClosedLoop {
@@ -190,6 +191,7 @@ impl ClosedLoop {
             sample: Sample::default(),
             metrics: Metrics::new(initial),
             fz_max,
+            plant_seconds: 0.0,
         })
     }
 
@@ -236,6 +238,12 @@ impl ClosedLoop {
     /// Whether the run is over: all ticks done, or the robot fell.
     pub fn finished(&self) -> bool {
         self.k >= self.last_tick || self.metrics.fallen()
+    }
+
+    /// Wall-clock time spent in the plant's steps so far (s); the rest of a tick is the
+    /// controller, the schedule and the metrics.
+    pub fn plant_seconds(&self) -> f64 {
+        self.plant_seconds
     }
 
     /// Whether the robot fell.
@@ -325,7 +333,9 @@ impl ClosedLoop {
         {
             self.metrics.fell(t);
         }
+        let start = std::time::Instant::now();
         self.plant.step(&tau, self.options.dt)?;
+        self.plant_seconds += start.elapsed().as_secs_f64();
         self.k += 1;
         Ok(&self.sample)
     }
