@@ -72,56 +72,49 @@ impl Swing {
 
     /// Reference position p_d(t) (m) for t in [t_start, t_end]; clamped outside.
     pub fn position(&self, t: f64) -> Vector3<f64> {
+        let (k, t0, tk) = self.piece(t);
+        let tau = if tk > 0.0 {
+            ((t - t0) / tk).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let (s, _) = quintic(tau);
+        self.points[k] + s * (self.points[k + 1] - self.points[k])
+    }
+
+    /// The piece that holds `t` (the last one past the end): its index, start time and
+    /// duration.
+    fn piece(&self, t: f64) -> (usize, f64, f64) {
         let mut t0 = self.t_start;
         let last = self.piece_durations.len() - 1;
         for (k, &tk) in self.piece_durations.iter().enumerate() {
             if t < t0 + tk || k == last {
-                let tau = if tk > 0.0 {
-                    ((t - t0) / tk).clamp(0.0, 1.0)
-                } else {
-                    1.0
-                };
-                let (s, _) = quintic(tau);
-                return self.points[k] + s * (self.points[k + 1] - self.points[k]);
+                return (k, t0, tk);
             }
             t0 += tk;
         }
-        *self.points.last().expect("a swing has two points at least")
+        (last, t0, 0.0)
+    }
+
+    /// Reference velocity ṗ_d(t) (m/s): s'(τ) / T_k · Δp_k; zero outside the swing.
+    pub fn velocity(&self, t: f64) -> Vector3<f64> {
+        let (k, t0, tk) = self.piece(t);
+        if tk <= 0.0 || t < t0 || t > t0 + tk {
+            return Vector3::zeros();
+        }
+        let (_, ds) = quintic((t - t0) / tk);
+        ds / tk * (self.points[k + 1] - self.points[k])
     }
 
     /// Reference acceleration p̈_d(t) (m/s²): s''(τ) / T_k² · Δp_k with
     /// s''(τ) = 60τ − 180τ² + 120τ³; zero outside the swing.
     pub fn acceleration(&self, t: f64) -> Vector3<f64> {
-        let mut t0 = self.t_start;
-        let last = self.piece_durations.len() - 1;
-        for (k, &tk) in self.piece_durations.iter().enumerate() {
-            if t < t0 + tk || k == last {
-                if tk <= 0.0 || t < t0 || t > t0 + tk {
-                    return Vector3::zeros();
-                }
-                let tau = (t - t0) / tk;
-                let dds = tau * (60.0 - 180.0 * tau + 120.0 * tau * tau);
-                return dds / (tk * tk) * (self.points[k + 1] - self.points[k]);
-            }
-            t0 += tk;
+        let (k, t0, tk) = self.piece(t);
+        if tk <= 0.0 || t < t0 || t > t0 + tk {
+            return Vector3::zeros();
         }
-        Vector3::zeros()
-    }
-
-    /// Reference velocity ṗ_d(t) (m/s).
-    pub fn velocity(&self, t: f64) -> Vector3<f64> {
-        let mut t0 = self.t_start;
-        let last = self.piece_durations.len() - 1;
-        for (k, &tk) in self.piece_durations.iter().enumerate() {
-            if t < t0 + tk || k == last {
-                if tk <= 0.0 || t < t0 || t > t0 + tk {
-                    return Vector3::zeros();
-                }
-                let (_, ds) = quintic((t - t0) / tk);
-                return ds / tk * (self.points[k + 1] - self.points[k]);
-            }
-            t0 += tk;
-        }
-        Vector3::zeros()
+        let tau = (t - t0) / tk;
+        let dds = tau * (60.0 - 180.0 * tau + 120.0 * tau * tau);
+        dds / (tk * tk) * (self.points[k + 1] - self.points[k])
     }
 }
