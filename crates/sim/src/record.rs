@@ -22,6 +22,9 @@ pub fn csv_columns() -> Vec<String> {
         }
     }
     c.push("torso_tilt".into());
+    for name in ["base_x", "base_y", "base_z", "torso_qw", "torso_qx", "torso_qy", "torso_qz"] {
+        c.push(name.into());
+    }
     for limb in Limb::ALL {
         let n = limb.name();
         for kind in ["", "cmd_"] {
@@ -30,6 +33,9 @@ pub fn csv_columns() -> Vec<String> {
             }
         }
         c.push(format!("{n}_fn"));
+        for axis in ["x", "y", "z"] {
+            c.push(format!("{n}_p{axis}"));
+        }
         c.push(format!("{n}_planned_contact"));
         c.push(format!("{n}_measured_contact"));
     }
@@ -80,16 +86,22 @@ impl CsvRecorder {
             let _ = write!(line, ",{},{},{}", v.x, v.y, v.z);
         }
         let _ = write!(line, ",{}", s.torso_tilt);
+        let (b, q) = (&s.base_position, &s.torso);
+        let _ = write!(line, ",{},{},{},{},{},{},{}", b.x, b.y, b.z, q.w, q.i, q.j, q.k);
         for l in 0..NUM_LIMBS {
             for w in [&s.wrench[l], &s.wrench_cmd[l]] {
                 for v in w.iter() {
                     let _ = write!(line, ",{v}");
                 }
             }
+            let p = &s.ee_position[l];
             let _ = write!(
                 line,
-                ",{},{},{}",
+                ",{},{},{},{},{},{}",
                 s.normal_force[l],
+                p.x,
+                p.y,
+                p.z,
                 u8::from(s.planned_contact[l]),
                 u8::from(s.measured_contact[l])
             );
