@@ -85,6 +85,9 @@ impl ControllerData {
         let f = controller.force(x, xdot, &s.com, &s.com_vel, &s.com_acc); // (13), (14)
         put(r, real_out::F, &f);
         r[real_out::TOTAL] = plan.total;
+        // The internal plant's measurements do not exist with an external plant.
+        r[real_out::PLANT_BLOCK].fill(0.0);
+        out.bools[bool_out::PLANT_BLOCK].fill(false);
 
         // After the end the limbs hold their last contacts and the last stance stays active.
         let t_ref = t_k.min(plan.total);

@@ -11,6 +11,15 @@
 //! depends on `scenario` and `seed` only; changing one of them in initialization mode plans
 //! again.
 //!
+//! **Two plants.** With `useInternalPlant = true` (the default) the instance runs the plan
+//! closed loop on the built-in rapier TORO ([`crate::internal_plant`]): tick k at
+//! t_k = startTime + k controlPeriod (plan time k controlPeriod) reads the simulated robot,
+//! runs the whole-body controller and advances the robot to t_{k+1}. Tick 0 runs at
+//! fmi2ExitInitializationMode (or at an output getter in initialization mode), fmi2DoStep(t, h)
+//! runs the ticks in (t, t + h], and the outputs are those of the last tick t_k ≤ t; the
+//! measured-CoM inputs are ignored. A fall is no error: `fallen` turns true and the loop goes
+//! on. With `useInternalPlant = false` the plant is external:
+//!
 //! **Sampled-data controller.** The controller ticks at t_k = startTime + k controlPeriod. The
 //! outputs after a step to t are those of the last tick t_k ≤ t (zero-order hold), computed with
 //! the inputs as they are at the first getter call after the step (so a plant that sets its
@@ -29,12 +38,13 @@ use nalgebra::Vector3;
 
 use crate::controller::{ControllerData, Outputs};
 use crate::fmi2_types::{Status, status_kind};
+use crate::internal_plant::InternalPlant;
 use crate::logger::{Category, Logger};
 use crate::plan_data::PlanData;
 use crate::snapshot::{PlanRef, Snapshot};
 use crate::variables::{
-    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_SCENARIO, DEFAULT_SEED, INPUT_COUNT,
-    INPUT_X_START, Param, Slot, VarType, by_vr,
+    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_SCENARIO, DEFAULT_SEED,
+    DEFAULT_USE_INTERNAL_PLANT, INPUT_COUNT, INPUT_X_START, Param, Slot, VarType, by_vr,
 };
 
 /// States of the FMI 2.0 co-simulation state machine, as bits so a function lists its allowed
@@ -123,7 +133,7 @@ impl Default for Params {
             scenario: CString::new(DEFAULT_SCENARIO).expect("no NUL"),
             seed: DEFAULT_SEED,
             k_xi: DEFAULT_K_XI,
-            use_internal_plant: false,
+            use_internal_plant: DEFAULT_USE_INTERNAL_PLANT,
             control_period: DEFAULT_CONTROL_PERIOD,
         }
     }
@@ -171,6 +181,8 @@ pub struct Instance {
     /// Whether `outputs` belong to the current tick and inputs.
     pub(crate) outputs_valid: bool,
     controller: ControllerData,
+    /// The closed loop on the built-in plant (`useInternalPlant`), once initialized.
+    pub(crate) plant: Option<InternalPlant>,
 }
 
 /// Relative tolerance of time comparisons (communication points, stop time, tick grid).
@@ -194,6 +206,7 @@ impl Instance {
             outputs: Outputs::default(),
             outputs_valid: false,
             controller: ControllerData::default(),
+            plant: None,
         }
     }
 
@@ -284,10 +297,16 @@ impl Instance {
         })
     }
 
-    /// fmi2ExitInitializationMode: plans (when not done yet) and enters StepComplete.
+    /// fmi2ExitInitializationMode: plans (when not done yet), with the internal plant builds
+    /// the closed loop and runs tick 0, and enters StepComplete.
     pub fn exit_initialization_mode(&mut self) -> Status {
         self.call("fmi2ExitInitializationMode", INIT, |s| {
             s.ensure_plan()?;
+            if s.params.use_internal_plant {
+                s.sync_plant(s.tick_index(s.clock.time))?;
+            } else {
+                s.plant = None;
+            }
             s.state = State::StepComplete;
             s.outputs_valid = false;
             Ok(Status::Ok)
@@ -296,14 +315,6 @@ impl Instance {
 
     /// Checks the parameters and makes the plan unless the current one fits them.
     fn ensure_plan(&mut self) -> Result<(), String> {
-        if self.params.use_internal_plant {
-            return Err(
-                "useInternalPlant = true, but the built-in rapier plant is not \
-                        implemented yet; set useInternalPlant = false and feed the measured CoM \
-                        inputs x.* and xdot.*"
-                    .into(),
-            );
-        }
         let scenario = self
             .params
             .scenario
@@ -332,9 +343,11 @@ impl Instance {
         Ok(())
     }
 
-    /// fmi2Terminate.
+    /// fmi2Terminate: keeps the last outputs for the getters and releases the internal plant.
     pub fn terminate(&mut self) -> Status {
         self.call("fmi2Terminate", STEP, |s| {
+            s.ensure_outputs()?;
+            s.plant = None;
             s.state = State::Terminated;
             Ok(Status::Ok)
         })
@@ -348,18 +361,65 @@ impl Instance {
             s.inputs = input_start();
             s.clock = Clock::default();
             s.plan = None;
+            s.plant = None;
             s.outputs = Outputs::default();
             s.outputs_valid = false;
             Ok(Status::Ok)
         })
     }
 
-    /// Time of the tick whose outputs hold now: the last t_k = startTime + k controlPeriod ≤ t.
-    fn tick_time(&self) -> f64 {
+    /// Index k of the tick whose outputs hold at `time`: the last
+    /// t_k = startTime + k controlPeriod ≤ time.
+    fn tick_index(&self, time: f64) -> u64 {
         let t0 = self.clock.start_time;
         let period = self.params.control_period;
-        let k = ((self.clock.time - t0) / period + 1e-6).floor().max(0.0);
-        t0 + k * period
+        ((time - t0) / period + 1e-6).floor().max(0.0) as u64
+    }
+
+    /// Time of the tick whose outputs hold now.
+    fn tick_time(&self) -> f64 {
+        self.clock.start_time + self.tick_index(self.clock.time) as f64 * self.params.control_period
+    }
+
+    /// With the internal plant: brings the closed loop to tick `k`. The loop is reused when it
+    /// belongs to the current plan, K_xi and controlPeriod and is not past `k`; otherwise it is
+    /// built again (tick 0) and the ticks replayed, which gives the same samples bit for bit.
+    pub(crate) fn sync_plant(&mut self, k: u64) -> Result<(), String> {
+        let Some(plan) = self.plan.clone() else {
+            return Err("no plan: initialization has not completed".into());
+        };
+        let (k_xi, dt) = (self.params.k_xi, self.params.control_period);
+        let reusable = self
+            .plant
+            .as_ref()
+            .is_some_and(|p| p.fits(&plan, k_xi, dt) && p.last_tick() <= k);
+        let start = Instant::now();
+        let mut built = false;
+        if !reusable {
+            self.plant = None; // release the old world before building the new one
+            self.plant = Some(InternalPlant::new(plan, k_xi, dt)?);
+            built = true;
+        }
+        let p = self.plant.as_mut().expect("present");
+        let (from, was_fallen) = (p.last_tick(), p.fallen());
+        let fell_at = p.advance_to(k)?;
+        if built && self.log.enabled(Status::Ok, Category::Plant) {
+            let msg = format!(
+                "built the closed loop on the internal plant (K_xi = {k_xi} 1/s, controlPeriod \
+                 = {dt} s) and ran ticks 0..={k} in {:.3} s",
+                start.elapsed().as_secs_f64()
+            );
+            self.log.log(Status::Ok, Category::Plant, &msg);
+        }
+        if !was_fallen && let Some(t) = fell_at {
+            let msg = format!(
+                "the simulated robot fell at plan time {t} s (tick {}..={k}); the simulation goes \
+                 on",
+                from + 1
+            );
+            self.log.log(Status::Ok, Category::Events, &msg);
+        }
+        Ok(())
     }
 
     /// Computes the outputs of the current tick unless they are up to date.
@@ -371,6 +431,14 @@ impl Instance {
         if self.state == State::InitializationMode {
             self.ensure_plan()?;
         }
+        if self.params.use_internal_plant {
+            self.sync_plant(self.tick_index(self.clock.time))?;
+            let p = self.plant.as_ref().expect("synced");
+            p.fill(&mut self.outputs);
+            self.outputs_valid = true;
+            return Ok(());
+        }
+        self.plant = None;
         let Some(plan) = self.plan.clone() else {
             return Err("no plan: initialization has not completed".into());
         };
@@ -588,8 +656,17 @@ impl Instance {
                     ));
                 }
             }
+            if s.params.use_internal_plant {
+                s.sync_plant(s.tick_index(end))?;
+            }
             if s.log.enabled(Status::Ok, Category::Events) {
                 if let Some(p) = &s.plan {
+                    // Plan time: the internal plant starts the plan at startTime.
+                    let (t, end) = if s.params.use_internal_plant {
+                        (t - s.clock.start_time, end - s.clock.start_time)
+                    } else {
+                        (t, end)
+                    };
                     let (a, b) = (p.stance_at(t.min(p.total)), p.stance_at(end.min(p.total)));
                     if a != b {
                         let msg = format!("stance {a} -> {b} in the step ({t} s, {end} s]");
@@ -693,6 +770,25 @@ impl Instance {
                 }
             };
             snap.restore_into(s, plan);
+            match snap.plant_tick() {
+                Some(k) => {
+                    let start = Instant::now();
+                    let from = s.plant.as_ref().map(|p| p.last_tick());
+                    s.sync_plant(k)?;
+                    if s.log.enabled(Status::Ok, Category::Plant) {
+                        let how = match from {
+                            Some(f) if f <= k => format!("continued from tick {f}"),
+                            _ => "rebuilt the closed loop and replayed from tick 0".to_string(),
+                        };
+                        let msg = format!(
+                            "fmi2SetFMUstate: internal plant at tick {k}: {how} in {:.3} s",
+                            start.elapsed().as_secs_f64()
+                        );
+                        s.log.log(Status::Ok, Category::Plant, &msg);
+                    }
+                }
+                None => s.plant = None,
+            }
             Ok(Status::Ok)
         })
     }

@@ -6,8 +6,11 @@ use crate::fmi2_types::{Fmi2CallbackFunctions, Status};
 
 /// The log categories: name and description. Errors, warnings and fatal errors are always
 /// reported; the others only when debug logging is on for their category.
-pub const LOG_CATEGORIES: [(&str, &str); 5] = [
-    ("logEvents", "Stance transitions and the end of the plan"),
+pub const LOG_CATEGORIES: [(&str, &str); 6] = [
+    (
+        "logEvents",
+        "Stance transitions, the end of the plan, a fall of the simulated robot",
+    ),
     (
         "logPlanner",
         "Planner runs: scenario, durations, planning time",
@@ -18,6 +21,10 @@ pub const LOG_CATEGORIES: [(&str, &str); 5] = [
         "Errors, e.g. illegal call sequences, bad parameters, planner failures",
     ),
     ("logStatusFatal", "Fatal errors (a caught panic)"),
+    (
+        "logPlant",
+        "Internal plant: building the closed loop, replaying ticks to restore an FMU state",
+    ),
 ];
 
 /// A log category, indexing [`LOG_CATEGORIES`].
@@ -33,6 +40,8 @@ pub enum Category {
     Error = 3,
     /// `logStatusFatal`.
     Fatal = 4,
+    /// `logPlant`.
+    Plant = 5,
 }
 
 /// The importer's logger with the instance's name and the enabled categories.

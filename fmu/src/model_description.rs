@@ -98,7 +98,7 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Multi-contact DCM planner (Mesesan et al., ICRA 2017) and DCM tracking controller, eqs. (7), (13), (14), with the desired contact wrenches" generationTool="mcdcm-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Multi-contact DCM planner (Mesesan et al., ICRA 2017) and DCM tracking controller, eqs. (7), (13), (14), with the desired contact wrenches, closed loop on a built-in rapier TORO (useInternalPlant) or on an external plant" generationTool="mcdcm-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(
@@ -106,9 +106,9 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
         r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
     );
     x.push_str("  <UnitDefinitions>\n");
-    for (name, [kg, m, s]) in UNITS {
+    for (name, [kg, m, s, rad]) in UNITS {
         let mut attrs = String::new();
-        for (sym, e) in [("kg", kg), ("m", m), ("s", s)] {
+        for (sym, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
             if e != 0 {
                 let _ = write!(attrs, r#" {sym}="{e}""#);
             }
@@ -172,12 +172,12 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
     x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
     for v in &outputs {
         let mut deps: Vec<usize> = match v.param_deps {
-            ParamDeps::Model => vec![param_index(Param::Scenario)],
             ParamDeps::Plan => vec![param_index(Param::Scenario), param_index(Param::Seed)],
-            ParamDeps::PlanAndGain => vec![
+            ParamDeps::Measured => vec![
                 param_index(Param::Scenario),
                 param_index(Param::Seed),
                 param_index(Param::KXi),
+                param_index(Param::UseInternalPlant),
             ],
         };
         deps.extend(input_indices(v.feedthrough));

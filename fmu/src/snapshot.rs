@@ -6,6 +6,12 @@
 //! and timeline from them (closed forms, no planning) when the state is set. The controller has
 //! no memory beyond that (its QP runs without warm start), so a restored instance continues
 //! bit-identically.
+//!
+//! The internal plant (a rapier world) has no cheap copy, so a state records only its tick
+//! count k. Setting the state brings the instance's closed loop to tick k: it continues the
+//! loop it has when that belongs to the same plan and parameters and is not past k, otherwise
+//! it builds the loop again and replays ticks 0..=k (deterministic: bit-identical samples).
+//! The cost is that of running the ticks again, proportional to k.
 
 use std::ffi::CString;
 use std::sync::Arc;
@@ -56,9 +62,16 @@ pub struct Snapshot {
     pub plan: PlanRef,
     outputs: Outputs,
     outputs_valid: bool,
+    /// The internal plant's last tick, when it has a closed loop.
+    plant_tick: Option<u64>,
 }
 
 impl Snapshot {
+    /// The tick the internal plant was at, if the instance had one.
+    pub fn plant_tick(&self) -> Option<u64> {
+        self.plant_tick
+    }
+
     /// The state of `inst`.
     pub fn of(inst: &Instance) -> Snapshot {
         Snapshot {
@@ -70,6 +83,7 @@ impl Snapshot {
             plan: inst.plan.clone().map_or(PlanRef::None, PlanRef::Built),
             outputs: inst.outputs,
             outputs_valid: inst.outputs_valid,
+            plant_tick: inst.plant.as_ref().map(|p| p.last_tick()),
         }
     }
 
@@ -130,6 +144,8 @@ impl Snapshot {
             w.0.push(x as u8);
         }
         w.0.push(self.outputs_valid as u8);
+        w.0.push(self.plant_tick.is_some() as u8);
+        w.0.extend_from_slice(&self.plant_tick.unwrap_or(0).to_le_bytes());
         w.0
     }
 
@@ -191,6 +207,9 @@ impl Snapshot {
             *x = r.u8()? != 0;
         }
         let outputs_valid = r.u8()? != 0;
+        let has_plant = r.u8()? != 0;
+        let tick = u64::from_le_bytes(r.take(8)?.try_into().expect("8 bytes"));
+        let plant_tick = has_plant.then_some(tick);
         if r.at != bytes.len() {
             return Err(format!(
                 "{} trailing bytes after the state",
@@ -206,6 +225,7 @@ impl Snapshot {
             plan,
             outputs,
             outputs_valid,
+            plant_tick,
         })
     }
 }

@@ -76,12 +76,12 @@ pub enum Feedthrough {
 /// besides its inputs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ParamDeps {
-    /// The plan: `scenario`, `seed`.
+    /// The plan only: `scenario`, `seed`.
     Plan,
-    /// The robot model only (b): `scenario`.
-    Model,
-    /// The plan and the controller gain: `scenario`, `seed`, `K_xi`.
-    PlanAndGain,
+    /// The measured state and what acts on it: `scenario`, `seed`, `K_xi`, `useInternalPlant`
+    /// (with the internal plant the measured state is the simulated robot's, which the gain
+    /// steers; with the external plant it comes from the inputs).
+    Measured,
 }
 
 /// One model variable.
@@ -114,21 +114,26 @@ pub struct Var {
     pub param_deps: ParamDeps,
 }
 
-/// Units with their SI base-unit exponents (kg, m, s).
-pub const UNITS: [(&str, [i32; 3]); 7] = [
-    ("m", [0, 1, 0]),
-    ("m/s", [0, 1, -1]),
-    ("m/s2", [0, 1, -2]),
-    ("N", [1, 1, -2]),
-    ("N.m", [1, 2, -2]),
-    ("s", [0, 0, 1]),
-    ("1/s", [0, 0, -1]),
+/// Units with their SI base-unit exponents (kg, m, s, rad).
+pub const UNITS: [(&str, [i32; 4]); 8] = [
+    ("m", [0, 1, 0, 0]),
+    ("m/s", [0, 1, -1, 0]),
+    ("m/s2", [0, 1, -2, 0]),
+    ("N", [1, 1, -2, 0]),
+    ("N.m", [1, 2, -2, 0]),
+    ("s", [0, 0, 1, 0]),
+    ("1/s", [0, 0, -1, 0]),
+    ("rad", [0, 0, 0, 1]),
 ];
 
 /// Default of `scenario`, relative to resources/.
 pub const DEFAULT_SCENARIO: &str = "scenarios/step_over.yaml";
-/// Default of `K_xi` (1/s), the paper's value.
-pub const DEFAULT_K_XI: f64 = 0.3;
+/// Default of `K_xi` (1/s): the closed loop's on the built-in plant ([`mcdcm_sim::DEFAULT_K_XI`],
+/// also `mcdcm run`'s default), so the default instance runs what `mcdcm run` runs. The paper's
+/// 0.3 1/s lets the simulated TORO fall in step_over (see that constant's docs).
+pub const DEFAULT_K_XI: f64 = mcdcm_sim::DEFAULT_K_XI;
+/// Default of `useInternalPlant`: the built-in rapier TORO.
+pub const DEFAULT_USE_INTERNAL_PLANT: bool = true;
 /// Default of `controlPeriod` (s).
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.001;
 /// Default of `seed`: −1 takes the scenario's own seed.
@@ -139,7 +144,10 @@ pub const INPUT_X_START: [f64; 3] = [0.03, 0.0, 0.9];
 pub const INPUT_COUNT: usize = 6;
 
 /// Real outputs: x_d (0..3), ẋ_d, ẍ_d, ξ_d, ν_d, ξ, e_ξ, f, then per limb 9 (wrench 6, p_d 3),
-/// then `total`, `w_div`.
+/// then `total`, `w_div`, then the internal plant's measurements (zero with the external
+/// plant): CoM, its velocity, VRP, base position, torso quaternion (w, x, y, z) and tilt, the
+/// 24 joint positions and the 24 joint torques (joint 6 l + k is joint k of limb l), and per
+/// limb the measured contact wrench (6) and normal force.
 pub mod real_out {
     /// x_d.
     pub const X_D: usize = 0;
@@ -167,8 +175,30 @@ pub mod real_out {
     pub const TOTAL: usize = LIMBS + 4 * LIMB_STRIDE;
     /// `w_div`.
     pub const W_DIV: usize = TOTAL + 1;
+    /// Measured CoM of the internal plant.
+    pub const PLANT_COM: usize = W_DIV + 1;
+    /// Its velocity.
+    pub const PLANT_COMDOT: usize = PLANT_COM + 3;
+    /// VRP of the measured contact forces.
+    pub const PLANT_NU: usize = PLANT_COMDOT + 3;
+    /// Base (torso frame) position.
+    pub const PLANT_BASE: usize = PLANT_NU + 3;
+    /// Torso orientation quaternion w, x, y, z.
+    pub const TORSO_Q: usize = PLANT_BASE + 3;
+    /// Torso tilt.
+    pub const TORSO_TILT: usize = TORSO_Q + 4;
+    /// Joint positions, 6 per limb.
+    pub const Q: usize = TORSO_TILT + 1;
+    /// Joint torques, 6 per limb.
+    pub const TAU: usize = Q + 24;
+    /// First measured-wrench limb block.
+    pub const MEASURED: usize = TAU + 24;
+    /// Size of one measured-wrench block: fx, fy, fz, tx, ty, tz, fn.
+    pub const MEASURED_STRIDE: usize = 7;
     /// Number of Real outputs.
-    pub const COUNT: usize = W_DIV + 1;
+    pub const COUNT: usize = MEASURED + 4 * MEASURED_STRIDE;
+    /// The internal plant's block: `PLANT_COM..COUNT`.
+    pub const PLANT_BLOCK: std::ops::Range<usize> = PLANT_COM..COUNT;
 }
 
 /// Integer outputs.
@@ -181,14 +211,21 @@ pub mod int_out {
     pub const COUNT: usize = 2;
 }
 
-/// Boolean outputs: `<limb>.active` (0..4), `<limb>.hasReference` (4..8).
+/// Boolean outputs: `<limb>.active` (0..4), `<limb>.hasReference` (4..8),
+/// `<limb>.measured_contact` (8..12), `fallen`.
 pub mod bool_out {
     /// First `active`.
     pub const ACTIVE: usize = 0;
     /// First `hasReference`.
     pub const HAS_REFERENCE: usize = 4;
+    /// First `measured_contact` (internal plant).
+    pub const MEASURED_CONTACT: usize = 8;
+    /// `fallen` (internal plant).
+    pub const FALLEN: usize = 12;
     /// Number of Boolean outputs.
-    pub const COUNT: usize = 8;
+    pub const COUNT: usize = 13;
+    /// The internal plant's block.
+    pub const PLANT_BLOCK: std::ops::Range<usize> = MEASURED_CONTACT..COUNT;
 }
 
 /// `status` bit: the time is past the plan's end (the references rest at the last VRP).
@@ -200,6 +237,9 @@ pub const STATUS_QP_FAILED: i32 = 4;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 const WRENCH: [&str; 6] = ["fx", "fy", "fz", "tx", "ty", "tz"];
+/// The joints of a limb in `mcdcm_plant`'s order (the RRP limb of the paper with a 3-DoF wrist):
+/// two revolute joints, the prismatic `d`, three wrist joints.
+pub const JOINT_NAMES: [&str; 6] = ["alpha", "beta", "d", "gamma1", "gamma2", "gamma3"];
 
 /// The variable table, built once.
 pub fn variables() -> &'static [Var] {
@@ -288,13 +328,26 @@ impl Builder {
         ft: Feedthrough,
         pd: ParamDeps,
     ) {
+        self.out_real_opt(name, Some(unit), d, slot, ft, pd);
+    }
+
+    /// A Real output, `unit` None for a dimensionless one.
+    fn out_real_opt(
+        &mut self,
+        name: String,
+        unit: Option<&'static str>,
+        d: String,
+        slot: usize,
+        ft: Feedthrough,
+        pd: ParamDeps,
+    ) {
         self.push(
             name,
             VarType::Real,
             "output",
             "continuous",
             None,
-            Some(unit),
+            unit,
             d,
             Slot::RealOut(slot),
             ft,
@@ -344,8 +397,8 @@ fn build() -> Vec<Var> {
         "DCM feedback gain K_xi (the same on all three axes), eqs. (7), (13), (14)",
         Param::KXi,
     );
-    b.param("useInternalPlant", VarType::Boolean, "false".into(), None,
-        "Simulate the built-in plant instead of reading the measured CoM inputs (not implemented yet: true is an error)", Param::UseInternalPlant);
+    b.param("useInternalPlant", VarType::Boolean, DEFAULT_USE_INTERNAL_PLANT.to_string(), None,
+        "true: run the plan closed loop on the built-in rapier TORO with the whole-body controller (the measured CoM inputs are ignored); false: tick the DCM controller on the measured CoM inputs x, xdot of an external plant", Param::UseInternalPlant);
     b.param(
         "controlPeriod",
         VarType::Real,
@@ -420,10 +473,10 @@ fn build() -> Vec<Var> {
         b.out_real(
             format!("xi.{ax}"),
             "m",
-            format!("Measured DCM xi = x + b xdot, eq. (1), {ax}"),
+            format!("Measured DCM xi = x + b xdot, eq. (1), {ax}: of the inputs (external plant) or of the simulated robot (internal plant)"),
             real_out::XI + i,
             Ft::Axis(i),
-            Pd::Model,
+            Pd::Measured,
         );
     }
     for (i, ax) in AXES.iter().enumerate() {
@@ -433,17 +486,19 @@ fn build() -> Vec<Var> {
             format!("DCM error xi - xi_d, {ax}"),
             real_out::E_XI + i,
             Ft::Axis(i),
-            Pd::Plan,
+            Pd::Measured,
         );
     }
     for (i, ax) in AXES.iter().enumerate() {
         b.out_real(
             format!("f.{ax}"),
             "N",
-            format!("Desired CoM force f of eq. (13) with the gains (14), {ax}"),
+            format!(
+                "Desired CoM force f of eq. (13) with the gains (14) at the measured CoM, {ax}"
+            ),
             real_out::F + i,
             Ft::Axis(i),
-            Pd::PlanAndGain,
+            Pd::Measured,
         );
     }
     for limb in Limb::ALL {
@@ -456,8 +511,8 @@ fn build() -> Vec<Var> {
                 ("N.m", "torque about the contact point")
             };
             b.out_real(format!("{l}.wrench.{c}"), unit,
-                format!("Desired contact wrench of {l}, {what}, world axes (zero when the limb has no contact)"),
-                base + k, Ft::All, Pd::PlanAndGain);
+                format!("Desired contact wrench of {l} (the wrench QP's; with the internal plant the whole-body controller's command), {what}, world axes (zero when the limb has no contact)"),
+                base + k, Ft::All, Pd::Measured);
         }
         for (i, ax) in AXES.iter().enumerate() {
             b.out_real(
@@ -506,7 +561,7 @@ fn build() -> Vec<Var> {
     );
     b.out_discrete("status".into(), VarType::Integer, None,
         "Status bits: 1 past the plan's end, 2 desired wrench not realisable (|w_div| > w_div_max), 4 wrench QP failed".into(),
-        Slot::IntOut(int_out::STATUS), Ft::All, Pd::PlanAndGain);
+        Slot::IntOut(int_out::STATUS), Ft::All, Pd::Measured);
     b.out_discrete(
         "total".into(),
         VarType::Real,
@@ -522,10 +577,129 @@ fn build() -> Vec<Var> {
         "Norm of the divergent wrench |G w - w_des| left by the wrench QP".into(),
         real_out::W_DIV,
         Ft::All,
-        Pd::PlanAndGain,
+        Pd::Measured,
     );
+    plant_outputs(&mut b);
     debug_assert_eq!(LIMB_COUNT, 4);
     b.0
+}
+
+/// The internal plant's measurements (zero, false with the external plant).
+fn plant_outputs(b: &mut Builder) {
+    use Feedthrough as Ft;
+    use ParamDeps as Pd;
+    const ZERO: &str = "internal plant; 0 with the external plant";
+    let o = mcdcm_sim::SimOptions::default();
+    let vectors: [(&str, &str, &str, usize); 4] = [
+        (
+            "plant.com",
+            "m",
+            "Measured CoM x of the simulated robot",
+            real_out::PLANT_COM,
+        ),
+        (
+            "plant.comdot",
+            "m/s",
+            "Measured CoM velocity of the simulated robot",
+            real_out::PLANT_COMDOT,
+        ),
+        (
+            "plant.nu",
+            "m",
+            "Measured VRP nu = x - b^2 xddot, m xddot = sum of the measured contact forces + m g",
+            real_out::PLANT_NU,
+        ),
+        (
+            "plant.base",
+            "m",
+            "Position of the torso (base) frame of the simulated robot",
+            real_out::PLANT_BASE,
+        ),
+    ];
+    for (name, unit, d, slot) in vectors {
+        for (i, ax) in AXES.iter().enumerate() {
+            b.out_real(
+                format!("{name}.{ax}"),
+                unit,
+                format!("{d}, {ax}, world frame ({ZERO})"),
+                slot + i,
+                Ft::None,
+                Pd::Measured,
+            );
+        }
+    }
+    for (i, c) in ["w", "x", "y", "z"].iter().enumerate() {
+        b.out_real_opt(format!("torso.q.{c}"), None,
+            format!("Torso orientation in the world, unit quaternion, {c} ({ZERO}, so the quaternion reads 0 0 0 0 there)"),
+            real_out::TORSO_Q + i, Ft::None, Pd::Measured);
+    }
+    b.out_real(
+        "torso.tilt".into(),
+        "rad",
+        format!("Angle between the torso's z axis and the world's ({ZERO})"),
+        real_out::TORSO_TILT,
+        Ft::None,
+        Pd::Measured,
+    );
+    for limb in Limb::ALL {
+        let l = limb.name();
+        for (k, j) in JOINT_NAMES.iter().enumerate() {
+            let unit = if *j == "d" { "m" } else { "rad" };
+            b.out_real(
+                format!("q.{l}.{j}"),
+                unit,
+                format!("Joint position {j} of {l} ({ZERO})"),
+                real_out::Q + 6 * limb.index() + k,
+                Ft::None,
+                Pd::Measured,
+            );
+        }
+    }
+    for limb in Limb::ALL {
+        let l = limb.name();
+        for (k, j) in JOINT_NAMES.iter().enumerate() {
+            let unit = if *j == "d" { "N" } else { "N.m" };
+            b.out_real(
+                format!("tau.{l}.{j}"),
+                unit,
+                format!("Joint torque {j} of {l} applied from this tick on ({ZERO})"),
+                real_out::TAU + 6 * limb.index() + k,
+                Ft::None,
+                Pd::Measured,
+            );
+        }
+    }
+    for limb in Limb::ALL {
+        let l = limb.name();
+        let base = real_out::MEASURED + limb.index() * real_out::MEASURED_STRIDE;
+        for (k, c) in WRENCH.iter().enumerate() {
+            let (unit, what) = if k < 3 {
+                ("N", "force")
+            } else {
+                ("N.m", "torque about the end-effector point")
+            };
+            b.out_real(format!("{l}.measured.{c}"), unit,
+                format!("Measured contact wrench on {l} over the step that ended at this tick, {what}, world axes ({ZERO})"),
+                base + k, Ft::None, Pd::Measured);
+        }
+        b.out_real(
+            format!("{l}.measured.fn"),
+            "N",
+            format!("Measured normal contact force on {l} ({ZERO})"),
+            base + 6,
+            Ft::None,
+            Pd::Measured,
+        );
+    }
+    for limb in Limb::ALL {
+        let l = limb.name();
+        b.out_discrete(format!("{l}.measured_contact"), VarType::Boolean, None,
+            format!("Whether {l} measures a normal force above the contact threshold of {} N (internal plant; false with the external plant)", o.contact_threshold),
+            Slot::BoolOut(bool_out::MEASURED_CONTACT + limb.index()), Ft::None, Pd::Measured);
+    }
+    b.out_discrete("fallen".into(), VarType::Boolean, None,
+        format!("Whether the simulated robot has fallen (torso tilt above {:.0} deg or CoM farther than {} m from x_d); it stays true and the simulation goes on (internal plant; false with the external plant)", o.fall_tilt.to_degrees(), o.fall_com_error),
+        Slot::BoolOut(bool_out::FALLEN), Ft::None, Pd::Measured);
 }
 
 #[cfg(test)]
@@ -558,6 +732,16 @@ mod tests {
         assert_eq!(
             by_name("f.y").map(|v| v.slot),
             Some(Slot::RealOut(real_out::F + 1))
+        );
+        assert_eq!(
+            by_name("tau.hand_l.gamma3").map(|v| v.slot),
+            Some(Slot::RealOut(real_out::TAU + 23))
+        );
+        assert_eq!(
+            by_name("foot_l.measured.fn").map(|v| v.slot),
+            Some(Slot::RealOut(
+                real_out::MEASURED + real_out::MEASURED_STRIDE + 6
+            ))
         );
         assert_eq!(
             by_name("hand_l.p_d.z").map(|v| v.slot),

@@ -1,4 +1,5 @@
-//! The control loop of an initialized instance — set the measured CoM, read every output (which
+//! The control loop of an initialized instance with the external plant (`useInternalPlant =
+//! false`) — set the measured CoM, read every output (which
 //! runs the tick: reference, eq. (13), wrench QP), fmi2DoStep — allocates nothing once warm,
 //! through a whole plan including its stance transitions. A counting global allocator checks it;
 //! the measured cost per 1 ms step is printed.
@@ -35,6 +36,9 @@ fn control_tick_allocates_nothing_and_costs_microseconds() {
         inst.set_string(&[scenario], &[Some(b"scenarios/step_over.yaml".as_slice())]),
         Status::Ok
     );
+    // The external plant: the tick runs on the measured-CoM inputs.
+    let internal = by_name("useInternalPlant").unwrap().vr;
+    assert_eq!(inst.set_boolean(&[internal], &[false]), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
     let inputs: Vec<u32> = ["x.x", "x.y", "x.z", "xdot.x", "xdot.y", "xdot.z"]
         .iter()

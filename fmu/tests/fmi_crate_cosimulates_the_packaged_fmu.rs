@@ -1,5 +1,5 @@
 //! The packaged FMU co-simulated from Rust with the `fmi` crate (an independent importer):
-//! a point mass m ẍ = Σ f_k + m g driven by the FMU's desired contact forces every 1 ms through
+//! a point mass m ẍ = Σ f_k + m g (the external plant, K_ξ = 0.3 1/s) driven by the FMU's desired contact forces every 1 ms through
 //! the wall-lean plan tracks x_d within 1 mm, and an FMU state saved mid-run (in memory and
 //! serialized) continues bit-identically.
 
@@ -33,6 +33,8 @@ struct Vrs {
     stance: u32,
     total: u32,
     scenario: u32,
+    internal: u32,
+    k_xi: u32,
 }
 
 fn vrs(import: &Fmi2Import) -> Vrs {
@@ -58,6 +60,8 @@ fn vrs(import: &Fmi2Import) -> Vrs {
         stance: vr("stance"),
         total: vr("total"),
         scenario: vr("scenario"),
+        internal: vr("useInternalPlant"),
+        k_xi: vr("K_xi"),
     }
 }
 
@@ -127,6 +131,9 @@ fn fmi_crate_closes_the_loop_and_restores_states() {
     inst.enter_initialization_mode().unwrap();
     let name = std::ffi::CString::new("scenarios/wall_lean.yaml").unwrap();
     inst.set_string(&[v.scenario], &[name]).unwrap();
+    // The external plant, with the paper's gain.
+    inst.set_boolean(&[v.internal], &[0]).unwrap();
+    inst.set_real(&[v.k_xi], &[0.3]).unwrap();
     inst.exit_initialization_mode().unwrap();
     let mut total = [0.0];
     inst.get_real(&[v.total], &mut total).unwrap();

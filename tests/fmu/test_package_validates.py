@@ -59,10 +59,18 @@ def test_model_description_structure(model, cli_plan):
     assert sorted(d.name for d in by_name["xi.y"].dependencies) == ["x.y", "xdot.y"]
     assert len(by_name["foot_l.wrench.fz"].dependencies) == 6
     units = {u.name for u in model.unitDefinitions}
-    assert {"m", "m/s", "m/s2", "N", "N.m", "s", "1/s"} <= units
+    assert {"m", "m/s", "m/s2", "N", "N.m", "s", "1/s", "rad"} <= units
     assert {c.name for c in model.logCategories} >= {"logEvents", "logPlanner", "logStatusError"}
     k = next(v for v in model.modelVariables if v.name == "K_xi")
-    assert (k.causality, k.unit, float(k.start)) == ("parameter", "1/s", 0.3)
+    assert (k.causality, k.unit, float(k.start)) == ("parameter", "1/s", 2.0)
+    p = next(v for v in model.modelVariables if v.name == "useInternalPlant")
+    assert (p.causality, p.start) == ("parameter", "true")
+    # The internal plant's outputs depend on no input, and carry their units.
+    assert by_name["plant.com.x"].dependencies == []
+    assert by_name["q.foot_r.d"].variable.unit == "m" and by_name["q.foot_r.alpha"].variable.unit == "rad"
+    assert by_name["tau.hand_l.d"].variable.unit == "N" and by_name["tau.hand_l.gamma1"].variable.unit == "N.m"
+    assert by_name["torso.tilt"].variable.unit == "rad" and by_name["torso.q.w"].variable.unit is None
+    assert by_name["fallen"].variable.type == "Boolean"
 
 
 def test_raw_xml_follows_fmi2_attribute_rules(fmu_path):

@@ -1,5 +1,6 @@
-"""simulate_fmu runs with defaults and with start values, and the FMU's reference outputs equal
-the CLI plan's samples (the plan file of `mcdcm plan --json`) within 1e-9 at every sample."""
+"""simulate_fmu runs with defaults (the internal plant) and with start values (the external
+plant), and the FMU's reference outputs equal the CLI plan's samples (the plan file of `mcdcm
+plan --json`) within 1e-9 at every sample."""
 
 import numpy as np
 from fmpy import simulate_fmu
@@ -53,7 +54,8 @@ def test_defaults_run_and_match_the_step_over_plan(fmu_path, model, cli_plan):
 def test_start_values_wall_lean_and_another_gain(fmu_path, cli_plan):
     plan = cli_plan("wall_lean")
     result = simulate_fmu(str(fmu_path), stop_time=plan["total"], output_interval=0.01,
-                          start_values={"scenario": "scenarios/wall_lean.yaml", "K_xi": 0.6})
+                          start_values={"scenario": "scenarios/wall_lean.yaml", "K_xi": 0.6,
+                                        "useInternalPlant": False})
     worst = compare(result, plan)
     print(f"wall_lean: max |FMU - CLI| = {worst:.3e} over {len(plan['samples'])} samples")
     assert worst < TOL
@@ -73,7 +75,8 @@ def test_a_script_scenario_runs_and_matches_the_cli(fmu_path, cli_plan):
     """The `scenario` parameter accepts a Rhai script from resources/ (issue 5)."""
     plan = cli_plan("scripts/wall_lean.rhai")
     result = simulate_fmu(str(fmu_path), stop_time=plan["total"], output_interval=0.01,
-                          start_values={"scenario": "scripts/wall_lean.rhai"})
+                          start_values={"scenario": "scripts/wall_lean.rhai",
+                                        "useInternalPlant": False, "K_xi": 0.3})
     worst = compare(result, plan)
     print(f"wall_lean.rhai: max |FMU - CLI| = {worst:.3e} over {len(plan['samples'])} samples")
     assert worst < TOL

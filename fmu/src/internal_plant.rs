@@ -1,0 +1,172 @@
+//! `useInternalPlant = true`: the plan executed closed loop on the built-in rapier TORO with the
+//! whole-body balance controller ([`mcdcm_sim::ClosedLoop`], the loop `mcdcm run` runs), and the
+//! outputs of its last tick.
+//!
+//! Tick k runs at plan time k Δt, Δt = `controlPeriod`, and FMU time startTime + k Δt: it reads
+//! the plant, runs the controller (DCM force (13), (14) at x_d, torso PD, wrench QP,
+//! τ = −Σ Jᵀ F − Q_g) and advances the plant to the next tick. The loop is a function of the
+//! plan and (Δt, K_ξ) alone — the measured-CoM inputs do not enter — and deterministic: the same
+//! plan and options give bit-identical samples. So an FMU state only needs the tick count; a
+//! restore rebuilds the loop and replays the ticks (the rapier world has no cheap copy).
+
+use std::sync::Arc;
+
+use mcdcm_control::BalanceGains;
+use mcdcm_dcm::DcmController;
+use mcdcm_robot::Limb;
+use mcdcm_sim::{ClosedLoop, ExecutionPlan, Sample, SimOptions};
+use nalgebra::Vector3;
+
+use crate::controller::Outputs;
+use crate::plan_data::PlanData;
+use crate::variables::{STATUS_PLAN_ENDED, STATUS_WRENCH_DIVERGENT, bool_out, int_out, real_out};
+
+/// The closed loop of one instance and what it was built from.
+pub struct InternalPlant {
+    plan: Arc<PlanData>,
+    k_xi: f64,
+    dt: f64,
+    sim: ClosedLoop,
+}
+
+fn put(out: &mut [f64], at: usize, v: &Vector3<f64>) {
+    out[at] = v.x;
+    out[at + 1] = v.y;
+    out[at + 2] = v.z;
+}
+
+impl InternalPlant {
+    /// Builds the loop of `plan` with control period `dt` (s) and DCM gain `k_xi` (1/s) and
+    /// runs tick 0. A plant, controller or option error is the message for the log.
+    pub fn new(plan: Arc<PlanData>, k_xi: f64, dt: f64) -> Result<InternalPlant, String> {
+        let err = |e: mcdcm_sim::SimError| format!("internal plant: {e}");
+        let mut exec = ExecutionPlan::new(
+            plan.scenario.clone(),
+            plan.durations.clone(),
+            plan.transitions.clone(),
+            plan.total,
+        )
+        .map_err(err)?;
+        exec.seed = plan.key.seed;
+        let options = SimOptions {
+            dt,
+            gains: BalanceGains::with_k_xi(k_xi),
+            ..SimOptions::default()
+        };
+        let mut sim = ClosedLoop::new(exec, options).map_err(err)?;
+        sim.step().map_err(err)?;
+        Ok(InternalPlant {
+            plan,
+            k_xi,
+            dt,
+            sim,
+        })
+    }
+
+    /// Whether this loop belongs to `plan` (the same one, or one with the same scenario, seed,
+    /// durations and transitions, as a deserialized state rebuilds) with these parameters.
+    pub fn fits(&self, plan: &Arc<PlanData>, k_xi: f64, dt: f64) -> bool {
+        let same_plan = Arc::ptr_eq(&self.plan, plan)
+            || (self.plan.key == plan.key
+                && self.plan.durations == plan.durations
+                && self.plan.transitions == plan.transitions
+                && self.plan.total.to_bits() == plan.total.to_bits());
+        same_plan && self.k_xi.to_bits() == k_xi.to_bits() && self.dt.to_bits() == dt.to_bits()
+    }
+
+    /// Index k of the last tick run (whose sample the outputs show).
+    pub fn last_tick(&self) -> u64 {
+        self.sim.ticks() - 1
+    }
+
+    /// Runs the ticks up to and including tick `k`; nothing when it is already there or past.
+    /// Returns the plan time (s) of the tick at which the robot was first found fallen, if
+    /// that happened in these ticks.
+    pub fn advance_to(&mut self, k: u64) -> Result<Option<f64>, String> {
+        let mut fell_at = None;
+        while self.sim.ticks() <= k {
+            let (was_fallen, t) = (self.sim.fallen(), self.sim.time());
+            self.sim
+                .step()
+                .map_err(|e| format!("internal plant at plan time {t} s: {e}"))?;
+            if !was_fallen && self.sim.fallen() {
+                fell_at = Some(t);
+            }
+        }
+        Ok(fell_at)
+    }
+
+    /// Whether the robot has fallen.
+    pub fn fallen(&self) -> bool {
+        self.sim.fallen()
+    }
+
+    /// The record of the last tick.
+    pub fn sample(&self) -> &Sample {
+        self.sim.last_sample()
+    }
+
+    /// The outputs of the last tick: the references, measured state, commanded and measured
+    /// wrenches, joints of its [`Sample`] (the row `mcdcm run` writes for it), with ẋ_d, ẍ_d and
+    /// the limbs' references from the plan at the sample's time, and f of eq. (13) at the
+    /// measured CoM (the balance controller's DCM force).
+    pub fn fill(&self, out: &mut Outputs) {
+        let plan = &self.plan;
+        let s = self.sim.last_sample();
+        let robot = &plan.scenario.robot;
+        let b = plan.trajectory.b();
+        let reference = self.sim.plan().trajectory.eval(s.t);
+        let r = &mut out.reals;
+        put(r, real_out::X_D, &s.com_ref);
+        put(r, real_out::XDOT_D, &reference.com_vel);
+        put(r, real_out::XDDOT_D, &reference.com_acc);
+        put(r, real_out::XI_D, &s.dcm_ref);
+        put(r, real_out::NU_D, &s.vrp_ref);
+        put(r, real_out::XI, &s.dcm);
+        put(r, real_out::E_XI, &(s.dcm - s.dcm_ref));
+        let controller = DcmController::new(robot.mass, b, Vector3::repeat(self.k_xi));
+        let f = controller.force(
+            &s.com,
+            &s.com_vel,
+            &s.com_ref,
+            &reference.com_vel,
+            &reference.com_acc,
+        ); // (13), (14)
+        put(r, real_out::F, &f);
+        r[real_out::TOTAL] = plan.total;
+        r[real_out::W_DIV] = s.w_div;
+        let t_ref = s.t.min(plan.total);
+        for limb in Limb::ALL {
+            let l = limb.index();
+            let base = real_out::LIMBS + l * real_out::LIMB_STRIDE;
+            r[base..base + 6].copy_from_slice(s.wrench_cmd[l].as_slice());
+            let p_d = plan.timeline.reference(limb, t_ref);
+            put(r, base + real_out::P_D, &p_d.unwrap_or_else(Vector3::zeros));
+            out.bools[bool_out::HAS_REFERENCE + l] = p_d.is_some();
+            out.bools[bool_out::ACTIVE + l] = plan.stance_active[s.stance][l];
+            let m = real_out::MEASURED + l * real_out::MEASURED_STRIDE;
+            r[m..m + 6].copy_from_slice(s.wrench[l].as_slice());
+            r[m + 6] = s.normal_force[l];
+            out.bools[bool_out::MEASURED_CONTACT + l] = s.measured_contact[l];
+        }
+        put(r, real_out::PLANT_COM, &s.com);
+        put(r, real_out::PLANT_COMDOT, &s.com_vel);
+        put(r, real_out::PLANT_NU, &s.vrp);
+        put(r, real_out::PLANT_BASE, &s.base_position);
+        let q = s.torso.quaternion();
+        r[real_out::TORSO_Q..real_out::TORSO_Q + 4].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+        r[real_out::TORSO_TILT] = s.torso_tilt;
+        r[real_out::Q..real_out::Q + 24].copy_from_slice(&s.q);
+        r[real_out::TAU..real_out::TAU + 24].copy_from_slice(&s.tau);
+        out.bools[bool_out::FALLEN] = self.sim.fallen();
+        out.ints[int_out::STANCE] = s.stance as i32;
+        let mut status = 0;
+        if s.t > plan.total {
+            status |= STATUS_PLAN_ENDED;
+        }
+        if s.w_div > plan.scenario.params.w_div_max {
+            status |= STATUS_WRENCH_DIVERGENT;
+        }
+        out.ints[int_out::STATUS] = status;
+    }
+}
