@@ -22,7 +22,9 @@ pub fn csv_columns() -> Vec<String> {
         }
     }
     c.push("torso_tilt".into());
-    for name in ["base_x", "base_y", "base_z", "torso_qw", "torso_qx", "torso_qy", "torso_qz"] {
+    for name in [
+        "base_x", "base_y", "base_z", "torso_qw", "torso_qx", "torso_qy", "torso_qz",
+    ] {
         c.push(name.into());
     }
     for limb in Limb::ALL {
@@ -87,7 +89,11 @@ impl CsvRecorder {
         }
         let _ = write!(line, ",{}", s.torso_tilt);
         let (b, q) = (&s.base_position, &s.torso);
-        let _ = write!(line, ",{},{},{},{},{},{},{}", b.x, b.y, b.z, q.w, q.i, q.j, q.k);
+        let _ = write!(
+            line,
+            ",{},{},{},{},{},{},{}",
+            b.x, b.y, b.z, q.w, q.i, q.j, q.k
+        );
         for l in 0..NUM_LIMBS {
             for w in [&s.wrench[l], &s.wrench_cmd[l]] {
                 for v in w.iter() {
