@@ -125,6 +125,8 @@ pub struct Params {
     pub use_internal_plant: bool,
     /// `controlPeriod` (s).
     pub control_period: f64,
+    /// `recordPath` (empty: no recording).
+    pub record_path: CString,
 }
 
 impl Default for Params {
@@ -135,6 +137,7 @@ impl Default for Params {
             k_xi: DEFAULT_K_XI,
             use_internal_plant: DEFAULT_USE_INTERNAL_PLANT,
             control_period: DEFAULT_CONTROL_PERIOD,
+            record_path: CString::default(),
         }
     }
 }
@@ -183,6 +186,9 @@ pub struct Instance {
     controller: ControllerData,
     /// The closed loop on the built-in plant (`useInternalPlant`), once initialized.
     pub(crate) plant: Option<InternalPlant>,
+    /// Whether `recordPath` has been opened since instantiation or Reset (a loop rebuilt for
+    /// a state restore does not record again, so the file is never overwritten).
+    pub(crate) recording_started: bool,
 }
 
 /// Relative tolerance of time comparisons (communication points, stop time, tick grid).
@@ -207,6 +213,7 @@ impl Instance {
             outputs_valid: false,
             controller: ControllerData::default(),
             plant: None,
+            recording_started: false,
         }
     }
 
@@ -302,9 +309,18 @@ impl Instance {
     pub fn exit_initialization_mode(&mut self) -> Status {
         self.call("fmi2ExitInitializationMode", INIT, |s| {
             s.ensure_plan()?;
+            let recording = !s.params.record_path.as_bytes().is_empty();
             if s.params.use_internal_plant {
                 s.sync_plant(s.tick_index(s.clock.time))?;
+                if recording && !s.recording_started {
+                    s.start_recording()?;
+                }
             } else {
+                if recording {
+                    return Err("recordPath records the internal plant's run; set \
+                                useInternalPlant = true or leave recordPath empty"
+                        .into());
+                }
                 s.plant = None;
             }
             s.state = State::StepComplete;
@@ -343,11 +359,45 @@ impl Instance {
         Ok(())
     }
 
-    /// fmi2Terminate: keeps the last outputs for the getters and releases the internal plant.
+    /// Starts recording the internal plant's loop to `recordPath` (from its current tick).
+    fn start_recording(&mut self) -> Result<(), String> {
+        let path = self
+            .params
+            .record_path
+            .to_str()
+            .map_err(|_| "recordPath is not UTF-8".to_string())?
+            .to_string();
+        let Some(p) = self.plant.as_mut() else {
+            return Err("no closed loop to record".into());
+        };
+        p.start_recording(&path)?;
+        self.recording_started = true;
+        let msg = format!("recording the closed loop to {path}");
+        self.log.log(Status::Ok, Category::Plant, &msg);
+        Ok(())
+    }
+
+    /// Finishes the recording of the released loop `p`, logging its size.
+    fn finish_recording(&mut self, p: InternalPlant) -> Result<(), String> {
+        if let Some(stats) = p.finish_recording()? {
+            let msg = format!(
+                "recording finished: {} bytes, {} messages",
+                stats.file_bytes,
+                stats.messages.values().sum::<u64>()
+            );
+            self.log.log(Status::Ok, Category::Plant, &msg);
+        }
+        Ok(())
+    }
+
+    /// fmi2Terminate: keeps the last outputs for the getters, finishes a recording and releases
+    /// the internal plant.
     pub fn terminate(&mut self) -> Status {
         self.call("fmi2Terminate", STEP, |s| {
             s.ensure_outputs()?;
-            s.plant = None;
+            if let Some(p) = s.plant.take() {
+                s.finish_recording(p)?;
+            }
             s.state = State::Terminated;
             Ok(Status::Ok)
         })
@@ -362,6 +412,7 @@ impl Instance {
             s.clock = Clock::default();
             s.plan = None;
             s.plant = None;
+            s.recording_started = false;
             s.outputs = Outputs::default();
             s.outputs_valid = false;
             Ok(Status::Ok)
@@ -396,7 +447,11 @@ impl Instance {
         let start = Instant::now();
         let mut built = false;
         if !reusable {
-            self.plant = None; // release the old world before building the new one
+            if self.plant.as_ref().is_some_and(InternalPlant::recording) {
+                let msg = "the recording ends here: restoring this state replays the loop";
+                self.log.log(Status::Ok, Category::Plant, msg);
+            }
+            self.plant = None; // release the old world (and finish its recording) first
             self.plant = Some(InternalPlant::new(plan, k_xi, dt)?);
             built = true;
         }
@@ -536,7 +591,8 @@ impl Instance {
                 let v = Self::var_checked(*vr, VarType::String)?;
                 *out = match v.slot {
                     Slot::Param(Param::Scenario) => s.params.scenario.as_ptr(),
-                    _ => unreachable!("the table gives String variables only this slot"),
+                    Slot::Param(Param::RecordPath) => s.params.record_path.as_ptr(),
+                    _ => unreachable!("the table gives String variables only these slots"),
                 };
             }
             Ok(Status::Ok)
@@ -623,12 +679,18 @@ impl Instance {
                 let v = Self::var_checked(vr, VarType::String)?;
                 s.settable(v)?;
                 let bytes = x.ok_or_else(|| format!("'{}' set to a NULL string", v.name))?;
-                if bytes.is_empty() {
-                    return Err(format!("'{}' set to an empty string", v.name));
-                }
                 std::str::from_utf8(bytes).map_err(|_| format!("'{}' is not UTF-8", v.name))?;
-                s.params.scenario = CString::new(bytes).expect("a C string has no NUL");
-                s.outputs_valid = false;
+                let value = CString::new(bytes).expect("a C string has no NUL");
+                match v.slot {
+                    Slot::Param(Param::RecordPath) => s.params.record_path = value,
+                    _ => {
+                        if bytes.is_empty() {
+                            return Err(format!("'{}' set to an empty string", v.name));
+                        }
+                        s.params.scenario = value;
+                        s.outputs_valid = false;
+                    }
+                }
             }
             Ok(Status::Ok)
         })

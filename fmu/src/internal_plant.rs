@@ -9,10 +9,13 @@
 //! plan and options give bit-identical samples. So an FMU state only needs the tick count; a
 //! restore rebuilds the loop and replays the ticks (the rapier world has no cheap copy).
 
+use std::path::Path;
 use std::sync::Arc;
 
 use mcdcm_control::BalanceGains;
 use mcdcm_dcm::DcmController;
+use mcdcm_planner::PlanOutcome;
+use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordStats};
 use mcdcm_robot::Limb;
 use mcdcm_sim::{ClosedLoop, ExecutionPlan, Sample, SimOptions};
 use nalgebra::Vector3;
@@ -27,6 +30,8 @@ pub struct InternalPlant {
     k_xi: f64,
     dt: f64,
     sim: ClosedLoop,
+    /// The MCAP recording (`recordPath`), on its own thread.
+    recorder: Option<BackgroundRecorder>,
 }
 
 fn put(out: &mut [f64], at: usize, v: &Vector3<f64>) {
@@ -60,7 +65,56 @@ impl InternalPlant {
             k_xi,
             dt,
             sim,
+            recorder: None,
         })
+    }
+
+    /// Starts recording to the MCAP file `path` (created or truncated), beginning with the
+    /// current tick: the file `mcdcm run` writes as run.mcap. Encoding and compression run on a
+    /// worker thread; a tick only queues its sample.
+    pub fn start_recording(&mut self, path: &str) -> Result<(), String> {
+        let plan = &self.plan;
+        let outcome = PlanOutcome {
+            feasible: true,
+            failure: None,
+            initial_durations: plan.durations.clone(),
+            durations: plan.durations.clone(),
+            transitions: plan.transitions.clone(),
+            total: plan.total,
+            initial_s: 0.0,
+            improve_s: 0.0,
+            qp_count: 0,
+            iterations: 0,
+            evaluations: 0,
+            improve_checks: 0,
+            seed: plan.key.seed,
+            solver: "active-set",
+        };
+        let plan_json = serde_json::to_value(outcome.to_json(&plan.scenario))
+            .map_err(|e| format!("recordPath {path}: {e}"))?;
+        let config = self.sim.plant().config().clone();
+        let recorder = McapRecorder::create(Path::new(path), self.sim.plan(), &plan_json, &config)
+            .map_err(|e| format!("recordPath: {e}"))?;
+        let mut recorder =
+            BackgroundRecorder::start(recorder).map_err(|e| format!("recordPath: {e}"))?;
+        recorder
+            .write(self.sim.last_sample())
+            .map_err(|e| format!("recordPath: {e}"))?;
+        self.recorder = Some(recorder);
+        Ok(())
+    }
+
+    /// Whether this loop records.
+    pub fn recording(&self) -> bool {
+        self.recorder.is_some()
+    }
+
+    /// Finishes the recording, if any, and returns its statistics.
+    pub fn finish_recording(mut self) -> Result<Option<RecordStats>, String> {
+        match self.recorder.take() {
+            Some(r) => r.finish().map(Some).map_err(|e| format!("recordPath: {e}")),
+            None => Ok(None),
+        }
     }
 
     /// Whether this loop belongs to `plan` (the same one, or one with the same scenario, seed,
@@ -86,9 +140,13 @@ impl InternalPlant {
         let mut fell_at = None;
         while self.sim.ticks() <= k {
             let (was_fallen, t) = (self.sim.fallen(), self.sim.time());
-            self.sim
+            let sample = self
+                .sim
                 .step()
                 .map_err(|e| format!("internal plant at plan time {t} s: {e}"))?;
+            if let Some(r) = self.recorder.as_mut() {
+                r.write(sample).map_err(|e| format!("recordPath: {e}"))?;
+            }
             if !was_fallen && self.sim.fallen() {
                 fell_at = Some(t);
             }

@@ -109,6 +109,7 @@ impl Snapshot {
         w.f64(self.params.k_xi);
         w.0.push(self.params.use_internal_plant as u8);
         w.f64(self.params.control_period);
+        w.str(self.params.record_path.to_str().unwrap_or(""));
         for x in self.inputs {
             w.f64(x);
         }
@@ -170,6 +171,7 @@ impl Snapshot {
             k_xi: r.f64()?,
             use_internal_plant: r.u8()? != 0,
             control_period: r.f64()?,
+            record_path: CString::new(r.str()?).map_err(|_| "NUL in recordPath")?,
         };
         let mut inputs = [0.0; INPUT_COUNT];
         for x in &mut inputs {

@@ -44,6 +44,8 @@ pub enum Param {
     UseInternalPlant,
     /// `controlPeriod` (s).
     ControlPeriod,
+    /// `recordPath`: MCAP file the internal plant's run is recorded to (empty: none).
+    RecordPath,
 }
 
 /// Where a variable's value lives.
@@ -406,6 +408,14 @@ fn build() -> Vec<Var> {
         Some("s"),
         "Period of the sampled-data controller: it ticks at startTime + k controlPeriod",
         Param::ControlPeriod,
+    );
+    b.param(
+        "recordPath",
+        VarType::String,
+        String::new(),
+        None,
+        "MCAP file (for Foxglove) to record the internal plant's run to, every tick, as mcdcm run's run.mcap: an absolute path or relative to the importer's working directory; empty: no recording. Needs useInternalPlant = true",
+        Param::RecordPath,
     );
     for (i, ax) in AXES.iter().enumerate() {
         b.push(

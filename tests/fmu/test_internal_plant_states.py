@@ -78,3 +78,24 @@ def test_measured_inputs_are_ignored_with_the_internal_plant(make_slave):
     b.init(stop=1.0)
     b.set_inputs([1.0, 2.0, 3.0], [4.0, 5.0, 6.0])
     assert np.array_equal(trace(a, 20), trace(b, 20))
+
+
+def test_record_path_writes_an_mcap_file(make_slave, tmp_path):
+    """recordPath (internal plant): the run is recorded to an MCAP file, finished at
+    fmi2Terminate (magic bytes at both ends); with the external plant a recordPath is an error."""
+    path = tmp_path / "run.mcap"
+    s = make_slave("rec")
+    s.init(stop=1.0, scenario="scenarios/wall_lean.yaml", recordPath=str(path))
+    trace(s, 500)
+    assert s.status("terminate") == 0
+    data = path.read_bytes()
+    magic = b"\x89MCAP0\r\n"
+    assert data.startswith(magic) and data.endswith(magic), "a complete MCAP file"
+    assert len(data) > 100_000
+    e = make_slave("ext")
+    e.fmu.setupExperiment(startTime=0.0, stopTime=1.0)
+    e.set(useInternalPlant=False, recordPath=str(tmp_path / "never.mcap"))
+    assert e.status("enterInitializationMode") == 0
+    assert e.status("exitInitializationMode") != 0
+    assert "recordPath records the internal plant's run" in e.log.text()
+    assert not (tmp_path / "never.mcap").exists()

@@ -50,7 +50,8 @@ enum Command {
         quiet: bool,
     },
     /// Plan a scenario, then execute it closed loop on the built-in rapier TORO until 1 s after
-    /// the plan ends; write DIR/plan.json, DIR/summary.json and DIR/trajectory.csv.
+    /// the plan ends; write DIR/plan.json, DIR/summary.json, DIR/trajectory.csv, DIR/run.mcap
+    /// (for Foxglove) and three PNG plots.
     Run {
         /// Scenario file (YAML, possibly naming a `script:`) or Rhai script (.rhai).
         scenario: PathBuf,
@@ -66,6 +67,9 @@ enum Command {
         /// DCM gain K_ξ of (7), (13), (14) (1/s); see mcdcm_sim::DEFAULT_K_XI for the default.
         #[arg(long, default_value_t = mcdcm_sim::DEFAULT_K_XI)]
         k_xi: f64,
+        /// Do not write DIR/run.mcap (the Foxglove recording).
+        #[arg(long)]
+        no_mcap: bool,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -131,10 +135,11 @@ fn main() -> ExitCode {
             seed,
             out,
             k_xi,
+            no_mcap,
             quiet,
         } => {
             let params: Params = params.into_iter().collect();
-            match run::run_scenario(&scenario, &params, seed, out, k_xi, quiet) {
+            match run::run_scenario(&scenario, &params, seed, out, k_xi, !no_mcap, quiet) {
                 Ok(run::RunStatus::Completed) => ExitCode::SUCCESS,
                 Ok(run::RunStatus::Infeasible) => ExitCode::from(2),
                 Ok(run::RunStatus::Fell) => ExitCode::from(3),

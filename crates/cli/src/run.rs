@@ -7,6 +7,7 @@ use std::rc::Rc;
 use mcdcm_control::BalanceGains;
 use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
+use mcdcm_record::{BackgroundRecorder, McapRecorder};
 use mcdcm_script::{Params, ScriptOptions, load_any_with};
 use mcdcm_sim::{ClosedLoop, ExecutionPlan, RunOutput, SimOptions, Summary};
 
@@ -27,6 +28,7 @@ pub fn run_scenario(
     seed: Option<u64>,
     out: Option<PathBuf>,
     k_xi: f64,
+    mcap: bool,
     quiet: bool,
 ) -> Result<RunStatus, String> {
     if !(k_xi.is_finite() && k_xi > 0.0) {
@@ -116,7 +118,21 @@ pub fn run_scenario(
             eprintln!("{bar}");
         }
     };
-    let result = mcdcm_sim::run(
+    let mcap_path = dir.join("run.mcap");
+    let mut recorder = if mcap {
+        let config = ClosedLoop::new(exec.clone(), options.clone())
+            .map_err(|e| e.to_string())?
+            .plant()
+            .config()
+            .clone();
+        let plan_value = serde_json::to_value(&plan_json).map_err(|e| e.to_string())?;
+        let rec = McapRecorder::create(&mcap_path, &exec, &plan_value, &config)
+            .map_err(|e| e.to_string())?;
+        Some(BackgroundRecorder::start(rec).map_err(|e| e.to_string())?)
+    } else {
+        None
+    };
+    let result = mcdcm_sim::run_with(
         exec,
         options,
         RunOutput {
@@ -124,8 +140,23 @@ pub fn run_scenario(
             keep_samples: true,
         },
         &mut on_step,
+        &mut |sample| match recorder.as_mut() {
+            Some(r) => r.write(sample).map_err(|e| e.to_string()),
+            None => Ok(()),
+        },
     )
     .map_err(|e| e.to_string())?;
+    let mcap_line = match recorder {
+        Some(r) => {
+            let stats = r.finish().map_err(|e| e.to_string())?;
+            format!(
+                "recording  {} ({:.1} MB, open it in Foxglove)",
+                mcap_path.display(),
+                stats.file_bytes as f64 / 1e6
+            )
+        }
+        None => "recording  none (--no-mcap)".to_string(),
+    };
     if tty && !quiet {
         eprintln!();
     }
@@ -133,6 +164,7 @@ pub fn run_scenario(
     let s = &result.summary;
     let mut lines = summary_lines(path, &planned, s, &dir);
     lines.push(format!("plots      {}", pngs.join(", ")));
+    lines.push(mcap_line);
     print_lines(&lines);
     Ok(if s.fallen {
         RunStatus::Fell
@@ -207,6 +239,7 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
         "{:<11} {:>10} {:>8} {:>9} {:>9} {:>12} {:>10}  target",
         "scenario", "simulated", "ticks", "wall s", "µs/tick", "plant µs", "real time"
     );
+    let mut recording = Vec::new();
     for scenario in scenarios {
         let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
         let exec =
@@ -230,6 +263,29 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
             ticks = sim.ticks();
             fallen = sim.fallen();
         }
+        // The same loop recording every tick to MCAP (as `mcdcm run` and the FMU's
+        // recordPath do): the samples are queued to the encoder thread.
+        let mut best_recording = f64::INFINITY;
+        let mcap = std::env::temp_dir().join(format!("mcdcm-bench-{}.mcap", std::process::id()));
+        let plan_value =
+            serde_json::to_value(outcome.to_json(scenario)).map_err(|e| e.to_string())?;
+        for _ in 0..3 {
+            let mut sim =
+                ClosedLoop::new(exec.clone(), SimOptions::default()).map_err(|e| e.to_string())?;
+            let config = sim.plant().config().clone();
+            let rec = McapRecorder::create(&mcap, &exec, &plan_value, &config)
+                .map_err(|e| e.to_string())?;
+            let mut rec = BackgroundRecorder::start(rec).map_err(|e| e.to_string())?;
+            let start = std::time::Instant::now();
+            while !sim.finished() {
+                let sample = sim.step().map_err(|e| e.to_string())?;
+                rec.write(sample).map_err(|e| e.to_string())?;
+            }
+            best_recording = best_recording.min(start.elapsed().as_secs_f64());
+            rec.finish().map_err(|e| e.to_string())?;
+        }
+        let _ = std::fs::remove_file(&mcap);
+        recording.push((scenario.name.clone(), best, best_recording));
         let simulated = ticks as f64 * SimOptions::default().dt;
         let factor = simulated / best;
         println!(
@@ -247,6 +303,26 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
                 "≥ 3x NOT met"
             },
             if fallen { " (fell)" } else { "" }
+        );
+    }
+    println!("\nthe same loop recording every tick to MCAP (encoded on a worker thread):");
+    println!(
+        "{:<11} {:>12} {:>14} {:>10}  target",
+        "scenario", "plain s", "recording s", "slowdown"
+    );
+    for (name, plain, rec) in recording {
+        let slowdown = rec / plain - 1.0;
+        println!(
+            "{:<11} {:>12.3} {:>14.3} {:>9.1}%  {}",
+            name,
+            plain,
+            rec,
+            100.0 * slowdown,
+            if slowdown <= 0.10 {
+                "≤ 10 % met"
+            } else {
+                "≤ 10 % NOT met"
+            }
         );
     }
     Ok(())

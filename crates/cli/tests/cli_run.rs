@@ -1,5 +1,5 @@
 //! `mcdcm run`: plans and executes a scenario on the built-in plant, writing plan.json,
-//! summary.json and trajectory.csv (exit 0); a fall is an outcome with its results written
+//! summary.json, trajectory.csv, run.mcap and the plots (exit 0); a fall is an outcome with its results written
 //! (exit 3); an infeasible scenario writes only the plan (exit 2); bad input writes nothing
 //! (exit 1).
 

@@ -41,6 +41,9 @@ pub enum SimError {
         /// The allowed range.
         reason: &'static str,
     },
+    /// The sample consumer of [`crate::run_with`] (a recorder) failed.
+    #[error("recording: {0}")]
+    Sink(String),
     /// Writing a result file failed.
     #[error("{path}: {source}")]
     Io {

@@ -34,7 +34,7 @@ pub use initial::place_robot;
 pub use metrics::{EVENT_MATCH_WINDOW, Metrics, Summary};
 pub use plan::ExecutionPlan;
 pub use record::{CsvRecorder, csv_columns};
-pub use run::{RunOutput, RunResult, run};
+pub use run::{RunOutput, RunResult, run, run_with};
 pub use sample::Sample;
 pub use schedule::{
     LimbCommand, Phase, PhaseKind, PlannedEvent, Schedule, ScheduleOptions, ScheduledContact,

@@ -38,6 +38,18 @@ pub fn run(
     output: RunOutput<'_>,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<RunResult, SimError> {
+    run_with(plan, options, output, progress, &mut |_| Ok(()))
+}
+
+/// [`run`] that also hands every sample to `on_sample` (a recorder); its error ends the run
+/// as [`SimError::Sink`].
+pub fn run_with(
+    plan: ExecutionPlan,
+    options: SimOptions,
+    output: RunOutput<'_>,
+    progress: &mut dyn FnMut(f64, f64),
+    on_sample: &mut dyn FnMut(&Sample) -> Result<(), String>,
+) -> Result<RunResult, SimError> {
     let mut sim = ClosedLoop::new(plan, options)?;
     let mut csv = match output.dir {
         Some(dir) => {
@@ -62,6 +74,7 @@ pub fn run(
         if let Some(csv) = csv.as_mut() {
             csv.write(&sample)?;
         }
+        on_sample(&sample).map_err(SimError::Sink)?;
         if output.keep_samples {
             samples.push(sample);
         }
