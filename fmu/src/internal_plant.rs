@@ -17,7 +17,7 @@ use mcdcm_dcm::DcmController;
 use mcdcm_planner::PlanOutcome;
 use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordStats};
 use mcdcm_robot::Limb;
-use mcdcm_sim::{ClosedLoop, ExecutionPlan, Sample, SimOptions};
+use mcdcm_sim::{ClosedLoop, Sample, SimOptions};
 use nalgebra::Vector3;
 
 use crate::controller::Outputs;
@@ -45,14 +45,7 @@ impl InternalPlant {
     /// runs tick 0. A plant, controller or option error is the message for the log.
     pub fn new(plan: Arc<PlanData>, k_xi: f64, dt: f64) -> Result<InternalPlant, String> {
         let err = |e: mcdcm_sim::SimError| format!("internal plant: {e}");
-        let mut exec = ExecutionPlan::new(
-            plan.scenario.clone(),
-            plan.durations.clone(),
-            plan.transitions.clone(),
-            plan.total,
-        )
-        .map_err(err)?;
-        exec.seed = plan.key.seed;
+        let exec = plan.exec.clone();
         let options = SimOptions {
             dt,
             gains: BalanceGains::with_k_xi(k_xi),

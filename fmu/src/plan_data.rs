@@ -3,11 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use mcdcm_dcm::{SegmentSpec, Trajectory};
-use mcdcm_planner::{
-    PlanOptions, Scenario, plan, stance_wrench_contacts, timeline::Timeline, vrp_segments,
-};
+use mcdcm_planner::{PlanOptions, Scenario, plan, stance_wrench_contacts};
 use mcdcm_robot::{LIMB_COUNT, Limb};
+use mcdcm_sim::ExecutionPlan;
 use mcdcm_wrench::WrenchContact;
 
 /// What identifies a plan: the scenario parameter as given and the seed used.
@@ -19,28 +17,28 @@ pub struct PlanKey {
     pub seed: u64,
 }
 
-/// A built plan.
+/// A built plan: the executable plan of `mcdcm-sim` (scenario, durations, transitions,
+/// reference trajectory, timeline; its fields read through `Deref`) and what the external-plant
+/// tick needs besides.
 pub struct PlanData {
     /// What it was planned from.
     pub key: PlanKey,
-    /// The scenario.
-    pub scenario: Scenario,
-    /// Segment durations T_j (s).
-    pub durations: Vec<f64>,
-    /// Transition times t_{σi→σi+1} (s).
-    pub transitions: Vec<f64>,
-    /// Total duration (s).
-    pub total: f64,
-    /// The reference trajectory (15-21).
-    pub trajectory: Trajectory,
-    /// End-effector references.
-    pub timeline: Timeline,
+    /// The plan, its seed set to `key.seed`.
+    pub exec: ExecutionPlan,
     /// Contacts of each stance with their limits, for the wrench QP.
     pub stance_contacts: Vec<Vec<WrenchContact>>,
     /// Limb of each of those contacts.
     pub stance_limbs: Vec<Vec<Limb>>,
     /// Which limbs are in contact in each stance.
     pub stance_active: Vec<[bool; LIMB_COUNT]>,
+}
+
+impl std::ops::Deref for PlanData {
+    type Target = ExecutionPlan;
+
+    fn deref(&self) -> &ExecutionPlan {
+        &self.exec
+    }
 }
 
 /// The scenario file the `scenario` parameter names.
@@ -151,17 +149,11 @@ impl PlanData {
         transitions: Vec<f64>,
         total: f64,
     ) -> Result<PlanData, String> {
-        let mut segments: Vec<SegmentSpec> = Vec::new();
-        vrp_segments(&scenario.vrps, &durations, &mut segments);
-        let trajectory = Trajectory::new(
-            scenario.robot.time_constant(),
-            scenario.x0,
-            scenario.xi_end,
-            &segments,
-        )
-        .map_err(|e| format!("trajectory error: {e}"))?;
-        let timeline = Timeline::build(&scenario, &transitions, total);
-        let stance_contacts = stance_wrench_contacts(&scenario);
+        let mut exec = ExecutionPlan::new(scenario, durations, transitions, total)
+            .map_err(|e| e.to_string())?;
+        exec.seed = key.seed;
+        let scenario = &exec.scenario;
+        let stance_contacts = stance_wrench_contacts(scenario);
         let stance_limbs = scenario
             .stances
             .iter()
@@ -180,20 +172,10 @@ impl PlanData {
             .collect();
         Ok(PlanData {
             key,
-            scenario,
-            durations,
-            transitions,
-            total,
-            trajectory,
-            timeline,
+            exec,
             stance_contacts,
             stance_limbs,
             stance_active,
         })
-    }
-
-    /// Index of the stance active at `t`: the number of transitions at or before `t`.
-    pub fn stance_at(&self, t: f64) -> usize {
-        self.transitions.iter().take_while(|&&tr| t >= tr).count()
     }
 }
