@@ -35,10 +35,11 @@ pub struct ScheduleOptions {
 }
 
 impl Default for ScheduleOptions {
-    /// 5 cm stand-off, 0.5 s approach, 0.5 s retreat, 0.1 s ramps.
+    /// 2 cm stand-off (with 5 cm the hands met their surfaces at 3 cm/s and the one-step impact
+    /// reached 1.4 f_z,max; with 2 cm about 1 f_z,max), 0.5 s approach, 0.5 s retreat, 0.1 s ramps.
     fn default() -> Self {
         Self {
-            standoff: 0.05,
+            standoff: 0.02,
             approach_time: 0.5,
             retreat_time: 0.5,
             force_ramp_time: 0.1,

@@ -1,5 +1,5 @@
 //! The closed loop starts at rest with the measured whole-body CoM at the plan's x₀, the feet on
-//! their first contacts and the hands at their stand-off poses (wall_lean: 5 cm off the wall,
+//! their first contacts and the hands at their stand-off poses (wall_lean: 2 cm off the wall,
 //! palms facing it).
 
 mod common;
@@ -27,7 +27,7 @@ fn robot_starts_where_the_plan_does() {
         assert!(dp < 1e-9 && dr < 1e-9, "{limb:?}: {dp} m, {dr} rad");
     }
     let hand = plant.end_effector_pose(Limb::HandL.index());
-    assert!((hand.translation.vector - Vector3::new(0.57, 0.30, 1.20)).norm() < 1e-9);
+    assert!((hand.translation.vector - Vector3::new(0.60, 0.30, 1.20)).norm() < 1e-9);
     assert!((hand.rotation * Vector3::z() - Vector3::new(-1.0, 0.0, 0.0)).norm() < 1e-9);
     assert!(plant.base_pose().rotation.angle() < 1e-12, "torso upright");
 }

@@ -1,4 +1,4 @@
-//! The schedule of wall_lean (transitions 1.75 s and 5.25 s, total 7 s): each hand parks 5 cm
+//! The schedule of wall_lean (transitions 1.75 s and 5.25 s, total 7 s): each hand parks 2 cm
 //! off the wall, approaches over the last 0.5 s before its touch-down, holds with force ramps of
 //! 0.1 s at both ends, retreats over 0.5 s and parks again; the feet hold from 0 to ∞ without
 //! ramps. And step_over's right foot: hold, planned swing, hold, swing, hold, the swing's
@@ -53,7 +53,7 @@ fn hands_approach_hold_and_retreat() {
         ]
     );
     let contact = Vector3::new(0.62, -0.30, 1.20);
-    let standoff = contact - Vector3::new(0.05, 0.0, 0.0); // normal −x, towards the robot
+    let standoff = contact - Vector3::new(0.02, 0.0, 0.0); // normal −x, towards the robot
     let pose = schedule
         .initial_pose(hand)
         .expect("a hand with contacts has a pose");
