@@ -9,7 +9,7 @@ use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
 use mcdcm_record::{BackgroundRecorder, McapRecorder};
 use mcdcm_script::{Params, ScriptOptions, load_any_with};
-use mcdcm_sim::{ClosedLoop, ExecutionPlan, RunOutput, SimOptions, Summary};
+use mcdcm_sim::{ClosedLoop, ExecutionPlan, RunOutput, SimOptions, Summary, plant_config};
 
 /// How a run ended.
 pub enum RunStatus {
@@ -70,10 +70,9 @@ pub fn run_scenario(
     }
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let plan_path = dir.join("plan.json");
-    let text =
-        serde_json::to_string_pretty(&outcome.to_json(&scenario)).map_err(|e| e.to_string())?;
-    std::fs::write(&plan_path, text).map_err(|e| format!("{}: {e}", plan_path.display()))?;
     let plan_json = outcome.to_json(&scenario);
+    let text = serde_json::to_string_pretty(&plan_json).map_err(|e| e.to_string())?;
+    std::fs::write(&plan_path, text).map_err(|e| format!("{}: {e}", plan_path.display()))?;
     if !outcome.feasible {
         let why = outcome.failure.map(|f| f.to_string()).unwrap_or_default();
         print_lines(&[
@@ -120,11 +119,7 @@ pub fn run_scenario(
     };
     let mcap_path = dir.join("run.mcap");
     let mut recorder = if mcap {
-        let config = ClosedLoop::new(exec.clone(), options.clone())
-            .map_err(|e| e.to_string())?
-            .plant()
-            .config()
-            .clone();
+        let config = plant_config(&exec.scenario.robot);
         let plan_value = serde_json::to_value(&plan_json).map_err(|e| e.to_string())?;
         let rec = McapRecorder::create(&mcap_path, &exec, &plan_value, &config)
             .map_err(|e| e.to_string())?;

@@ -1,6 +1,6 @@
 //! A recorder that encodes on its own thread, so the control loop only hands over samples.
 
-use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread::JoinHandle;
 
 use mcdcm_sim::Sample;
@@ -55,13 +55,10 @@ impl BackgroundRecorder {
         let Some(queue) = &self.queue else {
             return Ok(());
         };
-        match queue.try_send(*sample) {
+        // Blocks only while the queue is full; fails only when the worker has stopped.
+        match queue.send(*sample) {
             Ok(()) => Ok(()),
-            Err(TrySendError::Full(s)) => match queue.send(s) {
-                Ok(()) => Ok(()),
-                Err(_) => self.stop(),
-            },
-            Err(TrySendError::Disconnected(_)) => self.stop(),
+            Err(_) => self.stop(),
         }
     }
 

@@ -2,9 +2,9 @@
 //! controller computes joint torques from the measured state and the reference CoM of the plan,
 //! and the plant advances by Δt under them.
 
-use mcdcm_control::{BalanceController, BalanceGains, ComReference, LimbTask, RobotState};
+use mcdcm_control::{BalanceController, BalanceGains, ComReference, RobotState};
 use mcdcm_plant::{JOINTS_PER_LIMB, NUM_JOINTS, NUM_LIMBS, Plant, PlantConfig};
-use mcdcm_robot::Limb;
+use mcdcm_robot::{Limb, RobotModel};
 use nalgebra::{Vector3, Vector6};
 
 use crate::environment::plant_environment;
@@ -124,6 +124,15 @@ impl SimOptions {
     }
 }
 
+/// The plant the closed loop simulates for `robot`: the TORO of [`PlantConfig::toro`] with the
+/// robot file's mass and gravity.
+pub fn plant_config(robot: &RobotModel) -> PlantConfig {
+    let mut config = PlantConfig::toro();
+    config.total_mass = robot.mass;
+    config.gravity = robot.gravity;
+    config
+}
+
 /// A plan executed on the rapier plant.
 pub struct ClosedLoop {
     plan: ExecutionPlan,
@@ -148,9 +157,7 @@ impl ClosedLoop {
     pub fn new(plan: ExecutionPlan, options: SimOptions) -> Result<Self, SimError> {
         options.validate()?;
         let robot = &plan.scenario.robot;
-        let mut config = PlantConfig::toro();
-        config.total_mass = robot.mass;
-        config.gravity = robot.gravity;
+        let config = plant_config(robot);
         let env = plant_environment(&plan.scenario.environment)?;
         let mut plant = Plant::new(&config, &env)?;
         let schedule = Schedule::new(&plan, options.schedule);
@@ -271,12 +278,7 @@ impl ClosedLoop {
             let command = self.schedule.command(limb, t);
             self.controller.set_limb_task(l, command.task)?;
             s.planned_contact[l] = command.holding;
-            if command.holding {
-                let phase = self.schedule.phase(limb, t);
-                if let crate::schedule::PhaseKind::Hold { contact, .. } = phase.kind {
-                    normals[l] = Some(self.schedule.contacts[contact].rotation * Vector3::z());
-                }
-            }
+            normals[l] = command.contact_normal;
             if command.swinging
                 && let Some((d, _)) = self.plant.end_effector_clearance(l)
             {
@@ -317,10 +319,8 @@ impl ClosedLoop {
         s.q = state.q;
         s.tau = tau;
         for l in 0..NUM_LIMBS {
+            // Zero for limbs that do not support (the controller commands only QP contacts).
             s.wrench_cmd[l] = self.controller.commanded_limb_wrench(l);
-            if !matches!(self.controller.limb_task(l), LimbTask::Contact { .. }) {
-                s.wrench_cmd[l] = Vector6::zeros();
-            }
         }
         s.w_div = self
             .controller

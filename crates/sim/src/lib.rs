@@ -27,7 +27,7 @@ mod run;
 mod sample;
 mod schedule;
 
-pub use closed_loop::{ClosedLoop, DEFAULT_K_XI, SimOptions};
+pub use closed_loop::{ClosedLoop, DEFAULT_K_XI, SimOptions, plant_config};
 pub use environment::plant_environment;
 pub use error::SimError;
 pub use initial::place_robot;

@@ -134,6 +134,8 @@ pub struct LimbCommand {
     pub holding: bool,
     /// Whether the limb is in a planned swing now.
     pub swinging: bool,
+    /// The surface normal of the contact held now (the z axis of its frame), if holding.
+    pub contact_normal: Option<Vector3<f64>>,
 }
 
 fn to_quaternion(m: &Matrix3<f64>) -> UnitQuaternion<f64> {
@@ -330,6 +332,7 @@ impl Schedule {
                 task: LimbTask::Posture,
                 holding: false,
                 swinging: false,
+                contact_normal: None,
             },
             PhaseKind::Hold {
                 contact,
@@ -349,13 +352,15 @@ impl Schedule {
                         scale = scale.min((phase.t_end - t) / ramp);
                     }
                 }
+                let c = &self.contacts[*contact];
                 LimbCommand {
                     task: LimbTask::Contact {
-                        limits: self.contacts[*contact].limits,
+                        limits: c.limits,
                         scale: scale.clamp(0.0, 1.0),
                     },
                     holding: true,
                     swinging: false,
+                    contact_normal: Some(c.rotation * Vector3::z()),
                 }
             }
             PhaseKind::Move {
@@ -380,6 +385,7 @@ impl Schedule {
                     }),
                     holding: false,
                     swinging: *planned_swing,
+                    contact_normal: None,
                 }
             }
         }
