@@ -157,20 +157,19 @@ impl InternalPlant {
         self.sim.last_sample()
     }
 
-    /// The outputs of the last tick: the references, measured state, commanded and measured
-    /// wrenches, joints of its [`Sample`] (the row `mcdcm run` writes for it), with ẋ_d, ẍ_d and
-    /// the limbs' references from the plan at the sample's time, and f of eq. (13) at the
-    /// measured CoM (the balance controller's DCM force).
+    /// The outputs of the last tick: the references (x_d, ẋ_d, ẍ_d, ξ_d, ν_d), measured state,
+    /// commanded and measured wrenches, joints of its [`Sample`] (the row `mcdcm run` writes
+    /// for it), the limbs' references from the plan at the sample's time, and f of eq. (13) at
+    /// the measured CoM (the balance controller's DCM force).
     pub fn fill(&self, out: &mut Outputs) {
         let plan = &self.plan;
         let s = self.sim.last_sample();
         let robot = &plan.scenario.robot;
         let b = plan.trajectory.b();
-        let reference = self.sim.plan().trajectory.eval(s.t);
         let r = &mut out.reals;
         put(r, real_out::X_D, &s.com_ref);
-        put(r, real_out::XDOT_D, &reference.com_vel);
-        put(r, real_out::XDDOT_D, &reference.com_acc);
+        put(r, real_out::XDOT_D, &s.com_vel_ref);
+        put(r, real_out::XDDOT_D, &s.com_acc_ref);
         put(r, real_out::XI_D, &s.dcm_ref);
         put(r, real_out::NU_D, &s.vrp_ref);
         put(r, real_out::XI, &s.dcm);
@@ -180,8 +179,8 @@ impl InternalPlant {
             &s.com,
             &s.com_vel,
             &s.com_ref,
-            &reference.com_vel,
-            &reference.com_acc,
+            &s.com_vel_ref,
+            &s.com_acc_ref,
         ); // (13), (14)
         put(r, real_out::F, &f);
         r[real_out::TOTAL] = plan.total;

@@ -298,6 +298,8 @@ impl ClosedLoop {
         s.t = t;
         s.stance = self.plan.stance_at(t.min(self.plan.total));
         s.com_ref = reference.com;
+        s.com_vel_ref = reference.com_vel;
+        s.com_acc_ref = reference.com_acc;
         s.com = state.com;
         s.com_vel = state.com_velocity;
         s.dcm_ref = reference.dcm;

@@ -14,6 +14,10 @@ pub struct Sample {
     pub stance: usize,
     /// Reference CoM x_d (m).
     pub com_ref: Vector3<f64>,
+    /// Reference CoM velocity ẋ_d (m/s).
+    pub com_vel_ref: Vector3<f64>,
+    /// Reference CoM acceleration ẍ_d (m/s²).
+    pub com_acc_ref: Vector3<f64>,
     /// Measured CoM x (m).
     pub com: Vector3<f64>,
     /// Measured CoM velocity ẋ (m/s).
@@ -60,6 +64,8 @@ impl Default for Sample {
             t: 0.0,
             stance: 0,
             com_ref: Vector3::zeros(),
+            com_vel_ref: Vector3::zeros(),
+            com_acc_ref: Vector3::zeros(),
             com: Vector3::zeros(),
             com_vel: Vector3::zeros(),
             dcm_ref: Vector3::zeros(),
