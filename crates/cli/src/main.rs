@@ -2,9 +2,11 @@
 //!
 //! Exit codes: 0 success (feasible plan; for `run`, executed without a fall), 2 the scenario is
 //! infeasible (the plan file is still written, with `feasible: false` and the failure), 3 (`run`)
-//! the robot fell (the results are still written), 1 bad input or I/O error (nothing written).
+//! the robot fell (the results are still written), 1 bad input or I/O error (nothing written),
+//! including a malformed command line (clap's usage errors, which clap itself would end with 2);
+//! `--help` and `--version` exit 0.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::rc::Rc;
@@ -12,8 +14,10 @@ use std::rc::Rc;
 use clap::{Parser, Subcommand, ValueEnum};
 
 use mcdcm_planner::{PlanOptions, PlanOutcome, Progress, Scenario, SolverKind, plan};
-use mcdcm_script::{Params, ScriptOptions, load_any, load_any_with};
+use mcdcm_script::{Params, ScriptOptions, load_any, load_any_with_inputs};
 
+mod outputs;
+mod progress;
 mod run;
 
 #[derive(Parser)]
@@ -37,7 +41,7 @@ enum Command {
         #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_param)]
         params: Vec<(String, String)>,
         /// Seed of the randomized search (default: the scenario's `seed`).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         seed: Option<u64>,
         /// Where to write the plan JSON (default: out/NAME.plan.json, NAME the scenario name).
         #[arg(long)]
@@ -59,13 +63,14 @@ enum Command {
         #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_param)]
         params: Vec<(String, String)>,
         /// Seed of the randomized search (default: the scenario's `seed`).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         seed: Option<u64>,
         /// Output folder (default: out/NAME, NAME the scenario name).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// DCM gain K_ξ of (7), (13), (14) (1/s); see mcdcm_sim::DEFAULT_K_XI for the default.
-        #[arg(long, default_value_t = mcdcm_sim::DEFAULT_K_XI)]
+        /// DCM gain K_ξ of (7), (13), (14), in 1/s, > 0 (the default 2 1/s tracks the paper
+        /// scenarios; the paper's 0.3 1/s lets the simulated robot fall in step_over).
+        #[arg(long, default_value_t = mcdcm_sim::DEFAULT_K_XI, allow_negative_numbers = true)]
         k_xi: f64,
         /// Do not write DIR/run.mcap (the Foxglove recording).
         #[arg(long)]
@@ -83,12 +88,14 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Benchmark the planner: the paper scenarios with both wrench solvers in one run.
+    /// Benchmark the planner and the closed loop: the scenarios planned with both wrench solvers
+    /// in one run, the per-sample check, then the closed loop's real-time factor and the cost of
+    /// recording it.
     Bench {
         /// Scenarios to plan (default: scenarios/step_over.yaml and scenarios/wall_lean.yaml).
         scenarios: Vec<PathBuf>,
         /// Passes over each plan's samples when timing the per-sample check.
-        #[arg(long, default_value_t = 20)]
+        #[arg(long, default_value_t = 20, allow_negative_numbers = true)]
         repeats: usize,
         /// Only the closed-loop real-time factor (skip the planner and its clarabel reference).
         #[arg(long)]
@@ -104,8 +111,30 @@ enum Solver {
     ActiveSet,
 }
 
+/// Parses the command line; a usage error prints clap's message and ends with status 1 (2 means
+/// "infeasible"), `--help` and `--version` print to stdout and end with 0.
+fn parse_cli() -> Result<Cli, ExitCode> {
+    use clap::error::ErrorKind;
+    match Cli::try_parse() {
+        Ok(cli) => Ok(cli),
+        Err(e) => {
+            let code = match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => ExitCode::SUCCESS,
+                _ => ExitCode::from(1),
+            };
+            // clap writes help and version to stdout, usage errors (and the help shown for a
+            // bare `mcdcm`) to stderr.
+            let _ = e.print();
+            Err(code)
+        }
+    }
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match parse_cli() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
     match cli.command {
         Command::Plan {
             scenario,
@@ -267,46 +296,22 @@ fn run_plan(
         on_print: Some(Rc::new(|line: &str| eprintln!("{line}"))),
         ..ScriptOptions::default()
     };
-    let scenario = load_any_with(path, params, &options).map_err(|e| e.to_string())?;
+    let (scenario, inputs) =
+        load_any_with_inputs(path, params, &options).map_err(|e| e.to_string())?;
     let json_path =
         json.unwrap_or_else(|| PathBuf::from(format!("out/{}.plan.json", scenario.name)));
-    let tty = std::io::stderr().is_terminal();
-    let mut progress = |p: Progress| {
-        if quiet {
-            return;
-        }
-        let line = match p {
-            Progress::Search(i, n, best) => {
-                format!("search: iteration {i}/{n}, fewest infeasible samples {best}")
-            }
-            Progress::Improve(j, m) => format!("improve (Algorithm 2): segment {j}/{m}"),
-        };
-        if tty {
-            eprint!("\r\x1b[2K{line}");
-        } else {
-            eprintln!("{line}");
-        }
-    };
+    outputs::check_output_file(&json_path, &inputs)?;
+    let mut reporter = progress::Reporter::new(quiet);
+    let mut on_plan = |p: Progress| reporter.say(&progress::plan_line(p));
     let options = PlanOptions { seed, solver };
-    let outcome = plan(&scenario, &options, &mut progress);
-    if tty && !quiet {
-        eprintln!();
-    }
+    let outcome = plan(&scenario, &options, &mut on_plan);
+    reporter.finish_line();
     let plan_json = outcome.to_json(&scenario);
     let text = serde_json::to_string_pretty(&plan_json).map_err(|e| e.to_string())?;
-    write_atomically(&json_path, text.as_bytes())
+    outputs::write_atomically(&json_path, text.as_bytes())
         .map_err(|e| format!("{}: cannot write: {e}", json_path.display()))?;
     print_summary(&scenario, &outcome, &json_path);
     Ok(outcome.feasible)
-}
-
-fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
-    }
-    let tmp = path.with_extension("json.partial");
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
 }
 
 #[allow(clippy::print_stdout)]

@@ -1,6 +1,6 @@
 //! `mcdcm run`: plan, then execute closed loop on the built-in plant.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
@@ -8,7 +8,8 @@ use mcdcm_control::BalanceGains;
 use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
 use mcdcm_record::{BackgroundRecorder, McapRecorder};
-use mcdcm_script::{Params, ScriptOptions, load_any_with};
+use mcdcm_script::{Params, ScriptOptions, load_any_with_inputs};
+use crate::progress::{Reporter, plan_line, simulate_line};
 use mcdcm_sim::{ClosedLoop, ExecutionPlan, RunOutput, SimOptions, Summary, plant_config};
 
 /// How a run ended.
@@ -20,6 +21,17 @@ pub enum RunStatus {
     /// The robot fell (results written).
     Fell,
 }
+
+/// The files `mcdcm run` writes into its folder.
+const OUTPUT_FILES: &[&str] = &[
+    "plan.json",
+    "summary.json",
+    "trajectory.csv",
+    "run.mcap",
+    "plan_preview.png",
+    "top_view.png",
+    "tracking.png",
+];
 
 /// Plans `path` and runs it; see the `run` subcommand.
 pub fn run_scenario(
@@ -38,36 +50,20 @@ pub fn run_scenario(
         on_print: Some(Rc::new(|line: &str| eprintln!("{line}"))),
         ..ScriptOptions::default()
     };
-    let scenario = load_any_with(path, params, &options).map_err(|e| e.to_string())?;
+    let (scenario, inputs) =
+        load_any_with_inputs(path, params, &options).map_err(|e| e.to_string())?;
     let dir = out.unwrap_or_else(|| PathBuf::from(format!("out/{}", scenario.name)));
-    let tty = std::io::stderr().is_terminal();
-    let say = |line: &str| {
-        if quiet {
-            return;
-        }
-        if tty {
-            eprint!("\r\x1b[2K{line}");
-        } else {
-            eprintln!("{line}");
-        }
-    };
-    let mut on_plan = |p: Progress| match p {
-        Progress::Search(i, n, best) => say(&format!(
-            "plan: search iteration {i}/{n}, fewest infeasible samples {best}"
-        )),
-        Progress::Improve(j, m) => say(&format!("plan: Algorithm 2, segment {j}/{m}")),
-    };
+    crate::outputs::check_output_dir(&dir, OUTPUT_FILES, &inputs)?;
+    let mut reporter = Reporter::new(quiet);
     let outcome = plan(
         &scenario,
         &PlanOptions {
             seed,
             solver: SolverKind::ActiveSet,
         },
-        &mut on_plan,
+        &mut |p: Progress| reporter.say(&plan_line(p)),
     );
-    if tty && !quiet {
-        eprintln!();
-    }
+    reporter.finish_line();
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let plan_path = dir.join("plan.json");
     let plan_json = outcome.to_json(&scenario);
@@ -94,27 +90,12 @@ pub fn run_scenario(
         gains: BalanceGains::with_k_xi(k_xi),
         ..SimOptions::default()
     };
-    let width = 40;
+    let tty = reporter.is_terminal();
     let mut on_step = |t: f64, t_end: f64| {
-        if quiet {
-            return;
-        }
-        let f = if t_end > 0.0 {
-            (t / t_end).clamp(0.0, 1.0)
-        } else {
-            1.0
-        };
-        let filled = (f * width as f64).round() as usize;
-        let bar = format!(
-            "simulate [{}{}] {:5.1}% t = {t:.2} / {t_end:.2} s",
-            "#".repeat(filled),
-            " ".repeat(width - filled),
-            100.0 * f
-        );
-        if tty {
-            eprint!("\r\x1b[2K{bar}");
-        } else if (t * 1000.0).round() as u64 % 1000 == 0 || f >= 1.0 {
-            eprintln!("{bar}");
+        // On a terminal the bar follows every report; in a log, a line per simulated second
+        // and the last one.
+        if tty || (t * 1000.0).round() as u64 % 1000 == 0 || t >= t_end {
+            reporter.say(&simulate_line(t, t_end, 40));
         }
     };
     let mcap_path = dir.join("run.mcap");
@@ -152,9 +133,7 @@ pub fn run_scenario(
         }
         None => "recording  none (--no-mcap)".to_string(),
     };
-    if tty && !quiet {
-        eprintln!();
-    }
+    reporter.finish_line();
     let pngs = draw_plots(&plan_json, &result, &dir)?;
     let s = &result.summary;
     let mut lines = summary_lines(path, &planned, s, &dir);

@@ -30,6 +30,10 @@ pub(crate) struct RunState {
     pub asked: BTreeSet<String>,
     /// `plan()` calls so far.
     pub plans: usize,
+    /// Wall-clock time of the `plan()` calls so far (s).
+    pub plan_seconds: f64,
+    /// The longest `plan()` call so far (s).
+    pub longest_plan_seconds: f64,
     /// The limits in force.
     pub limits: Limits,
     /// When the run started.
@@ -451,49 +455,70 @@ fn take_param(state: &Shared, name: &str) -> Option<String> {
     st.params.get(name).cloned()
 }
 
+fn limit_error(message: String) -> Box<EvalAltResult> {
+    EvalAltResult::ErrorTerminated(message.into(), rhai::Position::NONE).into()
+}
+
+/// The budget of a script's planner calls, checked before each call: at most `max_plans`
+/// calls; the calls' time so far plus the longest call so far (the likely cost of the next one)
+/// within `max_plan_seconds`; the run's time plus that within `max_seconds`.
+fn check_plan_budget(st: &RunState) -> R<()> {
+    let limits = &st.limits;
+    if st.plans >= limits.max_plans {
+        return Err(limit_error(format!(
+            "the script called plan() {} times, the most a run may (limit max_plans)",
+            limits.max_plans
+        )));
+    }
+    let next = st.longest_plan_seconds;
+    if st.plan_seconds + next > limits.max_plan_seconds {
+        return Err(limit_error(format!(
+            "the script's {} plan() calls took {:.2} s; another one (the longest took {:.2} s) \
+             would pass the {} s the planner may take in one run (limit max_plan_seconds)",
+            st.plans, st.plan_seconds, next, limits.max_plan_seconds
+        )));
+    }
+    let elapsed = st.start.elapsed().as_secs_f64();
+    if elapsed + next > limits.max_seconds {
+        return Err(limit_error(format!(
+            "the script ran {elapsed:.2} s; another plan() (the longest took {next:.2} s) would \
+             pass its {} s (limit max_seconds)",
+            limits.max_seconds
+        )));
+    }
+    Ok(())
+}
+
 fn plan_from_script(state: &Shared, s: &ScenarioBuilder, seed: Option<u64>) -> R<PlanResult> {
-    let (path, limits, elapsed, plans) = {
-        let mut st = state.borrow_mut();
-        st.plans += 1;
-        (
-            st.path.clone(),
-            st.limits,
-            st.start.elapsed().as_secs_f64(),
-            st.plans,
-        )
+    let path = {
+        let st = state.borrow();
+        check_plan_budget(&st)?;
+        st.path.clone()
     };
-    if plans > limits.max_plans {
-        return Err(EvalAltResult::ErrorTerminated(
-            format!(
-                "the script called plan() more than {} times (limit max_plans)",
-                limits.max_plans
-            )
-            .into(),
-            rhai::Position::NONE,
-        )
-        .into());
-    }
-    if elapsed > limits.max_seconds {
-        return Err(EvalAltResult::ErrorTerminated(
-            format!(
-                "the script ran longer than {} s (limit max_seconds)",
-                limits.max_seconds
-            )
-            .into(),
-            rhai::Position::NONE,
-        )
-        .into());
-    }
-    let scenario = s.build(&path).map_err(|e| {
-        let line =
-            e.at.line()
-                .map_or(String::new(), |l| format!(" (entry made at line {l})"));
-        rt(format!("{}{line}", e.message))
-    })?;
-    let options = PlanOptions {
-        seed,
-        solver: SolverKind::ActiveSet,
-    };
-    let outcome = plan(&scenario, &options, &mut |_| {});
-    Ok(PlanResult { outcome })
+    // The call's time includes building (and validating) the scenario, reading the robot file
+    // among it; a call that fails (and a script may catch) counts as well.
+    let start = Instant::now();
+    let result = s
+        .build(&path)
+        .map_err(|e| {
+            let line =
+                e.at.line()
+                    .map_or(String::new(), |l| format!(" (entry made at line {l})"));
+            rt(format!("{}{line}", e.message))
+        })
+        .map(|scenario| {
+            let options = PlanOptions {
+                seed,
+                solver: SolverKind::ActiveSet,
+            };
+            PlanResult {
+                outcome: plan(&scenario, &options, &mut |_| {}),
+            }
+        });
+    let took = start.elapsed().as_secs_f64();
+    let mut st = state.borrow_mut();
+    st.plans += 1;
+    st.plan_seconds += took;
+    st.longest_plan_seconds = st.longest_plan_seconds.max(took);
+    result
 }

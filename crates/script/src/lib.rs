@@ -9,7 +9,8 @@
 //! the failing constraint), e.g. to raise a VRP until the plan is feasible.
 //!
 //! Entry point: [`load_any`] (a `.rhai` script, a YAML naming a `script:`, or a plain YAML).
-//! Scripts run sandboxed ([`Limits`]; only `import "name"` of scripts of the same folder) and
+//! Scripts run sandboxed ([`Limits`]; only `import "name"` of scripts of the same folder, no
+//! import cycles) and
 //! every error is a [`ScriptError`] with file:line:column and the script's call stack. The
 //! API is documented, with an example per function, in `docs/scripting.md`.
 
@@ -27,8 +28,8 @@ pub use builder::{BuildError, RobotOverride, ScenarioBuilder};
 pub use error::{ErrorKind, Frame, ScriptError};
 pub use limits::Limits;
 pub use load::{
-    Params, PrintSink, ScriptOptions, load_any, load_any_with, parse_param, run_script,
-    run_script_text,
+    Params, PrintSink, ScriptOptions, load_any, load_any_with, load_any_with_inputs, parse_param,
+    run_script, run_script_text,
 };
 pub use plan_result::PlanResult;
 
@@ -42,10 +43,17 @@ pub fn api_names() -> Vec<String> {
         params: Default::default(),
         asked: Default::default(),
         plans: 0,
+        plan_seconds: 0.0,
+        longest_plan_seconds: 0.0,
         limits,
         start: std::time::Instant::now(),
     }));
-    let mut engine = sandbox::engine(std::path::Path::new("."), &limits);
+    let imports = sandbox::Imports::new(
+        std::path::Path::new("api.rhai"),
+        std::path::Path::new("."),
+        limits.max_script_bytes,
+    );
+    let mut engine = sandbox::engine(imports, &limits);
     geometry::register(&mut engine);
     plan_result::register(&mut engine);
     api::register(&mut engine, &state);

@@ -18,8 +18,15 @@ pub struct Limits {
     pub max_modules: usize,
     /// Most `s.plan()` calls in one run.
     pub max_plans: usize,
-    /// Wall-clock limit of one run (s), checked between operations and before each plan.
+    /// Wall-clock time all `s.plan()` calls of one run may take together (s). Checked before
+    /// each call against the time spent so far plus the longest call so far, so a call that
+    /// would likely pass the budget is not started (a call in progress runs to its end).
+    pub max_plan_seconds: f64,
+    /// Wall-clock limit of one run (s), checked between operations and, like
+    /// `max_plan_seconds`, before each plan.
     pub max_seconds: f64,
+    /// Largest script file, the main one or an imported one (bytes).
+    pub max_script_bytes: u64,
 }
 
 impl Default for Limits {
@@ -31,8 +38,10 @@ impl Default for Limits {
             max_array_size: 100_000,
             max_map_size: 10_000,
             max_modules: 32,
-            max_plans: 200,
-            max_seconds: 300.0,
+            max_plans: 50,
+            max_plan_seconds: 10.0,
+            max_seconds: 30.0,
+            max_script_bytes: 1 << 20,
         }
     }
 }

@@ -6,6 +6,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
+use std::sync::Arc;
 use std::time::Instant;
 
 use mcdcm_planner::{Scenario, parse_scenario};
@@ -90,13 +91,55 @@ pub fn load_any_with(
     params: &Params,
     options: &ScriptOptions,
 ) -> Result<Scenario, ScriptError> {
-    if path.extension().and_then(|e| e.to_str()) == Some("rhai") {
-        return run_script(path, params, options);
+    load_any_with_inputs(path, params, options).map(|(scenario, _)| scenario)
+}
+
+/// [`load_any_with`], also returning every file the scenario was read from: `path`, the script
+/// a YAML names, the scripts imported, the robot file. The CLI refuses to write over them.
+pub fn load_any_with_inputs(
+    path: &Path,
+    params: &Params,
+    options: &ScriptOptions,
+) -> Result<(Scenario, Vec<PathBuf>), ScriptError> {
+    let mut inputs = vec![path.to_path_buf()];
+    let scenario = load_collecting(path, params, options, &mut inputs)?;
+    if !inputs.contains(&scenario.robot_path) {
+        inputs.push(scenario.robot_path.clone());
     }
-    let text = std::fs::read_to_string(path).map_err(|e| ScriptError::Io {
+    Ok((scenario, inputs))
+}
+
+/// Reads a text file of at most `max_bytes` bytes (a larger one, or a device that never ends,
+/// is an error before it is read into memory).
+fn read_text(path: &Path, max_bytes: u64) -> Result<String, ScriptError> {
+    use std::io::Read as _;
+    let io = |message: String| ScriptError::Io {
         file: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    let mut bytes = Vec::new();
+    file.take(max_bytes + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| io(e.to_string()))?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(io(format!(
+            "larger than {max_bytes} bytes (limit max_script_bytes)"
+        )));
+    }
+    String::from_utf8(bytes).map_err(|_| io("not UTF-8 text".into()))
+}
+
+fn load_collecting(
+    path: &Path,
+    params: &Params,
+    options: &ScriptOptions,
+    inputs: &mut Vec<PathBuf>,
+) -> Result<Scenario, ScriptError> {
+    if path.extension().and_then(|e| e.to_str()) == Some("rhai") {
+        return run_script_collecting(path, params, options, inputs);
+    }
+    let text = read_text(path, options.limits.max_script_bytes)?;
     let names_script = serde_yaml::from_str::<serde_yaml::Value>(&text)
         .ok()
         .and_then(|v| v.as_mapping().map(|m| m.contains_key("script")))
@@ -137,7 +180,8 @@ pub fn load_any_with(
     if script.extension().and_then(|e| e.to_str()) != Some("rhai") {
         return Err(ConfigError::invalid(path, "script", "must name a .rhai file").into());
     }
-    run_script(&script, &merged, options)
+    inputs.push(script.clone());
+    run_script_collecting(&script, &merged, options, inputs)
 }
 
 /// Runs the script at `path` with `params` and validates the scenario it ends with.
@@ -146,11 +190,17 @@ pub fn run_script(
     params: &Params,
     options: &ScriptOptions,
 ) -> Result<Scenario, ScriptError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ScriptError::Io {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    run_script_text(&text, path, params, options)
+    run_script_collecting(path, params, options, &mut Vec::new())
+}
+
+fn run_script_collecting(
+    path: &Path,
+    params: &Params,
+    options: &ScriptOptions,
+    inputs: &mut Vec<PathBuf>,
+) -> Result<Scenario, ScriptError> {
+    let text = read_text(path, options.limits.max_script_bytes)?;
+    run_text_collecting(&text, path, params, options, inputs)
 }
 
 /// Runs script `text` as if it were the file `path` (which anchors imports and the robot
@@ -161,7 +211,26 @@ pub fn run_script_text(
     params: &Params,
     options: &ScriptOptions,
 ) -> Result<Scenario, ScriptError> {
-    match catch_unwind(AssertUnwindSafe(|| run_inner(text, path, params, options))) {
+    run_text_collecting(text, path, params, options, &mut Vec::new())
+}
+
+fn run_text_collecting(
+    text: &str,
+    path: &Path,
+    params: &Params,
+    options: &ScriptOptions,
+    inputs: &mut Vec<PathBuf>,
+) -> Result<Scenario, ScriptError> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let imports = sandbox::Imports::new(path, dir, options.limits.max_script_bytes);
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        run_inner(text, path, dir, params, options, &imports)
+    }));
+    inputs.extend(imports.files());
+    match result {
         Ok(r) => r,
         Err(panic) => {
             let what = panic
@@ -184,22 +253,22 @@ pub fn run_script_text(
 fn run_inner(
     text: &str,
     path: &Path,
+    dir: &Path,
     params: &Params,
     options: &ScriptOptions,
+    imports: &Arc<sandbox::Imports>,
 ) -> Result<Scenario, ScriptError> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
     let state = Rc::new(RefCell::new(RunState {
         path: path.to_path_buf(),
         params: params.clone(),
         asked: BTreeSet::new(),
         plans: 0,
+        plan_seconds: 0.0,
+        longest_plan_seconds: 0.0,
         limits: options.limits,
         start: Instant::now(),
     }));
-    let mut engine = sandbox::engine(dir, &options.limits);
+    let mut engine = sandbox::engine(imports.clone(), &options.limits);
     if let Some(p) = &options.on_print {
         let p1 = p.clone();
         engine.on_print(move |s| p1(s));
