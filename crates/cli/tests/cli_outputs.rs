@@ -44,11 +44,10 @@ fn outputs_that_are_inputs_are_refused() {
     let robot = dir.join("robots/toro.yaml");
     std::fs::copy(root().join("scenarios/wall_lean.yaml"), &scenario).unwrap();
     std::fs::copy(root().join("scenarios/robots/toro.yaml"), &robot).unwrap();
-    std::fs::write(
-        dir.join("main.rhai"),
-        "import \"part\" as p;\nlet s = scenario(\"x\");\ns\n",
-    )
-    .unwrap();
+    let lean = std::fs::read_to_string(root().join("scripts/wall_lean.rhai"))
+        .unwrap()
+        .replace("../scenarios/robots/toro.yaml", "robots/toro.yaml");
+    std::fs::write(dir.join("main.rhai"), format!("import \"part\" as p;\n{lean}")).unwrap();
     std::fs::write(dir.join("part.rhai"), "let a = 1;\n").unwrap();
     let originals: Vec<(std::path::PathBuf, Vec<u8>)> = [
         &scenario,
