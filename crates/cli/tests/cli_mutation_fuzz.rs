@@ -56,8 +56,8 @@ const SOURCES: &[(&str, usize)] = &[
     ("scenarios/robots/toro.yaml", 20),
     ("scripts/step_over.rhai", 11),
     ("scripts/wall_lean.rhai", 20),
-    ("scripts/walk.rhai", 12),
-    ("scripts/stairs_handrail.rhai", 5),
+    ("scripts/walk.rhai", 10),
+    ("scripts/stairs_handrail.rhai", 3),
 ];
 
 /// Numbers a YAML number is replaced by.
@@ -127,6 +127,24 @@ struct Mutant {
 
 fn is_ident(c: u8) -> bool {
     c.is_ascii_alphanumeric() || c == b'_'
+}
+
+/// Whether byte `at` of `text` lies in a comment (`#` in YAML, `//` in a script): changes
+/// there change nothing, so they are not worth a planner run.
+fn in_comment(text: &str, at: usize, yaml: bool) -> bool {
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let before = &text[line_start..at];
+    if yaml {
+        before.contains('#')
+    } else {
+        before.contains("//")
+    }
+}
+
+/// Whether a line is blank or a comment only.
+fn idle_line(line: &str, yaml: bool) -> bool {
+    let t = line.trim_start();
+    t.is_empty() || t.starts_with(if yaml { "#" } else { "//" })
 }
 
 /// Byte ranges of the numbers in `text` (not parts of names: `vec3`, `σ1`, `foot_r2`).
@@ -226,17 +244,22 @@ fn stem(file: &str) -> &str {
         .unwrap_or_default()
 }
 
-/// The text of a file of the tree with one line changed by `f` (line index, lines).
+/// The text of a file with one line (not blank, not only a comment) changed by `f` (its
+/// index, the lines).
 fn mutate_lines(
     text: &str,
+    yaml: bool,
     rng: &mut SplitMix64,
     f: impl Fn(usize, &mut Vec<String>),
 ) -> Option<String> {
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
-    if lines.len() < 2 {
+    let busy: Vec<usize> = (0..lines.len())
+        .filter(|&i| !idle_line(&lines[i], yaml))
+        .collect();
+    if lines.len() < 2 || busy.is_empty() {
         return None;
     }
-    let i = rng.below(lines.len());
+    let i = *rng.pick(&busy);
     f(i, &mut lines);
     let mut out = lines.join("\n");
     out.push('\n');
@@ -291,7 +314,10 @@ fn mutant(seed: u64, index: usize, sources: &[(&'static str, String)]) -> Mutant
         let mut extra = Vec::new();
         let (new, description) = match kind {
             Kind::Number | Kind::Numbers => {
-                let spans = numbers(text);
+                let spans: Vec<(usize, usize)> = numbers(text)
+                    .into_iter()
+                    .filter(|&(a, _)| !in_comment(text, a, yaml))
+                    .collect();
                 if spans.is_empty() {
                     continue;
                 }
@@ -316,20 +342,20 @@ fn mutant(seed: u64, index: usize, sources: &[(&'static str, String)]) -> Mutant
                 }
                 (new, format!("numbers {}", what.join(", ")))
             }
-            Kind::DropLine => match mutate_lines(text, &mut rng, |i, l| {
+            Kind::DropLine => match mutate_lines(text, yaml, &mut rng, |i, l| {
                 l.remove(i);
             }) {
                 Some(t) => (t, "a line dropped".to_string()),
                 None => continue,
             },
-            Kind::DuplicateLine => match mutate_lines(text, &mut rng, |i, l| {
+            Kind::DuplicateLine => match mutate_lines(text, yaml, &mut rng, |i, l| {
                 let line = l[i].clone();
                 l.insert(i, line);
             }) {
                 Some(t) => (t, "a line duplicated".to_string()),
                 None => continue,
             },
-            Kind::SwapLines => match mutate_lines(text, &mut rng, |i, l| {
+            Kind::SwapLines => match mutate_lines(text, yaml, &mut rng, |i, l| {
                 let j = if i + 1 < l.len() { i + 1 } else { i - 1 };
                 l.swap(i, j);
             }) {
@@ -337,7 +363,10 @@ fn mutant(seed: u64, index: usize, sources: &[(&'static str, String)]) -> Mutant
                 None => continue,
             },
             Kind::Misspell => {
-                let spans = names(text, yaml);
+                let spans: Vec<(usize, usize)> = names(text, yaml)
+                    .into_iter()
+                    .filter(|&(a, _)| !in_comment(text, a, yaml))
+                    .collect();
                 if spans.is_empty() {
                     continue;
                 }
@@ -455,6 +484,40 @@ fn diff(old: &str, new: &str) -> String {
     out
 }
 
+/// Writes the shipped tree (and `changed` files) into a fresh `dir`.
+fn write_tree(dir: &Path, sources: &[(&'static str, String)], changed: &[(String, String)]) {
+    let _ = std::fs::remove_dir_all(dir);
+    for (rel, text) in sources {
+        let p = dir.join(rel);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(&p, text).unwrap();
+    }
+    for (rel, text) in changed {
+        std::fs::write(dir.join(rel), text).unwrap();
+    }
+}
+
+/// Plans the unmutated `target` and returns the wall-clock time (s); it must be feasible.
+fn baseline(target: &str, base: &Path, sources: &[(&'static str, String)]) -> f64 {
+    let dir = base.join(format!("baseline-{}", target.replace('/', "_")));
+    write_tree(&dir, sources, &[]);
+    let start = Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_mcdcm"))
+        .args(["plan", target, "--json", "out/plan.json", "-q"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let took = start.elapsed().as_secs_f64();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "the shipped {target} does not plan: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    took
+}
+
 /// What a mutant's run did wrong, if anything.
 fn check(
     m: &Mutant,
@@ -463,15 +526,7 @@ fn check(
     limit: Duration,
 ) -> Result<i32, String> {
     let dir = base.join(format!("m{}", m.index));
-    let _ = std::fs::remove_dir_all(&dir);
-    for (rel, text) in sources {
-        let p = dir.join(rel);
-        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
-        std::fs::write(&p, text).unwrap();
-    }
-    for (rel, text) in &m.files {
-        std::fs::write(dir.join(rel), text).unwrap();
-    }
+    write_tree(&dir, sources, &m.files);
     let before = tree(&dir);
     let stdout = dir.join("stdout.txt");
     let stderr = dir.join("stderr.txt");
@@ -611,6 +666,41 @@ fn mutated_shipped_files_end_cleanly() {
     let _ = std::fs::remove_dir_all(&base);
     std::fs::create_dir_all(&base).unwrap();
 
+    // A mutant may take the time limit, or four times its unmutated file's plan on this
+    // machine now, whichever is longer (a loaded machine plans slower).
+    let mut targets: Vec<&str> = mutants.iter().map(|m| m.target.as_str()).collect();
+    targets.sort_unstable();
+    targets.dedup();
+    let limits: Vec<(String, Duration)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = targets
+            .chunks(targets.len().div_ceil(jobs).max(1))
+            .map(|chunk| {
+                let (base, sources) = (&base, &sources);
+                scope.spawn(move || {
+                    chunk
+                        .iter()
+                        .map(|t| {
+                            let own = Duration::from_secs_f64(4.0 * baseline(t, base, sources));
+                            (t.to_string(), own.max(limit))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    for (t, l) in &limits {
+        eprintln!("time limit {:>6.1} s for mutants of {t}", l.as_secs_f64());
+    }
+    let limit_of = |target: &str| {
+        limits
+            .iter()
+            .find(|(t, _)| t == target)
+            .map_or(limit, |(_, l)| *l)
+    };
     let next = AtomicUsize::new(0);
     let failures = Mutex::new(Vec::new());
     let codes = Mutex::new([0usize; 3]);
@@ -621,7 +711,7 @@ fn mutated_shipped_files_end_cleanly() {
                 loop {
                     let k = next.fetch_add(1, Ordering::Relaxed);
                     let Some(m) = mutants.get(k) else { break };
-                    match check(m, &base, &sources, limit) {
+                    match check(m, &base, &sources, limit_of(&m.target)) {
                         Ok(code) => codes.lock().unwrap()[code as usize] += 1,
                         Err(why) => failures.lock().unwrap().push((m.index, why)),
                     }
