@@ -1,7 +1,7 @@
 //! Feasibility of one candidate plan: Algorithm 1 for every transition, then the kinematic
 //! (Sec. V-B) and dynamic (Sec. V-C) checks at every sample t_k = k Δt.
 
-use mcdcm_dcm::{DcmState, SegmentSpec, Trajectory};
+use mcdcm_dcm::{DcmError, DcmState, SegmentSpec, Trajectory};
 use mcdcm_robot::{LIMB_COUNT, Limb, LimitCheck, inverse_kinematics};
 use mcdcm_wrench::{
     CONSTRAINTS_PER_CONTACT, ContactLimits, MAX_CONTACTS, SolveStatus, WrenchContact,
@@ -198,8 +198,10 @@ impl<'s> Checker<'s> {
         self.trajectory.as_ref().expect("set_durations was called")
     }
 
-    /// Builds the reference trajectory for segment durations `durations` (M of them).
-    pub fn set_durations(&mut self, durations: &[f64]) {
+    /// Builds the reference trajectory for segment durations `durations` (M of them). On error
+    /// (a duration or coefficient that is not finite, which the scenario's ranges rule out)
+    /// the previous trajectory is kept.
+    pub fn set_durations(&mut self, durations: &[f64]) -> Result<(), DcmError> {
         vrp_segments(&self.scenario.vrps, durations, &mut self.segments);
         let b = self.scenario.robot.time_constant();
         let (x0, xi_end) = (self.scenario.x0, self.scenario.xi_end);
@@ -209,7 +211,6 @@ impl<'s> Checker<'s> {
                 self.trajectory = Some(t);
             }),
         }
-        .expect("durations and VRPs were validated");
     }
 
     /// Solves the wrench QP of `stance` at the reference `state`; returns (feasible, |w_div|).
@@ -323,7 +324,26 @@ impl<'s> Checker<'s> {
 
     /// Checks the candidate with segment durations `durations`.
     pub fn evaluate(&mut self, durations: &[f64], mode: Mode) -> Evaluation {
-        self.set_durations(durations);
+        if let Err(e) = self.set_durations(durations) {
+            let f = Failure {
+                time: 0.0,
+                stance: 0,
+                limb: None,
+                constraint: Constraint::NonFinite {
+                    what: dcm_error_what(&e),
+                },
+            };
+            // Transitions in the middle of their segments, as for a failed transition.
+            let mut start = 0.0;
+            let mut transitions = Vec::new();
+            for (j, &d) in durations.iter().enumerate() {
+                if j % 2 == 1 {
+                    transitions.push(start + 0.5 * d);
+                }
+                start += d;
+            }
+            return self.infeasible(f, transitions, start);
+        }
         let mut states = std::mem::take(&mut self.states);
         let mut infeasible = std::mem::take(&mut self.infeasible);
         let e = self.evaluate_with(mode, &mut states, &mut infeasible);
@@ -526,6 +546,14 @@ impl<'s> Checker<'s> {
             transitions,
             total,
         }
+    }
+}
+
+/// What a trajectory error was about, for [`Constraint::NonFinite`].
+fn dcm_error_what(e: &DcmError) -> &'static str {
+    match e {
+        DcmError::NonFinite { what, .. } => what,
+        _ => "reference trajectory",
     }
 }
 

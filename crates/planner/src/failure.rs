@@ -30,16 +30,25 @@ pub enum Constraint {
     },
     /// Algorithm 1 found no time at which the wrench is feasible for both stances.
     Transition,
+    /// The reference trajectory of the candidate is not finite (a duration or coefficient
+    /// overflowed); the scenario's value ranges rule this out, so it is a guard, not a verdict
+    /// on the motion.
+    NonFinite {
+        /// The quantity that is not finite.
+        what: &'static str,
+    },
 }
 
 impl Constraint {
-    /// A short machine-readable name: `joint_limit`, `swing_speed`, `wrench`, `transition`.
+    /// A short machine-readable name: `joint_limit`, `swing_speed`, `wrench`, `transition`,
+    /// `non_finite`.
     pub fn kind(&self) -> &'static str {
         match self {
             Constraint::JointLimit { .. } => "joint_limit",
             Constraint::SwingSpeed { .. } => "swing_speed",
             Constraint::Wrench { .. } => "wrench",
             Constraint::Transition => "transition",
+            Constraint::NonFinite { .. } => "non_finite",
         }
     }
 }
@@ -49,7 +58,8 @@ impl Constraint {
 pub struct Failure {
     /// Time of the failing sample, or the start of the failing transition or swing (s).
     pub time: f64,
-    /// Index of the stance active then (0-based; for a transition, the stance it leaves).
+    /// Index of the stance active then (0-based: stance σ_{k+1} has index k; for a transition,
+    /// the stance it leaves). Messages say σ_{k+1}, as summaries and plots do.
     pub stance: usize,
     /// The limb at fault, when the constraint belongs to one limb.
     pub limb: Option<Limb>,
@@ -59,7 +69,7 @@ pub struct Failure {
 
 impl std::fmt::Display for Failure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "t = {:.3} s, stance {}", self.time, self.stance)?;
+        write!(f, "t = {:.3} s, σ{}", self.time, self.stance + 1)?;
         if let Some(l) = self.limb {
             write!(f, ", limb {l}")?;
         }
@@ -68,16 +78,23 @@ impl std::fmt::Display for Failure {
                 joint,
                 value,
                 limit,
-            } => match joint {
-                Joint::D => write!(f, ": joint d = {value:.4} m beyond its limit {limit:.4} m"),
-                _ => write!(
-                    f,
-                    ": joint {} = {:.2}° beyond its limit {:.2}°",
-                    joint.name(),
-                    value.to_degrees(),
-                    limit.to_degrees()
-                ),
-            },
+            } => {
+                let side = if value < limit {
+                    "below its lower limit"
+                } else {
+                    "above its upper limit"
+                };
+                match joint {
+                    Joint::D => write!(f, ": joint d = {value:.4} m {side} {limit:.4} m"),
+                    _ => write!(
+                        f,
+                        ": joint {} = {:.2}° {side} {:.2}°",
+                        joint.name(),
+                        value.to_degrees(),
+                        limit.to_degrees()
+                    ),
+                }
+            }
             Constraint::SwingSpeed {
                 duration,
                 min_duration,
@@ -91,7 +108,14 @@ impl std::fmt::Display for Failure {
             ),
             Constraint::Transition => write!(
                 f,
-                ": no transition time where the wrench is feasible for both stances (Algorithm 1)"
+                ": no transition time to σ{} where the wrench is feasible for both stances \
+                 (Algorithm 1)",
+                self.stance + 2
+            ),
+            Constraint::NonFinite { what } => write!(
+                f,
+                ": the reference trajectory is not finite ({what}); the durations or VRPs are \
+                 outside what the model can represent"
             ),
         }
     }

@@ -22,8 +22,10 @@
 
 pub mod bench;
 pub mod checker;
+pub mod env_spec;
 pub mod failure;
 pub mod improve;
+pub mod overlap;
 pub mod params;
 pub mod plan_json;
 pub mod planner;
@@ -37,9 +39,11 @@ pub use checker::{
     Checker, Evaluation, Mode, reference_wrench, stance_wrench_contacts, vrp_segments,
 };
 pub use failure::{Constraint, Failure};
+pub use overlap::Warning;
 pub use params::{ImproveOrder, PlannerParams};
 pub use plan_json::PlanJson;
 pub use planner::{PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan};
 pub use scenario::{
-    EnvObject, Scenario, ScenarioSpec, SwingSpec, build_scenario, load_scenario, parse_scenario,
+    EnvObject, MAX_SAMPLES, Scenario, ScenarioSpec, SwingSpec, build_scenario, load_scenario,
+    parse_scenario,
 };

@@ -156,10 +156,14 @@ impl PlanOutcome {
         let mut segments = Vec::new();
         vrp_segments(&scenario.vrps, &self.durations, &mut segments);
         let b = robot.time_constant();
-        let traj = mcdcm_dcm::Trajectory::new(b, scenario.x0, scenario.xi_end, &segments)
-            .expect("validated durations");
+        // The scenario's ranges keep the trajectory finite; should it not be (an outcome with
+        // a `non_finite` failure), the plan file has no samples.
+        let traj = mcdcm_dcm::Trajectory::new(b, scenario.x0, scenario.xi_end, &segments).ok();
         let timeline = Timeline::build(scenario, &self.transitions, self.total);
-        let n_samples = (self.total / p.dt + 1e-9).floor() as usize + 1;
+        let n_samples = match &traj {
+            Some(_) => (self.total / p.dt + 1e-9).floor() as usize + 1,
+            None => 0,
+        };
         let mut samples = Vec::with_capacity(n_samples);
         let mut stance = 0;
         for k in 0..n_samples {
@@ -167,7 +171,9 @@ impl PlanOutcome {
             while stance < self.transitions.len() && t >= self.transitions[stance] {
                 stance += 1;
             }
-            let s = traj.eval(t);
+            let Some(s) = traj.as_ref().map(|traj| traj.eval(t)) else {
+                break;
+            };
             let ee = Limb::ALL
                 .into_iter()
                 .map(|l| {
@@ -275,7 +281,10 @@ impl PlanOutcome {
                 .enumerate()
                 .map(|(j, s)| SegmentJson {
                     duration: s.duration,
-                    start_time: traj.segment_start_time(j),
+                    start_time: match &traj {
+                        Some(traj) => traj.segment_start_time(j),
+                        None => segments[..j].iter().map(|s| s.duration).sum(),
+                    },
                     vrp_start: v3(&s.vrp_start),
                     vrp_end: v3(&s.vrp_end),
                 })
@@ -325,7 +334,7 @@ pub fn failure_json(f: &Failure) -> FailureJson {
             min_duration,
         } => (None, Some(duration), Some(min_duration)),
         Constraint::Wrench { w_div, w_div_max } => (None, Some(w_div), Some(w_div_max)),
-        Constraint::Transition => (None, None, None),
+        Constraint::Transition | Constraint::NonFinite { .. } => (None, None, None),
     };
     FailureJson {
         time: f.time,

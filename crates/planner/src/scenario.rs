@@ -4,11 +4,42 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use mcdcm_robot::{ConfigError, Contact, Limb, RobotModel, Stance, load_robot};
+use mcdcm_robot::{
+    ConfigError, Contact, Limb, Range, RobotModel, Stance, check_range, load_robot, parse_yaml,
+    read_config_text,
+};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
+pub use crate::env_spec::EnvSpec;
+use crate::overlap::{Warning, overlap_warnings};
 use crate::params::{ImproveOrder, PlannerParams};
+
+/// Range of every coordinate of a position: contacts, VRPs, `x0`, `xi_end`, via points,
+/// object centres, ground height (m).
+pub const POSITION_RANGE: Range = Range::new(-1e3, 1e3, "m");
+/// Range of box edge lengths and sphere radii (m).
+pub const SIZE_RANGE: Range = Range::new(1e-4, 1e3, "m");
+/// Range of each angle of `rpy_deg` (degrees).
+pub const RPY_DEG_RANGE: Range = Range::new(-360.0, 360.0, "°");
+/// Range of segment durations, `durations` entries and `planner.t_min`, `planner.t_max` (s).
+pub const DURATION_RANGE: Range = Range::new(1e-3, 1e3, "s");
+/// Range of `planner.dt` (s).
+pub const DT_RANGE: Range = Range::new(1e-4, 1.0, "s");
+/// Range of `planner.w_div_max`.
+pub const W_DIV_MAX_RANGE: Range = Range::new(1e-9, 1e6, "");
+/// Range of the `planner.q_diag` weights.
+pub const Q_DIAG_RANGE: Range = Range::new(1e-6, 1e9, "");
+/// Range of `planner.mutation`.
+pub const MUTATION_RANGE: Range = Range::new(1e-6, 10.0, "");
+/// Largest `planner.i_max`.
+pub const MAX_ITERATIONS: usize = 1_000_000;
+/// Largest `planner.candidates`.
+pub const MAX_CANDIDATES: usize = 10_000;
+/// Most samples one plan may have (its total duration / Δt + 1): the check allocates the
+/// states of every sample. With fixed durations the bound applies to their sum; otherwise to
+/// the longest plan the search can draw, M · T_max.
+pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// An object of the environment, for the plant, the viewer and clearance checks (m).
 #[derive(Debug, Clone, PartialEq)]
@@ -83,6 +114,9 @@ pub struct Scenario {
     pub swings: Vec<SwingSpec>,
     /// Segment durations fixed by hand (M = 2N − 1 of them), if any (s).
     pub fixed_durations: Option<Vec<f64>>,
+    /// What looks wrong but is valid, e.g. an environment object over a contact
+    /// ([`crate::overlap`]); the CLI prints them.
+    pub warnings: Vec<Warning>,
 }
 
 impl Scenario {
@@ -184,41 +218,6 @@ pub enum ImproveOrderSpec {
     LongestFirst,
 }
 
-/// An environment object as written in files (m, degrees in `rpy_deg`).
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, tag = "type", rename_all = "lowercase")]
-pub enum EnvSpec {
-    /// The plane z = height.
-    Ground {
-        /// Height (m).
-        #[serde(default)]
-        height: f64,
-    },
-    /// An oriented box.
-    Box {
-        /// Name.
-        #[serde(default)]
-        name: String,
-        /// Centre (m).
-        center: [f64; 3],
-        /// Edge lengths (m).
-        size: [f64; 3],
-        /// Roll, pitch, yaw (degrees).
-        #[serde(default)]
-        rpy_deg: [f64; 3],
-    },
-    /// A sphere.
-    Sphere {
-        /// Name.
-        #[serde(default)]
-        name: String,
-        /// Centre (m).
-        center: [f64; 3],
-        /// Radius (m).
-        radius: f64,
-    },
-}
-
 /// A contact as written in files.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -269,14 +268,14 @@ pub fn rotation_from_rpy_deg(rpy_deg: [f64; 3]) -> Matrix3<f64> {
 /// Reads and validates a scenario file. Relative paths in it (the robot file) are resolved
 /// against the scenario's folder.
 pub fn load_scenario(path: &Path) -> Result<Scenario, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ConfigError::io(path, &e))?;
+    let text = read_config_text(path)?;
     parse_scenario(&text, path)
 }
 
 /// Parses and validates a scenario from `text`; `path` names it in errors and anchors
 /// relative paths.
 pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, ConfigError> {
-    let spec: ScenarioSpec = serde_yaml::from_str(text).map_err(|e| ConfigError::yaml(path, &e))?;
+    let spec: ScenarioSpec = parse_yaml(text, path)?;
     build_scenario(spec, path)
 }
 
@@ -297,7 +296,7 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
         let at = format!("environment[{i}]");
         environment.push(match e {
             EnvSpec::Ground { height } => {
-                finite(&bad, &format!("{at}.height"), &[*height])?;
+                check_range(&bad, &format!("{at}.height"), &[*height], POSITION_RANGE)?;
                 EnvObject::Ground { height: *height }
             }
             EnvSpec::Box {
@@ -306,15 +305,9 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
                 size,
                 rpy_deg,
             } => {
-                finite(&bad, &format!("{at}.center"), center)?;
-                finite(&bad, &format!("{at}.size"), size)?;
-                finite(&bad, &format!("{at}.rpy_deg"), rpy_deg)?;
-                if size.iter().any(|&s| s <= 0.0) {
-                    return Err(bad(
-                        &format!("{at}.size"),
-                        "edge lengths must be > 0 m".into(),
-                    ));
-                }
+                check_range(&bad, &format!("{at}.center"), center, POSITION_RANGE)?;
+                check_range(&bad, &format!("{at}.size"), size, SIZE_RANGE)?;
+                check_range(&bad, &format!("{at}.rpy_deg"), rpy_deg, RPY_DEG_RANGE)?;
                 EnvObject::Box {
                     name: name.clone(),
                     center: Vector3::from(*center),
@@ -327,13 +320,8 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
                 center,
                 radius,
             } => {
-                finite(&bad, &format!("{at}.center"), center)?;
-                if !(radius.is_finite() && *radius > 0.0) {
-                    return Err(bad(
-                        &format!("{at}.radius"),
-                        format!("must be > 0 m, got {radius}"),
-                    ));
-                }
+                check_range(&bad, &format!("{at}.center"), center, POSITION_RANGE)?;
+                check_range(&bad, &format!("{at}.radius"), &[*radius], SIZE_RANGE)?;
                 EnvObject::Sphere {
                     name: name.clone(),
                     center: Vector3::from(*center),
@@ -355,14 +343,14 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
                 ),
             )
         })?;
-        finite(&bad, &format!("{at}.position"), &c.position)?;
+        check_range(&bad, &format!("{at}.position"), &c.position, POSITION_RANGE)?;
         let rotation = match (&c.rotation, &c.rpy_deg) {
             (Some(_), Some(_)) => {
                 return Err(bad(&at, "give either rotation or rpy_deg, not both".into()));
             }
             (Some(r), None) => rotation_from_rows(r, &format!("{at}.rotation"), &bad)?,
             (None, Some(rpy)) => {
-                finite(&bad, &format!("{at}.rpy_deg"), rpy)?;
+                check_range(&bad, &format!("{at}.rpy_deg"), rpy, RPY_DEG_RANGE)?;
                 rotation_from_rpy_deg(*rpy)
             }
             (None, None) => Matrix3::identity(),
@@ -410,8 +398,8 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
             }
             list.push(c.clone());
         }
+        check_range(&bad, &format!("{at}.vrp"), &s.vrp, POSITION_RANGE)?;
         check_reach(&robot, &list, &at, &bad)?;
-        finite(&bad, &format!("{at}.vrp"), &s.vrp)?;
         stances.push(Stance { contacts: list });
         vrps.push(Vector3::from(s.vrp));
     }
@@ -424,12 +412,14 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
                     return Err(bad(
                         &format!("stances[{i}].contacts"),
                         format!(
-                            "limb {} jumps from contact '{}' to '{}' between stances {} and {i}; \
-                             insert a stance in which it is free",
+                            "limb {} jumps from contact '{}' to '{}' between stances[{}] and \
+                             stances[{i}] (σ{} → σ{}); insert a stance in which it is free",
                             c.limb,
                             p.name,
                             c.name,
-                            i - 1
+                            i - 1,
+                            i,
+                            i + 1
                         ),
                     ));
                 }
@@ -439,17 +429,17 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
 
     let x0 = match file.x0 {
         Some(v) => {
-            finite(&bad, "x0", &v)?;
+            check_range(&bad, "x0", &v, POSITION_RANGE)?;
             Vector3::from(v)
         }
         None => vrps[0],
     };
     let xi_end = match file.xi_end {
         Some(v) => {
-            finite(&bad, "xi_end", &v)?;
+            check_range(&bad, "xi_end", &v, POSITION_RANGE)?;
             Vector3::from(v)
         }
-        None => *vrps.last().expect("stances is not empty"),
+        None => vrps[vrps.len() - 1],
     };
 
     let mut swings = Vec::with_capacity(file.swings.len());
@@ -476,7 +466,7 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
         }
         let mut via = Vec::with_capacity(s.via.len());
         for (j, v) in s.via.iter().enumerate() {
-            finite(&bad, &format!("{at}.via[{j}]"), v)?;
+            check_range(&bad, &format!("{at}.via[{j}]"), v, POSITION_RANGE)?;
             via.push(Vector3::from(*v));
         }
         swings.push(SwingSpec {
@@ -502,22 +492,46 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
                 ));
             }
             for (j, &t) in d.iter().enumerate() {
-                if !t.is_finite() {
-                    return Err(bad(
-                        &format!("durations[{j}]"),
-                        format!("must be finite, got {t}"),
-                    ));
-                }
-                if t <= 0.0 {
-                    return Err(bad(
-                        &format!("durations[{j}]"),
-                        format!("must be > 0 s, got {t}"),
-                    ));
-                }
+                check_range(&bad, &format!("durations[{j}]"), &[t], DURATION_RANGE)?;
             }
             Some(d.clone())
         }
     };
+    // The longest plan the planner may check, before anything is allocated for it.
+    let (longest, what) = match &fixed_durations {
+        Some(d) => (d.iter().sum::<f64>(), "the fixed durations sum to"),
+        None => (
+            m as f64 * params.t_max,
+            "the search may draw plans of M · T_max =",
+        ),
+    };
+    let samples = longest / params.dt + 1.0;
+    if samples > MAX_SAMPLES as f64 {
+        return Err(bad(
+            "planner.dt",
+            format!(
+                "Δt = {} s is too fine for this plan: {what} {} s, which gives {} samples, \
+                 more than the limit of {MAX_SAMPLES} (raise planner.dt{})",
+                num(params.dt),
+                num(longest),
+                samples as u64,
+                if fixed_durations.is_some() {
+                    " or shorten the durations"
+                } else {
+                    ", lower planner.t_max or use fewer stances"
+                }
+            ),
+        ));
+    }
+
+    let mut used: Vec<(Contact, [f64; 2], [f64; 2])> = Vec::new();
+    for c in stances.iter().flat_map(|s| &s.contacts) {
+        if !used.iter().any(|(u, _, _)| u.name == c.name) {
+            let l = robot.limb(c.limb);
+            used.push((c.clone(), l.cop_min, l.cop_max));
+        }
+    }
+    let warnings = overlap_warnings(&used, &environment);
 
     Ok(Scenario {
         name: file.name,
@@ -533,7 +547,17 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
         xi_end,
         swings,
         fixed_durations,
+        warnings,
     })
+}
+
+/// A number as people read it: plain for moderate magnitudes, in exponent form otherwise.
+fn num(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 fn finite(
@@ -598,31 +622,26 @@ fn planner_params(
             Some(ImproveOrderSpec::LongestFirst) => ImproveOrder::LongestFirst,
         },
     };
-    for (field, v) in [
-        ("planner.dt", out.dt),
-        ("planner.t_min", out.t_min),
-        ("planner.t_max", out.t_max),
-        ("planner.w_div_max", out.w_div_max),
-        ("planner.mutation", out.mutation),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(bad(field, format!("must be a positive number, got {v}")));
-        }
-    }
+    check_range(bad, "planner.dt", &[out.dt], DT_RANGE)?;
+    check_range(bad, "planner.t_min", &[out.t_min], DURATION_RANGE)?;
+    check_range(bad, "planner.t_max", &[out.t_max], DURATION_RANGE)?;
+    check_range(bad, "planner.w_div_max", &[out.w_div_max], W_DIV_MAX_RANGE)?;
+    check_range(bad, "planner.mutation", &[out.mutation], MUTATION_RANGE)?;
+    check_range(bad, "planner.q_diag", &out.q_diag, Q_DIAG_RANGE)?;
     if out.t_max < out.t_min {
         return Err(bad("planner.t_max", "must be ≥ t_min".into()));
     }
-    if out.q_diag.iter().any(|q| !(q.is_finite() && *q > 0.0)) {
+    if !(1..=MAX_ITERATIONS).contains(&out.i_max) {
         return Err(bad(
-            "planner.q_diag",
-            "weights must be positive numbers".into(),
+            "planner.i_max",
+            format!("must be in 1 ..= {MAX_ITERATIONS}, got {}", out.i_max),
         ));
     }
-    if out.i_max == 0 {
-        return Err(bad("planner.i_max", "must be ≥ 1".into()));
-    }
-    if out.candidates == 0 {
-        return Err(bad("planner.candidates", "must be ≥ 1".into()));
+    if !(1..=MAX_CANDIDATES).contains(&out.candidates) {
+        return Err(bad(
+            "planner.candidates",
+            format!("must be in 1 ..= {MAX_CANDIDATES}, got {}", out.candidates),
+        ));
     }
     if out.elites == 0 || out.elites > out.candidates {
         return Err(bad("planner.elites", "must be in 1 ..= candidates".into()));

@@ -37,7 +37,7 @@ fn touchdown_is_found_at_a_quarter_of_the_segment() {
     ))
     .unwrap();
     let mut c = Checker::new(&s, SolverKind::Clarabel);
-    c.set_durations(&[4.0, 10.0, 4.0]);
+    c.set_durations(&[4.0, 10.0, 4.0]).unwrap();
     // Independent facts behind the expected answer: at T/2 the CoM is left of the sole's inner
     // edge, at T/4 it is above the sole.
     let mid = c.trajectory().eval(4.0 + 5.0).com.y;
@@ -62,7 +62,7 @@ fn lift_off_is_found_at_three_quarters_of_the_segment() {
     ))
     .unwrap();
     let mut c = Checker::new(&s, SolverKind::Clarabel);
-    c.set_durations(&[4.0, 10.0, 4.0]);
+    c.set_durations(&[4.0, 10.0, 4.0]).unwrap();
     assert_eq!(c.transition_time(0), Some(4.0 + 7.5));
 }
 
@@ -78,6 +78,6 @@ fn disjoint_stances_have_no_transition() {
     ))
     .unwrap();
     let mut c = Checker::new(&s, SolverKind::Clarabel);
-    c.set_durations(&[4.0, 10.0, 4.0]);
+    c.set_durations(&[4.0, 10.0, 4.0]).unwrap();
     assert_eq!(c.transition_time(0), None);
 }

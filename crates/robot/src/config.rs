@@ -9,6 +9,31 @@ use serde::Deserialize;
 use crate::error::ConfigError;
 use crate::limb::{Limb, LimbParams};
 use crate::model::RobotModel;
+use crate::range::{Range, check_range};
+use crate::yaml_input::{parse_yaml, read_config_text};
+
+/// Range of `mass` (kg).
+pub const MASS_RANGE: Range = Range::new(0.1, 1e4, "kg");
+/// Range of `gravity` (m/s²).
+pub const GRAVITY_RANGE: Range = Range::new(0.1, 100.0, "m/s²");
+/// Range of `dz_vrp` (m); with [`GRAVITY_RANGE`], b = √(Δz_vrp/g) lies in [0.01, 10] s.
+pub const DZ_VRP_RANGE: Range = Range::new(0.01, 10.0, "m");
+/// Range of each coordinate of `joint_offset` (m).
+pub const JOINT_OFFSET_RANGE: Range = Range::new(-10.0, 10.0, "m");
+/// Range of the joint angle limits `alpha_deg`, `beta_deg` (degrees).
+pub const ANGLE_DEG_RANGE: Range = Range::new(-360.0, 360.0, "°");
+/// Range of the prismatic joint limits `d` (m).
+pub const LENGTH_RANGE: Range = Range::new(0.0, 10.0, "m");
+/// Range of each axis of `v_max` (m/s).
+pub const SPEED_RANGE: Range = Range::new(1e-3, 100.0, "m/s");
+/// Range of the friction coefficient `mu`.
+pub const MU_RANGE: Range = Range::new(1e-3, 10.0, "");
+/// Range of the normal force limits `fz_min`, `fz_max` (N).
+pub const FORCE_RANGE: Range = Range::new(1e-3, 1e6, "N");
+/// Range of `tau_z_max` (N·m).
+pub const TORQUE_RANGE: Range = Range::new(0.0, 1e6, "N·m");
+/// Range of each coordinate of `cop_min`, `cop_max` (m).
+pub const COP_RANGE: Range = Range::new(-10.0, 10.0, "m");
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -51,23 +76,17 @@ struct LimbFile {
 /// Reads and validates a robot file. Angles in the file are in degrees (keys ending in `_deg`);
 /// the model holds radians.
 pub fn load_robot(path: &Path) -> Result<RobotModel, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ConfigError::io(path, &e))?;
+    let text = read_config_text(path)?;
     parse_robot(&text, path)
 }
 
 /// Parses a robot description from `text`; `path` names it in errors.
 pub fn parse_robot(text: &str, path: &Path) -> Result<RobotModel, ConfigError> {
-    let file: RobotFile = serde_yaml::from_str(text).map_err(|e| ConfigError::yaml(path, &e))?;
+    let file: RobotFile = parse_yaml(text, path)?;
     let bad = |field: &str, message: String| ConfigError::invalid(path, field, message);
-    for (field, v) in [
-        ("mass", file.mass),
-        ("gravity", file.gravity),
-        ("dz_vrp", file.dz_vrp),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(bad(field, format!("must be a positive number, got {v}")));
-        }
-    }
+    check_range(&bad, "mass", &[file.mass], MASS_RANGE)?;
+    check_range(&bad, "gravity", &[file.gravity], GRAVITY_RANGE)?;
+    check_range(&bad, "dz_vrp", &[file.dz_vrp], DZ_VRP_RANGE)?;
     for name in file.limbs.keys() {
         if Limb::from_name(name).is_none() {
             return Err(bad(
@@ -100,22 +119,35 @@ fn limb_params(
     at: &str,
     bad: &dyn Fn(&str, String) -> ConfigError,
 ) -> Result<LimbParams, ConfigError> {
-    let finite = |field: &str, values: &[f64]| -> Result<(), ConfigError> {
-        match values.iter().find(|v| !v.is_finite()) {
-            Some(v) => Err(bad(
-                &format!("{at}.{field}"),
-                format!("must be finite, got {v}"),
-            )),
-            None => Ok(()),
-        }
-    };
-    finite("joint_offset", &l.joint_offset)?;
-    finite("q_min", &[l.q_min.alpha_deg, l.q_min.beta_deg, l.q_min.d])?;
-    finite("q_max", &[l.q_max.alpha_deg, l.q_max.beta_deg, l.q_max.d])?;
-    finite("v_max", &l.v_max)?;
-    finite("mu", &[l.mu, l.fz_min, l.fz_max, l.tau_z_max])?;
-    finite("cop_min", &l.cop_min)?;
-    finite("cop_max", &l.cop_max)?;
+    let field = |f: &str| format!("{at}.{f}");
+    check_range(
+        bad,
+        &field("joint_offset"),
+        &l.joint_offset,
+        JOINT_OFFSET_RANGE,
+    )?;
+    for (name, q) in [("q_min", &l.q_min), ("q_max", &l.q_max)] {
+        check_range(
+            bad,
+            &field(&format!("{name}.alpha_deg")),
+            &[q.alpha_deg],
+            ANGLE_DEG_RANGE,
+        )?;
+        check_range(
+            bad,
+            &field(&format!("{name}.beta_deg")),
+            &[q.beta_deg],
+            ANGLE_DEG_RANGE,
+        )?;
+        check_range(bad, &field(&format!("{name}.d")), &[q.d], LENGTH_RANGE)?;
+    }
+    check_range(bad, &field("v_max"), &l.v_max, SPEED_RANGE)?;
+    check_range(bad, &field("mu"), &[l.mu], MU_RANGE)?;
+    check_range(bad, &field("fz_min"), &[l.fz_min], FORCE_RANGE)?;
+    check_range(bad, &field("fz_max"), &[l.fz_max], FORCE_RANGE)?;
+    check_range(bad, &field("tau_z_max"), &[l.tau_z_max], TORQUE_RANGE)?;
+    check_range(bad, &field("cop_min"), &l.cop_min, COP_RANGE)?;
+    check_range(bad, &field("cop_max"), &l.cop_max, COP_RANGE)?;
     let q_min = [
         l.q_min.alpha_deg.to_radians(),
         l.q_min.beta_deg.to_radians(),
@@ -134,32 +166,8 @@ fn limb_params(
             ));
         }
     }
-    if l.q_min.d < 0.0 {
-        return Err(bad(
-            &format!("{at}.q_min.d"),
-            "limb length must be ≥ 0 m".into(),
-        ));
-    }
-    if l.v_max.iter().any(|&v| v <= 0.0) {
-        return Err(bad(&format!("{at}.v_max"), "speeds must be > 0 m/s".into()));
-    }
-    if l.mu <= 0.0 {
-        return Err(bad(
-            &format!("{at}.mu"),
-            format!("must be > 0, got {}", l.mu),
-        ));
-    }
-    if l.fz_min <= 0.0 {
-        return Err(bad(
-            &format!("{at}.fz_min"),
-            "must be > 0 N (contacts are unilateral)".into(),
-        ));
-    }
     if l.fz_max < l.fz_min {
         return Err(bad(&format!("{at}.fz_max"), "must be ≥ fz_min".into()));
-    }
-    if l.tau_z_max < 0.0 {
-        return Err(bad(&format!("{at}.tau_z_max"), "must be ≥ 0 N·m".into()));
     }
     for i in 0..2 {
         if l.cop_min[i] > l.cop_max[i] {

@@ -31,6 +31,11 @@ pub enum ConfigErrorKind {
         /// The parser's message.
         message: String,
     },
+    /// The file is larger than the formats allow; reading stopped at the limit.
+    TooLarge {
+        /// The limit (bytes).
+        limit_bytes: u64,
+    },
     /// A value is well-formed but not acceptable.
     Invalid {
         /// Path of the field, e.g. `stances[2].contacts[0].rotation`.
@@ -104,6 +109,10 @@ impl ConfigError {
                 format!("{file}:{l}: {message}")
             }
             ConfigErrorKind::Syntax { message, .. } => format!("{file}: {message}"),
+            ConfigErrorKind::TooLarge { limit_bytes } => format!(
+                "{file}: larger than {} MiB, the limit for scenario and robot files",
+                limit_bytes / (1024 * 1024)
+            ),
             ConfigErrorKind::Invalid { field, message } => format!("{file}: {field}: {message}"),
         }
     }

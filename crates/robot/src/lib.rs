@@ -32,8 +32,13 @@ mod error;
 mod kinematics;
 mod limb;
 mod model;
+mod range;
+mod yaml_input;
 
-pub use config::{load_robot, parse_robot};
+pub use config::{
+    ANGLE_DEG_RANGE, COP_RANGE, DZ_VRP_RANGE, FORCE_RANGE, GRAVITY_RANGE, JOINT_OFFSET_RANGE,
+    LENGTH_RANGE, MASS_RANGE, MU_RANGE, SPEED_RANGE, TORQUE_RANGE, load_robot, parse_robot,
+};
 pub use contact::{Contact, Stance};
 pub use error::{ConfigError, ConfigErrorKind};
 pub use kinematics::{
@@ -41,3 +46,5 @@ pub use kinematics::{
 };
 pub use limb::{Joint, LIMB_COUNT, Limb, LimbParams};
 pub use model::RobotModel;
+pub use range::{Range, check_range};
+pub use yaml_input::{MAX_FILE_BYTES, MAX_NESTING, check_yaml_text, parse_yaml, read_config_text};
