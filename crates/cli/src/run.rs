@@ -4,12 +4,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
+use crate::progress::{Reporter, plan_line, simulate_line};
 use mcdcm_control::BalanceGains;
 use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
 use mcdcm_record::{BackgroundRecorder, McapRecorder};
 use mcdcm_script::{Params, ScriptOptions, load_any_with_inputs};
-use crate::progress::{Reporter, plan_line, simulate_line};
 use mcdcm_sim::{ClosedLoop, ExecutionPlan, RunOutput, SimOptions, Summary, plant_config};
 
 /// How a run ended.

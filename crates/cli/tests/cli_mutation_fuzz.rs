@@ -329,7 +329,11 @@ fn mutant(seed: u64, index: usize, sources: &[(&'static str, String)]) -> Mutant
                 let mut chosen: Vec<(usize, usize, &str)> = (0..count)
                     .map(|_| {
                         let (a, b) = *rng.pick(&spans);
-                        (a, b, *rng.pick(if yaml { YAML_NUMBERS } else { RHAI_NUMBERS }))
+                        (
+                            a,
+                            b,
+                            *rng.pick(if yaml { YAML_NUMBERS } else { RHAI_NUMBERS }),
+                        )
                     })
                     .collect();
                 chosen.sort_by_key(|c| std::cmp::Reverse(c.0));
@@ -381,10 +385,7 @@ fn mutant(seed: u64, index: usize, sources: &[(&'static str, String)]) -> Mutant
                 while !text.is_char_boundary(cut) {
                     cut -= 1;
                 }
-                (
-                    text[..cut].to_string(),
-                    format!("cut after {cut} bytes"),
-                )
+                (text[..cut].to_string(), format!("cut after {cut} bytes"))
             }
             Kind::ImportSelf => (
                 format!("import \"{me}\" as me;\n{text}"),
@@ -658,10 +659,7 @@ fn mutated_shipped_files_end_cleanly() {
         Some(i) => vec![i],
         None => (0..count).collect(),
     };
-    let mutants: Vec<Mutant> = indices
-        .iter()
-        .map(|&i| mutant(seed, i, &sources))
-        .collect();
+    let mutants: Vec<Mutant> = indices.iter().map(|&i| mutant(seed, i, &sources)).collect();
     let base = std::env::temp_dir().join(format!("mcdcm-fuzz-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&base);
     std::fs::create_dir_all(&base).unwrap();

@@ -47,7 +47,11 @@ fn outputs_that_are_inputs_are_refused() {
     let lean = std::fs::read_to_string(root().join("scripts/wall_lean.rhai"))
         .unwrap()
         .replace("../scenarios/robots/toro.yaml", "robots/toro.yaml");
-    std::fs::write(dir.join("main.rhai"), format!("import \"part\" as p;\n{lean}")).unwrap();
+    std::fs::write(
+        dir.join("main.rhai"),
+        format!("import \"part\" as p;\n{lean}"),
+    )
+    .unwrap();
     std::fs::write(dir.join("part.rhai"), "let a = 1;\n").unwrap();
     let originals: Vec<(std::path::PathBuf, Vec<u8>)> = [
         &scenario,
@@ -81,12 +85,22 @@ fn outputs_that_are_inputs_are_refused() {
     // `run --out DIR` where DIR/plan.json would be the scenario itself.
     let plan_named = dir.join("plan.json");
     std::fs::copy(&scenario, &plan_named).unwrap();
-    let out = mcdcm(&["run", plan_named.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
+    let out = mcdcm(&[
+        "run",
+        plan_named.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("would overwrite an input"), "{stderr}");
     // `run --out FILE`.
-    let out = mcdcm(&["run", scenario.to_str().unwrap(), "--out", scenario.to_str().unwrap()]);
+    let out = mcdcm(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        scenario.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(1));
     for (p, bytes) in &originals {
         assert_eq!(&std::fs::read(p).unwrap(), bytes, "{p:?} was changed");

@@ -144,7 +144,10 @@ fn an_import_cycle_exits_1_naming_both_files() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{script}: {stderr}");
         for needle in needles {
-            assert!(stderr.contains(needle), "{script}: '{needle}' not in {stderr}");
+            assert!(
+                stderr.contains(needle),
+                "{script}: '{needle}' not in {stderr}"
+            );
         }
         assert!(!json.exists());
         let out = mcdcm(&[
@@ -176,7 +179,13 @@ fn a_script_planning_in_a_loop_ends_within_seconds() {
     let body = text.trim_end().strip_suffix("\ns").unwrap();
     std::fs::write(&script, format!("{body}\nloop {{ s.plan(); }}\ns\n")).unwrap();
     let start = std::time::Instant::now();
-    let out = mcdcm(&["plan", script.to_str().unwrap(), "-q", "--json", dir.join("p.json").to_str().unwrap()]);
+    let out = mcdcm(&[
+        "plan",
+        script.to_str().unwrap(),
+        "-q",
+        "--json",
+        dir.join("p.json").to_str().unwrap(),
+    ]);
     let took = start.elapsed().as_secs_f64();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");

@@ -62,7 +62,10 @@ fn help_texts_give_values_and_units() {
     let out = mcdcm(&["run", "--help"]);
     let help = String::from_utf8_lossy(&out.stdout);
     assert!(!help.contains("DEFAULT_K_XI"), "{help}");
-    assert!(help.contains("1/s") && help.contains("[default: 2]"), "{help}");
+    assert!(
+        help.contains("1/s") && help.contains("[default: 2]"),
+        "{help}"
+    );
     let out = mcdcm(&["bench", "--help"]);
     let help = String::from_utf8_lossy(&out.stdout);
     assert!(help.contains("closed loop"), "{help}");
@@ -86,7 +89,11 @@ fn progress_lines_share_one_style_and_the_last_is_printed_once() {
         .iter()
         .filter(|l| l.contains("100.0%"))
         .collect::<Vec<_>>();
-    assert_eq!(last.len(), 1, "the final progress line {last:?} in:\n{stderr}");
+    assert_eq!(
+        last.len(),
+        1,
+        "the final progress line {last:?} in:\n{stderr}"
+    );
     for w in lines.windows(2) {
         assert_ne!(w[0], w[1], "a repeated line in:\n{stderr}");
     }

@@ -86,7 +86,14 @@ fn at(file: &Path, pos: Position) -> String {
 fn cycle_message(links: &[Link]) -> String {
     let steps: Vec<String> = links
         .iter()
-        .map(|l| format!("{} imports \"{}\" ({})", at(&l.importer, l.pos), l.name, l.file.display()))
+        .map(|l| {
+            format!(
+                "{} imports \"{}\" ({})",
+                at(&l.importer, l.pos),
+                l.name,
+                l.file.display()
+            )
+        })
         .collect();
     format!(
         "import cycle: {}, a script already being run; a script cannot import itself, directly \
@@ -149,7 +156,9 @@ impl ModuleResolver for SameFolderResolver {
         };
         {
             let Ok(mut active) = self.imports.active.lock() else {
-                return Err(EvalAltResult::ErrorRuntime("import state poisoned".into(), pos).into());
+                return Err(
+                    EvalAltResult::ErrorRuntime("import state poisoned".into(), pos).into(),
+                );
             };
             let from = if self.imports.is_main(&file) {
                 Some(0)

@@ -29,7 +29,13 @@ fn a_script_importing_itself() {
     let e = run(&dir, "me.rhai").unwrap_err();
     assert_eq!(e.kind(), Some(ErrorKind::Runtime), "{e}");
     let text = e.to_string();
-    assert!(text.starts_with(&format!("{}:2:10: import cycle", dir.join("me.rhai").display())), "{text}");
+    assert!(
+        text.starts_with(&format!(
+            "{}:2:10: import cycle",
+            dir.join("me.rhai").display()
+        )),
+        "{text}"
+    );
     assert!(text.contains("imports \"me\""), "{text}");
 }
 
@@ -46,13 +52,22 @@ fn two_scripts_importing_each_other() {
     let b = dir.join("b.rhai").display().to_string();
     let text = run(&dir, "a.rhai").unwrap_err().to_string();
     // Reported where the cycle closes, in b, with both imports and the import stack.
-    assert!(text.starts_with(&format!("{b}:2:8: import cycle")), "{text}");
+    assert!(
+        text.starts_with(&format!("{b}:2:8: import cycle")),
+        "{text}"
+    );
     assert!(text.contains(&format!("{a}:1:8 imports \"b\"")), "{text}");
     assert!(text.contains(&format!("{b}:2:8 imports \"a\"")), "{text}");
-    assert!(text.contains(&format!("in import \"b\" called at {a}:1:8")), "{text}");
+    assert!(
+        text.contains(&format!("in import \"b\" called at {a}:1:8")),
+        "{text}"
+    );
     // Entered from b the cycle is the same, seen from the other side.
     let text = run(&dir, "b.rhai").unwrap_err().to_string();
-    assert!(text.starts_with(&format!("{a}:1:8: import cycle")), "{text}");
+    assert!(
+        text.starts_with(&format!("{a}:1:8: import cycle")),
+        "{text}"
+    );
 }
 
 #[test]
@@ -68,7 +83,10 @@ fn a_ring_of_three() {
     let text = run(&dir, "a.rhai").unwrap_err().to_string();
     let b = dir.join("b.rhai").display().to_string();
     let c = dir.join("c.rhai").display().to_string();
-    assert!(text.starts_with(&format!("{c}:3:8: import cycle")), "{text}");
+    assert!(
+        text.starts_with(&format!("{c}:3:8: import cycle")),
+        "{text}"
+    );
     assert!(text.contains(&format!("{b}:1:8 imports \"c\"")), "{text}");
     assert!(text.contains(&format!("{c}:3:8 imports \"b\"")), "{text}");
 }

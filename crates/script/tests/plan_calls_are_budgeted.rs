@@ -41,7 +41,10 @@ fn the_count_of_plans_is_bounded() {
     });
     assert_eq!(e.kind(), Some(ErrorKind::Limit), "{e}");
     let text = e.to_string();
-    assert!(text.contains("plan() 3 times") && text.contains("limit max_plans"), "{text}");
+    assert!(
+        text.contains("plan() 3 times") && text.contains("limit max_plans"),
+        "{text}"
+    );
     assert!(text.contains("loop.rhai:10:"), "{text}");
 }
 
