@@ -9,7 +9,7 @@
 //! The mutant set is fixed by a seed (our SplitMix64). Environment knobs:
 //! `MCDCM_FUZZ_SEED` (default 0x6d63_6463_6d00_0011), `MCDCM_FUZZ_MUTANTS` (default 1000),
 //! `MCDCM_FUZZ_ONLY` (one mutant index, to reproduce a failure), `MCDCM_FUZZ_JOBS` (parallel
-//! processes, default 2), `MCDCM_FUZZ_TIME_LIMIT` (s per mutant, default 20). A failure prints the seed, the index, the mutation and the diff.
+//! processes, default 2), `MCDCM_FUZZ_TIME_LIMIT` (processor seconds per mutant, default 20). A failure prints the seed, the index, the mutation and the diff.
 
 mod common;
 
@@ -21,8 +21,26 @@ use std::time::{Duration, Instant};
 
 use common::root;
 
-/// Longest a mutant may take (s); `MCDCM_FUZZ_TIME_LIMIT` overrides it.
+/// Most processor time (user + system) a mutant may take (s); `MCDCM_FUZZ_TIME_LIMIT`
+/// overrides it. Processor time, not wall clock, so that a machine shared with other jobs
+/// does not turn a slow-but-bounded plan into a failure; a wall-clock guard (the larger of
+/// [`WALL_GUARD_S`] and 4 × the unmutated file's plan on this machine now) catches a process
+/// that hangs without computing.
 const TIME_LIMIT_S: u64 = 20;
+
+/// Wall-clock guard per mutant (s), see [`TIME_LIMIT_S`].
+const WALL_GUARD_S: u64 = 120;
+
+/// The processor time (user + system) of process `pid` so far (s), from `/proc` (Linux; the
+/// kernel's clock tick is 100 Hz there); `None` elsewhere.
+fn cpu_seconds(pid: u32) -> Option<f64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // Fields after the command name (in parentheses): state is field 3, utime 14, stime 15.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: u64 = f.get(11)?.parse::<u64>().ok()? + f.get(12)?.parse::<u64>().ok()?;
+    Some(ticks as f64 / 100.0)
+}
 
 /// SplitMix64 (Steele, Lea and Flood 2014): the mutant set depends on the seed only.
 struct SplitMix64(u64);
@@ -524,7 +542,8 @@ fn check(
     m: &Mutant,
     base: &Path,
     sources: &[(&'static str, String)],
-    limit: Duration,
+    cpu_limit: f64,
+    wall_guard: Duration,
 ) -> Result<i32, String> {
     let dir = base.join(format!("m{}", m.index));
     write_tree(&dir, sources, &m.files);
@@ -541,11 +560,23 @@ fn check(
         .stderr(std::fs::File::create(&stderr).unwrap())
         .spawn()
         .unwrap();
+    let mut cpu = 0.0;
+    let mut over = None;
     let status = loop {
         if let Some(s) = child.try_wait().unwrap() {
             break Some(s);
         }
-        if start.elapsed() > limit {
+        // Wall clock where /proc is missing.
+        cpu = cpu_seconds(child.id()).unwrap_or_else(|| start.elapsed().as_secs_f64());
+        if cpu > cpu_limit {
+            over = Some(format!("more than {cpu_limit} s of processor time"));
+        } else if start.elapsed() > wall_guard {
+            over = Some(format!(
+                "no exit within {} s of wall clock ({cpu:.1} s processor time)",
+                wall_guard.as_secs()
+            ));
+        }
+        if over.is_some() {
             let _ = child.kill();
             let _ = child.wait();
             break None;
@@ -571,13 +602,13 @@ fn check(
     };
     let fail = |what: String| {
         Err(format!(
-            "{what} after {took:.2} s\n  stderr:\n{}\n  stdout:\n{}",
+            "{what} after {took:.2} s (processor time ≥ {cpu:.2} s)\n  stderr:\n{}\n  stdout:\n{}",
             tail(&err),
             tail(&out)
         ))
     };
     let Some(status) = status else {
-        return fail(format!("no exit within {} s", limit.as_secs()));
+        return fail(over.unwrap_or_default());
     };
     let Some(code) = status.code() else {
         return fail(format!("killed by a signal ({status})"));
@@ -647,7 +678,8 @@ fn mutated_shipped_files_end_cleanly() {
     let seed: u64 = env_or("MCDCM_FUZZ_SEED", 0x6d63_6463_6d00_0011);
     let count: usize = env_or("MCDCM_FUZZ_MUTANTS", 1000);
     let jobs: usize = env_or("MCDCM_FUZZ_JOBS", 2).max(1);
-    let limit = Duration::from_secs(env_or("MCDCM_FUZZ_TIME_LIMIT", TIME_LIMIT_S));
+    let cpu_limit = env_or("MCDCM_FUZZ_TIME_LIMIT", TIME_LIMIT_S) as f64;
+    let limit = Duration::from_secs(WALL_GUARD_S);
     let only: Option<usize> = std::env::var("MCDCM_FUZZ_ONLY")
         .ok()
         .and_then(|v| v.trim().parse().ok());
@@ -664,7 +696,7 @@ fn mutated_shipped_files_end_cleanly() {
     let _ = std::fs::remove_dir_all(&base);
     std::fs::create_dir_all(&base).unwrap();
 
-    // A mutant may take the time limit, or four times its unmutated file's plan on this
+    // The wall-clock guard: WALL_GUARD_S, or four times the unmutated file's plan on this
     // machine now, whichever is longer (a loaded machine plans slower).
     let mut targets: Vec<&str> = mutants.iter().map(|m| m.target.as_str()).collect();
     targets.sort_unstable();
@@ -691,7 +723,10 @@ fn mutated_shipped_files_end_cleanly() {
             .collect()
     });
     for (t, l) in &limits {
-        eprintln!("time limit {:>6.1} s for mutants of {t}", l.as_secs_f64());
+        eprintln!(
+            "limits per mutant of {t}: {cpu_limit} s processor time, {:.0} s wall clock",
+            l.as_secs_f64()
+        );
     }
     let limit_of = |target: &str| {
         limits
@@ -709,7 +744,7 @@ fn mutated_shipped_files_end_cleanly() {
                 loop {
                     let k = next.fetch_add(1, Ordering::Relaxed);
                     let Some(m) = mutants.get(k) else { break };
-                    match check(m, &base, &sources, limit_of(&m.target)) {
+                    match check(m, &base, &sources, cpu_limit, limit_of(&m.target)) {
                         Ok(code) => codes.lock().unwrap()[code as usize] += 1,
                         Err(why) => failures.lock().unwrap().push((m.index, why)),
                     }
