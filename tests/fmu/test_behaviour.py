@@ -375,7 +375,7 @@ def test_planner_errors_are_fmi2_errors_with_the_message(make_slave, tmp_path, c
     print(msg)
     assert msg.startswith("fmi2ExitInitializationMode: ") and expect in msg
     if case == "infeasible":
-        assert "stance 1" in msg and "w_div" in msg
+        assert "σ2" in msg and "w_div" in msg
     # The host survives and the instance recovers with a good scenario.
     assert s.status("reset") == OK
     s.init(stop=0.1, scenario="scenarios/wall_lean.yaml")

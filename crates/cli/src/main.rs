@@ -268,6 +268,9 @@ fn run_plan(
         ..ScriptOptions::default()
     };
     let scenario = load_any_with(path, params, &options).map_err(|e| e.to_string())?;
+    for w in &scenario.warnings {
+        eprintln!("warning: {}: {w}", scenario.path.display());
+    }
     let json_path =
         json.unwrap_or_else(|| PathBuf::from(format!("out/{}.plan.json", scenario.name)));
     let tty = std::io::stderr().is_terminal();

@@ -39,6 +39,9 @@ pub fn run_scenario(
         ..ScriptOptions::default()
     };
     let scenario = load_any_with(path, params, &options).map_err(|e| e.to_string())?;
+    for w in &scenario.warnings {
+        eprintln!("warning: {}: {w}", scenario.path.display());
+    }
     let dir = out.unwrap_or_else(|| PathBuf::from(format!("out/{}", scenario.name)));
     let tty = std::io::stderr().is_terminal();
     let say = |line: &str| {

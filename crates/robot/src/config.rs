@@ -190,3 +190,20 @@ fn limb_params(
         cop_max: l.cop_max,
     })
 }
+
+/// The range of a robot parameter by the name scripts use to override it (`mass`, `gravity`,
+/// `dz_vrp`, and per limb `mu`, `fz_min`, `fz_max`, `tau_z_max`, `v_max`, `d_min`, `d_max`),
+/// the same range the robot file's field has; `None` for an unknown name.
+pub fn robot_param_range(key: &str) -> Option<Range> {
+    Some(match key {
+        "mass" => MASS_RANGE,
+        "gravity" => GRAVITY_RANGE,
+        "dz_vrp" => DZ_VRP_RANGE,
+        "mu" => MU_RANGE,
+        "fz_min" | "fz_max" => FORCE_RANGE,
+        "tau_z_max" => TORQUE_RANGE,
+        "v_max" => SPEED_RANGE,
+        "d_min" | "d_max" => LENGTH_RANGE,
+        _ => return None,
+    })
+}

@@ -38,6 +38,7 @@ mod yaml_input;
 pub use config::{
     ANGLE_DEG_RANGE, COP_RANGE, DZ_VRP_RANGE, FORCE_RANGE, GRAVITY_RANGE, JOINT_OFFSET_RANGE,
     LENGTH_RANGE, MASS_RANGE, MU_RANGE, SPEED_RANGE, TORQUE_RANGE, load_robot, parse_robot,
+    robot_param_range,
 };
 pub use contact::{Contact, Stance};
 pub use error::{ConfigError, ConfigErrorKind};

@@ -111,3 +111,13 @@ fn deep_nesting_and_aliases_are_refused_with_their_position() {
     // The format's own depth and plain text pass.
     check_yaml_text(&toro_text(), p).expect("toro.yaml passes the pre-scan");
 }
+
+#[test]
+fn script_override_names_have_the_file_ranges() {
+    use mcdcm_robot::{GRAVITY_RANGE, LENGTH_RANGE, robot_param_range};
+    assert_eq!(robot_param_range("gravity"), Some(GRAVITY_RANGE));
+    assert_eq!(robot_param_range("d_min"), Some(LENGTH_RANGE));
+    assert!(!robot_param_range("gravity").unwrap().contains(1e-300));
+    assert!(robot_param_range("mass").unwrap().contains(76.4));
+    assert_eq!(robot_param_range("wings"), None);
+}

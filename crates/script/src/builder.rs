@@ -403,6 +403,10 @@ impl ScenarioBuilder {
         if value <= 0.0 {
             return Err(rt(format!("{key} must be > 0, got {value}")));
         }
+        // The robot file's range for the same field (mcdcm_robot).
+        if let Some(r) = mcdcm_robot::robot_param_range(key).filter(|r| !r.contains(value)) {
+            return Err(rt(format!("{key} must be within {r}, got {value:e}")));
+        }
         self.robot_overrides.push(RobotOverride {
             limb,
             key: key.to_string(),

@@ -93,10 +93,8 @@ pub fn load_any_with(
     if path.extension().and_then(|e| e.to_str()) == Some("rhai") {
         return run_script(path, params, options);
     }
-    let text = std::fs::read_to_string(path).map_err(|e| ScriptError::Io {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    // Bounded read and nesting/alias pre-scan before any YAML parse.
+    let text = mcdcm_robot::read_config_text(path)?;
     let names_script = serde_yaml::from_str::<serde_yaml::Value>(&text)
         .ok()
         .and_then(|v| v.as_mapping().map(|m| m.contains_key("script")))
