@@ -39,7 +39,7 @@ fn extreme_vrp_heights_are_out_of_range() {
         let (field, msg) = invalid(&two_stances(z));
         assert_eq!(field, "stances[1].vrp");
         assert!(msg.contains("[-1000, 1000] m"), "{msg}");
-        assert!(msg.contains(&z.replace("e", "e")), "{msg}");
+        assert!(msg.contains(z), "{msg}");
     }
 }
 
