@@ -298,6 +298,9 @@ fn run_plan(
     };
     let (scenario, inputs) =
         load_any_with_inputs(path, params, &options).map_err(|e| e.to_string())?;
+    for w in &scenario.warnings {
+        eprintln!("warning: {}: {w}", scenario.path.display());
+    }
     let json_path =
         json.unwrap_or_else(|| PathBuf::from(format!("out/{}.plan.json", scenario.name)));
     outputs::check_output_file(&json_path, &inputs)?;

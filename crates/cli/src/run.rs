@@ -52,6 +52,9 @@ pub fn run_scenario(
     };
     let (scenario, inputs) =
         load_any_with_inputs(path, params, &options).map_err(|e| e.to_string())?;
+    for w in &scenario.warnings {
+        eprintln!("warning: {}: {w}", scenario.path.display());
+    }
     let dir = out.unwrap_or_else(|| PathBuf::from(format!("out/{}", scenario.name)));
     crate::outputs::check_output_dir(&dir, OUTPUT_FILES, &inputs)?;
     let mut reporter = Reporter::new(quiet);

@@ -629,7 +629,11 @@ fn check(
     let json = dir.join("out/plan.json");
     match code {
         1 => {
-            if !err.trim_start().starts_with("error:") || err.trim().len() <= "error:".len() {
+            // Warnings may come first; the error is a line of its own.
+            if !err
+                .lines()
+                .any(|l| l.starts_with("error:") && l.trim().len() > "error:".len())
+            {
                 return fail("exit 1 without an 'error: …' message".into());
             }
             if after != before {

@@ -139,7 +139,8 @@ fn load_collecting(
     if path.extension().and_then(|e| e.to_str()) == Some("rhai") {
         return run_script_collecting(path, params, options, inputs);
     }
-    let text = read_text(path, options.limits.max_script_bytes)?;
+    // Bounded read and nesting/alias pre-scan before any YAML parse.
+    let text = mcdcm_robot::read_config_text(path)?;
     let names_script = serde_yaml::from_str::<serde_yaml::Value>(&text)
         .ok()
         .and_then(|v| v.as_mapping().map(|m| m.contains_key("script")))
