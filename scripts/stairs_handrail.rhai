@@ -8,6 +8,7 @@ let stairs = param("stairs", 3);      // number of stairs
 let rise = param("rise", 0.10);       // m, height of each stair
 let run = param("run", 0.30);         // m, depth of each tread
 let clearance = param("clearance", 0.05); // m, sole above the stair edge during a swing
+let hand_lift = param("hand_lift", 0.05); // m, hand above the rail while it slides forward
 if stairs < 1 { throw `stairs must be ≥ 1, got ${stairs}`; }
 
 const COM_Z = 0.9;        // m, CoM above the feet
@@ -45,10 +46,14 @@ for k in 1..=stairs {
 }
 let rail_len = (stairs + 2) * run;
 let rail_mid_x = rail_len / 2.0;
-s.box("rail", vec3(rail_mid_x, RAIL_Y, rail_z(rail_mid_x, rise, run) - 0.02),
-      vec3(rail_len / cos(slope.rad), 0.04, 0.04), rpy(deg(0), -slope, deg(0)));
 // The hand frame on the rail: its normal is the rail's top-surface normal.
-let on_rail = normal(vec3(-sin(slope.rad), 0, cos(slope.rad)));
+let rail_n = vec3(-sin(slope.rad), 0, cos(slope.rad));
+let on_rail = normal(rail_n);
+// The rail's centre lies half its 4 cm thickness below the top surface along that normal (not
+// vertically: 2 cm straight down put the top surface 1.1 mm above the hand contacts, and the
+// hand hit it at 0.2 m/s before its touch-down, 213 N = 4.3 f_z,max).
+s.box("rail", vec3(rail_mid_x, RAIL_Y, rail_z(rail_mid_x, rise, run)) - rail_n * 0.02,
+      vec3(rail_len / cos(slope.rad), 0.04, 0.04), rpy(deg(0), -slope, deg(0)));
 
 let r = vec3(0, -HIP_Y, 0);
 let l = vec3(0, HIP_Y, 0);
@@ -79,7 +84,7 @@ for k in 1..=stairs {
     let next_h = s.contact(`hand_l_${k}`, "hand_l", h2, on_rail);
     s.release(hand, rest([r, l], ()));
     s.attach(next_h, rest([r, l], h2));
-    s.swing_lift(hand, next_h, 0.05);
+    s.swing_lift(hand, next_h, hand_lift);
     h = h2; hand = next_h;
 }
 s.release(hand, rest([r, l], ()));

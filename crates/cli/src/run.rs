@@ -362,6 +362,7 @@ fn tracking_data(
         normal_force_limit: mcdcm_plot::LIMBS.map(limit),
         tau: samples.iter().map(|s| s.tau).collect(),
         stance_start_times,
+        fall_time: result.summary.fall_time_s,
     }
 }
 
@@ -376,14 +377,9 @@ pub fn plot_plan(plan_path: &Path, out: Option<PathBuf>) -> Result<(), String> {
             .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
     });
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let stem = plan_path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .map_or("plan", |n| {
-            n.trim_end_matches(".json").trim_end_matches(".plan")
-        });
-    let preview = dir.join(format!("{stem}.preview.png"));
-    let top = dir.join(format!("{stem}.top_view.png"));
+    // The same names as `mcdcm run` writes.
+    let preview = dir.join("plan_preview.png");
+    let top = dir.join("top_view.png");
     mcdcm_plot::plan_preview(&plan, &preview).map_err(|e| e.to_string())?;
     mcdcm_plot::top_view(&plan, &top).map_err(|e| e.to_string())?;
     print_lines(&[

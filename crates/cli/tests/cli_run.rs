@@ -140,7 +140,7 @@ fn plot_draws_a_plan_file_and_rejects_a_missing_one() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for name in ["w.preview.png", "w.top_view.png"] {
+    for name in ["plan_preview.png", "top_view.png"] {
         let bytes = std::fs::read(dir.join(name)).expect(name);
         assert!(
             bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"),

@@ -57,6 +57,40 @@ pub struct PlanJson {
     pub search: SearchJson,
     /// One sample per planner Δt from 0 to `total`.
     pub samples: Vec<SampleJson>,
+    /// The scenario's environment objects (empty in files written without it).
+    #[serde(default)]
+    pub environment: Vec<EnvObjectJson>,
+}
+
+/// An environment object of the scenario (m; `rotation` row-major, the box axes as columns).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum EnvObjectJson {
+    /// The ground plane z = `height`.
+    Ground {
+        /// Height (m).
+        height: f64,
+    },
+    /// An oriented box.
+    Box {
+        /// Name.
+        name: String,
+        /// Centre (m).
+        center: [f64; 3],
+        /// Edge lengths along the box axes (m).
+        size: [f64; 3],
+        /// Orientation, row-major.
+        rotation: [f64; 9],
+    },
+    /// A sphere.
+    Sphere {
+        /// Name.
+        name: String,
+        /// Centre (m).
+        center: [f64; 3],
+        /// Radius (m).
+        radius: f64,
+    },
 }
 
 /// Why a plan is infeasible.

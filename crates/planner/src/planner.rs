@@ -308,7 +308,45 @@ impl PlanOutcome {
                 improve_checks: self.improve_checks,
             },
             samples,
+            environment: scenario.environment.iter().map(env_json).collect(),
         }
+    }
+}
+
+fn env_json(o: &crate::scenario::EnvObject) -> EnvObjectJson {
+    use crate::scenario::EnvObject;
+    match o {
+        EnvObject::Ground { height } => EnvObjectJson::Ground { height: *height },
+        EnvObject::Box {
+            name,
+            center,
+            size,
+            rotation: r,
+        } => EnvObjectJson::Box {
+            name: name.clone(),
+            center: v3(center),
+            size: v3(size),
+            rotation: [
+                r[(0, 0)],
+                r[(0, 1)],
+                r[(0, 2)],
+                r[(1, 0)],
+                r[(1, 1)],
+                r[(1, 2)],
+                r[(2, 0)],
+                r[(2, 1)],
+                r[(2, 2)],
+            ],
+        },
+        EnvObject::Sphere {
+            name,
+            center,
+            radius,
+        } => EnvObjectJson::Sphere {
+            name: name.clone(),
+            center: v3(center),
+            radius: *radius,
+        },
     }
 }
 

@@ -49,6 +49,33 @@ pub struct PanelInfo {
     pub min_span: f64,
     /// Size of the plotting area inside the axes (pixels, width × height).
     pub plot_size: (u32, u32),
+    /// Top-left pixel of the plotting area in the image (x right, y down).
+    pub plot_origin: (i32, i32),
+}
+
+impl PanelInfo {
+    /// The image pixel (x right, y down) of the point (`x`, `y`) in the axes' units: the
+    /// axes map linearly onto the plotting area, `y_axis.max` at its top.
+    pub fn pixel(&self, x: f64, y: f64) -> (i32, i32) {
+        let (w, h) = (self.plot_size.0 as f64, self.plot_size.1 as f64);
+        let u = (x - self.x_axis.min) / self.x_axis.len();
+        let v = (self.y_axis.max - y) / self.y_axis.len();
+        (
+            self.plot_origin.0 + (u * (w - 1.0)).round() as i32,
+            self.plot_origin.1 + (v * (h - 1.0)).round() as i32,
+        )
+    }
+}
+
+/// One legend entry as drawn: its label and the pixels it covers (swatch and text).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegendItem {
+    /// The label text (lines of a wrapped label joined by a space).
+    pub label: String,
+    /// Left, top, right, bottom pixel of the entry in the image (inclusive).
+    pub bounds: (i32, i32, i32, i32),
+    /// Left, top, right, bottom pixel of the swatch alone.
+    pub swatch: (i32, i32, i32, i32),
 }
 
 /// What a plot function drew.
@@ -60,11 +87,18 @@ pub struct PlotInfo {
     pub height: u32,
     /// The panels, top to bottom and left to right.
     pub panels: Vec<PanelInfo>,
+    /// The legend entries.
+    pub legend: Vec<LegendItem>,
 }
 
 impl PlotInfo {
     /// The panel called `name`.
     pub fn panel(&self, name: &str) -> Option<&PanelInfo> {
         self.panels.iter().find(|p| p.name == name)
+    }
+
+    /// The legend entry whose label starts with `prefix`.
+    pub fn legend_item(&self, prefix: &str) -> Option<&LegendItem> {
+        self.legend.iter().find(|l| l.label.starts_with(prefix))
     }
 }

@@ -30,3 +30,4 @@ pub(crate) fn png_root(
 pub(crate) fn finish(root: DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), PlotError> {
     root.present().map_err(drawing)
 }
+

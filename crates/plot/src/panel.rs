@@ -29,6 +29,13 @@ pub(crate) struct Band {
     pub(crate) color: RGBColor,
 }
 
+/// A vertical line across a panel at an instant (a fall, a failure).
+pub(crate) struct Marker {
+    /// Time (s).
+    pub(crate) t: f64,
+    pub(crate) color: RGBColor,
+}
+
 /// The stance intervals `[start, end)` (s) and the transition times between them (s).
 pub(crate) struct Stances {
     pub(crate) intervals: Vec<(f64, f64)>,
@@ -62,11 +69,15 @@ pub(crate) struct Panel {
     pub(crate) min_span: f64,
     pub(crate) traces: Vec<Trace>,
     pub(crate) bands: Vec<Band>,
+    /// Vertical lines drawn over everything else.
+    pub(crate) markers: Vec<Marker>,
 }
 
 pub(crate) const TIME_LABEL: &str = "time t (s)";
 const X_LABELS: usize = 14;
 const Y_LABELS: usize = 6;
+/// Width of a marker line (pixels).
+pub(crate) const MARKER_WIDTH: u32 = 3;
 
 /// Draws `panel` into `area` over the time axis `t_axis` (s).
 pub(crate) fn draw<DB: DrawingBackend>(
@@ -165,6 +176,15 @@ pub(crate) fn draw<DB: DrawingBackend>(
         }
     }
 
+    for m in &panel.markers {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(m.t, y_axis.min), (m.t, y_axis.max)],
+                m.color.stroke_width(MARKER_WIDTH),
+            )))
+            .map_err(drawing)?;
+    }
+
     // Stance names above their bands, where a band is wide enough to hold one.
     let plot = chart.plotting_area();
     if panel.stance_labels {
@@ -192,5 +212,6 @@ pub(crate) fn draw<DB: DrawingBackend>(
         y_data: ys.span(),
         min_span: panel.min_span,
         plot_size: plot.dim_in_pixel(),
+        plot_origin: plot.get_base_pixel(),
     })
 }

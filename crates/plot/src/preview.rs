@@ -8,8 +8,8 @@ use crate::error::PlotError;
 use crate::info::{PlotInfo, Span};
 use crate::legend::{self, Entry, Swatch};
 use crate::output;
-use crate::panel::{self, Panel, Stances, Trace};
-use crate::style::{self, COM, DCM, INK, STANCE_BG, TITLE_SIZE, TRANSITION, VRP};
+use crate::panel::{self, MARKER_WIDTH, Marker, Panel, Stances, Trace};
+use crate::style::{self, COM, DCM, FAILURE, INK, STANCE_BG, TITLE_SIZE, TRANSITION, VRP};
 use crate::validate;
 
 /// Image size (pixels).
@@ -23,7 +23,9 @@ pub const POSITION_MIN_SPAN: f64 = 0.02;
 /// Three stacked panels, x, y and z (m) over time t (s), each with the VRP ν_d, DCM ξ_d and
 /// CoM x_d references of `plan.samples`; the stances σ1…σN as alternating background bands
 /// (stance i is active on `[t_{i−1}, t_i)` of `plan.transitions`), a vertical line at each
-/// transition, and one legend for the figure. The panels are named `x`, `y` and `z` in the
+/// transition, and one legend for the figure. An infeasible plan's first failure
+/// (`plan.failure`) is a red vertical line at its time in every panel, named in the legend.
+/// The panels are named `x`, `y` and `z` in the
 /// returned [`PlotInfo`].
 ///
 /// # Errors
@@ -62,17 +64,27 @@ pub fn plan_preview(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError>
     let body = root
         .titled(&title, style::text_colored(TITLE_SIZE, INK))
         .map_err(crate::error::drawing)?;
-    let (legend_area, panels_area) = body.split_vertically(44);
-    legend::draw_rows(
-        &legend_area,
-        &[
-            Entry::new(Swatch::Line(VRP, 2), "VRP ν_d"),
-            Entry::new(Swatch::Line(DCM, 2), "DCM ξ_d"),
-            Entry::new(Swatch::Line(COM, 2), "CoM x_d"),
-            Entry::new(Swatch::Line(TRANSITION, 1), "transition"),
-            Entry::new(Swatch::Fill(STANCE_BG[1], 1.0), "stances σ1, σ2, …"),
-        ],
-    )?;
+    let failure = plan.failure.as_ref().filter(|f| f.time.is_finite());
+    let (legend_area, panels_area) = body.split_vertically(if failure.is_some() { 74 } else { 44 });
+    let mut entries = vec![
+        Entry::new(Swatch::Line(VRP, 2), "VRP ν_d"),
+        Entry::new(Swatch::Line(DCM, 2), "DCM ξ_d"),
+        Entry::new(Swatch::Line(COM, 2), "CoM x_d"),
+        Entry::new(Swatch::Line(TRANSITION, 1), "transition"),
+        Entry::new(Swatch::Fill(STANCE_BG[1], 1.0), "stances σ1, σ2, …"),
+    ];
+    if let Some(f) = failure {
+        entries.push(Entry::new(
+            Swatch::Line(FAILURE, MARKER_WIDTH),
+            format!(
+                "failure at t = {:.3} s in {}: {}",
+                f.time,
+                style::stance_label(f.stance),
+                f.constraint
+            ),
+        ));
+    }
+    let legend = legend::draw_rows(&legend_area, &entries)?;
 
     let areas = panels_area.split_evenly((3, 1));
     let mut panels = Vec::with_capacity(3);
@@ -96,6 +108,13 @@ pub fn plan_preview(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError>
                 trace(|x| x.com, COM),
             ],
             bands: vec![],
+            markers: failure
+                .map(|f| Marker {
+                    t: f.time.clamp(t_axis.min, t_axis.max),
+                    color: FAILURE,
+                })
+                .into_iter()
+                .collect(),
         };
         panels.push(panel::draw(area, &panel, &stances, t_axis)?);
     }
@@ -104,5 +123,6 @@ pub fn plan_preview(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError>
         width: PREVIEW_SIZE.0,
         height: PREVIEW_SIZE.1,
         panels,
+        legend,
     })
 }

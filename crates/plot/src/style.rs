@@ -75,6 +75,15 @@ pub(crate) fn limb_color(name: &str) -> RGBColor {
         .map_or(RGBColor(0x60, 0x60, 0x60), |i| LIMB[i])
 }
 
+/// Marker of a fall or a planning failure (vertical line).
+pub(crate) const FAILURE: RGBColor = rgb(crate::FAILURE_RGB);
+/// Environment objects in the top view: fill (drawn at 35 % opacity) and outline.
+pub(crate) const ENV: RGBColor = rgb(crate::ENVIRONMENT_RGB);
+
+const fn rgb(c: [u8; 3]) -> RGBColor {
+    RGBColor(c[0], c[1], c[2])
+}
+
 /// Alternating background bands of the stances.
 pub(crate) const STANCE_BG: [RGBColor; 2] =
     [RGBColor(0xEE, 0xEE, 0xEE), RGBColor(0xFF, 0xF6, 0xE0)];

@@ -13,7 +13,8 @@ use crate::legend::{self, Entry, Swatch};
 use crate::output;
 use crate::scene::Scene;
 use crate::style::{
-    self, COM, DCM, GRID_BOLD, INK, LABEL_SIZE, NOTE_SIZE, STANCE, TICK_SIZE, TITLE_SIZE, VRP,
+    self, COM, DCM, ENV, GRID_BOLD, INK, LABEL_SIZE, NOTE_SIZE, STANCE, TICK_SIZE, TITLE_SIZE,
+    VRP,
 };
 
 /// Width of the plotting area (pixels); its height follows from the data's aspect ratio.
@@ -28,6 +29,8 @@ const X_LABEL_H: u32 = 64;
 const Y_LABEL_W: u32 = 96;
 const MARGIN: u32 = 16;
 const LEGEND_W: u32 = 360;
+/// With more support polygons than this the legend names them in one entry.
+const SUPPORT_ENTRIES_MAX: usize = 6;
 
 fn limb_order(limb: &str) -> usize {
     style::LIMB_NAMES
@@ -50,8 +53,11 @@ fn stance_list(ids: &[usize]) -> String {
 /// wall shows as a sliver), filled in its limb's colour and named; the support polygon of each
 /// stance (the [`convex_hull`](crate::convex_hull) of its contacts' projected corners), a thin outline in one colour
 /// per stance; each stance's VRP; the CoM, DCM and VRP reference paths of `plan.samples`; the
-/// swing paths of the end effectors (dashed, from the samples' `ee` during each swing). The one
-/// panel is named `top_view`.
+/// swing paths of the end effectors (dashed, from the samples' `ee` during each swing); under
+/// them the environment's boxes and spheres of `plan.environment` (outlines seen from above,
+/// filled slate grey at 35 %, named; shown up to 0.5 m beyond the rest). The legend lists each
+/// support polygon, or all in one entry when there are more than six, and wraps long labels;
+/// the image is made tall enough for it. The one panel is named `top_view`.
 ///
 /// # Errors
 /// [`PlotError::EmptyData`] without stances or samples, [`PlotError::NonFinite`] naming the
@@ -69,6 +75,7 @@ pub fn top_view(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError> {
         dcm,
         vrp,
         swings,
+        objects,
     } = scene;
     let (xa, ya) = (xs.axis(PAD, MIN_SPAN), ys.axis(PAD, MIN_SPAN));
 
@@ -77,9 +84,59 @@ pub fn top_view(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError> {
     let plot_h = (plot_w as f64 * ya.len() / xa.len())
         .clamp(PLOT_HEIGHT.0, PLOT_HEIGHT.1)
         .round() as u32;
+    let mut entries = vec![
+        Entry::new(Swatch::Line(COM, 1), "CoM x_d"),
+        Entry::new(Swatch::Line(DCM, 3), "DCM ξ_d"),
+        Entry::new(Swatch::Line(VRP, 6), "VRP ν_d"),
+        Entry::new(Swatch::Dot(VRP), "stance VRP"),
+    ];
+    let mut limbs: Vec<&str> = contacts.iter().map(|c| c.1).collect();
+    limbs.sort_by_key(|l| limb_order(l));
+    limbs.dedup();
+    for l in &limbs {
+        entries.push(Entry::new(
+            Swatch::Fill(style::limb_color(l), 0.3),
+            format!("CoP box {l}"),
+        ));
+    }
+    let mut swung: Vec<&str> = swings.iter().map(|s| s.0).collect();
+    swung.sort_by_key(|l| limb_order(l));
+    swung.dedup();
+    for l in swung {
+        entries.push(Entry::new(
+            Swatch::Dashed(style::limb_color(l), 2),
+            format!("swing {l}"),
+        ));
+    }
+    if !objects.is_empty() {
+        entries.push(Entry::new(
+            Swatch::Fill(ENV, 0.35),
+            "environment object (named)",
+        ));
+    }
+    if supports.len() > SUPPORT_ENTRIES_MAX {
+        entries.push(Entry::new(
+            Swatch::LineMulti([STANCE[0], STANCE[1], STANCE[2], STANCE[3]], 2),
+            format!(
+                "support polygons of σ1 … σ{}, one colour each",
+                plan.stances.len()
+            ),
+        ));
+    } else {
+        for (k, s) in supports.iter().enumerate() {
+            let c = STANCE[k % STANCE.len()];
+            entries.push(Entry::new(
+                Swatch::Line(c, 2),
+                format!("support {}", stance_list(&s.stances)),
+            ));
+        }
+    }
+    style::ensure_font()?;
+    let legend_h = legend::column_height(LEGEND_W, &entries)?;
     let size = (
         MARGIN + Y_LABEL_W + plot_w + MARGIN + LEGEND_W,
-        TITLE_H + MARGIN + plot_h + X_LABEL_H + MARGIN,
+        (TITLE_H + MARGIN + plot_h + X_LABEL_H + MARGIN)
+            .max(TITLE_H + MARGIN + legend_h.max(0) as u32 + MARGIN),
     );
     let root = output::png_root(path, size)?;
     let title = format!(
@@ -117,6 +174,7 @@ pub fn top_view(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError> {
     let (x_axis, y_axis) = (widen(xa, pw), widen(ya, ph));
     let mut chart = builder(x_axis, y_axis).map_err(drawing)?;
     let plot_size = chart.plotting_area().dim_in_pixel();
+    let plot_origin = chart.plotting_area().get_base_pixel();
     let (x_fmt, y_fmt) = (
         style::tick_formatter(x_axis, 12),
         style::tick_formatter(y_axis, 12),
@@ -137,6 +195,36 @@ pub fn top_view(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError> {
         .draw()
         .map_err(drawing)?;
 
+    let note = style::text_colored(NOTE_SIZE, INK);
+    for (name, poly) in &objects {
+        let mut ring = poly.clone();
+        ring.push(poly[0]);
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                poly.clone(),
+                ENV.mix(0.35).filled(),
+            )))
+            .map_err(drawing)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(ring, ENV.stroke_width(2))))
+            .map_err(drawing)?;
+        // Name at the outline's top-left corner, inside it.
+        let (xmin, ymax) = (
+            poly.iter().map(|p| p.0).fold(f64::INFINITY, f64::min),
+            poly.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max),
+        );
+        chart
+            .plotting_area()
+            .draw(
+                &(EmptyElement::at((xmin, ymax))
+                    + Text::new(
+                        name.to_string(),
+                        (4, 4),
+                        note.clone().pos(Pos::new(HPos::Left, VPos::Top)),
+                    )),
+            )
+            .map_err(drawing)?;
+    }
     for (k, s) in supports.iter().enumerate() {
         let c = STANCE[k % STANCE.len()];
         let mut ring = s.hull.clone();
@@ -151,7 +239,6 @@ pub fn top_view(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError> {
             .draw_series(std::iter::once(PathElement::new(ring, c.stroke_width(2))))
             .map_err(drawing)?;
     }
-    let note = style::text_colored(NOTE_SIZE, INK);
     for (name, limb, rect) in &contacts {
         let c = style::limb_color(limb);
         let mut ring = rect.clone();
@@ -210,38 +297,7 @@ pub fn top_view(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError> {
             .map_err(drawing)?;
     }
 
-    let mut entries = vec![
-        Entry::new(Swatch::Line(COM, 1), "CoM x_d"),
-        Entry::new(Swatch::Line(DCM, 3), "DCM ξ_d"),
-        Entry::new(Swatch::Line(VRP, 6), "VRP ν_d"),
-        Entry::new(Swatch::Dot(VRP), "stance VRP"),
-    ];
-    let mut limbs: Vec<&str> = contacts.iter().map(|c| c.1).collect();
-    limbs.sort_by_key(|l| limb_order(l));
-    limbs.dedup();
-    for l in &limbs {
-        entries.push(Entry::new(
-            Swatch::Fill(style::limb_color(l), 0.3),
-            format!("CoP box {l}"),
-        ));
-    }
-    let mut swung: Vec<&str> = swings.iter().map(|s| s.0).collect();
-    swung.sort_by_key(|l| limb_order(l));
-    swung.dedup();
-    for l in swung {
-        entries.push(Entry::new(
-            Swatch::Dashed(style::limb_color(l), 2),
-            format!("swing {l}"),
-        ));
-    }
-    for (k, s) in supports.iter().enumerate() {
-        let c = STANCE[k % STANCE.len()];
-        entries.push(Entry::new(
-            Swatch::Line(c, 2),
-            format!("support {}", stance_list(&s.stances)),
-        ));
-    }
-    legend::draw_column(&legend_area.margin(MARGIN, 0, 0, 0), &entries)?;
+    let legend = legend::draw_column(&legend_area.margin(MARGIN, 0, 0, 0), &entries)?;
     output::finish(root)?;
 
     Ok(PlotInfo {
@@ -257,6 +313,8 @@ pub fn top_view(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError> {
             y_data: ys.span(),
             min_span: MIN_SPAN,
             plot_size,
+            plot_origin,
         }],
+        legend,
     })
 }

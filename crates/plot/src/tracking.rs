@@ -9,9 +9,9 @@ use crate::error::{PlotError, drawing};
 use crate::info::{PlotInfo, Span};
 use crate::legend::{self, Entry, Swatch};
 use crate::output;
-use crate::panel::{self, Band, Panel, Stances, Trace};
+use crate::panel::{self, Band, MARKER_WIDTH, Marker, Panel, Stances, Trace};
 use crate::preview::POSITION_MIN_SPAN;
-use crate::style::{self, DCM, INK, LIMB, STANCE_BG, TITLE_SIZE, TRANSITION};
+use crate::style::{self, DCM, FAILURE, INK, LIMB, STANCE_BG, TITLE_SIZE, TRANSITION};
 use crate::validate;
 
 /// The limbs, in the order of [`TrackingData::normal_force`], [`TrackingData::normal_force_limit`]
@@ -19,7 +19,10 @@ use crate::validate;
 pub const LIMBS: [&str; 4] = style::LIMB_NAMES;
 
 /// Image size (pixels).
-pub const TRACKING_SIZE: (u32, u32) = (1800, 1900);
+pub const TRACKING_SIZE: (u32, u32) = (1800, 2250);
+/// Index of the prismatic joint `d` within a limb's six joints (α, β, d, γ₁, γ₂, γ₃): its
+/// generalized force is a force (N), drawn apart from the revolute joints' torques (N·m).
+pub const PRISMATIC_JOINT: usize = 2;
 /// Smallest vertical axis range of a force panel (N).
 pub const FORCE_MIN_SPAN: f64 = 10.0;
 /// Smallest vertical axis range of a torque panel (N·m).
@@ -48,10 +51,13 @@ pub struct TrackingData {
     pub normal_force: [Vec<f64>; 4],
     /// f_z,max per limb in the order of [`LIMBS`] (N), drawn as dashed lines.
     pub normal_force_limit: [f64; 4],
-    /// Joint torques (N·m): joints `6 l .. 6 l + 6` belong to limb `l` of [`LIMBS`].
+    /// Joint torques (N·m) and, for the prismatic joints, forces (N): joints `6 l .. 6 l + 6`
+    /// belong to limb `l` of [`LIMBS`], joint `6 l + PRISMATIC_JOINT` is its `d` joint.
     pub tau: Vec<[f64; 24]>,
     /// Start time of each stance (s); the first is usually `t[0]`.
     pub stance_start_times: Vec<f64>,
+    /// When the robot fell (s), if it did: a red vertical line in every panel.
+    pub fall_time: Option<f64>,
 }
 
 impl TrackingData {
@@ -82,33 +88,49 @@ impl TrackingData {
         validate::finite(
             "tracking.stance_start_times",
             self.stance_start_times.iter().map(std::slice::from_ref),
-        )
+        )?;
+        validate::finite("tracking.fall_time", self.fall_time.as_slice().iter().map(std::slice::from_ref))
     }
 
-    /// Per-limb joint-torque envelope: (min, max) over the limb's six joints at each sample (N·m).
+    /// Per-limb torque envelope of the five revolute joints: (min, max) over them at each sample
+    /// (N·m); the prismatic joint is left out (see [`Self::prismatic_force`]).
     pub fn torque_envelope(&self, limb: usize) -> (Vec<f64>, Vec<f64>) {
         let joints = 6 * limb..6 * limb + 6;
+        let d = 6 * limb + PRISMATIC_JOINT;
         self.tau
             .iter()
             .map(|tau| {
-                tau[joints.clone()]
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                joints
+                    .clone()
+                    .filter(|&j| j != d)
+                    .map(|j| tau[j])
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
                         (lo.min(v), hi.max(v))
                     })
             })
             .unzip()
     }
+
+    /// The force of the prismatic joint `d` of `limb` at each sample (N).
+    pub fn prismatic_force(&self, limb: usize) -> Vec<f64> {
+        self.tau
+            .iter()
+            .map(|tau| tau[6 * limb + PRISMATIC_JOINT])
+            .collect()
+    }
 }
 
 /// Draws the tracking plots of `data` into the PNG file `path`.
 ///
-/// Ten panels in five rows: CoM x, y, z (m) and DCM x, y, z (m), reference dashed and
-/// measured solid (`com_x` … `dcm_z`); normal contact forces of the feet and of the hands (N)
-/// with each limb's f_z,max dashed (`force_feet`, `force_hands`); the joint-torque envelopes of
-/// the legs and of the arms (N·m), a band from the minimum to the maximum over the limb's six
-/// joints at each time (`torque_legs`, `torque_arms`). Stances are background bands starting at
-/// `stance_start_times`, with a vertical line at each later start.
+/// Twelve panels in six rows: CoM x, y, z (m) and DCM x, y, z (m), reference dashed black and
+/// measured solid (`com_x` … `dcm_z`); normal contact forces of the feet and of the hands (N),
+/// measured solid and each limb's f_z,max dashed, both in the limb's colour (`force_feet`,
+/// `force_hands`); the torque envelopes of the legs and of the arms (N·m), a band from the
+/// minimum to the maximum over the limb's five revolute joints at each time (`torque_legs`,
+/// `torque_arms`); the prismatic `d` joints' forces (N) of the legs and of the arms
+/// (`prismatic_legs`, `prismatic_arms`). Stances are background bands starting at
+/// `stance_start_times`, with a vertical line at each later start; a fall (`fall_time`) is a
+/// red vertical line in every panel, named in the legend.
 ///
 /// # Errors
 /// [`PlotError::EmptyData`] without samples, [`PlotError::LengthMismatch`] when a series does
@@ -139,6 +161,7 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
     let body = root
         .titled(&title, style::text_colored(TITLE_SIZE, INK))
         .map_err(drawing)?;
+    let fall = data.fall_time.map(|t| t.clamp(t_axis.min, t_axis.max));
     let (legend_area, panels_area) = body.split_vertically(76);
     let mut entries = vec![
         Entry::new(Swatch::Dashed(REFERENCE, 2), "reference"),
@@ -148,13 +171,24 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
     for (l, name) in LIMBS.iter().enumerate() {
         entries.push(Entry::new(Swatch::Fill(LIMB[l], 0.3), *name));
     }
-    entries.push(Entry::new(Swatch::Dashed(INK, 2), "f_z,max"));
+    entries.push(Entry::new(Swatch::DashedMulti(LIMB, 2), "f_z,max (limb colour)"));
     entries.push(Entry::new(Swatch::Line(TRANSITION, 1), "transition"));
     entries.push(Entry::new(
         Swatch::Fill(STANCE_BG[1], 1.0),
         "stances σ1, σ2, …",
     ));
-    legend::draw_rows(&legend_area, &entries)?;
+    if let Some(t) = data.fall_time {
+        entries.push(Entry::new(
+            Swatch::Line(FAILURE, MARKER_WIDTH),
+            format!("fall at t = {t:.3} s"),
+        ));
+    }
+    let legend = legend::draw_rows(&legend_area, &entries)?;
+    let markers = || -> Vec<Marker> {
+        fall.map(|t| Marker { t, color: FAILURE })
+            .into_iter()
+            .collect()
+    };
 
     let line = |points: Vec<(f64, f64)>, color, dashed| Trace {
         points,
@@ -181,6 +215,7 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
             ),
         ],
         bands: vec![],
+        markers: markers(),
     };
     let force_panel = |name: &str, label: &str, limbs: [usize; 2]| Panel {
         name: name.into(),
@@ -204,11 +239,31 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
             })
             .collect(),
         bands: vec![],
+        markers: markers(),
+    };
+    let prismatic_panel = |name: &str, label: &str, limbs: [usize; 2]| Panel {
+        name: name.into(),
+        y_label: label.into(),
+        time_label: true,
+        stance_labels: false,
+        min_span: FORCE_MIN_SPAN,
+        traces: limbs
+            .iter()
+            .map(|&l| {
+                line(
+                    t.iter().copied().zip(data.prismatic_force(l)).collect(),
+                    LIMB[l],
+                    false,
+                )
+            })
+            .collect(),
+        bands: vec![],
+        markers: markers(),
     };
     let torque_panel = |name: &str, label: &str, limbs: [usize; 2]| Panel {
         name: name.into(),
         y_label: label.into(),
-        time_label: true,
+        time_label: false,
         stance_labels: false,
         min_span: TORQUE_MIN_SPAN,
         traces: vec![],
@@ -224,6 +279,7 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
                 }
             })
             .collect(),
+        markers: markers(),
     };
     let panels = [
         axis_panel("CoM", &data.com_ref, &data.com_meas, COM_MEAS, 0),
@@ -234,10 +290,12 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
         axis_panel("DCM", &data.dcm_ref, &data.dcm_meas, DCM, 2),
         force_panel("force_feet", "feet f_z (N)", [0, 1]),
         force_panel("force_hands", "hands f_z (N)", [2, 3]),
-        torque_panel("torque_legs", "leg torques τ (N·m)", [0, 1]),
-        torque_panel("torque_arms", "arm torques τ (N·m)", [2, 3]),
+        torque_panel("torque_legs", "leg torques τ, revolute (N·m)", [0, 1]),
+        torque_panel("torque_arms", "arm torques τ, revolute (N·m)", [2, 3]),
+        prismatic_panel("prismatic_legs", "leg d-joint forces (N)", [0, 1]),
+        prismatic_panel("prismatic_arms", "arm d-joint forces (N)", [2, 3]),
     ];
-    let areas = panels_area.split_evenly((5, 2));
+    let areas = panels_area.split_evenly((6, 2));
     let infos = panels
         .iter()
         .zip(&areas)
@@ -248,5 +306,6 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
         width: TRACKING_SIZE.0,
         height: TRACKING_SIZE.1,
         panels: infos,
+        legend,
     })
 }

@@ -1,8 +1,9 @@
 //! Tracking plots of a synthetic run built from step_over's reference: the measured CoM and
 //! DCM are the reference plus 5 mm · sin(2π t / 1.3 s) on each axis, the foot forces share m g
 //! between the feet, the hand forces stay below their 50 N limit and the torques are
-//! sinusoids. Ten panels whose axes fit the data; the force panels include their limits and
-//! the torque panels the per-limb envelopes.
+//! sinusoids. Twelve panels whose axes fit the data; the force panels include their limits,
+//! the torque panels the per-limb envelopes of the revolute joints and the prismatic panels the
+//! `d` joints' forces (N), kept apart from the torques (N·m).
 
 mod common;
 
@@ -49,12 +50,13 @@ fn synthetic() -> TrackingData {
         stance_start_times: std::iter::once(0.0)
             .chain(plan.transitions.iter().copied())
             .collect(),
+        fall_time: None,
         t,
     }
 }
 
 #[test]
-fn tracking_has_ten_panels_that_fit_their_data() {
+fn tracking_has_twelve_panels_that_fit_their_data() {
     let data = synthetic();
     let png = temp_png("step_over_tracking.png");
     let info = mcdcm_plot::tracking(&data, &png).expect("tracking drawn");
@@ -73,7 +75,9 @@ fn tracking_has_ten_panels_that_fit_their_data() {
             "force_feet",
             "force_hands",
             "torque_legs",
-            "torque_arms"
+            "torque_arms",
+            "prismatic_legs",
+            "prismatic_arms"
         ]
     );
     for p in &info.panels {
@@ -92,23 +96,37 @@ fn tracking_has_ten_panels_that_fit_their_data() {
         hands.y_data.max,
         data.normal_force_limit[2].max(data.normal_force_limit[3])
     );
-    // The envelope of the legs is the min and max over joints 0..12.
+    // The envelope of the legs is the min and max over their revolute joints (0..12 without
+    // the prismatic joints 2 and 8), the prismatic panel the min and max of joints 2 and 8.
+    let fold = |j: &dyn Fn(usize) -> bool| {
+        data.tau
+            .iter()
+            .flat_map(|tau| (0..12).filter(|&k| j(k)).map(|k| tau[k]))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    };
     let legs = info.panel("torque_legs").expect("torque_legs");
-    let all = data.tau.iter().flat_map(|tau| tau[..12].iter().copied());
-    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
-    assert_eq!((legs.y_data.min, legs.y_data.max), (lo, hi));
+    assert_eq!(
+        (legs.y_data.min, legs.y_data.max),
+        fold(&|k| k % 6 != 2)
+    );
+    assert!(legs.y_label.contains("N·m"), "{}", legs.y_label);
+    let d = info.panel("prismatic_legs").expect("prismatic_legs");
+    assert_eq!((d.y_data.min, d.y_data.max), fold(&|k| k % 6 == 2));
+    assert!(d.y_label.contains("(N)"), "{}", d.y_label);
     cleanup(&png);
 }
 
 #[test]
-fn torque_envelope_is_min_and_max_over_the_limbs_joints() {
+fn torque_envelope_is_min_and_max_over_the_limbs_revolute_joints() {
     let mut data = TrackingData::default();
     let mut tau = [0.0; 24];
-    tau[12..18].copy_from_slice(&[3.0, -2.0, 7.5, 0.0, 1.0, -4.25]);
+    tau[12..18].copy_from_slice(&[3.0, -2.0, 690.0, 0.0, 1.0, -4.25]);
     tau[18] = 100.0; // the next limb's first joint must not count
     data.tau = vec![tau];
-    assert_eq!(data.torque_envelope(2), (vec![-4.25], vec![7.5]));
+    // Joint 2 of a limb is the prismatic d (a force, N): not in the torque envelope.
+    assert_eq!(data.torque_envelope(2), (vec![-4.25], vec![3.0]));
+    assert_eq!(data.prismatic_force(2), vec![690.0]);
     assert_eq!(data.torque_envelope(0), (vec![0.0], vec![0.0]));
 }

@@ -3,7 +3,9 @@
 //! The planner's timeline gives a limb a reference only between its first and last contact.
 //! A robot needs more: a limb whose first contact comes after t = 0 *approaches* it from a
 //! stand-off point `standoff` metres off the contact along its normal (where the limb starts),
-//! over the last `approach_time` seconds before the planned touch-down; after its last contact,
+//! over the last `approach_time` seconds before the planned touch-down (a contact at
+//! t₁ < `approach_time` from `standoff · t₁ / approach_time` off, over t₁, so the approach is
+//! never faster than a full one); after its last contact,
 //! if that ends before the plan does, it *retreats* to the stand-off point and stays there.
 //! A limb without contacts keeps its initial joint posture.
 //!
@@ -132,7 +134,12 @@ pub struct LimbCommand {
     pub task: LimbTask,
     /// Whether the plan has the limb in contact now (a hold phase).
     pub holding: bool,
-    /// Whether the limb is in a planned swing now.
+    /// Whether the limb is in the *flight* of a planned swing now: in a swing of the plan
+    /// between two contacts, with its reference point at least [`ScheduleOptions::standoff`]
+    /// from both the contact it left and the contact it reaches. Lift-off and touch-down (the
+    /// reference within the stand-off of a contact point) are not flight: there the end
+    /// effector rightly touches the surface it leaves or lands on, so the swing clearance of
+    /// `summary.json` is measured only in flight.
     pub swinging: bool,
     /// The surface normal of the contact held now (the z axis of its frame), if holding.
     pub contact_normal: Option<Vector3<f64>>,
@@ -204,7 +211,10 @@ impl Schedule {
             if first_start > 0.0 {
                 let c = &contacts[first];
                 let t_a = (first_start - options.approach_time).max(0.0);
-                let s = standoff(c);
+                // A contact sooner than `approach_time` is approached from proportionally
+                // nearer, so the approach is never faster than a full one.
+                let near = (first_start / options.approach_time).min(1.0);
+                let s = c.position + near * (standoff(c) - c.position);
                 if t_a > 0.0 {
                     phases.push(park(s, c.rotation, 0.0, t_a, &params.v_max));
                 }
@@ -376,15 +386,22 @@ impl Schedule {
                     1.0
                 };
                 let orientation = from.try_slerp(to, progress, 1e-9).unwrap_or(*to);
+                let position = path.position(t);
+                let in_flight = *planned_swing && {
+                    let off = |p: Option<&Vector3<f64>>| {
+                        p.is_none_or(|p| (position - p).norm() >= self.options.standoff)
+                    };
+                    off(path.points.first()) && off(path.points.last())
+                };
                 LimbCommand {
                     task: LimbTask::Track(PoseReference {
-                        position: path.position(t),
+                        position,
                         velocity: path.velocity(t),
                         acceleration: path.acceleration(t),
                         orientation,
                     }),
                     holding: false,
-                    swinging: *planned_swing,
+                    swinging: in_flight,
                     contact_normal: None,
                 }
             }

@@ -2,7 +2,8 @@
 //! off the wall, approaches over the last 0.5 s before its touch-down, holds with force ramps of
 //! 0.1 s at both ends, retreats over 0.5 s and parks again; the feet hold from 0 to ∞ without
 //! ramps. And step_over's right foot: hold, planned swing, hold, swing, hold, the swing's
-//! reference equal to the planner's timeline.
+//! reference equal to the planner's timeline, in flight (where the swing clearance is measured)
+//! only farther than the 2 cm stand-off from both ends.
 
 mod common;
 
@@ -110,13 +111,56 @@ fn planned_swings_follow_the_timeline() {
         .collect();
     assert_eq!(kinds, vec!["hold", "swing", "hold", "swing", "hold"]);
     let (a, b) = (plan.transitions[1], plan.transitions[2]);
+    let lift_off = plan.timeline.reference(foot, a).expect("at lift-off");
+    let touch_down = plan.timeline.reference(foot, b).expect("at touch-down");
+    let mut flight = 0;
     for i in 1..100 {
         let t = a + (b - a) * i as f64 / 100.0;
         let expected = plan.timeline.reference(foot, t).expect("swinging");
         assert_eq!(reference(&schedule, foot, t), expected, "t = {t}");
-        assert!(schedule.command(foot, t).swinging);
+        // Flight: at least the 2 cm stand-off from both ends of the swing.
+        let in_flight =
+            (expected - lift_off).norm() >= 0.02 && (expected - touch_down).norm() >= 0.02;
+        assert_eq!(schedule.command(foot, t).swinging, in_flight, "t = {t}");
+        flight += usize::from(in_flight);
     }
+    assert!(schedule.command(foot, 0.5 * (a + b)).swinging, "mid-swing is flight");
+    assert!(!schedule.command(foot, a + 0.01 * (b - a)).swinging, "lift-off is not");
+    assert!(!schedule.command(foot, b - 0.01 * (b - a)).swinging, "touch-down is not");
+    assert!(flight > 50, "{flight} of 99 instants in flight");
     // The never-touching right hand keeps its posture.
     assert_eq!(schedule.command(Limb::HandR, 3.0).task, LimbTask::Posture);
     assert_eq!(schedule.initial_pose(Limb::HandR), None);
+}
+
+#[test]
+fn an_early_first_contact_is_approached_from_nearer() {
+    // wall_lean with its hands on the wall at 0.2 s instead of 1.75 s: the approach takes
+    // 0.2 s from 2 cm · 0.2 / 0.5 = 8 mm off, no faster than a full 0.5 s approach from 2 cm.
+    let path = common::scenario_path("wall_lean");
+    let text = std::fs::read_to_string(&path).expect("wall_lean.yaml");
+    let text = text.replace(
+        "durations: [1.0, 1.5, 2.0, 1.5, 1.0]",
+        "durations: [0.1, 0.2, 2.0, 1.5, 1.0]",
+    );
+    assert!(text.contains("[0.1, 0.2, 2.0"), "durations replaced");
+    let scenario = mcdcm_planner::parse_scenario(&text, &path).expect("parses");
+    let outcome = mcdcm_planner::plan(
+        &scenario,
+        &mcdcm_planner::PlanOptions::default(),
+        &mut |_| {},
+    );
+    let plan = mcdcm_sim::ExecutionPlan::from_outcome(scenario, &outcome).expect("executable");
+    let t1 = plan.transitions[0];
+    assert!(t1 < 0.5, "first touch-down at {t1} s");
+    let schedule = Schedule::new(&plan, ScheduleOptions::default());
+    let hand = Limb::HandR;
+    let contact = Vector3::new(0.62, -0.30, 1.20);
+    let start = schedule.initial_pose(hand).expect("pose").translation.vector;
+    let off = (start - contact).norm();
+    assert!(
+        (off - 0.02 * t1 / 0.5).abs() < 1e-12,
+        "starts {off} m off the wall"
+    );
+    assert!((reference(&schedule, hand, t1 - 1e-9) - contact).norm() < 1e-9);
 }

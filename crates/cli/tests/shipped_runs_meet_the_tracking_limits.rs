@@ -1,0 +1,121 @@
+//! Every shipped scenario (`scenarios/*.yaml`) and script (`scripts/*.rhai`), planned and
+//! executed by `mcdcm run` with the default options (1 kHz, K_ξ = 2 1/s, 1 s after the plan),
+//! meets the tracking limits of the paper scenarios: not fallen, CoM RMS ≤ 20 mm, max ≤ 50 mm,
+//! final ≤ 20 mm, torso tilt ≤ 5°, foot slip ≤ 10 mm, swing clearance > 0 where there are
+//! swings, every planned touch-down and lift-off measured within 50 ms. The largest normal
+//! force over f_z,max is printed for each run (and must stay below 1.3: a touch-down that
+//! hits harder than that, or a contact the plan does not know, is a defect).
+
+mod common;
+
+use std::path::Path;
+
+use common::{mcdcm, root, scratch};
+
+/// Largest measured normal force over f_z,max a shipped run may reach.
+const FORCE_RATIO_MAX: f64 = 1.3;
+
+fn shipped() -> Vec<String> {
+    let mut files = Vec::new();
+    for (dir, ext) in [("scenarios", "yaml"), ("scripts", "rhai")] {
+        let mut found: Vec<String> = std::fs::read_dir(root().join(dir))
+            .expect(dir)
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|e| e == ext))
+            .map(|p| format!("{dir}/{}", p.file_name().unwrap().to_string_lossy()))
+            .collect();
+        found.sort();
+        files.extend(found);
+    }
+    files
+}
+
+fn run(file: &str, out: &Path) -> serde_json::Value {
+    let output = mcdcm(&[
+        "run",
+        file,
+        "--out",
+        out.to_str().unwrap(),
+        "--no-mcap",
+        "-q",
+    ]);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{file}: {}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice(&std::fs::read(out.join("summary.json")).expect("summary.json"))
+        .expect("JSON")
+}
+
+fn num(s: &serde_json::Value, key: &str) -> f64 {
+    s[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number: {}", s[key]))
+}
+
+fn violations(file: &str, s: &serde_json::Value) -> Vec<String> {
+    let mut bad = Vec::new();
+    let mut limit = |ok: bool, what: String| {
+        if !ok {
+            bad.push(format!("{file}: {what}"));
+        }
+    };
+    limit(s["fallen"] == false, format!("fell at {}", s["fall_time_s"]));
+    let rms = num(s, "com_rms_m");
+    limit(rms <= 0.02, format!("CoM RMS {rms} m > 0.02"));
+    let max = num(s, "com_max_m");
+    limit(max <= 0.05, format!("CoM max {max} m > 0.05"));
+    let fin = num(s, "final_com_error_m");
+    limit(fin <= 0.02, format!("final CoM error {fin} m > 0.02"));
+    let tilt = num(s, "max_torso_tilt_deg");
+    limit(tilt <= 5.0, format!("torso tilt {tilt}° > 5"));
+    let slip = num(s, "max_foot_slip_m");
+    limit(slip <= 0.01, format!("foot slip {slip} m > 0.01"));
+    if let Some(c) = s["min_swing_clearance_m"].as_f64() {
+        limit(c > 0.0, format!("swing clearance {c} m"));
+    }
+    let missed = s["contact_events_missed"].as_u64().expect("count");
+    limit(missed == 0, format!("{missed} planned contact events missed"));
+    if let Some(t) = s["contact_timing_error_s"].as_f64() {
+        limit(t <= 0.05, format!("contact timing error {t} s > 0.05"));
+    }
+    let ratio = num(s, "max_contact_force_ratio");
+    limit(
+        ratio <= FORCE_RATIO_MAX,
+        format!("normal force {ratio} × f_z,max > {FORCE_RATIO_MAX}"),
+    );
+    bad
+}
+
+#[test]
+fn every_shipped_scenario_and_script_executes_within_the_limits() {
+    let files = shipped();
+    assert!(
+        files.len() >= 6,
+        "the shipped scenarios and scripts: {files:?}"
+    );
+    let dir = scratch("shipped");
+    let mut bad = Vec::new();
+    for (k, file) in files.iter().enumerate() {
+        let s = run(file, &dir.join(k.to_string()));
+        eprintln!(
+            "{file}: CoM RMS {:.1} mm, max {:.1} mm, final {:.1} mm, tilt {:.2}°, foot slip {:.1} mm, \
+             clearance {}, timing {}, force ratio {:.2}",
+            1e3 * num(&s, "com_rms_m"),
+            1e3 * num(&s, "com_max_m"),
+            1e3 * num(&s, "final_com_error_m"),
+            num(&s, "max_torso_tilt_deg"),
+            1e3 * num(&s, "max_foot_slip_m"),
+            s["min_swing_clearance_m"],
+            s["contact_timing_error_s"],
+            num(&s, "max_contact_force_ratio"),
+        );
+        bad.extend(violations(file, &s));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
