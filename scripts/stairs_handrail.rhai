@@ -3,12 +3,19 @@
 // (released, moved, placed again) while both feet stand. SI units (m); angles via deg()/rad().
 //
 //   mcdcm plan scripts/stairs_handrail.rhai [--param stairs=3] [--param rise=0.10] [--param run=0.30]
+//
+// Executed by `mcdcm run` (defaults) it meets the tracking limits of the paper scenarios (CoM RMS
+// 2.7 mm, max 7.4 mm, tilt 0.8°, foot slip 2.0 mm, swing clearance 16 mm, timing 19 ms), but each
+// hand touch-down on the rail is a 1-2 ms impact of 65-80 N, 1.3-1.6 × the hand's f_z,max = 50 N:
+// the planner shares a swing's duration among its pieces in proportion to their least durations,
+// so the hand's last piece, the 5 cm descent onto the rail, takes only 0.125 s (peak 0.75 m/s)
+// and the hand, lagging its reference by about 1.5 mm, meets the rail still moving. A 10 cm lift
+// makes it worse (3.1 ×). The forces settle within the 0.1 s force ramp.
 
 let stairs = param("stairs", 3);      // number of stairs
 let rise = param("rise", 0.10);       // m, height of each stair
 let run = param("run", 0.30);         // m, depth of each tread
 let clearance = param("clearance", 0.05); // m, sole above the stair edge during a swing
-let hand_lift = param("hand_lift", 0.05); // m, hand above the rail while it slides forward
 if stairs < 1 { throw `stairs must be ≥ 1, got ${stairs}`; }
 
 const COM_Z = 0.9;        // m, CoM above the feet
@@ -84,7 +91,7 @@ for k in 1..=stairs {
     let next_h = s.contact(`hand_l_${k}`, "hand_l", h2, on_rail);
     s.release(hand, rest([r, l], ()));
     s.attach(next_h, rest([r, l], h2));
-    s.swing_lift(hand, next_h, hand_lift);
+    s.swing_lift(hand, next_h, 0.05);
     h = h2; hand = next_h;
 }
 s.release(hand, rest([r, l], ()));

@@ -30,4 +30,3 @@ pub(crate) fn png_root(
 pub(crate) fn finish(root: DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), PlotError> {
     root.present().map_err(drawing)
 }
-

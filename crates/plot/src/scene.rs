@@ -146,10 +146,15 @@ impl<'a> Scene<'a> {
                     size,
                     rotation,
                     ..
-                } => center.iter().chain(size).chain(rotation).all(|v| v.is_finite()),
-                EnvObjectJson::Sphere { center, radius, .. } => {
-                    center.iter().chain(std::iter::once(radius)).all(|v| v.is_finite())
-                }
+                } => center
+                    .iter()
+                    .chain(size)
+                    .chain(rotation)
+                    .all(|v| v.is_finite()),
+                EnvObjectJson::Sphere { center, radius, .. } => center
+                    .iter()
+                    .chain(std::iter::once(radius))
+                    .all(|v| v.is_finite()),
             };
             if !finite {
                 return Err(PlotError::NonFinite {

@@ -13,8 +13,7 @@ use crate::legend::{self, Entry, Swatch};
 use crate::output;
 use crate::scene::Scene;
 use crate::style::{
-    self, COM, DCM, ENV, GRID_BOLD, INK, LABEL_SIZE, NOTE_SIZE, STANCE, TICK_SIZE, TITLE_SIZE,
-    VRP,
+    self, COM, DCM, ENV, GRID_BOLD, INK, LABEL_SIZE, NOTE_SIZE, STANCE, TICK_SIZE, TITLE_SIZE, VRP,
 };
 
 /// Width of the plotting area (pixels); its height follows from the data's aspect ratio.

@@ -89,7 +89,10 @@ impl TrackingData {
             "tracking.stance_start_times",
             self.stance_start_times.iter().map(std::slice::from_ref),
         )?;
-        validate::finite("tracking.fall_time", self.fall_time.as_slice().iter().map(std::slice::from_ref))
+        validate::finite(
+            "tracking.fall_time",
+            self.fall_time.as_slice().iter().map(std::slice::from_ref),
+        )
     }
 
     /// Per-limb torque envelope of the five revolute joints: (min, max) over them at each sample
@@ -171,7 +174,10 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
     for (l, name) in LIMBS.iter().enumerate() {
         entries.push(Entry::new(Swatch::Fill(LIMB[l], 0.3), *name));
     }
-    entries.push(Entry::new(Swatch::DashedMulti(LIMB, 2), "f_z,max (limb colour)"));
+    entries.push(Entry::new(
+        Swatch::DashedMulti(LIMB, 2),
+        "f_z,max (limb colour)",
+    ));
     entries.push(Entry::new(Swatch::Line(TRANSITION, 1), "transition"));
     entries.push(Entry::new(
         Swatch::Fill(STANCE_BG[1], 1.0),

@@ -54,7 +54,11 @@ fn assert_legend_fits(info: &PlotInfo) {
                 && b.bounds.0 <= a.bounds.2
                 && a.bounds.1 <= b.bounds.3
                 && b.bounds.1 <= a.bounds.3;
-            assert!(!overlap, "legend entries {:?} and {:?} overlap", a.label, b.label);
+            assert!(
+                !overlap,
+                "legend entries {:?} and {:?} overlap",
+                a.label, b.label
+            );
         }
     }
 }
@@ -71,7 +75,9 @@ fn top_view_draws_the_sphere_and_the_table_of_step_over() {
         objects
             .iter()
             .any(|o| matches!(o, EnvObjectJson::Sphere { .. }))
-            && objects.iter().any(|o| matches!(o, EnvObjectJson::Box { .. })),
+            && objects
+                .iter()
+                .any(|o| matches!(o, EnvObjectJson::Box { .. })),
         "the plan file carries step_over's sphere and table: {:?}",
         plan.environment
     );
@@ -160,7 +166,11 @@ fn top_view_legend_fits_with_many_stances() {
         .flat_map(|y| (x0..=x1).map(move |x| (x, y)))
         .filter(|&(x, y)| img.get_pixel(x as u32, y as u32).0 != [255, 255, 255])
         .count();
-    assert!(inked > 50, "the last legend entry {:?} is drawn", last.label);
+    assert!(
+        inked > 50,
+        "the last legend entry {:?} is drawn",
+        last.label
+    );
     cleanup(&png);
 
     // One polygon shared by many stances: its label wraps within the legend.
@@ -178,7 +188,10 @@ fn top_view_legend_fits_with_many_stances() {
         .iter()
         .find(|l| l.label.contains("σ25"))
         .expect("the shared polygon's entry lists σ25");
-    assert!(long.bounds.3 - long.bounds.1 > 30, "wrapped onto several lines");
+    assert!(
+        long.bounds.3 - long.bounds.1 > 30,
+        "wrapped onto several lines"
+    );
     cleanup(&png);
 }
 

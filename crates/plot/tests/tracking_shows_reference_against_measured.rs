@@ -107,10 +107,7 @@ fn tracking_has_twelve_panels_that_fit_their_data() {
             })
     };
     let legs = info.panel("torque_legs").expect("torque_legs");
-    assert_eq!(
-        (legs.y_data.min, legs.y_data.max),
-        fold(&|k| k % 6 != 2)
-    );
+    assert_eq!((legs.y_data.min, legs.y_data.max), fold(&|k| k % 6 != 2));
     assert!(legs.y_label.contains("N·m"), "{}", legs.y_label);
     let d = info.panel("prismatic_legs").expect("prismatic_legs");
     assert_eq!((d.y_data.min, d.y_data.max), fold(&|k| k % 6 == 2));

@@ -37,8 +37,11 @@ pub struct Summary {
     pub max_foot_slip_m: f64,
     /// The same for the hands (m).
     pub max_hand_slip_m: f64,
-    /// Smallest distance between a swinging end effector's contact box and an environment
-    /// object other than the ground (m); `null` when the plan has no swings.
+    /// Smallest distance between an end effector's contact box and an environment object
+    /// other than the ground over the *flight* of the plan's swings (m): the ticks at which
+    /// [`crate::LimbCommand::swinging`] holds, i.e. the reference is at least the stand-off
+    /// from both the contact left and the contact reached, so a swing that rightly ends on a
+    /// box top does not count its touch-down; `null` when no tick is in flight.
     pub min_swing_clearance_m: Option<f64>,
     /// Largest |measured − planned| time of a touch-down or lift-off (s); `null` when the plan
     /// has no contact changes.
@@ -106,7 +109,8 @@ impl Metrics {
     }
 
     /// Adds one tick. `normals` are the contact normals of the limbs' planned contacts,
-    /// `fz_max` their limits, `clearance` the swinging limbs' distance to obstacles.
+    /// `fz_max` their limits, `clearance` the smallest obstacle distance of the limbs in the
+    /// flight of a swing this tick (`None` when none is).
     pub fn add(
         &mut self,
         s: &Sample,

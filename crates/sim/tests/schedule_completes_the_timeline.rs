@@ -124,9 +124,18 @@ fn planned_swings_follow_the_timeline() {
         assert_eq!(schedule.command(foot, t).swinging, in_flight, "t = {t}");
         flight += usize::from(in_flight);
     }
-    assert!(schedule.command(foot, 0.5 * (a + b)).swinging, "mid-swing is flight");
-    assert!(!schedule.command(foot, a + 0.01 * (b - a)).swinging, "lift-off is not");
-    assert!(!schedule.command(foot, b - 0.01 * (b - a)).swinging, "touch-down is not");
+    assert!(
+        schedule.command(foot, 0.5 * (a + b)).swinging,
+        "mid-swing is flight"
+    );
+    assert!(
+        !schedule.command(foot, a + 0.01 * (b - a)).swinging,
+        "lift-off is not"
+    );
+    assert!(
+        !schedule.command(foot, b - 0.01 * (b - a)).swinging,
+        "touch-down is not"
+    );
     assert!(flight > 50, "{flight} of 99 instants in flight");
     // The never-touching right hand keeps its posture.
     assert_eq!(schedule.command(Limb::HandR, 3.0).task, LimbTask::Posture);
@@ -156,7 +165,11 @@ fn an_early_first_contact_is_approached_from_nearer() {
     let schedule = Schedule::new(&plan, ScheduleOptions::default());
     let hand = Limb::HandR;
     let contact = Vector3::new(0.62, -0.30, 1.20);
-    let start = schedule.initial_pose(hand).expect("pose").translation.vector;
+    let start = schedule
+        .initial_pose(hand)
+        .expect("pose")
+        .translation
+        .vector;
     let off = (start - contact).norm();
     assert!(
         (off - 0.02 * t1 / 0.5).abs() < 1e-12,
