@@ -80,11 +80,14 @@ fn outline(o: &EnvObjectJson) -> Option<(&str, Vec<P2>)> {
     }
 }
 
+/// Whether a point lies on the kept side of one clipping line.
+type InsideTest = fn(P2, f64) -> bool;
+
 /// The convex polygon `poly` clipped to the rectangle `[x0, x1] × [y0, y1]` (Sutherland–Hodgman).
 fn clip(poly: &[P2], (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Vec<P2> {
     let mut out: Vec<P2> = poly.to_vec();
     // Each edge: inside test and intersection with the line.
-    let edges: [(fn(P2, f64) -> bool, f64, bool); 4] = [
+    let edges: [(InsideTest, f64, bool); 4] = [
         (|p, v| p.0 >= v, x0, true),
         (|p, v| p.0 <= v, x1, true),
         (|p, v| p.1 >= v, y0, false),
