@@ -37,7 +37,7 @@ pub(crate) struct Scene<'a> {
 }
 
 /// Environment objects are shown up to this far (m) beyond the stances and paths.
-pub(crate) const ENV_MARGIN: f64 = 0.5;
+pub(crate) const ENV_MARGIN: f64 = 0.15;
 
 /// The outline seen from above (projected along z) of an environment object; `None` for the
 /// ground.

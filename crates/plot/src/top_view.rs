@@ -54,7 +54,7 @@ fn stance_list(ids: &[usize]) -> String {
 /// per stance; each stance's VRP; the CoM, DCM and VRP reference paths of `plan.samples`; the
 /// swing paths of the end effectors (dashed, from the samples' `ee` during each swing); under
 /// them the environment's boxes and spheres of `plan.environment` (outlines seen from above,
-/// filled slate grey at 35 %, named; shown up to 0.5 m beyond the rest). The legend lists each
+/// filled slate grey at 35 %, named; shown up to 0.15 m beyond the rest). The legend lists each
 /// support polygon, or all in one entry when there are more than six, and wraps long labels;
 /// the image is made tall enough for it. The one panel is named `top_view`.
 ///

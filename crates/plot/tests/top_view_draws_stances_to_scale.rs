@@ -23,9 +23,11 @@ fn top_view_is_equal_aspect_and_fits_the_scene() {
     );
 
     // Every contact corner is inside the data extent: the front foot's toe (x = 0.55 + 0.11 m)
-    // and the hand's outer edge (y = 0.45 + 0.025 m) bound the scene.
+    // bounds the scene in x; in y the table, shown up to 0.15 m beyond the hand's outer edge
+    // (y = 0.45 + 0.025 m), and the sphere (y down to −0.113 − 0.15 m) bound it.
     assert!((p.x_data.max - 0.66).abs() < 1e-9, "x_data {:?}", p.x_data);
-    assert!((p.y_data.max - 0.475).abs() < 1e-9, "y_data {:?}", p.y_data);
+    assert!((p.y_data.max - 0.625).abs() < 1e-9, "y_data {:?}", p.y_data);
+    assert!((p.y_data.min + 0.263).abs() < 1e-3, "y_data {:?}", p.y_data);
     for st in &plan.stances {
         for c in &st.contacts {
             let limb = &plan.robot.limbs[&c.limb];
