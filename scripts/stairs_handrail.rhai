@@ -3,6 +3,14 @@
 // (released, moved, placed again) while both feet stand. SI units (m); angles via deg()/rad().
 //
 //   mcdcm plan scripts/stairs_handrail.rhai [--param stairs=3] [--param rise=0.10] [--param run=0.30]
+//
+// Executed by `mcdcm run` (defaults) it meets the tracking limits of the paper scenarios (CoM RMS
+// 2.6 mm, max 7.4 mm, tilt 0.8°, foot slip 2.0 mm, swing clearance 16 mm, timing 22 ms), but each
+// hand touch-down on the rail is a 1-2 ms impact of 65-82 N, up to 1.63 × the hand's f_z,max = 50 N:
+// the planner shares a swing's duration among its pieces in proportion to their least durations,
+// so the hand's last piece, the 5 cm descent onto the rail, takes only 0.125 s (peak 0.75 m/s)
+// and the hand, lagging its reference by about 1.5 mm, meets the rail still moving. A 10 cm lift
+// makes it worse (3.1 ×). The forces settle within the 0.1 s force ramp.
 
 let stairs = param("stairs", 3);      // number of stairs
 let rise = param("rise", 0.10);       // m, height of each stair
@@ -45,10 +53,14 @@ for k in 1..=stairs {
 }
 let rail_len = (stairs + 2) * run;
 let rail_mid_x = rail_len / 2.0;
-s.box("rail", vec3(rail_mid_x, RAIL_Y, rail_z(rail_mid_x, rise, run) - 0.02),
-      vec3(rail_len / cos(slope.rad), 0.04, 0.04), rpy(deg(0), -slope, deg(0)));
 // The hand frame on the rail: its normal is the rail's top-surface normal.
-let on_rail = normal(vec3(-sin(slope.rad), 0, cos(slope.rad)));
+let rail_n = vec3(-sin(slope.rad), 0, cos(slope.rad));
+let on_rail = normal(rail_n);
+// The rail's centre lies half its 4 cm thickness below the top surface along that normal (not
+// vertically: 2 cm straight down put the top surface 1.1 mm above the hand contacts, and the
+// hand hit it at 0.2 m/s before its touch-down, 213 N = 4.3 f_z,max).
+s.box("rail", vec3(rail_mid_x, RAIL_Y, rail_z(rail_mid_x, rise, run)) - rail_n * 0.02,
+      vec3(rail_len / cos(slope.rad), 0.04, 0.04), rpy(deg(0), -slope, deg(0)));
 
 let r = vec3(0, -HIP_Y, 0);
 let l = vec3(0, HIP_Y, 0);
