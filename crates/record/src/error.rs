@@ -13,6 +13,16 @@ pub enum RecordError {
         #[source]
         source: std::io::Error,
     },
+    /// A [`crate::RecordOptions`] rate is not a positive number; nothing was written.
+    #[error("{path}: recording option {option} = {value}: must be a positive number (Hz)")]
+    Option {
+        /// The MCAP file.
+        path: String,
+        /// The option (`scene_rate`, `trail_rate`).
+        option: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// The MCAP writer refused a record (not an I/O failure).
     #[error("{path}: MCAP: {source}")]
     Mcap {

@@ -7,12 +7,16 @@
 //! CoM x, DCM ξ = x + b ẋ (1) and VRP ν with their trails and planned paths (15-21), and plot
 //! channels of the `trajectory.csv` signal groups.
 //!
-//! Encoding: JSON messages with JSON Schemas in the file; the 3D topics use Foxglove's
-//! well-known schema names `foxglove.SceneUpdate` and `foxglove.FrameTransforms`. Units are SI
-//! (m, s, N, N·m, rad); log times are the simulated time t_k in nanoseconds,
-//! round(t_k · 10⁹). The JSON is written by hand into reused buffers (numbers through `ryu`),
-//! and chunks are compressed on the caller's thread; [`BackgroundRecorder`] moves all of that
-//! to a worker thread, so a real-time loop only copies each sample into a queue.
+//! Encoding: the signal channels are protobuf (MCAP schema encoding `protobuf`, a
+//! `FileDescriptorSet` of `mcdcm/signals.proto` built by hand, [`SIGNALS_PROTO`]), one message
+//! per sample, every f64 a `double` bit for bit; the plan and the 3D topics are JSON with JSON
+//! Schemas, the 3D ones under Foxglove's well-known schema names `foxglove.SceneUpdate` and
+//! `foxglove.FrameTransforms`, at a display rate ([`RecordOptions::scene_rate`], 100 Hz by
+//! default). Units are SI (m, s, N, N·m, rad); log times are the simulated time t_k in
+//! nanoseconds, round(t_k · 10⁹). Messages are written into reused buffers (the JSON by hand,
+//! numbers through `ryu`), and chunks are compressed on the caller's thread;
+//! [`BackgroundRecorder`] moves all of that to a worker thread, so a real-time loop only copies
+//! each sample into a queue.
 //!
 //! ```no_run
 //! # fn demo(plan: mcdcm_sim::ExecutionPlan, plan_json: serde_json::Value)
@@ -30,15 +34,18 @@
 //! ```
 
 mod background;
+mod descriptor;
 mod error;
 mod frames;
 mod json;
+mod protobuf;
 mod recorder;
 mod scene;
 mod schemas;
 mod signals;
 
-pub use background::{BackgroundRecorder, QUEUE_SAMPLES};
+pub use background::{BATCH_SAMPLES, BackgroundRecorder, QUEUE_SAMPLES};
+pub use descriptor::SIGNALS_PROTO;
 pub use error::RecordError;
 pub use frames::{BASE_FRAME, JOINT_NAMES, WORLD_FRAME, link_frame_id};
-pub use recorder::{Compression, McapRecorder, RecordOptions, RecordStats};
+pub use recorder::{Compression, DEFAULT_SCENE_RATE, McapRecorder, RecordOptions, RecordStats};

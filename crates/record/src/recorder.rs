@@ -10,6 +10,7 @@ use mcap::{WriteOptions, Writer};
 use mcdcm_plant::{JOINTS_PER_LIMB, PlantConfig};
 use mcdcm_sim::{ExecutionPlan, Sample};
 
+use crate::descriptor::file_descriptor_set;
 use crate::error::RecordError;
 use crate::frames::{link_frame_ids, write_tf};
 use crate::json::nanos;
@@ -38,30 +39,63 @@ pub struct RecordOptions {
     /// Target uncompressed chunk size (bytes): a chunk is compressed when it grows past this,
     /// so it bounds the longest `write` call.
     pub chunk_size: u64,
-    /// `/tf` and `/scene` get a message every this many samples (1: every sample). Foxglove
-    /// draws at most at the display rate, so 10 (100 Hz at Δt = 1 ms) looks the same and
-    /// halves the cost of `write`; the signal channels always get every sample.
-    pub visual_every: usize,
+    /// Rate of the 3D scene, `/tf` and `/scene` (Hz): a sample gets them when its time reaches
+    /// the next multiple of 1/`scene_rate` (the first sample always does; a rate above the
+    /// sample rate gives every sample). Foxglove draws at the display rate, so 100 Hz looks the
+    /// same as 1 kHz at a tenth of the cost; the signal channels always get every sample.
+    pub scene_rate: f64,
     /// Length of a force arrow per newton of force (m/N).
     pub force_scale: f64,
-    /// `/scene/trails` gets a message every this many samples …
-    pub trail_every: usize,
-    /// … with the last this many points of each trail.
+    /// Rate of `/scene/trails` messages (Hz), and of the points of each trail …
+    pub trail_rate: f64,
+    /// … of which a trail keeps the last this many.
     pub trail_len: usize,
 }
 
 impl Default for RecordOptions {
-    /// zstd level 1, 256 KiB chunks, `/tf` and `/scene` every sample, 1 mm/N arrows, trails of 2 s at 20 ms (at Δt = 1 ms).
+    /// zstd level 1, 256 KiB chunks, `/tf` and `/scene` at 100 Hz, 1 mm/N arrows, trails of
+    /// the last 2 s at 50 Hz.
     fn default() -> Self {
         Self {
             compression: Compression::Zstd,
             compression_level: 1,
             chunk_size: 256 * 1024,
-            visual_every: 1,
+            scene_rate: DEFAULT_SCENE_RATE,
             force_scale: 1e-3,
-            trail_every: 20,
+            trail_rate: 50.0,
             trail_len: 100,
         }
+    }
+}
+
+/// Default [`RecordOptions::scene_rate`] (Hz).
+pub const DEFAULT_SCENE_RATE: f64 = 100.0;
+
+/// The samples that get a message on a decimated channel: those whose time reaches the next
+/// multiple of the period, counted in integer nanoseconds so the choice is exact.
+#[derive(Debug)]
+struct Every {
+    period_ns: u64,
+    next_ns: u64,
+}
+
+impl Every {
+    /// `rate` in Hz, positive (checked by [`McapRecorder::create_with`]).
+    fn new(rate: f64) -> Self {
+        let period = (1e9 / rate).round();
+        Self {
+            period_ns: if period >= 1.0 { period as u64 } else { 1 },
+            next_ns: 0,
+        }
+    }
+
+    /// Whether the sample at `ns` gets a message (then the next one is due a period on).
+    fn due(&mut self, ns: u64) -> bool {
+        if ns < self.next_ns {
+            return false;
+        }
+        self.next_ns = (ns / self.period_ns + 1).saturating_mul(self.period_ns);
+        true
     }
 }
 
@@ -92,40 +126,45 @@ mod ch {
     pub const COUNT: usize = 11;
 }
 
-/// Topic, schema name and schema of each channel, in [`ch`] order.
-fn channel_specs(limbs: &[&str]) -> [(&'static str, &'static str, serde_json::Value); ch::COUNT] {
+/// How a channel's messages are encoded.
+enum Encoding {
+    /// JSON messages, a JSON Schema (`jsonschema`).
+    Json(serde_json::Value),
+    /// protobuf messages of [`crate::descriptor`], schema `protobuf` (the FileDescriptorSet).
+    Protobuf,
+}
+
+/// Topic, schema name and encoding of each channel, in [`ch`] order.
+fn channel_specs() -> [(&'static str, &'static str, Encoding); ch::COUNT] {
+    use Encoding::{Json, Protobuf};
     [
-        ("/plan", "mcdcm.Plan", schemas::plan()),
+        ("/plan", "mcdcm.Plan", Json(schemas::plan())),
         (
             "/scene/static",
             schemas::SCENE_UPDATE,
-            schemas::scene_update(),
+            Json(schemas::scene_update()),
         ),
         (
             "/tf",
             schemas::FRAME_TRANSFORMS,
-            schemas::frame_transforms(),
+            Json(schemas::frame_transforms()),
         ),
-        ("/scene", schemas::SCENE_UPDATE, schemas::scene_update()),
+        (
+            "/scene",
+            schemas::SCENE_UPDATE,
+            Json(schemas::scene_update()),
+        ),
         (
             "/scene/trails",
             schemas::SCENE_UPDATE,
-            schemas::scene_update(),
+            Json(schemas::scene_update()),
         ),
-        ("/com", "mcdcm.Com", schemas::com()),
-        ("/dcm", "mcdcm.Dcm", schemas::dcm()),
-        ("/vrp", "mcdcm.Vrp", schemas::vrp()),
-        (
-            "/contact_wrenches",
-            "mcdcm.ContactWrenches",
-            schemas::contact_wrenches(limbs),
-        ),
-        (
-            "/joints",
-            "mcdcm.Joints",
-            schemas::joints(limbs, &crate::frames::JOINT_NAMES),
-        ),
-        ("/stance", "mcdcm.Stance", schemas::stance()),
+        ("/com", "mcdcm.Com", Protobuf),
+        ("/dcm", "mcdcm.Dcm", Protobuf),
+        ("/vrp", "mcdcm.Vrp", Protobuf),
+        ("/contact_wrenches", "mcdcm.ContactWrenches", Protobuf),
+        ("/joints", "mcdcm.Joints", Protobuf),
+        ("/stance", "mcdcm.Stance", Protobuf),
     ]
 }
 
@@ -139,18 +178,19 @@ struct Channel {
 
 /// Writes a closed-loop run as an MCAP file that Foxglove opens with no configuration.
 ///
-/// Every message is JSON (`message_encoding = "json"`) with a JSON Schema in the file
-/// (`encoding = "jsonschema"`); the 3D topics use Foxglove's well-known schema names, which
-/// Foxglove recognises by name. Units are SI; log and publish times are the sample's simulated
-/// time, round(t · 10⁹) ns.
+/// The signal channels are protobuf (`message_encoding = "protobuf"`, schema encoding
+/// `protobuf`: the FileDescriptorSet of `mcdcm/signals.proto`, [`crate::SIGNALS_PROTO`]); the plan and
+/// the 3D topics are JSON with a JSON Schema (`jsonschema`), the 3D ones under Foxglove's
+/// well-known schema names, which Foxglove recognises by name. Units are SI; log and publish
+/// times are the sample's simulated time, round(t · 10⁹) ns.
 ///
 /// | topic | schema | messages |
 /// |---|---|---|
 /// | `/plan` | `mcdcm.Plan` | the plan file, once at t = 0 |
 /// | `/scene/static` | `foxglove.SceneUpdate` | environment, robot links, planned paths, once at t = 0 |
-/// | `/tf` | `foxglove.FrameTransforms` | `world → base`, `base → limb/joint`, per sample |
-/// | `/scene` | `foxglove.SceneUpdate` | contacts, force arrows, CoM/DCM/VRP, per sample |
-/// | `/scene/trails` | `foxglove.SceneUpdate` | measured CoM/DCM/VRP trails, every `trail_every` samples |
+/// | `/tf` | `foxglove.FrameTransforms` | `world → base`, `base → limb/joint`, at `scene_rate` |
+/// | `/scene` | `foxglove.SceneUpdate` | contacts, force arrows, CoM/DCM/VRP, at `scene_rate` |
+/// | `/scene/trails` | `foxglove.SceneUpdate` | measured CoM/DCM/VRP trails, at `trail_rate` |
 /// | `/com`, `/dcm`, `/vrp` | `mcdcm.Com`, … | reference and measured, per sample |
 /// | `/contact_wrenches` | `mcdcm.ContactWrenches` | per limb, per sample |
 /// | `/joints` | `mcdcm.Joints` | q and τ by joint name, per sample |
@@ -160,14 +200,16 @@ pub struct McapRecorder {
     path: String,
     channels: Vec<Channel>,
     config: PlantConfig,
-    limbs: Vec<String>,
     frame_ids: Vec<[String; JOINTS_PER_LIMB]>,
     scene: DynamicScene,
     trails: Trails,
+    /// JSON messages.
     buf: String,
+    /// protobuf messages.
+    bin: Vec<u8>,
     time: String,
-    visual_every: usize,
-    samples: u64,
+    scene_due: Every,
+    trails_due: Every,
 }
 
 impl McapRecorder {
@@ -183,7 +225,8 @@ impl McapRecorder {
         Self::create_with(path, plan, plan_json, config, &RecordOptions::default())
     }
 
-    /// [`Self::create`] with `options`.
+    /// [`Self::create`] with `options`. A rate that is not a positive number is a
+    /// [`RecordError::Option`], before the file is touched.
     pub fn create_with(
         path: &Path,
         plan: &ExecutionPlan,
@@ -192,6 +235,18 @@ impl McapRecorder {
         options: &RecordOptions,
     ) -> Result<Self, RecordError> {
         let name = path.display().to_string();
+        for (option, value) in [
+            ("scene_rate", options.scene_rate),
+            ("trail_rate", options.trail_rate),
+        ] {
+            if !(value > 0.0) {
+                return Err(RecordError::Option {
+                    path: name,
+                    option,
+                    value,
+                });
+            }
+        }
         let file = File::create(path).map_err(|source| RecordError::Io {
             path: name.clone(),
             source,
@@ -210,14 +265,26 @@ impl McapRecorder {
             .create(BufWriter::new(file))
             .map_err(|e| RecordError::mcap(&name, e))?;
         let limb_names: Vec<&str> = config.limbs.iter().map(|l| l.name.as_str()).collect();
+        let descriptors = file_descriptor_set(&limb_names);
         let mut channels = Vec::with_capacity(ch::COUNT);
-        for (topic, schema_name, schema) in channel_specs(&limb_names) {
-            let data = serde_json::to_vec(&schema).expect("a JSON value serializes");
-            let schema_id = writer
-                .add_schema(schema_name, "jsonschema", &data)
-                .map_err(|e| RecordError::mcap(&name, e))?;
+        for (topic, schema_name, encoding) in channel_specs() {
+            let (schema_id, message_encoding) = match encoding {
+                Encoding::Json(schema) => {
+                    let data = serde_json::to_vec(&schema).expect("a JSON value serializes");
+                    let id = writer
+                        .add_schema(schema_name, "jsonschema", &data)
+                        .map_err(|e| RecordError::mcap(&name, e))?;
+                    (id, "json")
+                }
+                Encoding::Protobuf => {
+                    let id = writer
+                        .add_schema(schema_name, "protobuf", &descriptors)
+                        .map_err(|e| RecordError::mcap(&name, e))?;
+                    (id, "protobuf")
+                }
+            };
             let id = writer
-                .add_channel(schema_id, topic, "json", &BTreeMap::new())
+                .add_channel(schema_id, topic, message_encoding, &BTreeMap::new())
                 .map_err(|e| RecordError::mcap(&name, e))?;
             channels.push(Channel {
                 id,
@@ -233,6 +300,7 @@ impl McapRecorder {
                 ("seed".into(), plan.seed.to_string()),
                 ("plan_duration_s".into(), plan.total.to_string()),
                 ("units".into(), "SI; log time = simulated time in ns".into()),
+                ("scene_rate_hz".into(), options.scene_rate.to_string()),
             ]),
         };
         writer
@@ -244,13 +312,13 @@ impl McapRecorder {
             path: name,
             channels,
             config: config.clone(),
-            limbs: limb_names.iter().map(|s| s.to_string()).collect(),
             scene: DynamicScene::new(options.force_scale),
-            trails: Trails::new(options.trail_every, options.trail_len),
+            trails: Trails::new(options.trail_len),
             buf: String::with_capacity(16 * 1024),
+            bin: Vec::with_capacity(4 * 1024),
             time: String::with_capacity(32),
-            visual_every: options.visual_every.max(1),
-            samples: 0,
+            scene_due: Every::new(options.scene_rate),
+            trails_due: Every::new(options.trail_rate),
             frame_ids,
         };
         let plan_text = serde_json::to_string(plan_json).expect("a JSON value serializes");
@@ -275,21 +343,29 @@ impl McapRecorder {
             .map_err(|e| RecordError::mcap(&self.path, e))
     }
 
-    /// Writes one message for `sample` on every per-sample channel (`/tf` and `/scene` every
-    /// `visual_every` samples, `/scene/trails` every `trail_every`), at log time
-    /// round(t · 10⁹) ns.
+    /// Writes one message for `sample` on every signal channel, and on `/tf`, `/scene` and
+    /// `/scene/trails` when they are due, at log time round(t · 10⁹) ns.
     pub fn write(&mut self, sample: &Sample) -> Result<(), RecordError> {
         let ns = nanos(sample.t);
         let mut buf = std::mem::take(&mut self.buf);
-        let result = self.write_all(&mut buf, ns, sample);
+        let mut bin = std::mem::take(&mut self.bin);
+        let result = self
+            .write_scene(&mut buf, ns, sample)
+            .and_then(|()| self.write_signals(&mut bin, ns, sample));
         self.buf = buf;
+        self.bin = bin;
         result
     }
 
-    fn write_all(&mut self, buf: &mut String, ns: u64, s: &Sample) -> Result<(), RecordError> {
+    fn write_scene(&mut self, buf: &mut String, ns: u64, s: &Sample) -> Result<(), RecordError> {
+        let scene = self.scene_due.due(ns);
+        let trails = self.trails_due.due(ns);
+        if !(scene || trails) {
+            return Ok(());
+        }
         self.time.clear();
         crate::json::time(&mut self.time, ns);
-        if self.samples % self.visual_every as u64 == 0 {
+        if scene {
             buf.clear();
             write_tf(buf, &self.time, s, &self.config, &self.frame_ids);
             self.publish(ch::TF, ns, buf.as_bytes())?;
@@ -297,29 +373,29 @@ impl McapRecorder {
             self.scene.write(buf, &self.time, s);
             self.publish(ch::SCENE, ns, buf.as_bytes())?;
         }
-        self.samples += 1;
-        buf.clear();
-        if self.trails.write(buf, &self.time, s) {
+        if trails {
+            buf.clear();
+            self.trails.write(buf, &self.time, s);
             self.publish(ch::TRAILS, ns, buf.as_bytes())?;
         }
-        buf.clear();
-        signals::write_com(buf, s);
-        self.publish(ch::COM, ns, buf.as_bytes())?;
-        buf.clear();
-        signals::write_dcm(buf, s);
-        self.publish(ch::DCM, ns, buf.as_bytes())?;
-        buf.clear();
-        signals::write_vrp(buf, s);
-        self.publish(ch::VRP, ns, buf.as_bytes())?;
-        buf.clear();
-        signals::write_contact_wrenches(buf, s, &self.limbs);
-        self.publish(ch::WRENCHES, ns, buf.as_bytes())?;
-        buf.clear();
-        signals::write_joints(buf, s, &self.limbs);
-        self.publish(ch::JOINTS, ns, buf.as_bytes())?;
-        buf.clear();
-        signals::write_stance(buf, s);
-        self.publish(ch::STANCE, ns, buf.as_bytes())
+        Ok(())
+    }
+
+    fn write_signals(&mut self, bin: &mut Vec<u8>, ns: u64, s: &Sample) -> Result<(), RecordError> {
+        let encoders: [(usize, fn(&mut Vec<u8>, &Sample)); 6] = [
+            (ch::COM, signals::write_com),
+            (ch::DCM, signals::write_dcm),
+            (ch::VRP, signals::write_vrp),
+            (ch::WRENCHES, signals::write_contact_wrenches),
+            (ch::JOINTS, signals::write_joints),
+            (ch::STANCE, signals::write_stance),
+        ];
+        for (channel, encode) in encoders {
+            bin.clear();
+            encode(bin, s);
+            self.publish(channel, ns, bin)?;
+        }
+        Ok(())
     }
 
     /// Finishes the file (last chunk, summary, footer), flushes it and says what it holds.

@@ -442,34 +442,24 @@ impl DynamicScene {
     }
 }
 
-/// The measured CoM, DCM and VRP of the last `len` samples taken every `every` samples.
+/// The measured CoM, DCM and VRP at the last `len` trail messages.
 #[derive(Debug)]
 pub(crate) struct Trails {
-    every: usize,
     len: usize,
-    count: usize,
     points: [VecDeque<Vector3<f64>>; 3],
 }
 
 impl Trails {
-    pub(crate) fn new(every: usize, len: usize) -> Self {
+    pub(crate) fn new(len: usize) -> Self {
         Self {
-            every: every.max(1),
             len: len.max(2),
-            count: 0,
             points: std::array::from_fn(|_| VecDeque::with_capacity(len.max(2))),
         }
     }
 
-    /// Adds `s` and, every `every` samples (the first included), writes the `/scene/trails`
-    /// message: one entity `trails` with a line strip each for the measured CoM, DCM and VRP.
-    /// Returns whether it wrote.
-    pub(crate) fn write(&mut self, out: &mut String, time: &str, s: &Sample) -> bool {
-        let take = self.count % self.every == 0;
-        self.count += 1;
-        if !take {
-            return false;
-        }
+    /// Adds `s` and writes the `/scene/trails` message: one entity `trails` with a line strip
+    /// each for the measured CoM, DCM and VRP.
+    pub(crate) fn write(&mut self, out: &mut String, time: &str, s: &Sample) {
         for (trail, v) in self.points.iter_mut().zip([s.com, s.dcm, s.vrp]) {
             if trail.len() == self.len {
                 trail.pop_front();
@@ -483,6 +473,5 @@ impl Trails {
         }
         e.end(out);
         scene.end(out);
-        true
     }
 }

@@ -3,9 +3,9 @@
 //! The `foxglove.*` ones are written from Foxglove's documented message definitions
 //! (docs.foxglove.dev, "Message schemas": SceneUpdate, SceneEntity, the primitives,
 //! FrameTransforms): same field names, types and required lists, every object inline (no
-//! `$ref`), so Foxglove's schema-name lookup and its JSON-schema field parser both work. The
-//! `mcdcm.*` ones describe this crate's own signal messages; every number there is SI, and
-//! `null` stands for a value that was not finite.
+//! `$ref`), so Foxglove's schema-name lookup and its JSON-schema field parser both work.
+//! `mcdcm.Plan` describes the plan file's identifying fields. (The signal channels are
+//! protobuf, `crate::descriptor`.)
 
 use serde_json::{Value, json};
 
@@ -326,137 +326,6 @@ pub fn frame_transforms() -> Value {
         FRAME_TRANSFORMS,
         "An array of FrameTransform messages",
         json!({"transforms": array(transform, "Array of transforms")}),
-    )
-}
-
-fn si(description: &str) -> Value {
-    json!({"type": ["number", "null"], "description": description})
-}
-
-fn point(description: &str) -> Value {
-    obj(
-        "mcdcm.Vector3",
-        description,
-        json!({"x": si("x (SI)"), "y": si("y (SI)"), "z": si("z (SI)")}),
-    )
-}
-
-fn sample_time() -> Value {
-    si("Simulated time t_k (s); the message's log time is round(t_k · 1e9) ns")
-}
-
-/// `mcdcm.Com`: reference and measured CoM.
-pub fn com() -> Value {
-    obj(
-        "mcdcm.Com",
-        "Centre of mass, world frame",
-        json!({
-            "t": sample_time(),
-            "com_ref": point("Reference CoM x_d, eq. (20) (m)"),
-            "com": point("Measured CoM x (m)"),
-            "com_vel": point("Measured CoM velocity (m/s)"),
-        }),
-    )
-}
-
-/// `mcdcm.Dcm`: reference and measured DCM.
-pub fn dcm() -> Value {
-    obj(
-        "mcdcm.Dcm",
-        "Divergent component of motion, world frame",
-        json!({
-            "t": sample_time(),
-            "dcm_ref": point("Reference DCM ξ_d, eq. (16) (m)"),
-            "dcm": point("Measured DCM ξ = x + b ẋ, eq. (1) (m)"),
-        }),
-    )
-}
-
-/// `mcdcm.Vrp`: reference and measured VRP.
-pub fn vrp() -> Value {
-    obj(
-        "mcdcm.Vrp",
-        "Virtual repellent point, world frame",
-        json!({
-            "t": sample_time(),
-            "vrp_ref": point("Reference VRP ν_d, eq. (15) (m)"),
-            "vrp": point("VRP of the measured contact forces ν = x − b² ẍ (m)"),
-        }),
-    )
-}
-
-/// `mcdcm.ContactWrenches`: per limb, measured and commanded wrench and the contact flags.
-pub fn contact_wrenches(limbs: &[&str]) -> Value {
-    let limb = obj(
-        "mcdcm.LimbWrench",
-        "Contact wrench of one end effector, world frame; torques about the end-effector point",
-        json!({
-            "force": point("Measured contact force (N)"),
-            "torque": point("Measured contact torque (N·m)"),
-            "force_cmd": point("Force the controller asks the environment for (N)"),
-            "torque_cmd": point("Torque the controller asks the environment for (N·m)"),
-            "normal_force": si("Measured normal force (N)"),
-            "planned_contact": boolean("The plan has this limb holding a contact"),
-            "measured_contact": boolean("The normal force is above the contact threshold"),
-        }),
-    );
-    let mut props = serde_json::Map::new();
-    props.insert("t".into(), sample_time());
-    for name in limbs {
-        props.insert((*name).into(), limb.clone());
-    }
-    obj(
-        "mcdcm.ContactWrenches",
-        "Contact wrenches of the four end effectors",
-        Value::Object(props),
-    )
-}
-
-/// `mcdcm.Joints`: per limb, joint positions and torques by joint name.
-pub fn joints(limbs: &[&str], joints: &[&str]) -> Value {
-    let mut q = serde_json::Map::new();
-    let mut tau = serde_json::Map::new();
-    for j in joints {
-        q.insert((*j).into(), si("rad (m for d)"));
-        tau.insert((*j).into(), si("N·m (N for d)"));
-    }
-    let limb = obj(
-        "mcdcm.LimbJoints",
-        "Joints α, β, d, γ₁, γ₂, γ₃ of one limb",
-        json!({
-            "q": obj("mcdcm.JointValues", "Joint positions (rad; m for d)", Value::Object(q)),
-            "tau": obj("mcdcm.JointValues", "Joint torques applied from t_k on (N·m; N for d)", Value::Object(tau)),
-        }),
-    );
-    let mut props = serde_json::Map::new();
-    props.insert("t".into(), sample_time());
-    for name in limbs {
-        props.insert((*name).into(), limb.clone());
-    }
-    obj(
-        "mcdcm.Joints",
-        "Joint positions and torques",
-        Value::Object(props),
-    )
-}
-
-/// `mcdcm.Stance`: the active stance, the torso state and the QP's divergent wrench.
-pub fn stance() -> Value {
-    obj(
-        "mcdcm.Stance",
-        "Planned stance and torso state",
-        json!({
-            "t": sample_time(),
-            "stance": {"type": "integer", "minimum": 0, "description": "Index of the planned stance active at t_k"},
-            "torso_tilt": si("Angle between the torso's z axis and the world's (rad)"),
-            "w_div": si("Norm of the divergent wrench of the controller's QP (N, N·m mixed)"),
-            "base_position": point("Base frame origin in the world (m)"),
-            "torso": obj(
-                "mcdcm.Quaternion",
-                "Torso orientation in the world",
-                json!({"x": si("x"), "y": si("y"), "z": si("z"), "w": si("w")}),
-            ),
-        }),
     )
 }
 

@@ -1,118 +1,108 @@
-//! The signal channels: one JSON message per sample on `/com`, `/dcm`, `/vrp`,
-//! `/contact_wrenches`, `/joints` and `/stance`, the groups of `trajectory.csv`. Every number is
-//! the sample's f64 in shortest round-trip form, so reading it back gives the same value.
+//! The signal channels: one protobuf message per sample on `/com`, `/dcm`, `/vrp`,
+//! `/contact_wrenches`, `/joints` and `/stance`, the groups of `trajectory.csv`, with the
+//! messages of [`crate::descriptor`]. Every number is the sample's f64 as a protobuf `double`
+//! (8 bytes, bit for bit, non-finite values included); encoding is a few hundred byte copies,
+//! with no formatting.
 
 use mcdcm_plant::{JOINTS_PER_LIMB, NUM_LIMBS};
 use mcdcm_sim::Sample;
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
-use crate::frames::JOINT_NAMES;
-use crate::json::{self, num, vec3};
+use crate::descriptor::{joint_field, limb_field};
+use crate::protobuf::{self as pb, begin, double, end};
 
-fn open(out: &mut String, s: &Sample) {
-    out.push_str("{\"t\":");
-    num(out, s.t);
+/// A `Vector3` in `field`.
+fn vec3(out: &mut Vec<u8>, field: u32, v: &Vector3<f64>) {
+    let m = begin(out, field);
+    double(out, 1, v.x);
+    double(out, 2, v.y);
+    double(out, 3, v.z);
+    end(out, m);
 }
 
-fn field(out: &mut String, key: &str, v: &Vector3<f64>) {
-    out.push_str(",\"");
-    out.push_str(key);
-    out.push_str("\":");
-    vec3(out, v);
+/// Rows `at..at + 3` of a wrench as a `Vector3` in `field`.
+fn part(out: &mut Vec<u8>, field: u32, w: &Vector6<f64>, at: usize) {
+    let m = begin(out, field);
+    double(out, 1, w[at]);
+    double(out, 2, w[at + 1]);
+    double(out, 3, w[at + 2]);
+    end(out, m);
+}
+
+fn quat(out: &mut Vec<u8>, field: u32, q: &UnitQuaternion<f64>) {
+    let c = &q.quaternion().coords; // (i, j, k, w)
+    let m = begin(out, field);
+    double(out, 1, c[0]);
+    double(out, 2, c[1]);
+    double(out, 3, c[2]);
+    double(out, 4, c[3]);
+    end(out, m);
 }
 
 /// `/com` (`mcdcm.Com`).
-pub(crate) fn write_com(out: &mut String, s: &Sample) {
-    open(out, s);
-    field(out, "com_ref", &s.com_ref);
-    field(out, "com", &s.com);
-    field(out, "com_vel", &s.com_vel);
-    out.push('}');
+pub(crate) fn write_com(out: &mut Vec<u8>, s: &Sample) {
+    double(out, 1, s.t);
+    vec3(out, 2, &s.com_ref);
+    vec3(out, 3, &s.com);
+    vec3(out, 4, &s.com_vel);
 }
 
 /// `/dcm` (`mcdcm.Dcm`).
-pub(crate) fn write_dcm(out: &mut String, s: &Sample) {
-    open(out, s);
-    field(out, "dcm_ref", &s.dcm_ref);
-    field(out, "dcm", &s.dcm);
-    out.push('}');
+pub(crate) fn write_dcm(out: &mut Vec<u8>, s: &Sample) {
+    double(out, 1, s.t);
+    vec3(out, 2, &s.dcm_ref);
+    vec3(out, 3, &s.dcm);
 }
 
 /// `/vrp` (`mcdcm.Vrp`).
-pub(crate) fn write_vrp(out: &mut String, s: &Sample) {
-    open(out, s);
-    field(out, "vrp_ref", &s.vrp_ref);
-    field(out, "vrp", &s.vrp);
-    out.push('}');
+pub(crate) fn write_vrp(out: &mut Vec<u8>, s: &Sample) {
+    double(out, 1, s.t);
+    vec3(out, 2, &s.vrp_ref);
+    vec3(out, 3, &s.vrp);
 }
 
-/// `/contact_wrenches` (`mcdcm.ContactWrenches`), limbs keyed by name.
-pub(crate) fn write_contact_wrenches(out: &mut String, s: &Sample, limbs: &[String]) {
-    open(out, s);
+/// `/contact_wrenches` (`mcdcm.ContactWrenches`), one `LimbWrench` per limb.
+pub(crate) fn write_contact_wrenches(out: &mut Vec<u8>, s: &Sample) {
+    double(out, 1, s.t);
     for l in 0..NUM_LIMBS {
-        out.push_str(",\"");
-        out.push_str(&limbs[l]);
-        out.push_str("\":{\"force\":");
-        let w = &s.wrench[l];
-        let c = &s.wrench_cmd[l];
-        vec3(out, &Vector3::new(w[0], w[1], w[2]));
-        field(out, "torque", &Vector3::new(w[3], w[4], w[5]));
-        field(out, "force_cmd", &Vector3::new(c[0], c[1], c[2]));
-        field(out, "torque_cmd", &Vector3::new(c[3], c[4], c[5]));
-        out.push_str(",\"normal_force\":");
-        num(out, s.normal_force[l]);
-        out.push_str(",\"planned_contact\":");
-        json::boolean(out, s.planned_contact[l]);
-        out.push_str(",\"measured_contact\":");
-        json::boolean(out, s.measured_contact[l]);
-        out.push('}');
+        let m = begin(out, limb_field(l));
+        part(out, 1, &s.wrench[l], 0);
+        part(out, 2, &s.wrench[l], 3);
+        part(out, 3, &s.wrench_cmd[l], 0);
+        part(out, 4, &s.wrench_cmd[l], 3);
+        double(out, 5, s.normal_force[l]);
+        pb::boolean(out, 6, s.planned_contact[l]);
+        pb::boolean(out, 7, s.measured_contact[l]);
+        end(out, m);
     }
-    out.push('}');
 }
 
-fn joint_values(out: &mut String, key: &str, v: &[f64]) {
-    out.push('"');
-    out.push_str(key);
-    out.push_str("\":{");
-    for (k, name) in JOINT_NAMES.iter().enumerate() {
-        if k > 0 {
-            out.push(',');
-        }
-        out.push('"');
-        out.push_str(name);
-        out.push_str("\":");
-        num(out, v[k]);
+fn joint_values(out: &mut Vec<u8>, field: u32, v: &[f64]) {
+    let m = begin(out, field);
+    for (k, value) in v.iter().enumerate() {
+        double(out, joint_field(k), *value);
     }
-    out.push('}');
+    end(out, m);
 }
 
-/// `/joints` (`mcdcm.Joints`): per limb `q` and `tau` keyed by joint name.
-pub(crate) fn write_joints(out: &mut String, s: &Sample, limbs: &[String]) {
-    open(out, s);
+/// `/joints` (`mcdcm.Joints`): per limb `q` and `tau` by joint name.
+pub(crate) fn write_joints(out: &mut Vec<u8>, s: &Sample) {
+    double(out, 1, s.t);
     for l in 0..NUM_LIMBS {
         let r = JOINTS_PER_LIMB * l..JOINTS_PER_LIMB * (l + 1);
-        out.push_str(",\"");
-        out.push_str(&limbs[l]);
-        out.push_str("\":{");
-        joint_values(out, "q", &s.q[r.clone()]);
-        out.push(',');
-        joint_values(out, "tau", &s.tau[r]);
-        out.push('}');
+        let m = begin(out, limb_field(l));
+        joint_values(out, 1, &s.q[r.clone()]);
+        joint_values(out, 2, &s.tau[r]);
+        end(out, m);
     }
-    out.push('}');
 }
 
 /// `/stance` (`mcdcm.Stance`).
-pub(crate) fn write_stance(out: &mut String, s: &Sample) {
-    open(out, s);
-    out.push_str(",\"stance\":");
-    json::int(out, s.stance as u64);
-    out.push_str(",\"torso_tilt\":");
-    num(out, s.torso_tilt);
-    out.push_str(",\"w_div\":");
-    num(out, s.w_div);
-    field(out, "base_position", &s.base_position);
-    out.push_str(",\"torso\":");
-    json::quat(out, &s.torso, true);
-    out.push('}');
+pub(crate) fn write_stance(out: &mut Vec<u8>, s: &Sample) {
+    double(out, 1, s.t);
+    pb::uint(out, 2, s.stance as u64);
+    double(out, 3, s.torso_tilt);
+    double(out, 4, s.w_div);
+    vec3(out, 5, &s.base_position);
+    quat(out, 6, &s.torso);
 }

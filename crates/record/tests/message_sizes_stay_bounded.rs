@@ -11,18 +11,18 @@ use mcdcm_record::{Compression, RecordOptions};
 #[test]
 #[allow(clippy::print_stdout)]
 fn message_sizes_stay_bounded() {
-    for (compression, visual_every) in [
-        (Compression::Zstd, 1),
-        (Compression::None, 1),
-        (Compression::Zstd, 10),
+    for (compression, scene_rate) in [
+        (Compression::Zstd, 100.0),
+        (Compression::None, 100.0),
+        (Compression::Zstd, 1000.0),
     ] {
         let options = RecordOptions {
             compression,
-            visual_every,
+            scene_rate,
             ..RecordOptions::default()
         };
         let rec = record(
-            &format!("sizes-{compression:?}-{visual_every}"),
+            &format!("sizes-{compression:?}-{scene_rate}"),
             RUN_TIME,
             &options,
         );
@@ -31,7 +31,7 @@ fn message_sizes_stay_bounded() {
         let mean = w.iter().sum::<f64>() / w.len() as f64;
         let tick = rec.tick_seconds.iter().sum::<f64>() / rec.tick_seconds.len() as f64;
         println!(
-            "{compression:?}, visuals every {visual_every}: {} samples, file {} bytes; write per sample mean {:.1} µs ({:.1} % of the {:.0} µs closed-loop tick), median {:.1} µs, p99 {:.1} µs, max {:.1} µs",
+            "{compression:?}, scene at {scene_rate} Hz: {} samples, file {} bytes; write per sample mean {:.1} µs ({:.1} % of the {:.0} µs closed-loop tick), median {:.1} µs, p99 {:.1} µs, max {:.1} µs",
             rec.samples.len(),
             rec.stats.file_bytes,
             mean * 1e6,
@@ -41,19 +41,16 @@ fn message_sizes_stay_bounded() {
             w[w.len() * 99 / 100] * 1e6,
             w[w.len() - 1] * 1e6,
         );
-        if compression != Compression::Zstd || visual_every != 1 {
+        if compression != Compression::Zstd || scene_rate != 1000.0 {
             continue;
         }
         let (_, messages) = read_back(&rec.path);
         for (topic, ms) in &messages {
-            let sizes: Vec<usize> = ms
-                .iter()
-                .map(|m| serde_json::to_vec(&m.json).unwrap().len())
-                .collect();
+            let sizes: Vec<usize> = ms.iter().map(|m| m.data.len()).collect();
             let bytes = rec.stats.message_bytes[topic];
             let max = sizes.iter().max().unwrap();
             println!(
-                "  {topic}: {} messages, {:.0} bytes each on average (written), largest {max} (re-serialized)",
+                "  {topic}: {} messages, {:.0} bytes each on average, largest {max}",
                 ms.len(),
                 bytes as f64 / ms.len() as f64
             );

@@ -1,20 +1,50 @@
-//! Every message of a 1 s wall_lean recording is JSON that validates against the JSON Schema
-//! its channel carries (each schema itself a valid JSON Schema), and the scene has what
-//! Foxglove's 3D panel needs: entities with id, frame_id, timestamp, lifetime 0 and
-//! primitives with pose, size and colour, in frames that `/tf` publishes.
+//! Every message of a 1 s wall_lean recording is valid against the schema its channel carries:
+//! on the JSON channels against the JSON Schema (each schema itself a valid JSON Schema), on the
+//! protobuf channels against the FileDescriptorSet (parsed and applied by the test's own
+//! decoder, `common/protobuf.rs`: every declared field once, with its wire type, nothing else;
+//! every message type a field names is in the set). The scene has what Foxglove's 3D panel
+//! needs: entities with id, frame_id, timestamp, lifetime 0 and primitives with pose, size and
+//! colour, in frames that `/tf` publishes.
 
 mod common;
 
 use std::collections::BTreeSet;
 
-use common::{RUN_TIME, read_back, record};
+use common::{RUN_TIME, decimated, read_back, record};
 use mcdcm_record::RecordOptions;
 
 #[test]
 fn messages_validate_against_their_schemas() {
-    let rec = record("validate", RUN_TIME, &RecordOptions::default());
+    let options = RecordOptions::default();
+    let rec = record("validate", RUN_TIME, &options);
     let (channels, messages) = read_back(&rec.path);
     for (topic, info) in &channels {
+        if let Some(d) = &info.descriptors {
+            // Each message was decoded against the set in read_back (a failure panics there).
+            for (name, fields) in &d.messages {
+                assert!(!fields.is_empty(), "{name} has fields");
+                for f in fields {
+                    assert_eq!(f.label, 1, "{name}.{}: singular", f.name);
+                    if f.ty == 11 {
+                        let t = f.type_name.as_deref().expect("type name");
+                        assert!(
+                            d.messages.contains_key(&t[1..]),
+                            "{name}.{}: {t} resolves",
+                            f.name
+                        );
+                    } else {
+                        assert!(
+                            [1, 4, 8].contains(&f.ty),
+                            "{name}.{}: type {}",
+                            f.name,
+                            f.ty
+                        );
+                    }
+                }
+            }
+            assert_eq!(messages[topic].len(), rec.samples.len(), "{topic}");
+            continue;
+        }
         jsonschema::meta::validate(&info.schema)
             .unwrap_or_else(|e| panic!("{topic}: schema is not a valid JSON Schema: {e}"));
         let validator = jsonschema::validator_for(&info.schema).expect("schema compiles");
@@ -96,7 +126,12 @@ fn messages_validate_against_their_schemas() {
     assert_eq!(cube["pose"]["position"]["x"].as_f64(), Some(0.72));
 
     // Per-sample scene: contacts, forces, com, dcm, vrp entities at the sample's time.
-    for (m, s) in messages["/scene"].iter().zip(&rec.samples) {
+    let chosen = decimated(&rec.samples, options.scene_rate);
+    assert_eq!(messages["/scene"].len(), chosen.len());
+    for (m, s) in messages["/scene"]
+        .iter()
+        .zip(chosen.iter().map(|&i| &rec.samples[i]))
+    {
         let ns = (s.t * 1e9).round() as u64;
         let ents = m.json["entities"].as_array().unwrap();
         let ids: Vec<&str> = ents.iter().map(|e| e["id"].as_str().unwrap()).collect();

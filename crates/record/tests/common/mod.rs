@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod protobuf;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -78,19 +80,25 @@ pub fn record(tag: &str, seconds: f64, options: &RecordOptions) -> Recording {
     }
 }
 
-/// One message read back.
+/// One message read back, decoded by its channel's schema: JSON as it is, protobuf by the
+/// channel's FileDescriptorSet ([`protobuf::decode`]).
 pub struct Read {
     pub log_time: u64,
     pub publish_time: u64,
     pub sequence: u32,
     pub json: serde_json::Value,
+    /// The message as written.
+    pub data: Vec<u8>,
 }
 
-/// A channel read back: schema name, schema encoding, schema JSON, message encoding.
+/// A channel read back: schema name, schema encoding, schema, message encoding.
 pub struct ChannelInfo {
     pub schema_name: String,
     pub schema_encoding: String,
+    /// The JSON Schema (`jsonschema` channels), else `Null`.
     pub schema: serde_json::Value,
+    /// The parsed FileDescriptorSet (`protobuf` channels).
+    pub descriptors: Option<protobuf::Descriptors>,
     pub message_encoding: String,
 }
 
@@ -102,33 +110,56 @@ pub fn read_back(path: &Path) -> (BTreeMap<String, ChannelInfo>, BTreeMap<String
     for m in mcap::MessageStream::new(&bytes).expect("mcap parses") {
         let m = m.expect("message parses");
         let topic = m.channel.topic.clone();
-        channels.entry(topic.clone()).or_insert_with(|| {
+        let info = channels.entry(topic.clone()).or_insert_with(|| {
             let schema = m
                 .channel
                 .schema
                 .as_ref()
                 .expect("every channel has a schema");
+            let (json, descriptors) = match schema.encoding.as_str() {
+                "jsonschema" => (
+                    serde_json::from_slice(&schema.data).expect("schema is JSON"),
+                    None,
+                ),
+                "protobuf" => (
+                    serde_json::Value::Null,
+                    Some(
+                        protobuf::parse_descriptor_set(&schema.data)
+                            .unwrap_or_else(|e| panic!("{topic}: FileDescriptorSet: {e}")),
+                    ),
+                ),
+                other => panic!("{topic}: schema encoding {other}"),
+            };
             ChannelInfo {
                 schema_name: schema.name.clone(),
                 schema_encoding: schema.encoding.clone(),
-                schema: serde_json::from_slice(&schema.data).expect("schema is JSON"),
+                schema: json,
+                descriptors,
                 message_encoding: m.channel.message_encoding.clone(),
             }
         });
+        let json = match info.message_encoding.as_str() {
+            "json" => serde_json::from_slice(&m.data).expect("message is JSON"),
+            "protobuf" => {
+                let d = info.descriptors.as_ref().expect("protobuf schema");
+                protobuf::decode(d, &info.schema_name, &m.data)
+                    .unwrap_or_else(|e| panic!("{topic}: message does not decode: {e}"))
+            }
+            other => panic!("{topic}: message encoding {other}"),
+        };
         messages.entry(topic).or_default().push(Read {
             log_time: m.log_time,
             publish_time: m.publish_time,
             sequence: m.sequence,
-            json: serde_json::from_slice(&m.data).expect("message is JSON"),
+            json,
+            data: m.data.to_vec(),
         });
     }
     (channels, messages)
 }
 
 /// The topics with one message per sample.
-pub const PER_SAMPLE: [&str; 8] = [
-    "/tf",
-    "/scene",
+pub const PER_SAMPLE: [&str; 6] = [
     "/com",
     "/dcm",
     "/vrp",
@@ -136,3 +167,16 @@ pub const PER_SAMPLE: [&str; 8] = [
     "/joints",
     "/stance",
 ];
+
+/// The topics of the 3D scene at `RecordOptions::scene_rate`.
+pub const SCENE: [&str; 2] = ["/tf", "/scene"];
+
+/// Indices of the samples that get a message on a channel at `rate` Hz: the first, and each
+/// one with a multiple of the period 1/rate in (t_{k−1}, t_k] (times in integer ns).
+pub fn decimated(samples: &[Sample], rate: f64) -> Vec<usize> {
+    let period = (1e9 / rate).round() as u64;
+    let ns: Vec<u64> = samples.iter().map(|s| (s.t * 1e9).round() as u64).collect();
+    (0..ns.len())
+        .filter(|&k| k == 0 || ns[k] / period > ns[k - 1] / period)
+        .collect()
+}
