@@ -74,6 +74,45 @@ fn run(inst: &mut Instance, steps: usize) -> (f64, Vec<f64>) {
     (begin.elapsed().as_secs_f64() / steps as f64, com_x)
 }
 
+fn varint(b: &[u8], at: &mut usize) -> u64 {
+    let mut v = 0;
+    for shift in (0..64).step_by(7) {
+        let byte = b[*at];
+        *at += 1;
+        v |= u64::from(byte & 0x7f) << shift;
+        if byte & 0x80 == 0 {
+            break;
+        }
+    }
+    v
+}
+
+/// The value bytes of field `n` of a protobuf message (the wire format: a key varint
+/// `number << 3 | wire type`, then a varint, 8 bytes, a length-prefixed run, or 4 bytes).
+fn pb_field(msg: &[u8], n: u64) -> Option<&[u8]> {
+    let mut at = 0;
+    while at < msg.len() {
+        let key = varint(msg, &mut at);
+        let start = at;
+        let len = match key & 7 {
+            0 => {
+                varint(msg, &mut at);
+                at - start
+            }
+            1 => 8,
+            2 => varint(msg, &mut at) as usize,
+            5 => 4,
+            _ => return None,
+        };
+        let value = if key & 7 == 0 { start } else { at };
+        if key >> 3 == n {
+            return msg.get(value..value + len);
+        }
+        at = value + len;
+    }
+    None
+}
+
 #[test]
 fn the_run_is_recorded_tick_by_tick() {
     let dir = std::env::temp_dir().join(format!("mcdcm-fmu-record-{}", std::process::id()));
@@ -107,8 +146,7 @@ fn the_run_is_recorded_tick_by_tick() {
         let message = message.expect("a message");
         if message.channel.topic == "/com" {
             times.push(message.log_time);
-            let json: serde_json::Value = serde_json::from_slice(&message.data).unwrap();
-            values.push(json);
+            values.push(message.data.to_vec());
         }
     }
     assert_eq!(
@@ -119,13 +157,17 @@ fn the_run_is_recorded_tick_by_tick() {
     for (k, t) in times.iter().enumerate() {
         assert_eq!(*t, (k as f64 * H * 1e9).round() as u64);
     }
-    let text = values[steps].to_string();
+    // mcdcm.Com (protobuf): field 3 `com`, a Vector3 whose field 1 is `x`, a double.
     let expected = com_x[steps];
-    let found = values[steps]
-        .pointer("/com/x")
-        .or_else(|| values[steps].pointer("/com/0"))
-        .and_then(serde_json::Value::as_f64);
-    assert_eq!(found, Some(expected), "the last /com message {text}");
+    let found = pb_field(&values[steps], 3)
+        .and_then(|com| pb_field(com, 1))
+        .map(|x| f64::from_le_bytes(x.try_into().expect("8 bytes")));
+    assert_eq!(
+        found,
+        Some(expected),
+        "the last /com message {:?}",
+        values[steps]
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

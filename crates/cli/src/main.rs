@@ -70,6 +70,10 @@ enum Command {
         /// Do not write DIR/run.mcap (the Foxglove recording).
         #[arg(long)]
         no_mcap: bool,
+        /// Rate of the 3D scene (`/tf`, `/scene`) in DIR/run.mcap (Hz); the signal channels
+        /// get every tick.
+        #[arg(long, value_name = "HZ", default_value_t = mcdcm_record::DEFAULT_SCENE_RATE)]
+        scene_rate: f64,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -136,10 +140,19 @@ fn main() -> ExitCode {
             out,
             k_xi,
             no_mcap,
+            scene_rate,
             quiet,
         } => {
             let params: Params = params.into_iter().collect();
-            match run::run_scenario(&scenario, &params, seed, out, k_xi, !no_mcap, quiet) {
+            match run::run_scenario(
+                &scenario,
+                &params,
+                seed,
+                out,
+                k_xi,
+                (!no_mcap).then_some(scene_rate),
+                quiet,
+            ) {
                 Ok(run::RunStatus::Completed) => ExitCode::SUCCESS,
                 Ok(run::RunStatus::Infeasible) => ExitCode::from(2),
                 Ok(run::RunStatus::Fell) => ExitCode::from(3),

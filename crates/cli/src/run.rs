@@ -7,7 +7,7 @@ use std::rc::Rc;
 use mcdcm_control::BalanceGains;
 use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
-use mcdcm_record::{BackgroundRecorder, McapRecorder};
+use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordOptions};
 use mcdcm_script::{Params, ScriptOptions, load_any_with};
 use mcdcm_sim::{ClosedLoop, ExecutionPlan, RunOutput, SimOptions, Summary, plant_config};
 
@@ -21,18 +21,24 @@ pub enum RunStatus {
     Fell,
 }
 
-/// Plans `path` and runs it; see the `run` subcommand.
+/// Plans `path` and runs it; see the `run` subcommand. `mcap`: record DIR/run.mcap with the 3D
+/// scene at this rate (Hz), or not at all.
 pub fn run_scenario(
     path: &Path,
     params: &Params,
     seed: Option<u64>,
     out: Option<PathBuf>,
     k_xi: f64,
-    mcap: bool,
+    mcap: Option<f64>,
     quiet: bool,
 ) -> Result<RunStatus, String> {
     if !(k_xi.is_finite() && k_xi > 0.0) {
         return Err(format!("--k-xi {k_xi}: must be a positive number (1/s)"));
+    }
+    if let Some(rate) = mcap.filter(|r| !(r.is_finite() && *r > 0.0)) {
+        return Err(format!(
+            "--scene-rate {rate}: must be a positive number (Hz)"
+        ));
     }
     let options = ScriptOptions {
         on_print: Some(Rc::new(|line: &str| eprintln!("{line}"))),
@@ -118,10 +124,14 @@ pub fn run_scenario(
         }
     };
     let mcap_path = dir.join("run.mcap");
-    let mut recorder = if mcap {
+    let mut recorder = if let Some(scene_rate) = mcap {
         let config = plant_config(&exec.scenario.robot);
         let plan_value = serde_json::to_value(&plan_json).map_err(|e| e.to_string())?;
-        let rec = McapRecorder::create(&mcap_path, &exec, &plan_value, &config)
+        let record = RecordOptions {
+            scene_rate,
+            ..RecordOptions::default()
+        };
+        let rec = McapRecorder::create_with(&mcap_path, &exec, &plan_value, &config, &record)
             .map_err(|e| e.to_string())?;
         Some(BackgroundRecorder::start(rec).map_err(|e| e.to_string())?)
     } else {
@@ -224,72 +234,124 @@ fn print_lines(lines: &[String]) {
     let _ = std::io::stdout().write_all(text.as_bytes());
 }
 
-/// `mcdcm bench`'s closed-loop part: each scenario planned, then run closed loop on the plant
-/// with the default options, one thread; real-time factor = simulated / wall-clock time of the
-/// ticks (plant step, controller, schedule, metrics), best of three runs.
-#[allow(clippy::print_stdout)]
-pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
-    println!("closed loop on the rapier plant (1 kHz, default gains), one thread, best of 3 runs:");
-    println!(
-        "{:<11} {:>10} {:>8} {:>9} {:>9} {:>12} {:>10}  target",
-        "scenario", "simulated", "ticks", "wall s", "µs/tick", "plant µs", "real time"
-    );
-    let mut recording = Vec::new();
-    for scenario in scenarios {
-        let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
-        let exec =
-            ExecutionPlan::from_outcome(scenario.clone(), &outcome).map_err(|e| e.to_string())?;
-        let mut best = f64::INFINITY;
-        let mut ticks = 0;
-        let mut fallen = false;
-        let mut plant = 0.0;
-        for _ in 0..3 {
-            let mut sim =
-                ClosedLoop::new(exec.clone(), SimOptions::default()).map_err(|e| e.to_string())?;
+/// How the bench's closed loop records.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Recording {
+    /// Not at all.
+    Off,
+    /// `McapRecorder::write` after every tick, on the loop's thread.
+    Caller,
+    /// `BackgroundRecorder::write` after every tick: the sample queued to the encoder thread.
+    Worker,
+}
+
+/// One closed-loop run of `exec` to its end, recording as `mode` to `mcap`; returns the wall
+/// time of the loop (recording included, finishing the file excluded) and the loop.
+fn timed_run(
+    exec: &ExecutionPlan,
+    plan_value: &serde_json::Value,
+    mode: Recording,
+    mcap: &Path,
+) -> Result<(f64, ClosedLoop), String> {
+    let mut sim =
+        ClosedLoop::new(exec.clone(), SimOptions::default()).map_err(|e| e.to_string())?;
+    let config = sim.plant().config().clone();
+    let create =
+        || McapRecorder::create(mcap, exec, plan_value, &config).map_err(|e| e.to_string());
+    let wall = match mode {
+        Recording::Off => {
             let start = std::time::Instant::now();
             while !sim.finished() {
                 sim.step().map_err(|e| e.to_string())?;
             }
-            let wall = start.elapsed().as_secs_f64();
-            if wall < best {
-                best = wall;
-                plant = sim.plant_seconds();
-            }
-            ticks = sim.ticks();
-            fallen = sim.fallen();
+            start.elapsed().as_secs_f64()
         }
-        // The same loop recording every tick to MCAP (as `mcdcm run` and the FMU's
-        // recordPath do): the samples are queued to the encoder thread.
-        let mut best_recording = f64::INFINITY;
-        let mcap = std::env::temp_dir().join(format!("mcdcm-bench-{}.mcap", std::process::id()));
-        let plan_value =
-            serde_json::to_value(outcome.to_json(scenario)).map_err(|e| e.to_string())?;
-        for _ in 0..3 {
-            let mut sim =
-                ClosedLoop::new(exec.clone(), SimOptions::default()).map_err(|e| e.to_string())?;
-            let config = sim.plant().config().clone();
-            let rec = McapRecorder::create(&mcap, &exec, &plan_value, &config)
-                .map_err(|e| e.to_string())?;
-            let mut rec = BackgroundRecorder::start(rec).map_err(|e| e.to_string())?;
+        Recording::Caller => {
+            let mut rec = create()?;
             let start = std::time::Instant::now();
             while !sim.finished() {
                 let sample = sim.step().map_err(|e| e.to_string())?;
                 rec.write(sample).map_err(|e| e.to_string())?;
             }
-            best_recording = best_recording.min(start.elapsed().as_secs_f64());
+            let wall = start.elapsed().as_secs_f64();
             rec.finish().map_err(|e| e.to_string())?;
+            wall
+        }
+        Recording::Worker => {
+            let mut rec = BackgroundRecorder::start(create()?).map_err(|e| e.to_string())?;
+            let start = std::time::Instant::now();
+            while !sim.finished() {
+                let sample = sim.step().map_err(|e| e.to_string())?;
+                rec.write(sample).map_err(|e| e.to_string())?;
+            }
+            let wall = start.elapsed().as_secs_f64();
+            rec.finish().map_err(|e| e.to_string())?;
+            wall
+        }
+    };
+    Ok((wall, sim))
+}
+
+/// The 1-minute load average, if the system tells it.
+fn load_average() -> Option<String> {
+    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
+    text.split_whitespace().next().map(str::to_string)
+}
+
+/// `mcdcm bench`'s closed-loop part: each scenario planned, then run closed loop on the plant
+/// with the default options, one thread; real-time factor = simulated / wall-clock time of the
+/// ticks (plant step, controller, schedule, metrics), best of three runs. The same loop also
+/// runs recording every tick to MCAP (default `RecordOptions`: signal channels per tick, the 3D
+/// scene at 100 Hz) with the encoder on the loop's thread and on a worker thread; the three
+/// kinds of run alternate (order rotated each round), so load changes hit them alike, and the
+/// slowdowns compare the best of each.
+#[allow(clippy::print_stdout)]
+pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
+    const ROUNDS: usize = 3;
+    println!("closed loop on the rapier plant (1 kHz, default gains), one thread, best of 3 runs:");
+    println!(
+        "{:<11} {:>10} {:>8} {:>9} {:>9} {:>12} {:>10}  target",
+        "scenario", "simulated", "ticks", "wall s", "µs/tick", "plant µs", "real time"
+    );
+    let load_before = load_average();
+    let mut recording = Vec::new();
+    let mcap = std::env::temp_dir().join(format!("mcdcm-bench-{}.mcap", std::process::id()));
+    for scenario in scenarios {
+        let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
+        let exec =
+            ExecutionPlan::from_outcome(scenario.clone(), &outcome).map_err(|e| e.to_string())?;
+        let plan_value =
+            serde_json::to_value(outcome.to_json(scenario)).map_err(|e| e.to_string())?;
+        let modes = [Recording::Off, Recording::Caller, Recording::Worker];
+        let mut best = [f64::INFINITY; 3];
+        let mut ticks = 0;
+        let mut fallen = false;
+        let mut plant = 0.0;
+        for round in 0..ROUNDS {
+            for i in 0..modes.len() {
+                let m = (i + round) % modes.len();
+                let (wall, sim) = timed_run(&exec, &plan_value, modes[m], &mcap)?;
+                if modes[m] == Recording::Off {
+                    if wall < best[m] {
+                        plant = sim.plant_seconds();
+                    }
+                    ticks = sim.ticks();
+                    fallen = sim.fallen();
+                }
+                best[m] = best[m].min(wall);
+            }
         }
         let _ = std::fs::remove_file(&mcap);
-        recording.push((scenario.name.clone(), best, best_recording));
+        recording.push((scenario.name.clone(), best));
         let simulated = ticks as f64 * SimOptions::default().dt;
-        let factor = simulated / best;
+        let factor = simulated / best[0];
         println!(
             "{:<11} {:>9.3}s {:>8} {:>9.3} {:>9.1} {:>12.1} {:>9.2}x  {}{}",
             scenario.name,
             simulated,
             ticks,
-            best,
-            best / ticks as f64 * 1e6,
+            best[0],
+            best[0] / ticks as f64 * 1e6,
             plant / ticks as f64 * 1e6,
             factor,
             if factor >= 3.0 {
@@ -300,25 +362,35 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
             if fallen { " (fell)" } else { "" }
         );
     }
-    println!("\nthe same loop recording every tick to MCAP (encoded on a worker thread):");
     println!(
-        "{:<11} {:>12} {:>14} {:>10}  target",
-        "scenario", "plain s", "recording s", "slowdown"
+        "\nthe same loop recording every tick to MCAP (signals per tick, 3D scene at {} Hz), \
+         runs alternating, best of {ROUNDS} each:",
+        mcdcm_record::DEFAULT_SCENE_RATE
     );
-    for (name, plain, rec) in recording {
-        let slowdown = rec / plain - 1.0;
+    println!(
+        "{:<11} {:>9} {:>13} {:>9} {:>13} {:>9}  target (caller's thread)",
+        "scenario", "plain s", "caller's s", "slowdown", "worker s", "slowdown"
+    );
+    for (name, [plain, caller, worker]) in recording {
+        let slow_caller = caller / plain - 1.0;
+        let slow_worker = worker / plain - 1.0;
         println!(
-            "{:<11} {:>12.3} {:>14.3} {:>9.1}%  {}",
+            "{:<11} {:>9.3} {:>13.3} {:>8.1}% {:>13.3} {:>8.1}%  {}",
             name,
             plain,
-            rec,
-            100.0 * slowdown,
-            if slowdown <= 0.10 {
+            caller,
+            100.0 * slow_caller,
+            worker,
+            100.0 * slow_worker,
+            if slow_caller <= 0.10 {
                 "≤ 10 % met"
             } else {
                 "≤ 10 % NOT met"
             }
         );
+    }
+    if let (Some(before), Some(after)) = (load_before, load_average()) {
+        println!("load average (1 min): {before} before, {after} after");
     }
     Ok(())
 }
