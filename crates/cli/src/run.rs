@@ -245,19 +245,36 @@ enum Recording {
     Worker,
 }
 
-/// One closed-loop run of `exec` to its end, recording as `mode` to `mcap`; returns the wall
-/// time of the loop (recording included, finishing the file excluded) and the loop.
+/// CPU time of this process so far, all its threads (exited ones included), in s, from
+/// `/proc/self/stat` (utime + stime at USER_HZ = 100, so to 10 ms); `None` off Linux.
+fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i)?.parse::<f64>().ok();
+    Some((ticks(11)? + ticks(12)?) / 100.0)
+}
+
+/// What [`timed_run`] measured.
+struct Timing {
+    /// Wall time of the loop (recording included, finishing the file excluded), s.
+    wall: f64,
+    /// CPU time of every thread over the loop and the finishing of the file, s.
+    cpu: Option<f64>,
+}
+
+/// One closed-loop run of `exec` to its end, recording as `mode` to `mcap`.
 fn timed_run(
     exec: &ExecutionPlan,
     plan_value: &serde_json::Value,
     mode: Recording,
     mcap: &Path,
-) -> Result<(f64, ClosedLoop), String> {
+) -> Result<(Timing, ClosedLoop), String> {
     let mut sim =
         ClosedLoop::new(exec.clone(), SimOptions::default()).map_err(|e| e.to_string())?;
     let config = sim.plant().config().clone();
     let create =
         || McapRecorder::create(mcap, exec, plan_value, &config).map_err(|e| e.to_string());
+    let cpu_start = process_cpu_seconds();
     let wall = match mode {
         Recording::Off => {
             let start = std::time::Instant::now();
@@ -289,7 +306,8 @@ fn timed_run(
             wall
         }
     };
-    Ok((wall, sim))
+    let cpu = cpu_start.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+    Ok((Timing { wall, cpu }, sim))
 }
 
 /// The 1-minute load average, if the system tells it.
@@ -304,7 +322,8 @@ fn load_average() -> Option<String> {
 /// runs recording every tick to MCAP (default `RecordOptions`: signal channels per tick, the 3D
 /// scene at 100 Hz) with the encoder on the loop's thread and on a worker thread; the three
 /// kinds of run alternate (order rotated each round), so load changes hit them alike, and the
-/// slowdowns compare the best of each.
+/// slowdowns compare the best of each, in CPU time of all threads (what the loop loses when no
+/// core is free for the worker; load-independent) and in wall time.
 #[allow(clippy::print_stdout)]
 pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
     const ROUNDS: usize = 3;
@@ -324,13 +343,16 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
             serde_json::to_value(outcome.to_json(scenario)).map_err(|e| e.to_string())?;
         let modes = [Recording::Off, Recording::Caller, Recording::Worker];
         let mut best = [f64::INFINITY; 3];
+        let mut best_cpu = [f64::INFINITY; 3];
         let mut ticks = 0;
         let mut fallen = false;
         let mut plant = 0.0;
         for round in 0..ROUNDS {
             for i in 0..modes.len() {
                 let m = (i + round) % modes.len();
-                let (wall, sim) = timed_run(&exec, &plan_value, modes[m], &mcap)?;
+                let (timing, sim) = timed_run(&exec, &plan_value, modes[m], &mcap)?;
+                let wall = timing.wall;
+                best_cpu[m] = best_cpu[m].min(timing.cpu.unwrap_or(f64::NAN));
                 if modes[m] == Recording::Off {
                     if wall < best[m] {
                         plant = sim.plant_seconds();
@@ -342,7 +364,7 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
             }
         }
         let _ = std::fs::remove_file(&mcap);
-        recording.push((scenario.name.clone(), best));
+        recording.push((scenario.name.clone(), best, best_cpu));
         let simulated = ticks as f64 * SimOptions::default().dt;
         let factor = simulated / best[0];
         println!(
@@ -368,25 +390,48 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
         mcdcm_record::DEFAULT_SCENE_RATE
     );
     println!(
-        "{:<11} {:>9} {:>13} {:>9} {:>13} {:>9}  target (caller's thread)",
-        "scenario", "plain s", "caller's s", "slowdown", "worker s", "slowdown"
+        "{:<11} {:>6} {:>16} {:>16} {:>16} {:>16}  target (caller's, CPU)",
+        "", "", "caller's thread", "worker thread", "caller's thread", "worker thread"
     );
-    for (name, [plain, caller, worker]) in recording {
-        let slow_caller = caller / plain - 1.0;
-        let slow_worker = worker / plain - 1.0;
+    println!(
+        "{:<11} {:>6} {:>8} {:>7} {:>8} {:>7} {:>8} {:>7} {:>8} {:>7}",
+        "scenario",
+        "",
+        "CPU s",
+        "slower",
+        "CPU s",
+        "slower",
+        "wall s",
+        "slower",
+        "wall s",
+        "slower"
+    );
+    let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
+    for (name, [plain, caller, worker], [cpu_plain, cpu_caller, cpu_worker]) in recording {
+        let slow = pct(cpu_caller, cpu_plain);
         println!(
-            "{:<11} {:>9.3} {:>13.3} {:>8.1}% {:>13.3} {:>8.1}%  {}",
+            "{:<11} {:>6} {:>8.2} {:>6.1}% {:>8.2} {:>6.1}% {:>8.2} {:>6.1}% {:>8.2} {:>6.1}%  {}",
             name,
-            plain,
+            "",
+            cpu_caller,
+            slow,
+            cpu_worker,
+            pct(cpu_worker, cpu_plain),
             caller,
-            100.0 * slow_caller,
+            pct(caller, plain),
             worker,
-            100.0 * slow_worker,
-            if slow_caller <= 0.10 {
+            pct(worker, plain),
+            if slow <= 10.0 {
                 "≤ 10 % met"
+            } else if slow.is_nan() {
+                "(no CPU clock)"
             } else {
                 "≤ 10 % NOT met"
             }
+        );
+        println!(
+            "{:<11} {:>6} plain: CPU {cpu_plain:.2} s, wall {plain:.2} s",
+            "", ""
         );
     }
     if let (Some(before), Some(after)) = (load_before, load_average()) {

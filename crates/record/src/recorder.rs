@@ -126,6 +126,9 @@ mod ch {
     pub const COUNT: usize = 11;
 }
 
+/// Writes one signal message of a sample.
+type Encoder = fn(&mut Vec<u8>, &Sample);
+
 /// How a channel's messages are encoded.
 enum Encoding {
     /// JSON messages, a JSON Schema (`jsonschema`).
@@ -239,7 +242,7 @@ impl McapRecorder {
             ("scene_rate", options.scene_rate),
             ("trail_rate", options.trail_rate),
         ] {
-            if !(value > 0.0) {
+            if value.is_nan() || value <= 0.0 {
                 return Err(RecordError::Option {
                     path: name,
                     option,
@@ -382,7 +385,7 @@ impl McapRecorder {
     }
 
     fn write_signals(&mut self, bin: &mut Vec<u8>, ns: u64, s: &Sample) -> Result<(), RecordError> {
-        let encoders: [(usize, fn(&mut Vec<u8>, &Sample)); 6] = [
+        let encoders: [(usize, Encoder); 6] = [
             (ch::COM, signals::write_com),
             (ch::DCM, signals::write_dcm),
             (ch::VRP, signals::write_vrp),
