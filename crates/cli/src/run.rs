@@ -320,7 +320,7 @@ fn load_average() -> Option<String> {
 /// with the default options, one thread; real-time factor = simulated / wall-clock time of the
 /// ticks (plant step, controller, schedule, metrics), best of three runs. The same loop also
 /// runs recording every tick to MCAP (default `RecordOptions`: signal channels per tick, the 3D
-/// scene at 100 Hz) with the encoder on the loop's thread and on a worker thread; the three
+/// scene at 50 Hz) with the encoder on the loop's thread and on a worker thread; the three
 /// kinds of run alternate (order rotated each round), so load changes hit them alike, and the
 /// slowdowns compare the best of each, in CPU time of all threads (what the loop loses when no
 /// core is free for the worker; load-independent) and in wall time.

@@ -11,7 +11,7 @@
 //! `FileDescriptorSet` of `mcdcm/signals.proto` built by hand, [`SIGNALS_PROTO`]), one message
 //! per sample, every f64 a `double` bit for bit; the plan and the 3D topics are JSON with JSON
 //! Schemas, the 3D ones under Foxglove's well-known schema names `foxglove.SceneUpdate` and
-//! `foxglove.FrameTransforms`, at a display rate ([`RecordOptions::scene_rate`], 100 Hz by
+//! `foxglove.FrameTransforms`, at a display rate ([`RecordOptions::scene_rate`], 50 Hz by
 //! default). Units are SI (m, s, N, N·m, rad); log times are the simulated time t_k in
 //! nanoseconds, round(t_k · 10⁹). Messages are written into reused buffers (the JSON by hand,
 //! numbers through `ryu`), and chunks are compressed on the caller's thread;

@@ -41,8 +41,8 @@ pub struct RecordOptions {
     pub chunk_size: u64,
     /// Rate of the 3D scene, `/tf` and `/scene` (Hz): a sample gets them when its time reaches
     /// the next multiple of 1/`scene_rate` (the first sample always does; a rate above the
-    /// sample rate gives every sample). Foxglove draws at the display rate, so 100 Hz looks the
-    /// same as 1 kHz at a tenth of the cost; the signal channels always get every sample.
+    /// sample rate gives every sample). Foxglove draws at the display rate, so 50 Hz looks much the
+    /// same as 1 kHz at a twentieth of the cost; the signal channels always get every sample.
     pub scene_rate: f64,
     /// Length of a force arrow per newton of force (m/N).
     pub force_scale: f64,
@@ -53,7 +53,7 @@ pub struct RecordOptions {
 }
 
 impl Default for RecordOptions {
-    /// zstd level 1, 256 KiB chunks, `/tf` and `/scene` at 100 Hz, 1 mm/N arrows, trails of
+    /// zstd level 1, 256 KiB chunks, `/tf` and `/scene` at 50 Hz, 1 mm/N arrows, trails of
     /// the last 2 s at 50 Hz.
     fn default() -> Self {
         Self {
@@ -69,7 +69,7 @@ impl Default for RecordOptions {
 }
 
 /// Default [`RecordOptions::scene_rate`] (Hz).
-pub const DEFAULT_SCENE_RATE: f64 = 100.0;
+pub const DEFAULT_SCENE_RATE: f64 = 50.0;
 
 /// The samples that get a message on a decimated channel: those whose time reaches the next
 /// multiple of the period, counted in integer nanoseconds so the choice is exact.

@@ -1,7 +1,7 @@
 //! A 1 s wall_lean recording has the expected channels with their schema names and
 //! encodings (protobuf for the signal channels, JSON for the plan and the 3D scene), one
-//! message per sample on every signal channel, `/tf` and `/scene` at the scene rate (100 Hz:
-//! 100 of the 1000 samples), one `/plan` and one `/scene/static` message at t = 0, and log
+//! message per sample on every signal channel, `/tf` and `/scene` at the scene rate (50 Hz:
+//! 50 of the 1000 samples), one `/plan` and one `/scene/static` message at t = 0, and log
 //! times equal to round(t · 1e9) ns, non-decreasing per channel, with sequences counting from 0.
 
 mod common;
@@ -61,8 +61,8 @@ fn channels_carry_foxglove_schemas() {
     assert_eq!(n, 1000);
     let every: Vec<usize> = (0..n).collect();
     let scene = decimated(&rec.samples, options.scene_rate);
-    assert_eq!(scene.len(), 100, "100 Hz over 1 s");
-    assert!(scene.iter().all(|k| k % 10 == 0), "every 10th 1 ms sample");
+    assert_eq!(scene.len(), 50, "50 Hz over 1 s");
+    assert!(scene.iter().all(|k| k % 20 == 0), "every 20th 1 ms sample");
     for (topic, chosen) in PER_SAMPLE
         .iter()
         .map(|t| (*t, &every))

@@ -12,8 +12,8 @@ use mcdcm_record::{Compression, RecordOptions};
 #[allow(clippy::print_stdout)]
 fn message_sizes_stay_bounded() {
     for (compression, scene_rate) in [
-        (Compression::Zstd, 100.0),
-        (Compression::None, 100.0),
+        (Compression::Zstd, 50.0),
+        (Compression::None, 50.0),
         (Compression::Zstd, 1000.0),
     ] {
         let options = RecordOptions {
