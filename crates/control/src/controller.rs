@@ -119,6 +119,8 @@ pub struct BalanceData {
     /// Frames, Jacobian and gravity force of each limb at the last tick's state.
     kinematics: [LimbKinematics; NUM_LIMBS],
     tau: [f64; NUM_JOINTS],
+    /// The joint positions held after [`BalanceController::enter_fallback`] (rad, m).
+    fallback: Option<[f64; NUM_JOINTS]>,
 }
 
 /// The passivity-based whole-body balance controller of Henze, Roa and Ott (2016) with the DCM
@@ -187,8 +189,33 @@ impl BalanceController {
                     )
                 }),
                 tau: [0.0; NUM_JOINTS],
+                fallback: None,
             },
         })
+    }
+
+    /// Switches to the safe fallback for a robot that has fallen: from the next tick on every
+    /// joint is a spring-damper about `q_hold` (rad; m for `d`),
+    /// τ_j = K_p,j (q_hold,j − q_j) − K_d,j q̇_j, with the free-limb gains of its limb
+    /// ([`BalanceGains::foot`], [`BalanceGains::hand`]) — no DCM force, no wrench QP, no gravity
+    /// compensation, no contact task. A joint spring-damper only exchanges energy between the
+    /// links and dissipates it, so the fallen robot comes to rest instead of being driven by a
+    /// balance law whose CoM error and contacts no longer mean anything (which made the torques,
+    /// then the rapier state, grow without bound). The tasks set afterwards are kept but not
+    /// used. Rejects a non-finite `q_hold` and then changes nothing.
+    pub fn enter_fallback(&mut self, q_hold: &[f64; NUM_JOINTS]) -> Result<(), ControlError> {
+        if q_hold.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::NonFiniteReference {
+                what: "fallback posture",
+            });
+        }
+        self.data.fallback = Some(*q_hold);
+        Ok(())
+    }
+
+    /// Whether the controller runs the fallback of [`Self::enter_fallback`].
+    pub fn in_fallback(&self) -> bool {
+        self.data.fallback.is_some()
     }
 
     /// The parameters.
@@ -340,7 +367,13 @@ impl BalanceController {
     /// 3. Supporting limb k: τ_k = −Q_g,k − J_kᵀ F_k (F_k the wrench the ground exerts, so the
     ///    limb pushes with −F_k; Q_g,k the generalized gravity force of its links). Free limb:
     ///    τ_k = −Q_g,k + K_p (q_ref − q) − K_d q̇.
+    ///
+    /// After [`Self::enter_fallback`] the tick is that joint spring-damper instead, and the
+    /// desired wrench, the QP solution and the limb wrenches are zero / none.
     pub fn tick(&mut self, state: &RobotState, reference: &ComReference) -> &[f64; NUM_JOINTS] {
+        if let Some(q_hold) = self.data.fallback {
+            return self.fallback_tick(state, &q_hold);
+        }
         let model = &self.model;
         let data = &mut self.data;
         let gravity = model.config.gravity;
@@ -495,6 +528,32 @@ impl BalanceController {
                 }
             }
             data.tau[base..base + JOINTS_PER_LIMB].copy_from_slice(tau_l.as_slice());
+        }
+        &data.tau
+    }
+
+    /// The fallback of [`Self::enter_fallback`]: a joint spring-damper about `q_hold`.
+    fn fallback_tick(
+        &mut self,
+        state: &RobotState,
+        q_hold: &[f64; NUM_JOINTS],
+    ) -> &[f64; NUM_JOINTS] {
+        let model = &self.model;
+        let data = &mut self.data;
+        data.w_desired = Vector6::zeros();
+        data.solution = None;
+        data.count = 0;
+        data.limb_wrench = [Vector6::zeros(); NUM_LIMBS];
+        for (l, limb) in model.config.limbs.iter().enumerate() {
+            let gains = match limb.kind {
+                LimbKind::Foot => &model.gains.foot,
+                LimbKind::Hand => &model.gains.hand,
+            };
+            for j in 0..JOINTS_PER_LIMB {
+                let i = JOINTS_PER_LIMB * l + j;
+                data.tau[i] = gains.kp_joint[j] * (q_hold[i] - state.q[i])
+                    - gains.kd_joint[j] * state.q_dot[i];
+            }
         }
         &data.tau
     }

@@ -133,7 +133,9 @@ pub fn plant_config(robot: &RobotModel) -> PlantConfig {
     config
 }
 
-/// A plan executed on the rapier plant.
+/// A plan executed on the rapier plant. A clone is a checkpoint: it continues bit-identically
+/// to the original (the rapier world is cloned with its contact and solver state).
+#[derive(Clone)]
 pub struct ClosedLoop {
     plan: ExecutionPlan,
     schedule: Schedule,
@@ -266,9 +268,21 @@ impl ClosedLoop {
     /// One tick at t_k: read the plant, set the limbs' tasks, run the controller, step the
     /// plant by Δt. Returns the record of t_k. Ticks past the end or after a fall still run
     /// (the plan's last stance stays active); [`Self::finished`] says when a run is over.
+    ///
+    /// From the tick after a fall on, the controller runs its safe fallback
+    /// ([`BalanceController::enter_fallback`]): every joint a spring-damper about the posture
+    /// measured at that tick, no balance task, so the commands stay finite and the robot comes
+    /// to rest wherever it fell. A non-finite measured state or command is
+    /// [`SimError::NonFinite`] (and the plant is not stepped), never a NaN in a sample.
     pub fn step(&mut self) -> Result<&Sample, SimError> {
         let t = self.time();
         let state = RobotState::from_plant(&self.plant);
+        if let Some(what) = non_finite_state(&state) {
+            return Err(SimError::NonFinite { t, what });
+        }
+        if self.metrics.fallen() && !self.controller.in_fallback() {
+            self.controller.enter_fallback(&state.q)?;
+        }
         let reference = self.plan.trajectory.eval(t);
         let mut normals = [None; NUM_LIMBS];
         let mut clearance: Option<f64> = None;
@@ -335,6 +349,12 @@ impl ClosedLoop {
         {
             self.metrics.fell(t);
         }
+        if tau.iter().any(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite {
+                t,
+                what: "joint torque command",
+            });
+        }
         let start = std::time::Instant::now();
         self.plant.step(&tau, self.options.dt)?;
         self.plant_seconds += start.elapsed().as_secs_f64();
@@ -353,5 +373,24 @@ impl ClosedLoop {
             wall_s,
             self.options.contact_threshold,
         )
+    }
+}
+
+/// Which part of a measured state is not finite, if any.
+fn non_finite_state(s: &RobotState) -> Option<&'static str> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if !(finite(s.base.translation.vector.as_slice()) && finite(s.base.rotation.coords.as_slice()))
+    {
+        Some("base pose")
+    } else if !(finite(s.base_linear_velocity.as_slice())
+        && finite(s.base_angular_velocity.as_slice()))
+    {
+        Some("base twist")
+    } else if !(finite(&s.q) && finite(&s.q_dot)) {
+        Some("joint state")
+    } else if !(finite(s.com.as_slice()) && finite(s.com_velocity.as_slice())) {
+        Some("CoM")
+    } else {
+        None
     }
 }

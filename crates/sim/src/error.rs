@@ -41,6 +41,15 @@ pub enum SimError {
         /// The allowed range.
         reason: &'static str,
     },
+    /// The measured state or the controller's command became NaN or infinite at plan time
+    /// `t`: the tick is refused instead of recording or applying it.
+    #[error("at plan time {t} s the {what} is not finite")]
+    NonFinite {
+        /// Plan time of the tick (s).
+        t: f64,
+        /// Which quantity.
+        what: &'static str,
+    },
     /// The sample consumer of [`crate::run_with`] (a recorder) failed.
     #[error("recording: {0}")]
     Sink(String),

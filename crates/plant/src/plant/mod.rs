@@ -49,6 +49,44 @@ pub struct Plant {
     time: f64,
 }
 
+impl Clone for Plant {
+    /// A copy of the world that steps on exactly as the original would: every set, the
+    /// islands, the broad and narrow phases (with their contact manifolds and warm-start
+    /// impulses) and the CCD state are cloned; only the [`PhysicsPipeline`], which holds
+    /// scratch buffers and no state, is made afresh. Tested bit for bit in
+    /// `tests/clone_steps_bit_identically.rs`.
+    fn clone(&self) -> Self {
+        Self {
+            config: self.config.clone(),
+            torso_com: self.torso_com,
+            gravity: self.gravity,
+            params: self.params,
+            pipeline: PhysicsPipeline::new(),
+            islands: self.islands.clone(),
+            broad_phase: self.broad_phase.clone(),
+            narrow_phase: self.narrow_phase.clone(),
+            bodies: self.bodies.clone(),
+            colliders: self.colliders.clone(),
+            impulse_joints: self.impulse_joints.clone(),
+            multibody_joints: self.multibody_joints.clone(),
+            soft_bodies: self.soft_bodies.clone(),
+            ccd: self.ccd.clone(),
+            torso: self.torso,
+            links: self.links,
+            dof: self.dof,
+            link_ids: self.link_ids,
+            base_force: self.base_force,
+            ee_colliders: self.ee_colliders,
+            env_colliders: self.env_colliders.clone(),
+            has_ground: self.has_ground,
+            loose: self.loose.clone(),
+            multibody: self.multibody,
+            last_dt: self.last_dt,
+            time: self.time,
+        }
+    }
+}
+
 impl Plant {
     /// Puts the robot at rest in a configuration: base pose (torso frame, origin at the planning
     /// CoM, in the world) and joint positions (rad; m for each limb's `d`). Velocities are zeroed.
