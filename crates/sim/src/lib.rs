@@ -13,9 +13,11 @@
 //! 4. one plant step of Δt under τ,
 //!
 //! and records a [`Sample`] per tick and the [`Summary`] metrics. [`run`] does a whole run
-//! and writes `summary.json` and `trajectory.csv`. Everything is deterministic: the same plan
+//! and writes `summary.json` and `trajectory.csv`. [`Checkpoints`] keeps bounded copies of a loop
+//! so that going back to an earlier tick costs the ticks since the nearest copy. Everything is deterministic: the same plan
 //! and options give the same samples bit for bit.
 
+mod checkpoint;
 mod closed_loop;
 mod environment;
 mod error;
@@ -27,6 +29,7 @@ mod run;
 mod sample;
 mod schedule;
 
+pub use checkpoint::Checkpoints;
 pub use closed_loop::{ClosedLoop, DEFAULT_K_XI, SimOptions, plant_config};
 pub use environment::plant_environment;
 pub use error::SimError;
