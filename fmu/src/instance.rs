@@ -8,8 +8,17 @@
 //!
 //! **When the planner runs.** The plan is made when the outputs are first needed: at
 //! fmi2ExitInitializationMode, or at a getter of an output during initialization mode. It
-//! depends on `scenario` and `seed` only; changing one of them in initialization mode plans
-//! again.
+//! depends on `scenario`, `seed` and `scriptParams` only, and is reused only when made from the
+//! same values of the three (`seed` −1 and an explicit seed are different values); changing one
+//! in initialization mode plans again.
+//!
+//! **Start time.** Both plants start the plan at startTime: tick k runs at FMU time
+//! startTime + k controlPeriod and plan time k controlPeriod.
+//!
+//! **After an error** the getters return the outputs of the last successful communication
+//! point, computed: a failing call changes nothing before it fails, except fmi2DoStep with the
+//! internal plant, which computes the current point's outputs before it advances the loop.
+//! With no communication point before the error the output getters are fmi2Error.
 //!
 //! **Two plants.** With `useInternalPlant = true` (the default) the instance runs the plan
 //! closed loop on the built-in rapier TORO ([`crate::internal_plant`]): tick k at
@@ -17,8 +26,9 @@
 //! runs the whole-body controller and advances the robot to t_{k+1}. Tick 0 runs at
 //! fmi2ExitInitializationMode (or at an output getter in initialization mode), fmi2DoStep(t, h)
 //! runs the ticks in (t, t + h], and the outputs are those of the last tick t_k ≤ t; the
-//! measured-CoM inputs are ignored. A fall is no error: `fallen` turns true and the loop goes
-//! on. With `useInternalPlant = false` the plant is external:
+//! measured-CoM inputs are ignored. A fall is no error: `fallen` turns true, the controller
+//! switches to its safe fallback (joint spring-dampers about the fallen posture) and the loop
+//! goes on with finite outputs. With `useInternalPlant = false` the plant is external:
 //!
 //! **Sampled-data controller.** The controller ticks at t_k = startTime + k controlPeriod. The
 //! outputs after a step to t are those of the last tick t_k ≤ t (zero-order hold), computed with
@@ -40,7 +50,7 @@ use crate::controller::{ControllerData, Outputs};
 use crate::fmi2_types::{Status, status_kind};
 use crate::internal_plant::InternalPlant;
 use crate::logger::{Category, Logger};
-use crate::plan_data::PlanData;
+use crate::plan_data::{PlanData, parse_script_params};
 use crate::snapshot::{PlanRef, Snapshot};
 use crate::variables::{
     DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_SCENARIO, DEFAULT_SEED,
@@ -127,6 +137,8 @@ pub struct Params {
     pub control_period: f64,
     /// `recordPath` (empty: no recording).
     pub record_path: CString,
+    /// `scriptParams` (`name=value;...`, validated when set).
+    pub script_params: CString,
 }
 
 impl Default for Params {
@@ -138,6 +150,7 @@ impl Default for Params {
             use_internal_plant: DEFAULT_USE_INTERNAL_PLANT,
             control_period: DEFAULT_CONTROL_PERIOD,
             record_path: CString::default(),
+            script_params: CString::default(),
         }
     }
 }
@@ -190,6 +203,10 @@ pub struct Instance {
     /// a state restore does not record again, so the file is never overwritten).
     pub(crate) recording_started: bool,
 }
+
+/// Largest magnitude of a measured-CoM input accepted (m, m/s): beyond it the DCM force (13)
+/// and the QP's divergence overflow, so the call is rejected like a NaN.
+pub const MAX_INPUT: f64 = 1e6;
 
 /// Relative tolerance of time comparisons (communication points, stop time, tick grid).
 const TIME_EPS: f64 = 1e-9;
@@ -250,9 +267,18 @@ impl Instance {
             );
             return self.fail(function, &msg);
         }
+        let before = self.state;
         match body(self) {
             Ok(s) => s,
-            Err(m) => self.fail(function, &m),
+            Err(m) => {
+                // A failing call changes nothing it has not already made the outputs for (see
+                // `keep_outputs`), so the outputs computed now are those of the last successful
+                // communication point, which the getters return in the Error state.
+                if before == State::StepComplete {
+                    let _ = self.ensure_outputs();
+                }
+                self.fail(function, &m)
+            }
         }
     }
 
@@ -337,15 +363,26 @@ impl Instance {
             .to_str()
             .map_err(|_| "scenario is not UTF-8".to_string())?
             .to_string();
+        let script_params = self
+            .params
+            .script_params
+            .to_str()
+            .map_err(|_| "scriptParams is not UTF-8".to_string())?
+            .to_string();
         if let Some(p) = &self.plan {
-            let seed_ok = self.params.seed < 0 || p.key.seed == self.params.seed as u64;
-            if p.key.scenario == scenario && seed_ok {
+            // Reused only when made from the same effective inputs (`seed` −1 is not seed 5).
+            if p.key.made_from(&scenario, self.params.seed, &script_params) {
                 return Ok(());
             }
         }
         self.plan = None;
         let start = Instant::now();
-        let (data, line) = PlanData::plan(&scenario, self.resources.as_deref(), self.params.seed)?;
+        let (data, line) = PlanData::plan(
+            &scenario,
+            self.resources.as_deref(),
+            self.params.seed,
+            &script_params,
+        )?;
         self.log.log(
             Status::Ok,
             Category::Planner,
@@ -427,23 +464,39 @@ impl Instance {
         ((time - t0) / period + 1e-6).floor().max(0.0) as u64
     }
 
-    /// Time of the tick whose outputs hold now.
-    fn tick_time(&self) -> f64 {
-        self.clock.start_time + self.tick_index(self.clock.time) as f64 * self.params.control_period
+    /// Plan time of the tick whose outputs hold now: k controlPeriod, since both plants start
+    /// the plan at startTime.
+    fn tick_plan_time(&self) -> f64 {
+        self.tick_index(self.clock.time) as f64 * self.params.control_period
     }
 
     /// With the internal plant: brings the closed loop to tick `k`. The loop is reused when it
-    /// belongs to the current plan, K_xi and controlPeriod and is not past `k`; otherwise it is
-    /// built again (tick 0) and the ticks replayed, which gives the same samples bit for bit.
+    /// belongs to the current plan, K_xi and controlPeriod and is not past `k`; when it is past
+    /// `k` it goes back to its latest checkpoint at or before `k`; otherwise it is built again
+    /// (tick 0). The ticks up to `k` are then run, which gives the same samples bit for bit.
     pub(crate) fn sync_plant(&mut self, k: u64) -> Result<(), String> {
         let Some(plan) = self.plan.clone() else {
             return Err("no plan: initialization has not completed".into());
         };
         let (k_xi, dt) = (self.params.k_xi, self.params.control_period);
-        let reusable = self
+        let fits = self
             .plant
             .as_ref()
-            .is_some_and(|p| p.fits(&plan, k_xi, dt) && p.last_tick() <= k);
+            .is_some_and(|p| p.fits(&plan, k_xi, dt));
+        let mut reusable = fits && self.plant.as_ref().is_some_and(|p| p.last_tick() <= k);
+        if fits && !reusable {
+            let recording = self.plant.as_ref().is_some_and(InternalPlant::recording);
+            let p = self.plant.as_mut().expect("fits");
+            if let Some(from) = p.rewind_to(k)? {
+                reusable = true;
+                if recording {
+                    let msg = "the recording ends here: the loop went back to an earlier tick";
+                    self.log.log(Status::Ok, Category::Plant, msg);
+                }
+                let msg = format!("the closed loop went back to its checkpoint at tick {from}");
+                self.log.log(Status::Ok, Category::Plant, &msg);
+            }
+        }
         let start = Instant::now();
         let mut built = false;
         if !reusable {
@@ -479,9 +532,16 @@ impl Instance {
 
     /// Computes the outputs of the current tick unless they are up to date.
     fn ensure_outputs(&mut self) -> Result<(), String> {
-        // In the Error state the outputs stay as they were (there may be no plan).
-        if self.outputs_valid || self.state == State::Error {
+        if self.outputs_valid {
             return Ok(());
+        }
+        // In the Error state the outputs are those of the last successful communication point
+        // (computed before the failing call, see `keep_outputs`); there are none when the error
+        // came before the first one.
+        if self.state == State::Error {
+            return Err("no output values: the error came before any communication point's \
+                        outputs were computed"
+                .into());
         }
         if self.state == State::InitializationMode {
             self.ensure_plan()?;
@@ -499,10 +559,30 @@ impl Instance {
         };
         let x = Vector3::new(self.inputs[0], self.inputs[1], self.inputs[2]);
         let v = Vector3::new(self.inputs[3], self.inputs[4], self.inputs[5]);
-        let t_k = self.tick_time();
+        let t_k = self.tick_plan_time();
         self.controller
             .tick(&plan, self.params.k_xi, t_k, &x, &v, &mut self.outputs);
         self.outputs_valid = true;
+        let status = self.outputs.ints[crate::variables::int_out::STATUS];
+        if status & crate::variables::STATUS_QP_FAILED != 0 {
+            let msg = format!(
+                "the wrench QP stopped without an optimum at plan time {t_k} s (status bit 4): \
+                 the contact wrenches are zero for this tick"
+            );
+            self.log.log(Status::Warning, Category::Warning, &msg);
+        }
+        Ok(())
+    }
+
+    /// Computes the outputs of the current communication point before fmi2DoStep advances the
+    /// internal plant (a later tick may fail), so that after an error the getters return the
+    /// outputs of the last successful communication point, computed, not stale. (Other calls
+    /// fail before they change anything, and [`Self::call`] computes the outputs then.) With
+    /// the internal plant this is a copy of the last tick's sample.
+    fn keep_outputs(&mut self) -> Result<(), String> {
+        if self.state == State::StepComplete && self.params.use_internal_plant {
+            self.ensure_outputs()?;
+        }
         Ok(())
     }
 
@@ -592,6 +672,7 @@ impl Instance {
                 *out = match v.slot {
                     Slot::Param(Param::Scenario) => s.params.scenario.as_ptr(),
                     Slot::Param(Param::RecordPath) => s.params.record_path.as_ptr(),
+                    Slot::Param(Param::ScriptParams) => s.params.script_params.as_ptr(),
                     _ => unreachable!("the table gives String variables only these slots"),
                 };
             }
@@ -615,6 +696,7 @@ impl Instance {
     /// fmi2SetReal.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         self.call("fmi2SetReal", SETTERS, |s| {
+            // Every value is checked before any is set: a rejected call changes nothing.
             for (&vr, &x) in vrs.iter().zip(values) {
                 let v = Self::var_checked(vr, VarType::Real)?;
                 s.settable(v)?;
@@ -622,18 +704,27 @@ impl Instance {
                     return Err(format!("'{}' = {x} is not finite", v.name));
                 }
                 match v.slot {
-                    Slot::Param(Param::KXi) => {
-                        if x <= 0.0 {
-                            return Err(format!("K_xi = {x} 1/s must be positive (eq. 8)"));
-                        }
-                        s.params.k_xi = x;
+                    Slot::Param(Param::KXi) if x <= 0.0 => {
+                        return Err(format!("K_xi = {x} 1/s must be positive (eq. 8)"));
                     }
-                    Slot::Param(Param::ControlPeriod) => {
-                        if x <= 0.0 {
-                            return Err(format!("controlPeriod = {x} s must be positive"));
-                        }
-                        s.params.control_period = x;
+                    Slot::Param(Param::ControlPeriod) if x <= 0.0 => {
+                        return Err(format!("controlPeriod = {x} s must be positive"));
                     }
+                    Slot::Input(_) if x.abs() > MAX_INPUT => {
+                        return Err(format!(
+                            "'{}' = {x} is beyond ±{MAX_INPUT:e} (m, m/s): a measured CoM state \
+                             the controller cannot act on (its force would overflow)",
+                            v.name
+                        ));
+                    }
+                    _ => {}
+                }
+            }
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = Self::var_checked(vr, VarType::Real)?;
+                match v.slot {
+                    Slot::Param(Param::KXi) => s.params.k_xi = x,
+                    Slot::Param(Param::ControlPeriod) => s.params.control_period = x,
                     Slot::Input(i) => s.inputs[i] = x,
                     _ => unreachable!("settable() admits only these slots"),
                 }
@@ -652,6 +743,8 @@ impl Instance {
                 if x < -1 {
                     return Err(format!("seed = {x} must be -1 (the scenario's) or >= 0"));
                 }
+            }
+            for &x in values.iter().take(vrs.len()) {
                 s.params.seed = x;
                 s.outputs_valid = false;
             }
@@ -679,10 +772,16 @@ impl Instance {
                 let v = Self::var_checked(vr, VarType::String)?;
                 s.settable(v)?;
                 let bytes = x.ok_or_else(|| format!("'{}' set to a NULL string", v.name))?;
-                std::str::from_utf8(bytes).map_err(|_| format!("'{}' is not UTF-8", v.name))?;
+                let text =
+                    std::str::from_utf8(bytes).map_err(|_| format!("'{}' is not UTF-8", v.name))?;
                 let value = CString::new(bytes).expect("a C string has no NUL");
                 match v.slot {
                     Slot::Param(Param::RecordPath) => s.params.record_path = value,
+                    Slot::Param(Param::ScriptParams) => {
+                        parse_script_params(text)?;
+                        s.params.script_params = value;
+                        s.outputs_valid = false;
+                    }
                     _ => {
                         if bytes.is_empty() {
                             return Err(format!("'{}' set to an empty string", v.name));
@@ -699,6 +798,7 @@ impl Instance {
     /// fmi2DoStep.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         self.call("fmi2DoStep", STEP, |s| {
+            s.keep_outputs()?;
             if !(h > 0.0 && h.is_finite()) {
                 return Err(format!(
                     "communication step size h = {h} s must be positive"
@@ -723,12 +823,8 @@ impl Instance {
             }
             if s.log.enabled(Status::Ok, Category::Events) {
                 if let Some(p) = &s.plan {
-                    // Plan time: the internal plant starts the plan at startTime.
-                    let (t, end) = if s.params.use_internal_plant {
-                        (t - s.clock.start_time, end - s.clock.start_time)
-                    } else {
-                        (t, end)
-                    };
+                    // Plan time: both plants start the plan at startTime.
+                    let (t, end) = (t - s.clock.start_time, end - s.clock.start_time);
                     let (a, b) = (p.stance_at(t.min(p.total)), p.stance_at(end.min(p.total)));
                     if a != b {
                         let msg = format!("stance {a} -> {b} in the step ({t} s, {end} s]");
@@ -799,6 +895,9 @@ impl Instance {
     ) -> Result<Option<Snapshot>, Status> {
         let mut made = None;
         let status = self.call("fmi2GetFMUstate", ANY_BUT_FATAL, |s| {
+            if let Some(p) = s.plant.as_mut() {
+                p.checkpoint();
+            }
             let snap = Snapshot::of(s);
             match reuse {
                 Some(r) => *r = snap,
@@ -840,6 +939,9 @@ impl Instance {
                     if s.log.enabled(Status::Ok, Category::Plant) {
                         let how = match from {
                             Some(f) if f <= k => format!("continued from tick {f}"),
+                            Some(_) if s.plant.is_some() => {
+                                "went back to a checkpoint (logged above)".to_string()
+                            }
                             _ => "rebuilt the closed loop and replayed from tick 0".to_string(),
                         };
                         let msg = format!(

@@ -6,8 +6,12 @@
 //! the plant, runs the controller (DCM force (13), (14) at x_d, torso PD, wrench QP,
 //! τ = −Σ Jᵀ F − Q_g) and advances the plant to the next tick. The loop is a function of the
 //! plan and (Δt, K_ξ) alone — the measured-CoM inputs do not enter — and deterministic: the same
-//! plan and options give bit-identical samples. So an FMU state only needs the tick count; a
-//! restore rebuilds the loop and replays the ticks (the rapier world has no cheap copy).
+//! plan and options give bit-identical samples. So an FMU state only needs the tick count. The
+//! loop keeps [`Checkpoints`] (a copy every 200 ticks and one at each fmi2GetFMUstate, at most
+//! 16, about 0.2 MB each): going back to tick k restarts from the latest copy at or before k
+//! and runs the ticks since, so rolling back to a state just taken costs one copy (under 1 ms).
+//! Without a copy (a deserialized state in a fresh instance) the loop is rebuilt and replayed
+//! from tick 0.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -17,7 +21,7 @@ use mcdcm_dcm::DcmController;
 use mcdcm_planner::PlanOutcome;
 use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordStats};
 use mcdcm_robot::Limb;
-use mcdcm_sim::{ClosedLoop, Sample, SimOptions};
+use mcdcm_sim::{Checkpoints, ClosedLoop, Sample, SimOptions};
 use nalgebra::Vector3;
 
 use crate::controller::Outputs;
@@ -30,6 +34,8 @@ pub struct InternalPlant {
     k_xi: f64,
     dt: f64,
     sim: ClosedLoop,
+    /// Copies of `sim` to go back to.
+    checkpoints: Checkpoints,
     /// The MCAP recording (`recordPath`), on its own thread.
     recorder: Option<BackgroundRecorder>,
 }
@@ -53,11 +59,14 @@ impl InternalPlant {
         };
         let mut sim = ClosedLoop::new(exec, options).map_err(err)?;
         sim.step().map_err(err)?;
+        let mut checkpoints = Checkpoints::default();
+        checkpoints.save(&sim);
         Ok(InternalPlant {
             plan,
             k_xi,
             dt,
             sim,
+            checkpoints,
             recorder: None,
         })
     }
@@ -140,11 +149,32 @@ impl InternalPlant {
             if let Some(r) = self.recorder.as_mut() {
                 r.write(sample).map_err(|e| format!("recordPath: {e}"))?;
             }
+            self.checkpoints.offer(&self.sim);
             if !was_fallen && self.sim.fallen() {
                 fell_at = Some(t);
             }
         }
         Ok(fell_at)
+    }
+
+    /// Keeps a copy of the loop at its current tick (an FMU state is being taken), so that
+    /// going back to it costs one copy.
+    pub fn checkpoint(&mut self) {
+        self.checkpoints.save(&self.sim);
+    }
+
+    /// Goes back to the latest checkpoint at or before tick `k`, ending a recording (a
+    /// recording does not jump back). Returns that checkpoint's last tick, or `None` (nothing
+    /// changed) when there is none. [`Self::advance_to`] then runs the ticks up to `k`.
+    pub fn rewind_to(&mut self, k: u64) -> Result<Option<u64>, String> {
+        let Some(copy) = self.checkpoints.latest_up_to(k + 1) else {
+            return Ok(None);
+        };
+        if let Some(r) = self.recorder.take() {
+            r.finish().map_err(|e| format!("recordPath: {e}"))?;
+        }
+        self.sim = copy;
+        Ok(Some(self.last_tick()))
     }
 
     /// Whether the robot has fallen.

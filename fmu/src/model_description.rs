@@ -3,7 +3,7 @@
 //! The GUID is a 128-bit FNV-1a hash of the document written with an empty GUID and without
 //! its DefaultExperiment: it identifies the interface (variables, units, capabilities, log
 //! categories, structure), which the library knows at compile time, while the default stop
-//! time (the default scenario's plan duration) is measured when the FMU is packaged.
+//! time (the default scenario's plan duration + 1 s) is measured when the FMU is packaged.
 
 use std::fmt::Write as _;
 use std::sync::OnceLock;
@@ -19,7 +19,7 @@ pub const MODEL_IDENTIFIER: &str = "MultiContactDcm";
 pub struct DefaultExperiment {
     /// Start time (s).
     pub start_time: f64,
-    /// Stop time (s): the default scenario's plan duration.
+    /// Stop time (s): the default scenario's plan duration plus `mcdcm run`'s settling time.
     pub stop_time: f64,
     /// Communication step (s).
     pub step_size: f64,
@@ -172,10 +172,15 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
     x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
     for v in &outputs {
         let mut deps: Vec<usize> = match v.param_deps {
-            ParamDeps::Plan => vec![param_index(Param::Scenario), param_index(Param::Seed)],
+            ParamDeps::Plan => vec![
+                param_index(Param::Scenario),
+                param_index(Param::Seed),
+                param_index(Param::ScriptParams),
+            ],
             ParamDeps::Measured => vec![
                 param_index(Param::Scenario),
                 param_index(Param::Seed),
+                param_index(Param::ScriptParams),
                 param_index(Param::KXi),
                 param_index(Param::UseInternalPlant),
             ],

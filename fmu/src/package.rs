@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 
 use crate::model_description::{DefaultExperiment, MODEL_IDENTIFIER, model_description};
+use mcdcm_sim::SimOptions;
+
 use crate::plan_data::PlanData;
 use crate::variables::{DEFAULT_CONTROL_PERIOD, DEFAULT_SCENARIO, DEFAULT_SEED};
 
@@ -25,7 +27,9 @@ pub struct PackageSpec {
 /// What was packaged.
 #[derive(Debug, Clone)]
 pub struct PackageReport {
-    /// The default experiment written (its stop time is the default scenario's plan duration).
+    /// The default experiment written: its stop time is the default scenario's plan duration
+    /// plus `mcdcm run`'s 1 s of settling (the modelDescription is static, so it is the default
+    /// scenario's whatever `scenario` is set to).
     pub experiment: DefaultExperiment,
     /// The planner's log line for the default scenario.
     pub plan_line: String,
@@ -53,10 +57,11 @@ fn collect(dir: &Path, prefix: &str, out: &mut Vec<(String, PathBuf)>) -> std::i
 /// Plans the default scenario (for DefaultExperiment's stop time) and writes the archive.
 pub fn package(spec: &PackageSpec) -> Result<PackageReport, String> {
     let scenarios = spec.workspace.join("scenarios");
-    let (plan, plan_line) = PlanData::plan(DEFAULT_SCENARIO, Some(&spec.workspace), DEFAULT_SEED)?;
+    let (plan, plan_line) =
+        PlanData::plan(DEFAULT_SCENARIO, Some(&spec.workspace), DEFAULT_SEED, "")?;
     let experiment = DefaultExperiment {
         start_time: 0.0,
-        stop_time: plan.total,
+        stop_time: plan.total + SimOptions::default().settle_time,
         step_size: DEFAULT_CONTROL_PERIOD,
     };
     let xml = model_description(&experiment);

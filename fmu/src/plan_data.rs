@@ -8,13 +8,50 @@ use mcdcm_robot::{LIMB_COUNT, Limb};
 use mcdcm_sim::ExecutionPlan;
 use mcdcm_wrench::WrenchContact;
 
-/// What identifies a plan: the scenario parameter as given and the seed used.
+/// What identifies a plan: the effective inputs it was made from (the `scenario` parameter as
+/// given, the `seed` parameter as set, the `scriptParams`) and the seed the search used. A plan
+/// is reused only for the same `scenario`, `seed` and `scriptParams` (`seed` −1 and an explicit
+/// seed are different inputs, even when the explicit one is the scenario's own).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanKey {
     /// The `scenario` parameter.
     pub scenario: String,
     /// The seed the search used.
     pub seed: u64,
+    /// The `seed` parameter it was planned with (−1: the scenario's).
+    pub requested_seed: i32,
+    /// The `scriptParams` parameter it was planned with.
+    pub script_params: String,
+}
+
+impl PlanKey {
+    /// Whether a plan made from this key is the plan of these parameters.
+    pub fn made_from(&self, scenario: &str, seed: i32, script_params: &str) -> bool {
+        self.scenario == scenario && self.requested_seed == seed && self.script_params == script_params
+    }
+}
+
+/// Parses the `scriptParams` parameter: `name=value` entries separated by `;` (empty entries
+/// and surrounding spaces ignored), each as `mcdcm plan --param name=value`. A malformed entry
+/// or a name given twice is the error message.
+pub fn parse_script_params(text: &str) -> Result<mcdcm_script::Params, String> {
+    let mut params = mcdcm_script::Params::new();
+    for (i, entry) in text.split(';').enumerate() {
+        if entry.trim().is_empty() {
+            continue;
+        }
+        let (name, value) = mcdcm_script::parse_param(entry)
+            .map_err(|e| format!("scriptParams entry {} '{}': {e}", i + 1, entry.trim()))?;
+        if params.contains_key(&name) {
+            return Err(format!(
+                "scriptParams entry {} '{}': parameter '{name}' given twice",
+                i + 1,
+                entry.trim()
+            ));
+        }
+        params.insert(name, value);
+    }
+    Ok(params)
 }
 
 /// A built plan: the executable plan of `mcdcm-sim` (scenario, durations, transitions,
@@ -57,22 +94,24 @@ pub fn scenario_path(param: &str, resources: Option<&Path>) -> Result<PathBuf, S
 }
 
 /// A scenario YAML, a YAML naming a `script:`, or a Rhai script (`.rhai`), as the CLI reads
-/// them (`mcdcm_script::load_any`, no script parameters).
-fn load_scenario_or_script(path: &Path) -> Result<Scenario, String> {
-    mcdcm_script::load_any(path, &mcdcm_script::Params::new())
-        .map_err(|e| format!("scenario error: {e}"))
+/// them (`mcdcm_script::load_any`), with the script parameters of `scriptParams`.
+fn load_scenario_or_script(path: &Path, script_params: &str) -> Result<Scenario, String> {
+    let params = parse_script_params(script_params)?;
+    mcdcm_script::load_any(path, &params).map_err(|e| format!("scenario error: {e}"))
 }
 
 impl PlanData {
-    /// Loads the scenario and runs the planner (search and Algorithm 2). `seed` < 0 takes the
-    /// scenario's. Returns the plan and the planner's log line, or the error for the log.
+    /// Loads the scenario (with the script parameters `script_params`, `name=value;...`) and
+    /// runs the planner (search and Algorithm 2). `seed` < 0 takes the scenario's. Returns the
+    /// plan and the planner's log line, or the error for the log.
     pub fn plan(
         param: &str,
         resources: Option<&Path>,
         seed: i32,
+        script_params: &str,
     ) -> Result<(PlanData, String), String> {
         let path = scenario_path(param, resources)?;
-        let scenario = load_scenario_or_script(&path)?;
+        let scenario = load_scenario_or_script(&path, script_params)?;
         let options = PlanOptions {
             seed: (seed >= 0).then_some(seed as u64),
             ..PlanOptions::default()
@@ -106,6 +145,8 @@ impl PlanData {
         let key = PlanKey {
             scenario: param.to_string(),
             seed: outcome.seed,
+            requested_seed: seed.max(-1),
+            script_params: script_params.to_string(),
         };
         let data = PlanData::build(
             key,
@@ -126,7 +167,7 @@ impl PlanData {
         total: f64,
     ) -> Result<PlanData, String> {
         let path = scenario_path(&key.scenario, resources)?;
-        let scenario = load_scenario_or_script(&path)?;
+        let scenario = load_scenario_or_script(&path, &key.script_params)?;
         if durations.len() != scenario.segment_count()
             || transitions.len() + 1 != scenario.stance_count()
         {

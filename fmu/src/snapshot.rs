@@ -7,11 +7,12 @@
 //! no memory beyond that (its QP runs without warm start), so a restored instance continues
 //! bit-identically.
 //!
-//! The internal plant (a rapier world) has no cheap copy, so a state records only its tick
-//! count k. Setting the state brings the instance's closed loop to tick k: it continues the
-//! loop it has when that belongs to the same plan and parameters and is not past k, otherwise
-//! it builds the loop again and replays ticks 0..=k (deterministic: bit-identical samples).
-//! The cost is that of running the ticks again, proportional to k.
+//! A state of the internal plant records only its tick count k (fmi2GetFMUstate also keeps a
+//! checkpoint of the loop at k, in the instance, see [`crate::internal_plant`]). Setting the
+//! state brings the instance's closed loop to tick k: it continues the loop it has when that
+//! belongs to the same plan and parameters and is not past k; else it goes back to the loop's
+//! latest checkpoint at or before k; else it builds the loop again and replays ticks 0..=k.
+//! The loop is deterministic, so every path gives bit-identical samples.
 
 use std::ffi::CString;
 use std::sync::Arc;
@@ -110,6 +111,7 @@ impl Snapshot {
         w.0.push(self.params.use_internal_plant as u8);
         w.f64(self.params.control_period);
         w.str(self.params.record_path.to_str().unwrap_or(""));
+        w.str(self.params.script_params.to_str().unwrap_or(""));
         for x in self.inputs {
             w.f64(x);
         }
@@ -131,6 +133,8 @@ impl Snapshot {
         if let Some(s) = saved {
             w.str(&s.key.scenario);
             w.0.extend_from_slice(&s.key.seed.to_le_bytes());
+            w.i32(s.key.requested_seed);
+            w.str(&s.key.script_params);
             w.vec(&s.durations);
             w.vec(&s.transitions);
             w.f64(s.total);
@@ -172,6 +176,7 @@ impl Snapshot {
             use_internal_plant: r.u8()? != 0,
             control_period: r.f64()?,
             record_path: CString::new(r.str()?).map_err(|_| "NUL in recordPath")?,
+            script_params: CString::new(r.str()?).map_err(|_| "NUL in scriptParams")?,
         };
         let mut inputs = [0.0; INPUT_COUNT];
         for x in &mut inputs {
@@ -189,8 +194,15 @@ impl Snapshot {
         let plan = if r.u8()? != 0 {
             let scenario = r.str()?.to_string();
             let seed = u64::from_le_bytes(r.take(8)?.try_into().expect("8 bytes"));
+            let requested_seed = r.i32()?;
+            let script_params = r.str()?.to_string();
             PlanRef::Saved(SavedPlan {
-                key: PlanKey { scenario, seed },
+                key: PlanKey {
+                    scenario,
+                    seed,
+                    requested_seed,
+                    script_params,
+                },
                 durations: r.vec()?,
                 transitions: r.vec()?,
                 total: r.f64()?,

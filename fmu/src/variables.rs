@@ -46,6 +46,8 @@ pub enum Param {
     ControlPeriod,
     /// `recordPath`: MCAP file the internal plant's run is recorded to (empty: none).
     RecordPath,
+    /// `scriptParams`: script parameters `name=value;...` (`mcdcm plan --param`).
+    ScriptParams,
 }
 
 /// Where a variable's value lives.
@@ -590,6 +592,15 @@ fn build() -> Vec<Var> {
         Pd::Measured,
     );
     plant_outputs(&mut b);
+    // Last, so that the value references of the variables before it stay as they were.
+    b.param(
+        "scriptParams",
+        VarType::String,
+        String::new(),
+        None,
+        "Script parameters name=value separated by ';' (as mcdcm plan --param name=value), read by a Rhai scenario's param(name, default); they override a YAML script reference's params:. Empty (default): none",
+        Param::ScriptParams,
+    );
     debug_assert_eq!(LIMB_COUNT, 4);
     b.0
 }

@@ -46,8 +46,9 @@ def test_model_description_structure(model, cli_plan):
     assert model.fmiVersion == "2.0"
     assert model.coSimulation.modelIdentifier == "MultiContactDcm"
     assert model.coSimulation.canGetAndSetFMUstate and model.coSimulation.canSerializeFMUstate
-    # DefaultExperiment: the default scenario's plan duration, as the CLI plans it.
-    assert abs(float(model.defaultExperiment.stopTime) - cli_plan("step_over")["total"]) < 1e-12
+    # DefaultExperiment: the default scenario's plan duration, as the CLI plans it, plus the
+    # 1 s of settling that `mcdcm run` simulates after the plan.
+    assert abs(float(model.defaultExperiment.stopTime) - (cli_plan("step_over")["total"] + 1.0)) < 1e-12
     assert float(model.defaultExperiment.stepSize) == 0.001
     outputs = [v for v in model.modelVariables if v.causality == "output"]
     assert {u.variable.name for u in model.outputs} == {v.name for v in outputs}

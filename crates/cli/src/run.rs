@@ -320,6 +320,76 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
             }
         );
     }
+    bench_rollback(scenarios)?;
+    Ok(())
+}
+
+/// `mcdcm bench`'s rollback cost: the closed loop of each scenario that runs past 7.2 s, with
+/// the FMU's [`mcdcm_sim::Checkpoints`] (a copy every 200 ticks, one at each FMU state), run to
+/// t = 7 s; there a state is taken (a checkpoint), one 1 ms step is run, and the loop goes back
+/// to the state — what an importer rolling back one step asks of the FMU — best of 20. Also the
+/// same without the state's checkpoint (from the periodic copy 199 ticks back, the worst case)
+/// and the replay from tick 0 that a restore cost before checkpoints.
+#[allow(clippy::print_stdout)]
+fn bench_rollback(scenarios: &[Scenario]) -> Result<(), String> {
+    println!("\nrolling the closed loop back one 1 ms step at t = 7 s (FMU state restore):");
+    println!(
+        "{:<11} {:>13} {:>18} {:>16}  target",
+        "scenario", "rollback ms", "periodic only ms", "from tick 0 s"
+    );
+    let err = |e: mcdcm_sim::SimError| e.to_string();
+    for scenario in scenarios {
+        let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
+        let exec =
+            ExecutionPlan::from_outcome(scenario.clone(), &outcome).map_err(|e| e.to_string())?;
+        let mut sim = ClosedLoop::new(exec, SimOptions::default()).map_err(err)?;
+        let at = (7.0 / sim.options().dt).round() as u64;
+        if sim.total_ticks() <= at + 200 {
+            println!("{:<11} (the run ends before 7.2 s)", scenario.name);
+            continue;
+        }
+        let mut store = mcdcm_sim::Checkpoints::default();
+        let start = std::time::Instant::now();
+        while sim.ticks() < at {
+            sim.step().map_err(err)?;
+            store.offer(&sim);
+        }
+        let from_zero = start.elapsed().as_secs_f64();
+        // The worst restore without the state's own copy: 199 ticks after a periodic one.
+        let mut periodic = f64::INFINITY;
+        for _ in 0..3 {
+            let start = std::time::Instant::now();
+            let mut back = store.latest_up_to(at - 1).ok_or("no checkpoint")?;
+            while back.ticks() < at - 1 {
+                back.step().map_err(err)?;
+            }
+            periodic = periodic.min(start.elapsed().as_secs_f64());
+        }
+        store.save(&sim); // fmi2GetFMUstate at 7 s
+        let mut rollback = f64::INFINITY;
+        for _ in 0..20 {
+            let mut ahead = sim.clone();
+            ahead.step().map_err(err)?; // the step to be undone
+            let start = std::time::Instant::now();
+            let back = store.latest_up_to(at).ok_or("no checkpoint")?;
+            rollback = rollback.min(start.elapsed().as_secs_f64());
+            if back.ticks() != at {
+                return Err(format!("checkpoint at {} ticks, not {at}", back.ticks()));
+            }
+        }
+        println!(
+            "{:<11} {:>13.3} {:>18.1} {:>16.3}  {}",
+            scenario.name,
+            rollback * 1e3,
+            periodic * 1e3,
+            from_zero,
+            if rollback <= 5e-3 {
+                "≤ 5 ms met"
+            } else {
+                "≤ 5 ms NOT met"
+            }
+        );
+    }
     Ok(())
 }
 

@@ -9,6 +9,8 @@ use MultiContactDcm::package::{PackageSpec, package};
 
 fn main() -> ExitCode {
     let workspace = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    // Canonical, so the paths printed read `/…/target/fmu/…`, not `/…/fmu/../target/fmu/…`.
+    let workspace = workspace.canonicalize().unwrap_or(workspace);
     let args: Vec<String> = std::env::args().skip(1).collect();
     let output = match args.as_slice() {
         [] => std::env::var_os("CARGO_TARGET_DIR")
@@ -32,13 +34,13 @@ fn main() -> ExitCode {
         .max()
         .map(|(_, p)| p)
         .unwrap_or_else(|| dir.join("libMultiContactDcm.so"));
-    let workspace = workspace.canonicalize().unwrap_or(workspace);
     match package(&PackageSpec {
         library,
         workspace,
         output: output.clone(),
     }) {
         Ok(r) => {
+            let output = output.canonicalize().unwrap_or(output);
             eprintln!("{}", r.plan_line);
             eprintln!(
                 "wrote {} ({} files; DefaultExperiment stopTime {:?} s, stepSize {:?} s)",

@@ -1,0 +1,72 @@
+//! A fall is no error: step_over with K_ξ = 0.05 1/s (the robot falls at about 2.2 s) stepped by
+//! 1 ms from 0 to the DefaultExperiment's stop time (the plan + 1 s) returns fmi2OK at every
+//! doStep, and every Real output is finite at every communication point. Before the
+//! controller's fallback the loop failed about 0.57 s after the fall with "plant: joint 0 input
+//! NaN is not finite" (and with K_ξ = 0.5 w_div was infinite).
+
+use std::ffi::CString;
+use std::path::PathBuf;
+
+use MultiContactDcm::fmi2_types::{Fmi2CallbackFunctions, Status};
+use MultiContactDcm::instance::Instance;
+use MultiContactDcm::logger::Logger;
+use MultiContactDcm::variables::{VarType, by_name, variables};
+
+fn instance() -> Instance {
+    let callbacks = Fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
+    let log = Logger::new(callbacks, CString::new("fall").unwrap(), false);
+    Instance::new(log, Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")))
+}
+
+fn vr(name: &str) -> u32 {
+    by_name(name).expect("variable").vr
+}
+
+#[test]
+fn step_over_with_a_low_gain_falls_and_steps_on_to_the_stop_time() {
+    let mut inst = instance();
+    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.set_real(&[vr("K_xi")], &[0.05]), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    let mut total = [0.0];
+    assert_eq!(inst.get_real(&[vr("total")], &mut total), Status::Ok);
+    // The DefaultExperiment's stop time: the plan + mcdcm run's 1 s of settling.
+    let stop = total[0] + 1.0;
+    let reals: Vec<u32> = variables()
+        .iter()
+        .filter(|v| v.causality == "output" && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let mut values = vec![0.0; reals.len()];
+    let h = 1e-3;
+    let steps = (stop / h).round() as usize;
+    let mut fell_at = None;
+    for k in 0..steps {
+        let t = k as f64 * h;
+        assert_eq!(inst.do_step(t, h), Status::Ok, "doStep({t}, {h})");
+        assert_eq!(inst.get_real(&reals, &mut values), Status::Ok);
+        for (v, x) in reals.iter().zip(&values) {
+            assert!(
+                x.is_finite(),
+                "t = {} s: {} = {x}",
+                t + h,
+                variables()[*v as usize].name
+            );
+        }
+        let mut fallen = [false];
+        assert_eq!(inst.get_boolean(&[vr("fallen")], &mut fallen), Status::Ok);
+        if fallen[0] && fell_at.is_none() {
+            fell_at = Some(t + h);
+        }
+    }
+    let t = fell_at.expect("K_xi = 0.05 lets the robot fall");
+    assert!(t > 1.0 && t < 3.5, "fell at {t} s");
+    assert_eq!(inst.terminate(), Status::Ok);
+}
