@@ -479,10 +479,7 @@ impl Instance {
             return Err("no plan: initialization has not completed".into());
         };
         let (k_xi, dt) = (self.params.k_xi, self.params.control_period);
-        let fits = self
-            .plant
-            .as_ref()
-            .is_some_and(|p| p.fits(&plan, k_xi, dt));
+        let fits = self.plant.as_ref().is_some_and(|p| p.fits(&plan, k_xi, dt));
         let mut reusable = fits && self.plant.as_ref().is_some_and(|p| p.last_tick() <= k);
         if fits && !reusable {
             let recording = self.plant.as_ref().is_some_and(InternalPlant::recording);
@@ -539,9 +536,11 @@ impl Instance {
         // (computed before the failing call, see `keep_outputs`); there are none when the error
         // came before the first one.
         if self.state == State::Error {
-            return Err("no output values: the error came before any communication point's \
+            return Err(
+                "no output values: the error came before any communication point's \
                         outputs were computed"
-                .into());
+                    .into(),
+            );
         }
         if self.state == State::InitializationMode {
             self.ensure_plan()?;

@@ -27,7 +27,9 @@ pub struct PlanKey {
 impl PlanKey {
     /// Whether a plan made from this key is the plan of these parameters.
     pub fn made_from(&self, scenario: &str, seed: i32, script_params: &str) -> bool {
-        self.scenario == scenario && self.requested_seed == seed && self.script_params == script_params
+        self.scenario == scenario
+            && self.requested_seed == seed
+            && self.script_params == script_params
     }
 }
 

@@ -21,7 +21,10 @@ fn instance() -> Instance {
         component_environment: std::ptr::null_mut(),
     };
     let log = Logger::new(callbacks, CString::new("fall").unwrap(), false);
-    Instance::new(log, Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")))
+    Instance::new(
+        log,
+        Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")),
+    )
 }
 
 fn vr(name: &str) -> u32 {

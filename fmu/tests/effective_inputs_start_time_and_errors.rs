@@ -22,7 +22,10 @@ fn instance() -> Instance {
         component_environment: std::ptr::null_mut(),
     };
     let log = Logger::new(callbacks, CString::new("t").unwrap(), false);
-    Instance::new(log, Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")))
+    Instance::new(
+        log,
+        Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")),
+    )
 }
 
 fn vr(name: &str) -> u32 {
@@ -86,7 +89,15 @@ fn seed_set_back_to_minus_one_plans_again() {
 fn the_external_plant_starts_the_plan_at_start_time() {
     let mut at0 = initialized(0.0, false);
     let mut at10 = initialized(10.0, false);
-    let names = ["x_d.x", "x_d.y", "x_d.z", "xi_d.x", "nu_d.x", "f.x", "foot_l.wrench.fz"];
+    let names = [
+        "x_d.x",
+        "x_d.y",
+        "x_d.z",
+        "xi_d.x",
+        "nu_d.x",
+        "f.x",
+        "foot_l.wrench.fz",
+    ];
     let h = 0.01;
     let mut stances = std::collections::BTreeSet::new();
     for k in 0..300 {
@@ -95,8 +106,14 @@ fn the_external_plant_starts_the_plan_at_start_time() {
             assert_eq!(a.to_bits(), b.to_bits(), "step {k}: {n} {a} vs {b}");
         }
         let (mut s0, mut s10) = ([0; 2], [0; 2]);
-        assert_eq!(at0.get_integer(&[vr("stance"), vr("status")], &mut s0), Status::Ok);
-        assert_eq!(at10.get_integer(&[vr("stance"), vr("status")], &mut s10), Status::Ok);
+        assert_eq!(
+            at0.get_integer(&[vr("stance"), vr("status")], &mut s0),
+            Status::Ok
+        );
+        assert_eq!(
+            at10.get_integer(&[vr("stance"), vr("status")], &mut s10),
+            Status::Ok
+        );
         assert_eq!(s0, s10, "step {k}: stance and status");
         if k == 0 {
             assert_eq!(s10[1] & 1, 0, "status bit 1 (past the plan) at startTime");
@@ -121,7 +138,9 @@ fn getters_after_an_error_return_the_last_communication_point() {
         assert_eq!(inst.state(), State::Error);
         let got = all_reals(&mut inst);
         assert!(
-            got.iter().zip(&want).all(|(a, b)| a.to_bits() == b.to_bits()),
+            got.iter()
+                .zip(&want)
+                .all(|(a, b)| a.to_bits() == b.to_bits()),
             "internal {internal}: the outputs at 1 ms"
         );
         assert!((real(&mut inst, "x_d.x") - 0.030003).abs() < 1e-5);
@@ -145,7 +164,10 @@ fn getters_after_an_error_return_the_last_communication_point() {
     // An error before any communication point: no values to give.
     let mut inst = instance();
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-    assert_eq!(str_param(&mut inst, "scenario", "no/such/file.yaml"), Status::Ok);
+    assert_eq!(
+        str_param(&mut inst, "scenario", "no/such/file.yaml"),
+        Status::Ok
+    );
     assert_eq!(inst.exit_initialization_mode(), Status::Error);
     let mut v = [0.0];
     assert_eq!(inst.get_real(&[vr("x_d.x")], &mut v), Status::Error);
@@ -156,7 +178,11 @@ fn huge_measured_inputs_are_rejected_and_outputs_stay_finite() {
     for x in [1e154, -1e308, 1e6 * (1.0 + 1e-12)] {
         let mut inst = initialized(0.0, false);
         let before = all_reals(&mut inst);
-        assert_eq!(inst.set_real(&[vr("x.x")], &[x]), Status::Error, "x.x = {x}");
+        assert_eq!(
+            inst.set_real(&[vr("x.x")], &[x]),
+            Status::Error,
+            "x.x = {x}"
+        );
         assert_eq!(all_reals(&mut inst), before, "x.x = {x} changed nothing");
     }
     for (name, x) in [("x.x", 1e6), ("x.x", -1e6), ("xdot.z", 1e6), ("x.y", 1e3)] {
@@ -175,7 +201,10 @@ fn script_params_reach_the_script_and_bad_ones_are_errors() {
     let total = |params: &str| {
         let mut inst = instance();
         assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-        assert_eq!(str_param(&mut inst, "scenario", "scripts/walk.rhai"), Status::Ok);
+        assert_eq!(
+            str_param(&mut inst, "scenario", "scripts/walk.rhai"),
+            Status::Ok
+        );
         assert_eq!(str_param(&mut inst, "scriptParams", params), Status::Ok);
         real(&mut inst, "total")
     };
@@ -186,19 +215,29 @@ fn script_params_reach_the_script_and_bad_ones_are_errors() {
     let mut inst = instance();
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
     for bad in ["steps", "steps=6;steps=7", "bad name=1"] {
-        assert_eq!(str_param(&mut inst, "scriptParams", bad), Status::Error, "{bad}");
+        assert_eq!(
+            str_param(&mut inst, "scriptParams", bad),
+            Status::Error,
+            "{bad}"
+        );
         assert_eq!(inst.reset(), Status::Ok);
         assert_eq!(inst.enter_initialization_mode(), Status::Ok);
     }
     // A parameter the script does not read is the script loader's error, at planning.
-    assert_eq!(str_param(&mut inst, "scenario", "scripts/walk.rhai"), Status::Ok);
+    assert_eq!(
+        str_param(&mut inst, "scenario", "scripts/walk.rhai"),
+        Status::Ok
+    );
     assert_eq!(str_param(&mut inst, "scriptParams", "nosuch=1"), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Error);
 
     // The plan follows the parameters: changing scriptParams in initialization mode replans.
     let mut inst = instance();
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-    assert_eq!(str_param(&mut inst, "scenario", "scripts/walk.rhai"), Status::Ok);
+    assert_eq!(
+        str_param(&mut inst, "scenario", "scripts/walk.rhai"),
+        Status::Ok
+    );
     let a = real(&mut inst, "total");
     assert_eq!(str_param(&mut inst, "scriptParams", "steps=6"), Status::Ok);
     let b = real(&mut inst, "total");
