@@ -195,7 +195,7 @@ fn the_fmu_runs_the_closed_loop_bit_identically_and_restores_it() {
     let want = trace(&mut inst, n, 300);
     let mut snap = saved.clone();
     let start = Instant::now();
-    assert_eq!(inst.set_fmu_state(&mut snap), Status::Ok); // backwards: rebuild and replay
+    assert_eq!(inst.set_fmu_state(&mut snap), Status::Ok); // backwards: from the checkpoint
     let replay = start.elapsed().as_secs_f64();
     assert!(
         trace(&mut inst, n, 300) == want,
@@ -220,8 +220,8 @@ fn the_fmu_runs_the_closed_loop_bit_identically_and_restores_it() {
     assert_eq!(fresh.set_fmu_state(&mut later), Status::Ok);
     let forward = start.elapsed().as_secs_f64();
     eprintln!(
-        "FMU state at tick {n}: set by rebuilding and replaying {n} ticks in {replay:.3} s \
-         ({:.1} us per tick); into a fresh instance (plan rebuilt too) {fresh_replay:.3} s; \
+        "FMU state at tick {n}: set in memory (from the checkpoint taken with the state) in {replay:.3} s \
+         ({:.1} us per tick of the state); into a fresh instance (plan rebuilt too) {fresh_replay:.3} s; \
          forwards by 300 ticks {forward:.3} s",
         replay / n as f64 * 1e6
     );

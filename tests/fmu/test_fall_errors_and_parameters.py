@@ -28,10 +28,12 @@ def test_a_fall_steps_on_to_the_stop_time_with_finite_outputs(make_slave, model)
     s.init(start=0.0, stop=stop, K_xi=0.05)
     reals = [n for n in output_names(model) if s.var[n].type == "Real"]
     vrs = [s.vr[n] for n in reals]
-    n = int(round(stop / h))
+    n = int(np.floor(stop / h + 1e-9))
+    steps = [(k * h, h) for k in range(n)]
+    if stop - n * h > 1e-12:
+        steps.append((n * h, stop - n * h))  # the last, shorter step ends at stopTime
     fell = None
-    for k in range(n):
-        t = k * h
+    for t, h in steps:
         assert s.status("doStep", t, h) == OK, (t, s.log.text()[-2000:])
         values = np.array(s.fmu.getReal(vrs))
         bad = [reals[i] for i in np.flatnonzero(~np.isfinite(values))]
@@ -112,7 +114,7 @@ def test_script_params_reach_the_script(make_slave):
     assert totals["steps=6"] > totals[""] + 0.5, totals
     s = make_slave("badparams")
     s.fmu.enterInitializationMode()
-    assert s.status("setString", [s.vr["scriptParams"]], [b"steps"]) == ERROR
+    assert s.status("setString", [s.vr["scriptParams"]], ["steps"]) == ERROR
     assert any("scriptParams" in m and "NAME=VALUE" in m for m in errors(s)), s.log.text()
 
 
