@@ -250,24 +250,11 @@ impl PlanOutcome {
                     contacts: s
                         .contacts
                         .iter()
-                        .map(|c| {
-                            let r = c.rotation;
-                            ContactJson {
-                                name: c.name.clone(),
-                                limb: c.limb.name().into(),
-                                position: v3(&c.position),
-                                rotation: [
-                                    r[(0, 0)],
-                                    r[(0, 1)],
-                                    r[(0, 2)],
-                                    r[(1, 0)],
-                                    r[(1, 1)],
-                                    r[(1, 2)],
-                                    r[(2, 0)],
-                                    r[(2, 1)],
-                                    r[(2, 2)],
-                                ],
-                            }
+                        .map(|c| ContactJson {
+                            name: c.name.clone(),
+                            limb: c.limb.name().into(),
+                            position: v3(&c.position),
+                            rotation: row_major(&c.rotation),
                         })
                         .collect(),
                     vrp: v3(v),
@@ -335,17 +322,7 @@ fn env_json(o: &crate::scenario::EnvObject) -> EnvObjectJson {
             name: name.clone(),
             center: v3(center),
             size: v3(size),
-            rotation: [
-                r[(0, 0)],
-                r[(0, 1)],
-                r[(0, 2)],
-                r[(1, 0)],
-                r[(1, 1)],
-                r[(1, 2)],
-                r[(2, 0)],
-                r[(2, 1)],
-                r[(2, 2)],
-            ],
+            rotation: row_major(r),
         },
         EnvObject::Sphere {
             name,
@@ -384,4 +361,19 @@ pub fn failure_json(f: &Failure) -> FailureJson {
         limit,
         message: f.to_string(),
     }
+}
+
+/// A rotation matrix as its nine entries, row by row (the plan file's layout).
+fn row_major(r: &nalgebra::Matrix3<f64>) -> [f64; 9] {
+    [
+        r[(0, 0)],
+        r[(0, 1)],
+        r[(0, 2)],
+        r[(1, 0)],
+        r[(1, 1)],
+        r[(1, 2)],
+        r[(2, 0)],
+        r[(2, 1)],
+        r[(2, 2)],
+    ]
 }
