@@ -72,6 +72,7 @@ fn restored_checkpoints_continue_the_run_bit_identically() {
 }
 
 #[test]
+#[allow(clippy::print_stdout)]
 fn one_checkpoint_is_under_two_megabytes() {
     let plan = common::planned("step_over");
     let mut sim = ClosedLoop::new(plan, SimOptions::default()).expect("loop");
