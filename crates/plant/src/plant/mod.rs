@@ -53,8 +53,8 @@ impl Clone for Plant {
     /// A copy of the world that steps on exactly as the original would: every set, the
     /// islands, the broad and narrow phases (with their contact manifolds and warm-start
     /// impulses) and the CCD state are cloned; only the [`PhysicsPipeline`], which holds
-    /// scratch buffers and no state, is made afresh. Tested bit for bit in
-    /// `tests/clone_steps_bit_identically.rs`.
+    /// scratch buffers and no state, is made afresh. Tested bit for bit through the closed loop
+    /// (`crates/sim/tests/a_fall_keeps_every_value_finite.rs`, `checkpoints_restore_bit_identically.rs`).
     fn clone(&self) -> Self {
         Self {
             config: self.config.clone(),
