@@ -355,9 +355,18 @@ fn print_summary(scenario: &Scenario, o: &PlanOutcome, json_path: &Path) {
             .iter()
             .map(|c| format!("{}:{}", c.limb, c.name))
             .collect();
+        let how = if scenario.vrp_auto.get(i).copied().unwrap_or(false) {
+            "auto "
+        } else {
+            "given"
+        };
+        let margin = match scenario.static_margins.get(i).copied().flatten() {
+            Some(h) => format!("static margin {:5.1} mm", 1e3 * h),
+            None => "not statically held".to_string(),
+        };
         let _ = writeln!(
             out,
-            "  σ{:<2} vrp ({:6.3} {:6.3} {:6.3}) m   {}",
+            "  σ{:<2} vrp ({:6.3} {:6.3} {:6.3}) m {how}  {margin}   {}",
             i + 1,
             v.x,
             v.y,

@@ -1,6 +1,7 @@
 //! # The multi-contact transition planner (Sec. V of Mesesan et al.)
 //!
-//! Input: a scenario — N stances σ_1 … σ_N, a reference VRP ν_{d,i} (m) for each, the initial
+//! Input: a scenario — N stances σ_1 … σ_N, a reference VRP ν_{d,i} (m) for each (given, or
+//! placed where the stance's static margin is largest, [`vrp_placement`]), the initial
 //! CoM x_0 and the final DCM ξ_{d,T} (m). The VRP plan alternates fixed and transition
 //! segments, ν_1, ν_1→ν_2, ν_2, …, ν_N (M = 2N − 1 segments, Sec. V-D), so a candidate plan
 //! is just its segment durations (T_j)_{j=1}^M (s). For given durations the DCM crate gives the
@@ -34,6 +35,7 @@ pub mod scenario;
 pub mod search;
 pub mod swing;
 pub mod timeline;
+pub mod vrp_placement;
 
 pub use checker::{
     Checker, Evaluation, Mode, reference_wrench, stance_wrench_contacts, vrp_segments,
@@ -44,6 +46,7 @@ pub use params::{ImproveOrder, PlannerParams};
 pub use plan_json::PlanJson;
 pub use planner::{PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan};
 pub use scenario::{
-    EnvObject, MAX_SAMPLES, Scenario, ScenarioSpec, SwingSpec, build_scenario, load_scenario,
-    parse_scenario,
+    EnvObject, MAX_SAMPLES, Scenario, ScenarioSpec, SwingSpec, build_scenario,
+    build_scenario_with, load_scenario, parse_scenario,
 };
+pub use vrp_placement::{Placement, PlacementError, place_vrp, static_margin_at};

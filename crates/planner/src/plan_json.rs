@@ -188,6 +188,14 @@ pub struct StanceJson {
     pub contacts: Vec<ContactJson>,
     /// Its reference VRP (m).
     pub vrp: [f64; 3],
+    /// Whether the planner placed `vrp` (the scenario gave none; false in older files).
+    #[serde(default)]
+    pub vrp_auto: bool,
+    /// The static margin of `vrp` (m): half-width of the largest square of VRP offsets the
+    /// stance holds at rest there; null when it cannot hold the robot at rest at `vrp` (and in
+    /// older files).
+    #[serde(default)]
+    pub static_margin: Option<f64>,
 }
 
 /// A contact.

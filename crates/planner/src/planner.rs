@@ -246,7 +246,8 @@ impl PlanOutcome {
                 .stances
                 .iter()
                 .zip(&scenario.vrps)
-                .map(|(s, v)| StanceJson {
+                .enumerate()
+                .map(|(i, (s, v))| StanceJson {
                     contacts: s
                         .contacts
                         .iter()
@@ -258,6 +259,8 @@ impl PlanOutcome {
                         })
                         .collect(),
                     vrp: v3(v),
+                    vrp_auto: scenario.vrp_auto.get(i).copied().unwrap_or(false),
+                    static_margin: scenario.static_margins.get(i).copied().flatten(),
                 })
                 .collect(),
             x0: v3(&scenario.x0),

@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 pub use crate::env_spec::EnvSpec;
 use crate::overlap::{Warning, overlap_warnings};
 use crate::params::{ImproveOrder, PlannerParams};
+use crate::vrp_placement::{place_vrps, support_height};
 
 /// Range of every coordinate of a position: contacts, VRPs, `x0`, `xi_end`, via points,
 /// object centres, ground height (m).
@@ -104,8 +105,15 @@ pub struct Scenario {
     pub environment: Vec<EnvObject>,
     /// The stance sequence σ_1 … σ_N.
     pub stances: Vec<Stance>,
-    /// Reference VRP ν_{d,i} of each stance (m).
+    /// Reference VRP ν_{d,i} of each stance (m): given by the scenario or placed by the planner
+    /// ([`crate::vrp_placement`]) when the stance has no `vrp`.
     pub vrps: Vec<Vector3<f64>>,
+    /// Whether each stance's VRP was placed automatically (the stance gave none).
+    pub vrp_auto: Vec<bool>,
+    /// The static margin of each stance's VRP (m, [`crate::vrp_placement`]): the half-width of
+    /// the largest square of VRP offsets the stance can hold at rest there; `None` when it
+    /// cannot hold the robot at rest with the CoM at that (given) VRP.
+    pub static_margins: Vec<Option<f64>>,
     /// Initial CoM x_0 (m).
     pub x0: Vector3<f64>,
     /// Final DCM ξ_{d,T,M} (m).
@@ -240,8 +248,9 @@ pub struct ContactSpec {
 pub struct StanceSpec {
     /// Contact names.
     pub contacts: Vec<String>,
-    /// Reference VRP (m).
-    pub vrp: [f64; 3],
+    /// Reference VRP (m); `None` lets the planner place it ([`crate::vrp_placement`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vrp: Option<[f64; 3]>,
 }
 
 /// A swing's via points as written in files.
@@ -280,14 +289,27 @@ pub fn parse_scenario(text: &str, path: &Path) -> Result<Scenario, ConfigError> 
 }
 
 /// Validates a scenario given as data; `path` names it in errors, and relative paths in it
-/// (the robot file) are resolved against `path`'s folder.
+/// (the robot file) are resolved against `path`'s folder. Stances without a `vrp` get one
+/// placed here ([`crate::vrp_placement`]), so everything downstream sees every VRP.
 pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, ConfigError> {
+    build_scenario_with(file, path, &mut |_| Ok(()))
+}
+
+/// [`build_scenario`] with `adjust_robot` applied to the robot model right after its file is
+/// read, before anything uses it (scripts override robot parameters this way, so VRPs are
+/// placed for the robot the plan uses).
+pub fn build_scenario_with(
+    file: ScenarioSpec,
+    path: &Path,
+    adjust_robot: &mut dyn FnMut(&mut RobotModel) -> Result<(), ConfigError>,
+) -> Result<Scenario, ConfigError> {
     let bad = |field: &str, message: String| ConfigError::invalid(path, field, message);
     let _ = &file.description;
 
     let base = path.parent().unwrap_or(Path::new("."));
     let robot_path = base.join(&file.robot);
-    let robot = load_robot(&robot_path)?;
+    let mut robot = load_robot(&robot_path)?;
+    adjust_robot(&mut robot)?;
 
     let params = planner_params(&file.planner, &bad)?;
 
@@ -398,10 +420,12 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
             }
             list.push(c.clone());
         }
-        check_range(&bad, &format!("{at}.vrp"), &s.vrp, POSITION_RANGE)?;
+        if let Some(v) = &s.vrp {
+            check_range(&bad, &format!("{at}.vrp"), v, POSITION_RANGE)?;
+        }
         check_reach(&robot, &list, &at, &bad)?;
         stances.push(Stance { contacts: list });
-        vrps.push(Vector3::from(s.vrp));
+        vrps.push(s.vrp.map(Vector3::from));
     }
 
     // A limb may change contact only through a stance in which it is free.
@@ -427,20 +451,12 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
         }
     }
 
-    let x0 = match file.x0 {
-        Some(v) => {
-            check_range(&bad, "x0", &v, POSITION_RANGE)?;
-            Vector3::from(v)
-        }
-        None => vrps[0],
-    };
-    let xi_end = match file.xi_end {
-        Some(v) => {
-            check_range(&bad, "xi_end", &v, POSITION_RANGE)?;
-            Vector3::from(v)
-        }
-        None => vrps[vrps.len() - 1],
-    };
+    if let Some(v) = &file.x0 {
+        check_range(&bad, "x0", v, POSITION_RANGE)?;
+    }
+    if let Some(v) = &file.xi_end {
+        check_range(&bad, "xi_end", v, POSITION_RANGE)?;
+    }
 
     let mut swings = Vec::with_capacity(file.swings.len());
     for (i, s) in file.swings.iter().enumerate() {
@@ -533,6 +549,30 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
     }
     let warnings = overlap_warnings(&used, &environment);
 
+    // VRPs the scenario leaves out are placed where the stance's static margin is largest, the
+    // CoM that high above each stance's support as x_0 is above the first one's (Δz_vrp
+    // without x0); every VRP gets its static margin.
+    let com_height = match file.x0 {
+        Some(v) => v[2] - support_height(&stances[0]),
+        None => robot.dz_vrp,
+    };
+    let placed = place_vrps(&robot, &stances, &vrps, com_height).map_err(|(i, e)| {
+        let names: Vec<&str> = stances[i].contacts.iter().map(|c| c.name.as_str()).collect();
+        bad(
+            &format!("stances[{i}]"),
+            format!(
+                "σ{} ({}) has no vrp and none can be placed: {e}; give it a vrp",
+                i + 1,
+                names.join(", ")
+            ),
+        )
+    })?;
+    let vrps = placed.vrps;
+
+    // x0 and ξ_T default to the first and last VRP, placed or given.
+    let x0 = file.x0.map_or(vrps[0], Vector3::from);
+    let xi_end = file.xi_end.map_or(vrps[vrps.len() - 1], Vector3::from);
+
     Ok(Scenario {
         name: file.name,
         path: path.to_path_buf(),
@@ -543,6 +583,8 @@ pub fn build_scenario(file: ScenarioSpec, path: &Path) -> Result<Scenario, Confi
         environment,
         stances,
         vrps,
+        vrp_auto: placed.auto,
+        static_margins: placed.static_margins,
         x0,
         xi_end,
         swings,

@@ -250,23 +250,43 @@ pub(crate) fn register(engine: &mut Engine, state: &Shared) {
             Ok(s.contact(name)?.limb.clone().into())
         },
     );
+    // Each stance form with VRPs, and without them (the planner places those).
     engine.register_fn(
         "stance",
         |ctx: NativeCallContext, s: &mut ScenarioBuilder, names: Array, vrp: Vec3| -> R<()> {
             let names = strings(&names, "a stance")?;
-            s.add_stance(ctx.call_position(), names, vrp)
+            s.add_stance(ctx.call_position(), names, Some(vrp))
+        },
+    );
+    engine.register_fn(
+        "stance",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, names: Array| -> R<()> {
+            let names = strings(&names, "a stance")?;
+            s.add_stance(ctx.call_position(), names, None)
         },
     );
     engine.register_fn(
         "release",
         |ctx: NativeCallContext, s: &mut ScenarioBuilder, name: &str, vrp: Vec3| -> R<()> {
-            s.release(ctx.call_position(), name, vrp)
+            s.release(ctx.call_position(), name, Some(vrp))
+        },
+    );
+    engine.register_fn(
+        "release",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, name: &str| -> R<()> {
+            s.release(ctx.call_position(), name, None)
         },
     );
     engine.register_fn(
         "attach",
         |ctx: NativeCallContext, s: &mut ScenarioBuilder, name: &str, vrp: Vec3| -> R<()> {
-            s.attach(ctx.call_position(), name, vrp)
+            s.attach(ctx.call_position(), name, Some(vrp))
+        },
+    );
+    engine.register_fn(
+        "attach",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, name: &str| -> R<()> {
+            s.attach(ctx.call_position(), name, None)
         },
     );
     engine.register_fn(
@@ -277,7 +297,21 @@ pub(crate) fn register(engine: &mut Engine, state: &Shared) {
          to: &str,
          vrp_swing: Vec3,
          vrp_after: Vec3|
-         -> R<()> { s.step(ctx.call_position(), from, to, vrp_swing, vrp_after) },
+         -> R<()> {
+            s.step(
+                ctx.call_position(),
+                from,
+                to,
+                Some(vrp_swing),
+                Some(vrp_after),
+            )
+        },
+    );
+    engine.register_fn(
+        "step",
+        |ctx: NativeCallContext, s: &mut ScenarioBuilder, from: &str, to: &str| -> R<()> {
+            s.step(ctx.call_position(), from, to, None, None)
+        },
     );
     engine.register_fn(
         "swing",
@@ -338,11 +372,9 @@ pub(crate) fn register(engine: &mut Engine, state: &Shared) {
     engine.register_get("name", |s: &mut ScenarioBuilder| s.spec.name.clone());
     engine.register_fn("vrp", |s: &mut ScenarioBuilder, i: INT| -> R<Vec3> {
         let n = s.spec.stances.len();
-        usize::try_from(i)
-            .ok()
-            .and_then(|i| s.spec.stances.get(i))
-            .map(|st| Vec3(st.vrp.into()))
-            .ok_or_else(|| rt(format!("stance index {i} is out of range 0..{n}")))
+        let i = usize::try_from(i)
+            .map_err(|_| rt(format!("stance index {i} is out of range 0..{n}")))?;
+        s.vrp(i).map(|v| Vec3(v.into()))
     });
     engine.register_fn(
         "set_vrp",
@@ -352,7 +384,7 @@ pub(crate) fn register(engine: &mut Engine, state: &Shared) {
                 .ok()
                 .and_then(|i| s.spec.stances.get_mut(i))
                 .ok_or_else(|| rt(format!("stance index {i} is out of range 0..{n}")))?;
-            st.vrp = v.0.into();
+            st.vrp = Some(v.0.into());
             Ok(())
         },
     );
@@ -489,7 +521,7 @@ fn check_plan_budget(st: &RunState) -> R<()> {
     Ok(())
 }
 
-fn plan_from_script(state: &Shared, s: &ScenarioBuilder, seed: Option<u64>) -> R<PlanResult> {
+fn plan_from_script(state: &Shared, s: &mut ScenarioBuilder, seed: Option<u64>) -> R<PlanResult> {
     let path = {
         let st = state.borrow();
         check_plan_budget(&st)?;
@@ -507,12 +539,16 @@ fn plan_from_script(state: &Shared, s: &ScenarioBuilder, seed: Option<u64>) -> R
             rt(format!("{}{line}", e.message))
         })
         .map(|scenario| {
+            s.remember_vrps(&scenario);
             let options = PlanOptions {
                 seed,
                 solver: SolverKind::ActiveSet,
             };
             PlanResult {
                 outcome: plan(&scenario, &options, &mut |_| {}),
+                vrps: scenario.vrps.iter().map(|v| [v.x, v.y, v.z]).collect(),
+                vrp_auto: scenario.vrp_auto.clone(),
+                static_margins: scenario.static_margins.clone(),
             }
         });
     let took = start.elapsed().as_secs_f64();

@@ -7,8 +7,8 @@ use std::path::Path;
 use mcdcm_planner::scenario::{
     ContactSpec, EnvSpec, ImproveOrderSpec, PlannerSpec, StanceSpec, SwingEntry,
 };
-use mcdcm_planner::{Scenario, ScenarioSpec, build_scenario};
-use mcdcm_robot::{ConfigError, ConfigErrorKind, Limb};
+use mcdcm_planner::{Scenario, ScenarioSpec, build_scenario_with};
+use mcdcm_robot::{ConfigError, ConfigErrorKind, Limb, RobotModel};
 use nalgebra::{Rotation3, Vector3};
 use rhai::{Array, Dynamic, EvalAltResult, Map, Position};
 
@@ -41,6 +41,10 @@ pub struct ScenarioBuilder {
     pub robot_overrides: Vec<RobotOverride>,
     /// Where `scenario(name)` was called.
     pub created: Position,
+    /// Every stance's VRP (m) as the last `plan()` placed them, with the state of the scenario
+    /// they belong to (`spec` and `robot_overrides` as debug text), so `vrp(i)` can tell
+    /// whether they are still current.
+    pub placed: Option<(String, Vec<[f64; 3]>)>,
 }
 
 /// Why a built scenario was rejected, with the script position of the entry at fault.
@@ -73,6 +77,44 @@ impl ScenarioBuilder {
             origins: vec![("name".into(), at)],
             robot_overrides: Vec::new(),
             created: at,
+            placed: None,
+        }
+    }
+
+    /// The debug text of everything that determines the built scenario.
+    fn state_key(&self) -> String {
+        format!("{:?}{:?}", self.spec, self.robot_overrides)
+    }
+
+    /// Records the VRPs of `scenario`, built from this builder's current state.
+    pub fn remember_vrps(&mut self, scenario: &Scenario) {
+        let vrps = scenario.vrps.iter().map(|v| [v.x, v.y, v.z]).collect();
+        self.placed = Some((self.state_key(), vrps));
+    }
+
+    /// The VRP of stance `i`: the one it was given, else the one the last `plan()` placed
+    /// (while the scenario is unchanged since), else an error saying so.
+    pub fn vrp(&self, i: usize) -> Result<[f64; 3], Box<EvalAltResult>> {
+        let n = self.spec.stances.len();
+        let st = self
+            .spec
+            .stances
+            .get(i)
+            .ok_or_else(|| rt(format!("stance index {i} is out of range 0..{n}")))?;
+        if let Some(v) = st.vrp {
+            return Ok(v);
+        }
+        match &self.placed {
+            Some((key, vrps)) if *key == self.state_key() => vrps
+                .get(i)
+                .copied()
+                .ok_or_else(|| rt(format!("stance index {i} is out of range 0..{n}"))),
+            Some(_) => Err(rt(format!(
+                "stance {i} has no vrp, and the scenario changed since the last plan() placed                  one: call s.plan() again to place it"
+            ))),
+            None => Err(rt(format!(
+                "stance {i} has no vrp yet: the planner places it when the scenario is planned                  (call s.plan() first, or give the stance a vrp)"
+            ))),
         }
     }
 
@@ -141,12 +183,13 @@ impl ScenarioBuilder {
         Ok(name.to_string())
     }
 
-    /// Appends a stance with the named contacts and its VRP (m).
+    /// Appends a stance with the named contacts and its VRP (m), or none for the planner to
+    /// place.
     pub fn add_stance(
         &mut self,
         at: Position,
         names: Vec<String>,
-        vrp: Vec3,
+        vrp: Option<Vec3>,
     ) -> Result<(), Box<EvalAltResult>> {
         for n in &names {
             self.contact(n)?;
@@ -157,7 +200,7 @@ impl ScenarioBuilder {
         let i = self.spec.stances.len();
         self.spec.stances.push(StanceSpec {
             contacts: names,
-            vrp: vrp.0.into(),
+            vrp: vrp.map(|v| v.0.into()),
         });
         self.note(format!("stances[{i}]"), at)
     }
@@ -176,7 +219,7 @@ impl ScenarioBuilder {
         &mut self,
         at: Position,
         name: &str,
-        vrp: Vec3,
+        vrp: Option<Vec3>,
     ) -> Result<(), Box<EvalAltResult>> {
         let mut c = self.last_contacts()?;
         let before = c.len();
@@ -200,7 +243,7 @@ impl ScenarioBuilder {
         &mut self,
         at: Position,
         name: &str,
-        vrp: Vec3,
+        vrp: Option<Vec3>,
     ) -> Result<(), Box<EvalAltResult>> {
         let mut c = self.last_contacts()?;
         let limb = self.contact(name)?.limb.clone();
@@ -225,8 +268,8 @@ impl ScenarioBuilder {
         at: Position,
         from: &str,
         to: &str,
-        vrp_swing: Vec3,
-        vrp_after: Vec3,
+        vrp_swing: Option<Vec3>,
+        vrp_after: Option<Vec3>,
     ) -> Result<(), Box<EvalAltResult>> {
         let last = self.last_contacts()?;
         let i = last.iter().position(|n| n == from).ok_or_else(|| {
@@ -439,7 +482,23 @@ impl ScenarioBuilder {
                 at: self.created,
             });
         }
-        let mut scenario = build_scenario(self.spec.clone(), path).map_err(|e| {
+        // The overrides apply to the robot before anything uses it (VRP placement included).
+        let mut failed: Option<BuildError> = None;
+        let mut adjust = |robot: &mut RobotModel| -> Result<(), ConfigError> {
+            for o in &self.robot_overrides {
+                if let Err(message) = apply_override(robot, o) {
+                    let e = ConfigError::invalid(path, "robot", message.clone());
+                    failed = Some(BuildError { message, at: o.at });
+                    return Err(e);
+                }
+            }
+            Ok(())
+        };
+        let built = build_scenario_with(self.spec.clone(), path, &mut adjust);
+        if let Some(e) = failed {
+            return Err(e);
+        }
+        built.map_err(|e| {
             let at = match &e.kind {
                 ConfigErrorKind::Invalid { field, .. } if e.file == path => self.origin_of(field),
                 _ => self.origin_of("robot"),
@@ -448,11 +507,7 @@ impl ScenarioBuilder {
                 message: config_message(&e, path),
                 at,
             }
-        })?;
-        for o in &self.robot_overrides {
-            apply_override(&mut scenario, o).map_err(|message| BuildError { message, at: o.at })?;
-        }
-        Ok(scenario)
+        })
     }
 }
 
@@ -466,16 +521,16 @@ fn config_message(e: &ConfigError, path: &Path) -> String {
     }
 }
 
-fn apply_override(s: &mut Scenario, o: &RobotOverride) -> Result<(), String> {
+fn apply_override(robot: &mut RobotModel, o: &RobotOverride) -> Result<(), String> {
     let v = o.value;
     match o.limb {
         None => match o.key.as_str() {
-            "mass" => s.robot.mass = v,
-            "gravity" => s.robot.gravity = v,
-            _ => s.robot.dz_vrp = v,
+            "mass" => robot.mass = v,
+            "gravity" => robot.gravity = v,
+            _ => robot.dz_vrp = v,
         },
         Some(limb) => {
-            let p = &mut s.robot.limbs[limb.index()];
+            let p = &mut robot.limbs[limb.index()];
             match o.key.as_str() {
                 "mu" => p.mu = v,
                 "fz_min" => p.fz_min = v,

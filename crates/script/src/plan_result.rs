@@ -3,11 +3,20 @@
 use mcdcm_planner::PlanOutcome;
 use rhai::{Array, Dynamic, Engine, FLOAT, INT};
 
+use crate::geometry::Vec3;
+
 /// The outcome of planning a scenario from a script.
 #[derive(Debug, Clone)]
 pub struct PlanResult {
     /// The planner's outcome.
     pub outcome: PlanOutcome,
+    /// Every stance's VRP, given or placed (m).
+    pub vrps: Vec<[f64; 3]>,
+    /// Whether each VRP was placed by the planner.
+    pub vrp_auto: Vec<bool>,
+    /// The static margin of each VRP (m), `None` where the stance cannot hold the robot at
+    /// rest there.
+    pub static_margins: Vec<Option<f64>>,
 }
 
 fn floats(v: &[f64]) -> Array {
@@ -63,6 +72,21 @@ pub(crate) fn register(engine: &mut Engine) {
     });
     engine.register_get("planning_time", |r: &mut PlanResult| {
         r.outcome.initial_s + r.outcome.improve_s
+    });
+    engine.register_get("vrps", |r: &mut PlanResult| -> Array {
+        r.vrps
+            .iter()
+            .map(|v| Dynamic::from(Vec3((*v).into())))
+            .collect()
+    });
+    engine.register_get("vrp_auto", |r: &mut PlanResult| -> Array {
+        r.vrp_auto.iter().map(|&b| Dynamic::from_bool(b)).collect()
+    });
+    engine.register_get("static_margins", |r: &mut PlanResult| -> Array {
+        r.static_margins
+            .iter()
+            .map(|m| m.map_or(Dynamic::UNIT, Dynamic::from_float))
+            .collect()
     });
     engine.register_fn("to_string", |r: &mut PlanResult| summary(r));
     engine.register_fn("to_debug", |r: &mut PlanResult| summary(r));
