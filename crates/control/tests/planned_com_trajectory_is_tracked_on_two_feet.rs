@@ -12,7 +12,7 @@ use std::path::Path;
 
 use mcdcm_control::{BalanceGains, ComReference, RobotState};
 use mcdcm_dcm::Trajectory;
-use mcdcm_planner::{load_scenario, vrp_segments};
+use mcdcm_planner::{load_scenario, plan_segments};
 
 fn track(k_xi: f64) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/wall_lean.yaml");
@@ -22,7 +22,7 @@ fn track(k_xi: f64) {
         .clone()
         .expect("hand-fixed durations");
     let mut segments = Vec::new();
-    vrp_segments(&scenario.vrps, &durations, &mut segments);
+    plan_segments(&scenario, &durations, &mut segments).unwrap();
     let b = scenario.robot.time_constant();
     let trajectory =
         Trajectory::new(b, scenario.x0, scenario.xi_end, &segments).expect("trajectory");

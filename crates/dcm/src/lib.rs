@@ -53,6 +53,13 @@
 //! The final DCM ξ_d,T,N is chosen (typically the last VRP, so the robot comes to rest) and (19)
 //! is applied backwards from the last segment; the first CoM is the measured CoM x_0.
 //!
+//! # Starting from the measured state
+//!
+//! The recursion alone leaves ξ_d,0,1 where the stances' VRPs put it. [`start_vrp`] solves the
+//! first segment's start VRP ν_d,0,1 (affine in it, one division per axis) so that the plan
+//! starts with the robot's DCM: ξ_d(0) = x_0 and hence ẋ_d(0) = 0 for a robot at rest; the
+//! first segment then moves its VRP from ν_d,0,1 to the first stance's VRP along (15).
+//!
 //! # Numerics
 //!
 //! The DCM diverges forward in time as e^{t/b} (b ≈ 0.3 s, segments of up to 10 s), so this
@@ -79,6 +86,7 @@ mod controller;
 mod error;
 mod segment;
 mod segment_spec;
+mod start;
 mod state;
 mod trajectory;
 mod vrp;
@@ -88,6 +96,7 @@ pub use error::DcmError;
 pub use nalgebra::Vector3;
 pub use segment::Segment;
 pub use segment_spec::SegmentSpec;
+pub use start::{solve_start_vrp, start_vrp};
 pub use state::DcmState;
 pub use trajectory::Trajectory;
 pub use vrp::{QuinticBlend, quintic_blend, quintic_point};

@@ -78,7 +78,27 @@ pub struct Checker<'s> {
     infeasible: Vec<bool>,
 }
 
-/// The VRP plan of Sec. V-D: ν_1, ν_1→ν_2, ν_2, …, ν_N (M = 2N − 1 segments).
+/// The segments of a candidate plan of `scenario` with durations `durations`: the VRP plan of
+/// [`vrp_segments`] with the first segment's start VRP solved so that the plan starts at rest,
+/// ξ_d(0) = x_0 and ẋ_d(0) = 0 ([`mcdcm_dcm::start_vrp`]). Every plan of the planner, the plan
+/// file and the closed loop are built from these segments. On error (only for durations or
+/// coefficients that are not finite) `out` holds the plain VRP plan.
+pub fn plan_segments(
+    scenario: &Scenario,
+    durations: &[f64],
+    out: &mut Vec<SegmentSpec>,
+) -> Result<(), DcmError> {
+    vrp_segments(&scenario.vrps, durations, out);
+    mcdcm_dcm::solve_start_vrp(
+        scenario.robot.time_constant(),
+        scenario.x0,
+        scenario.xi_end,
+        out,
+    )
+}
+
+/// The VRP plan of Sec. V-D: ν_1, ν_1→ν_2, ν_2, …, ν_N (M = 2N − 1 segments), each stance's
+/// VRP as given; [`plan_segments`] adds the start at rest.
 pub fn vrp_segments(vrps: &[Vector3<f64>], durations: &[f64], out: &mut Vec<SegmentSpec>) {
     out.clear();
     for (j, &duration) in durations.iter().enumerate() {
@@ -202,7 +222,7 @@ impl<'s> Checker<'s> {
     /// (a duration or coefficient that is not finite, which the scenario's ranges rule out)
     /// the previous trajectory is kept.
     pub fn set_durations(&mut self, durations: &[f64]) -> Result<(), DcmError> {
-        vrp_segments(&self.scenario.vrps, durations, &mut self.segments);
+        plan_segments(self.scenario, durations, &mut self.segments)?;
         let b = self.scenario.robot.time_constant();
         let (x0, xi_end) = (self.scenario.x0, self.scenario.xi_end);
         match &mut self.trajectory {

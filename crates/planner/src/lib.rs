@@ -36,7 +36,8 @@ pub mod swing;
 pub mod timeline;
 
 pub use checker::{
-    Checker, Evaluation, Mode, reference_wrench, stance_wrench_contacts, vrp_segments,
+    Checker, Evaluation, Mode, plan_segments, reference_wrench, stance_wrench_contacts,
+    vrp_segments,
 };
 pub use failure::{Constraint, Failure};
 pub use overlap::Warning;

@@ -6,7 +6,7 @@ use std::time::Instant;
 use mcdcm_robot::{Joint, Limb};
 use mcdcm_wrench::{ActiveSetSolver, ClarabelSolver, WrenchSolver};
 
-use crate::checker::{Checker, Evaluation, Mode, vrp_segments};
+use crate::checker::{Checker, Evaluation, Mode, plan_segments};
 use crate::failure::{Constraint, Failure};
 use crate::improve::improve;
 use crate::plan_json::*;
@@ -154,11 +154,13 @@ impl PlanOutcome {
         let robot = &scenario.robot;
         let p = &scenario.params;
         let mut segments = Vec::new();
-        vrp_segments(&scenario.vrps, &self.durations, &mut segments);
+        let solved = plan_segments(scenario, &self.durations, &mut segments);
         let b = robot.time_constant();
         // The scenario's ranges keep the trajectory finite; should it not be (an outcome with
         // a `non_finite` failure), the plan file has no samples.
-        let traj = mcdcm_dcm::Trajectory::new(b, scenario.x0, scenario.xi_end, &segments).ok();
+        let traj = solved
+            .and_then(|()| mcdcm_dcm::Trajectory::new(b, scenario.x0, scenario.xi_end, &segments))
+            .ok();
         let timeline = Timeline::build(scenario, &self.transitions, self.total);
         let n_samples = match &traj {
             Some(_) => (self.total / p.dt + 1e-9).floor() as usize + 1,

@@ -2,7 +2,7 @@
 //! and what follows from them — the reference trajectory (15-21) and the limbs' timeline.
 
 use mcdcm_dcm::{SegmentSpec, Trajectory};
-use mcdcm_planner::{PlanOutcome, Scenario, timeline::Timeline, vrp_segments};
+use mcdcm_planner::{PlanOutcome, Scenario, plan_segments, timeline::Timeline};
 
 use crate::error::SimError;
 
@@ -69,7 +69,8 @@ impl ExecutionPlan {
             )));
         }
         let mut segments: Vec<SegmentSpec> = Vec::new();
-        vrp_segments(&scenario.vrps, &durations, &mut segments);
+        plan_segments(&scenario, &durations, &mut segments)
+            .map_err(|e| SimError::Plan(format!("trajectory: {e}")))?;
         let trajectory = Trajectory::new(
             scenario.robot.time_constant(),
             scenario.x0,
