@@ -38,7 +38,8 @@ pub mod timeline;
 pub mod vrp_placement;
 
 pub use checker::{
-    Checker, Evaluation, Mode, reference_wrench, stance_wrench_contacts, vrp_segments,
+    Checker, Evaluation, Mode, plan_segments, reference_wrench, stance_wrench_contacts,
+    vrp_segments,
 };
 pub use failure::{Constraint, Failure};
 pub use overlap::Warning;
