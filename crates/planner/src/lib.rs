@@ -47,7 +47,7 @@ pub use params::{ImproveOrder, PlannerParams};
 pub use plan_json::PlanJson;
 pub use planner::{PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan};
 pub use scenario::{
-    EnvObject, MAX_SAMPLES, Scenario, ScenarioSpec, SwingSpec, build_scenario,
-    build_scenario_with, load_scenario, parse_scenario,
+    EnvObject, MAX_SAMPLES, Scenario, ScenarioSpec, SwingSpec, build_scenario, build_scenario_with,
+    load_scenario, parse_scenario,
 };
 pub use vrp_placement::{Placement, PlacementError, place_vrp, static_margin_at};

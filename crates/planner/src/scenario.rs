@@ -557,7 +557,11 @@ pub fn build_scenario_with(
         None => robot.dz_vrp,
     };
     let placed = place_vrps(&robot, &stances, &vrps, com_height).map_err(|(i, e)| {
-        let names: Vec<&str> = stances[i].contacts.iter().map(|c| c.name.as_str()).collect();
+        let names: Vec<&str> = stances[i]
+            .contacts
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect();
         bad(
             &format!("stances[{i}]"),
             format!(

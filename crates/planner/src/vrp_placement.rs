@@ -252,15 +252,23 @@ impl Lp {
 
     fn eq_row(&mut self, entries: &[(usize, f64)], rhs: f64) {
         let r = self.eq_rhs.len();
-        self.eq
-            .extend(entries.iter().filter(|e| e.1 != 0.0).map(|&(c, v)| (r, c, v)));
+        self.eq.extend(
+            entries
+                .iter()
+                .filter(|e| e.1 != 0.0)
+                .map(|&(c, v)| (r, c, v)),
+        );
         self.eq_rhs.push(rhs);
     }
 
     fn le_row(&mut self, entries: &[(usize, f64)], rhs: f64) {
         let r = self.le_rhs.len();
-        self.le
-            .extend(entries.iter().filter(|e| e.1 != 0.0).map(|&(c, v)| (r, c, v)));
+        self.le.extend(
+            entries
+                .iter()
+                .filter(|e| e.1 != 0.0)
+                .map(|&(c, v)| (r, c, v)),
+        );
         self.le_rhs.push(rhs);
     }
 
@@ -609,9 +617,9 @@ pub fn place_vrps(
         match given.get(i).copied().flatten() {
             Some(v) => {
                 let key = (names, [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]);
-                let h = *margins
-                    .entry(key)
-                    .or_insert_with(|| static_margin_at(robot, &stance_contacts(robot, stance), &v));
+                let h = *margins.entry(key).or_insert_with(|| {
+                    static_margin_at(robot, &stance_contacts(robot, stance), &v)
+                });
                 out.vrps.push(v);
                 out.auto.push(false);
                 out.static_margins.push(h);
