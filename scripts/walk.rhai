@@ -5,15 +5,15 @@
 //
 // Parameters: steps (count), length (m, the distance the feet end apart along x after a step;
 // every foot but the first moves twice that), lift (m, swing height above the ground).
-//
-// The stances give no VRPs: the planner places each where the stance's static margin is
-// largest, the CoM Δz_vrp = 0.9 m above the soles (docs/scenario-format.md), and the robot
-// starts at rest over the first one.
 
 let steps = param("steps", 4);
 let length = param("length", 0.2);
 let lift = param("lift", 0.06);
 if steps < 1 { throw `steps must be ≥ 1, got ${steps}`; }
+
+// The stances give no VRPs: the planner places each where the stance's static margin is
+// largest, the CoM Δz_vrp = 0.9 m above the soles (docs/scenario-format.md), and the robot
+// starts at rest over the first one.
 
 const HIP_Y = 0.113;     // m, feet under the hips
 

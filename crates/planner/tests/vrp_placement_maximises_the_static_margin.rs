@@ -299,6 +299,24 @@ fn paper_scenarios_without_vrps_plan_feasibly_with_larger_margins() {
             assert_eq!(a.z, g.z);
             assert!(ha >= hg.unwrap_or(0.0) - 1e-6, "σ{}: {ha} < {hg:?}", i + 1);
         }
+        // Time and LP count of each distinct stance's placement alone.
+        let mut seen: Vec<Vec<&str>> = Vec::new();
+        for st in &auto.stances {
+            let mut n: Vec<&str> = st.contacts.iter().map(|c| c.name.as_str()).collect();
+            n.sort();
+            if seen.contains(&n) {
+                continue;
+            }
+            let t = Instant::now();
+            let p = place_vrp(&auto.robot, st, auto.x0.z).unwrap();
+            eprintln!(
+                "  placing [{}]: {:.1} ms, {} LPs/QPs",
+                n.join(", "),
+                1e3 * t.elapsed().as_secs_f64(),
+                p.solves
+            );
+            seen.push(n);
+        }
         let options = common::options(SolverKind::ActiveSet);
         let o_auto = plan(&auto, &options, &mut |_| {});
         let o_given = plan(&given, &options, &mut |_| {});
