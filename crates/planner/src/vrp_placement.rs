@@ -283,7 +283,7 @@ impl Lp {
             .copied()
             .chain(self.le.iter().map(|&(r, c, v)| (r + m_eq, c, v)))
             .collect();
-        triplets.sort_by(|a, b| (a.1, a.0).cmp(&(b.1, b.0)));
+        triplets.sort_by_key(|t| (t.1, t.0));
         let a = csc(m, self.n, &triplets);
         let p_trip: Vec<(usize, usize, f64)> = self
             .p_diag
@@ -541,17 +541,12 @@ pub fn place_vrp(robot: &RobotModel, stance: &Stance, z: f64) -> Result<Placemen
     // Bracket h*: h_lo feasible (with its point), h_hi infeasible.
     let (mut h_lo, mut p_lo) = (0.0, p0);
     let mut h_hi = 0.05;
-    loop {
-        match nearest(h_hi) {
-            Some(p) => {
-                (h_lo, p_lo) = (h_hi, p);
-                if h_hi >= MAX_STATIC_MARGIN {
-                    break;
-                }
-                h_hi = (2.0 * h_hi).min(MAX_STATIC_MARGIN);
-            }
-            None => break,
+    while let Some(p) = nearest(h_hi) {
+        (h_lo, p_lo) = (h_hi, p);
+        if h_hi >= MAX_STATIC_MARGIN {
+            break;
         }
+        h_hi = (2.0 * h_hi).min(MAX_STATIC_MARGIN);
     }
     while h_hi - h_lo > MARGIN_TOLERANCE && h_lo < MAX_STATIC_MARGIN {
         let mid = 0.5 * (h_lo + h_hi);

@@ -473,8 +473,9 @@ impl ScenarioBuilder {
             .unwrap_or(self.created)
     }
 
-    /// Validates the scenario with [`build_scenario`] (the same checks as a YAML file), as if
-    /// it were a file at `path`, and applies the robot overrides.
+    /// Validates the scenario with [`mcdcm_planner::build_scenario_with`] (the same checks as a
+    /// YAML file, VRP placement included), as if it were a file at `path`, with the robot
+    /// overrides applied to the robot before anything uses it.
     pub fn build(&self, path: &Path) -> Result<Scenario, BuildError> {
         if self.spec.robot.is_empty() {
             return Err(BuildError {
