@@ -6,7 +6,7 @@
 //! w_d = (m ẍ_d − m g, 0). The outputs give each contact's wrench in world axes — its force and
 //! its torque about the contact point — so a plant applies them where the contact is.
 
-use mcdcm_dcm::DcmController;
+use mcdcm_dcm::{DcmController, Trajectory};
 use mcdcm_robot::Limb;
 use mcdcm_wrench::{ActiveSetSolver, SolveStatus, WrenchProblem, WrenchSolver};
 use nalgebra::{Vector3, Vector6};
@@ -58,11 +58,13 @@ fn put(out: &mut [f64], at: usize, v: &Vector3<f64>) {
 }
 
 impl ControllerData {
-    /// The tick at `t_k` (s) with measured CoM `x` (m) and velocity `xdot` (m/s) and gain `k_xi`
+    /// The tick at `t_k` (s) on the reference `reference` (the plan's, or the one started from
+    /// the measured state) with measured CoM `x` (m) and velocity `xdot` (m/s) and gain `k_xi`
     /// (1/s). Allocates nothing once the solver is warm.
     pub fn tick(
         &mut self,
         plan: &PlanData,
+        reference: &Trajectory,
         k_xi: f64,
         t_k: f64,
         x: &Vector3<f64>,
@@ -70,8 +72,8 @@ impl ControllerData {
         out: &mut Outputs,
     ) {
         let robot = &plan.scenario.robot;
-        let b = plan.trajectory.b();
-        let s = plan.trajectory.eval(t_k);
+        let b = reference.b();
+        let s = reference.eval(t_k);
         let r = &mut out.reals;
         put(r, real_out::X_D, &s.com);
         put(r, real_out::XDOT_D, &s.com_vel);

@@ -44,6 +44,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
+use mcdcm_dcm::Trajectory;
 use nalgebra::Vector3;
 
 use crate::controller::{ControllerData, Outputs};
@@ -202,6 +203,14 @@ pub struct Instance {
     /// Whether `recordPath` has been opened since instantiation or Reset (a loop rebuilt for
     /// a state restore does not record again, so the file is never overwritten).
     pub(crate) recording_started: bool,
+    /// Whether a measured-CoM input was set before fmi2ExitInitializationMode.
+    pub(crate) inputs_set_before_start: bool,
+    /// With an external plant: the measured state (x, ẋ) the reference starts from, taken at
+    /// fmi2ExitInitializationMode when the importer set a measured input before it; `None`
+    /// starts at the scenario's x_0 at rest (the plan's own reference).
+    pub(crate) start_state: Option<[f64; INPUT_COUNT]>,
+    /// The reference built from `start_state` (built again when missing, e.g. after a restore).
+    start_reference: Option<Trajectory>,
 }
 
 /// Largest magnitude of a measured-CoM input accepted (m, m/s): beyond it the DCM force (13)
@@ -231,6 +240,9 @@ impl Instance {
             controller: ControllerData::default(),
             plant: None,
             recording_started: false,
+            inputs_set_before_start: false,
+            start_state: None,
+            start_reference: None,
         }
     }
 
@@ -348,6 +360,10 @@ impl Instance {
                         .into());
                 }
                 s.plant = None;
+                // The reference starts from the measured state the importer set, if any.
+                s.start_state = s.inputs_set_before_start.then_some(s.inputs);
+                s.start_reference = None;
+                s.external_reference()?;
             }
             s.state = State::StepComplete;
             s.outputs_valid = false;
@@ -450,10 +466,44 @@ impl Instance {
             s.plan = None;
             s.plant = None;
             s.recording_started = false;
+            s.inputs_set_before_start = false;
+            s.start_state = None;
+            s.start_reference = None;
             s.outputs = Outputs::default();
             s.outputs_valid = false;
             Ok(Status::Ok)
         })
+    }
+
+    /// Sets the external plant's start state (a restored FMU state); its reference is built
+    /// again at the next tick.
+    pub(crate) fn set_start_state(&mut self, start: Option<[f64; INPUT_COUNT]>) {
+        self.start_state = start;
+        self.start_reference = None;
+    }
+
+    /// With an external plant that set its measured state before the start: builds the
+    /// reference from it unless built. The plan's durations and VRPs are kept; the first
+    /// segment's start VRP is solved so that ξ_d(0) = x + b ẋ and x_d(0) = x, the measured
+    /// state (`mcdcm_dcm::start_vrp`), as the plan itself starts from x_0 at rest.
+    fn external_reference(&mut self) -> Result<(), String> {
+        let (Some(st), None, Some(plan)) = (self.start_state, &self.start_reference, &self.plan)
+        else {
+            return Ok(());
+        };
+        let x = Vector3::new(st[0], st[1], st[2]);
+        let v = Vector3::new(st[3], st[4], st[5]);
+        let scenario = &plan.scenario;
+        let b = plan.trajectory.b();
+        let mut segments = Vec::new();
+        mcdcm_planner::vrp_segments(&scenario.vrps, &plan.durations, &mut segments);
+        let built = mcdcm_dcm::solve_start_vrp(b, x + v * b, scenario.xi_end, &mut segments)
+            .and_then(|()| Trajectory::new(b, x, scenario.xi_end, &segments))
+            .map_err(|e| {
+                format!("the reference from the measured state x = {x:?} m, ẋ = {v:?} m/s: {e}")
+            })?;
+        self.start_reference = Some(built);
+        Ok(())
     }
 
     /// Index k of the tick whose outputs hold at `time`: the last
@@ -559,8 +609,22 @@ impl Instance {
         let x = Vector3::new(self.inputs[0], self.inputs[1], self.inputs[2]);
         let v = Vector3::new(self.inputs[3], self.inputs[4], self.inputs[5]);
         let t_k = self.tick_plan_time();
-        self.controller
-            .tick(&plan, self.params.k_xi, t_k, &x, &v, &mut self.outputs);
+        if self.state != State::InitializationMode {
+            self.external_reference()?;
+        }
+        let reference = match &self.start_reference {
+            Some(r) if self.state != State::InitializationMode => r,
+            _ => &plan.trajectory,
+        };
+        self.controller.tick(
+            &plan,
+            reference,
+            self.params.k_xi,
+            t_k,
+            &x,
+            &v,
+            &mut self.outputs,
+        );
         self.outputs_valid = true;
         let status = self.outputs.ints[crate::variables::int_out::STATUS];
         if status & crate::variables::STATUS_QP_FAILED != 0 {
@@ -724,7 +788,12 @@ impl Instance {
                 match v.slot {
                     Slot::Param(Param::KXi) => s.params.k_xi = x,
                     Slot::Param(Param::ControlPeriod) => s.params.control_period = x,
-                    Slot::Input(i) => s.inputs[i] = x,
+                    Slot::Input(i) => {
+                        s.inputs[i] = x;
+                        if matches!(s.state, State::Instantiated | State::InitializationMode) {
+                            s.inputs_set_before_start = true;
+                        }
+                    }
                     _ => unreachable!("settable() admits only these slots"),
                 }
                 s.outputs_valid = false;

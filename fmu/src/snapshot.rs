@@ -65,6 +65,10 @@ pub struct Snapshot {
     outputs_valid: bool,
     /// The internal plant's last tick, when it has a closed loop.
     plant_tick: Option<u64>,
+    /// Whether a measured input was set before the start.
+    inputs_set_before_start: bool,
+    /// The measured state the external plant's reference starts from.
+    start_state: Option<[f64; INPUT_COUNT]>,
 }
 
 impl Snapshot {
@@ -85,6 +89,8 @@ impl Snapshot {
             outputs: inst.outputs,
             outputs_valid: inst.outputs_valid,
             plant_tick: inst.plant.as_ref().map(|p| p.last_tick()),
+            inputs_set_before_start: inst.inputs_set_before_start,
+            start_state: inst.start_state,
         }
     }
 
@@ -97,6 +103,8 @@ impl Snapshot {
         inst.plan = plan;
         inst.outputs = self.outputs;
         inst.outputs_valid = self.outputs_valid;
+        inst.inputs_set_before_start = self.inputs_set_before_start;
+        inst.set_start_state(self.start_state);
     }
 
     /// The byte form (little endian).
@@ -151,6 +159,11 @@ impl Snapshot {
         w.0.push(self.outputs_valid as u8);
         w.0.push(self.plant_tick.is_some() as u8);
         w.0.extend_from_slice(&self.plant_tick.unwrap_or(0).to_le_bytes());
+        w.0.push(self.inputs_set_before_start as u8);
+        w.0.push(self.start_state.is_some() as u8);
+        for x in self.start_state.unwrap_or([0.0; INPUT_COUNT]) {
+            w.f64(x);
+        }
         w.0
     }
 
@@ -224,6 +237,13 @@ impl Snapshot {
         let has_plant = r.u8()? != 0;
         let tick = u64::from_le_bytes(r.take(8)?.try_into().expect("8 bytes"));
         let plant_tick = has_plant.then_some(tick);
+        let inputs_set_before_start = r.u8()? != 0;
+        let has_start = r.u8()? != 0;
+        let mut start = [0.0; INPUT_COUNT];
+        for x in &mut start {
+            *x = r.f64()?;
+        }
+        let start_state = has_start.then_some(start);
         if r.at != bytes.len() {
             return Err(format!(
                 "{} trailing bytes after the state",
@@ -240,6 +260,8 @@ impl Snapshot {
             outputs,
             outputs_valid,
             plant_tick,
+            inputs_set_before_start,
+            start_state,
         })
     }
 }

@@ -142,7 +142,10 @@ fn recheck(file: &str) {
         } else {
             (j / 2, j / 2 + 1)
         };
-        assert_eq!(s.vrp_start, p.stances[a].vrp);
+        // Except the very first VRP: solved so that the plan starts at rest (ξ_d(0) = x_0).
+        if j > 0 {
+            assert_eq!(s.vrp_start, p.stances[a].vrp);
+        }
         assert_eq!(s.vrp_end, p.stances[b].vrp);
         assert!((s.start_time - start).abs() < 1e-12);
         assert!(s.duration >= p.planner.t_min - 1e-12);
