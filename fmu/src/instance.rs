@@ -8,9 +8,10 @@
 //!
 //! **When the planner runs.** The plan is made when the outputs are first needed: at
 //! fmi2ExitInitializationMode, or at a getter of an output during initialization mode. It
-//! depends on `scenario`, `seed` and `scriptParams` only, and is reused only when made from the
-//! same values of the three (`seed` −1 and an explicit seed are different values); changing one
-//! in initialization mode plans again.
+//! depends on `scenario`, `seed`, `scriptParams` and `margin` only, and is reused only when made
+//! from the same values of the four (`seed` −1 and an explicit seed are different values, and so
+//! are `margin` −1 and the scenario's margin given explicitly); changing one in initialization
+//! mode plans again.
 //!
 //! **Start time.** Both plants start the plan at startTime: tick k runs at FMU time
 //! startTime + k controlPeriod and plan time k controlPeriod.
@@ -53,7 +54,7 @@ use crate::logger::{Category, Logger};
 use crate::plan_data::{PlanData, parse_script_params};
 use crate::snapshot::{PlanRef, Snapshot};
 use crate::variables::{
-    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_SCENARIO, DEFAULT_SEED,
+    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_MARGIN, DEFAULT_SCENARIO, DEFAULT_SEED,
     DEFAULT_USE_INTERNAL_PLANT, INPUT_COUNT, INPUT_X_START, Param, Slot, VarType, by_vr,
 };
 
@@ -139,6 +140,8 @@ pub struct Params {
     pub record_path: CString,
     /// `scriptParams` (`name=value;...`, validated when set).
     pub script_params: CString,
+    /// `margin` (m; −1: the scenario's `planner.margin`).
+    pub margin: f64,
 }
 
 impl Default for Params {
@@ -151,6 +154,7 @@ impl Default for Params {
             control_period: DEFAULT_CONTROL_PERIOD,
             record_path: CString::default(),
             script_params: CString::default(),
+            margin: DEFAULT_MARGIN,
         }
     }
 }
@@ -371,7 +375,10 @@ impl Instance {
             .to_string();
         if let Some(p) = &self.plan {
             // Reused only when made from the same effective inputs (`seed` −1 is not seed 5).
-            if p.key.made_from(&scenario, self.params.seed, &script_params) {
+            if p
+                .key
+                .made_from(&scenario, self.params.seed, &script_params, self.params.margin)
+            {
                 return Ok(());
             }
         }
@@ -382,6 +389,7 @@ impl Instance {
             self.resources.as_deref(),
             self.params.seed,
             &script_params,
+            self.params.margin,
         )?;
         self.log.log(
             Status::Ok,
@@ -618,6 +626,7 @@ impl Instance {
                 *out = match v.slot {
                     Slot::Param(Param::KXi) => s.params.k_xi,
                     Slot::Param(Param::ControlPeriod) => s.params.control_period,
+                    Slot::Param(Param::Margin) => s.params.margin,
                     Slot::Input(i) => s.inputs[i],
                     Slot::RealOut(i) => s.outputs.reals[i],
                     _ => unreachable!("the table gives Real variables only these slots"),
@@ -709,6 +718,14 @@ impl Instance {
                     Slot::Param(Param::ControlPeriod) if x <= 0.0 => {
                         return Err(format!("controlPeriod = {x} s must be positive"));
                     }
+                    Slot::Param(Param::Margin)
+                        if x != -1.0 && !mcdcm_planner::scenario::MARGIN_RANGE.contains(x) =>
+                    {
+                        return Err(format!(
+                            "margin = {x} m must be -1 (the scenario's planner.margin) or in {}",
+                            mcdcm_planner::scenario::MARGIN_RANGE
+                        ));
+                    }
                     Slot::Input(_) if x.abs() > MAX_INPUT => {
                         return Err(format!(
                             "'{}' = {x} is beyond ±{MAX_INPUT:e} (m, m/s): a measured CoM state \
@@ -724,6 +741,7 @@ impl Instance {
                 match v.slot {
                     Slot::Param(Param::KXi) => s.params.k_xi = x,
                     Slot::Param(Param::ControlPeriod) => s.params.control_period = x,
+                    Slot::Param(Param::Margin) => s.params.margin = x,
                     Slot::Input(i) => s.inputs[i] = x,
                     _ => unreachable!("settable() admits only these slots"),
                 }

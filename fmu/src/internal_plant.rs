@@ -86,11 +86,13 @@ impl InternalPlant {
             initial_s: 0.0,
             improve_s: 0.0,
             qp_count: 0,
+            certified: 0,
             iterations: 0,
             evaluations: 0,
             improve_checks: 0,
             seed: plan.key.seed,
             solver: "active-set",
+            margins: None,
         };
         let plan_json = serde_json::to_value(outcome.to_json(&plan.scenario))
             .map_err(|e| format!("recordPath {path}: {e}"))?;

@@ -176,11 +176,13 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
                 param_index(Param::Scenario),
                 param_index(Param::Seed),
                 param_index(Param::ScriptParams),
+                param_index(Param::Margin),
             ],
             ParamDeps::Measured => vec![
                 param_index(Param::Scenario),
                 param_index(Param::Seed),
                 param_index(Param::ScriptParams),
+                param_index(Param::Margin),
                 param_index(Param::KXi),
                 param_index(Param::UseInternalPlant),
             ],

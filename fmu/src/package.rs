@@ -11,7 +11,7 @@ use crate::model_description::{DefaultExperiment, MODEL_IDENTIFIER, model_descri
 use mcdcm_sim::SimOptions;
 
 use crate::plan_data::PlanData;
-use crate::variables::{DEFAULT_CONTROL_PERIOD, DEFAULT_SCENARIO, DEFAULT_SEED};
+use crate::variables::{DEFAULT_CONTROL_PERIOD, DEFAULT_MARGIN, DEFAULT_SCENARIO, DEFAULT_SEED};
 
 /// What to package.
 #[derive(Debug, Clone)]
@@ -58,7 +58,13 @@ fn collect(dir: &Path, prefix: &str, out: &mut Vec<(String, PathBuf)>) -> std::i
 pub fn package(spec: &PackageSpec) -> Result<PackageReport, String> {
     let scenarios = spec.workspace.join("scenarios");
     let (plan, plan_line) =
-        PlanData::plan(DEFAULT_SCENARIO, Some(&spec.workspace), DEFAULT_SEED, "")?;
+        PlanData::plan(
+        DEFAULT_SCENARIO,
+        Some(&spec.workspace),
+        DEFAULT_SEED,
+        "",
+        DEFAULT_MARGIN,
+    )?;
     let experiment = DefaultExperiment {
         start_time: 0.0,
         stop_time: plan.total + SimOptions::default().settle_time,

@@ -22,14 +22,17 @@ pub struct PlanKey {
     pub requested_seed: i32,
     /// The `scriptParams` parameter it was planned with.
     pub script_params: String,
+    /// The `margin` parameter it was planned with (m; −1: the scenario's `planner.margin`).
+    pub requested_margin: f64,
 }
 
 impl PlanKey {
     /// Whether a plan made from this key is the plan of these parameters.
-    pub fn made_from(&self, scenario: &str, seed: i32, script_params: &str) -> bool {
+    pub fn made_from(&self, scenario: &str, seed: i32, script_params: &str, margin: f64) -> bool {
         self.scenario == scenario
             && self.requested_seed == seed
             && self.script_params == script_params
+            && self.requested_margin.to_bits() == margin.to_bits()
     }
 }
 
@@ -111,9 +114,13 @@ impl PlanData {
         resources: Option<&Path>,
         seed: i32,
         script_params: &str,
+        margin: f64,
     ) -> Result<(PlanData, String), String> {
         let path = scenario_path(param, resources)?;
-        let scenario = load_scenario_or_script(&path, script_params)?;
+        let mut scenario = load_scenario_or_script(&path, script_params)?;
+        if margin != -1.0 {
+            scenario.params.margin = margin;
+        }
         let options = PlanOptions {
             seed: (seed >= 0).then_some(seed as u64),
             ..PlanOptions::default()
@@ -149,6 +156,7 @@ impl PlanData {
             seed: outcome.seed,
             requested_seed: seed.max(-1),
             script_params: script_params.to_string(),
+            requested_margin: margin,
         };
         let data = PlanData::build(
             key,
@@ -169,7 +177,10 @@ impl PlanData {
         total: f64,
     ) -> Result<PlanData, String> {
         let path = scenario_path(&key.scenario, resources)?;
-        let scenario = load_scenario_or_script(&path, &key.script_params)?;
+        let mut scenario = load_scenario_or_script(&path, &key.script_params)?;
+        if key.requested_margin != -1.0 {
+            scenario.params.margin = key.requested_margin;
+        }
         if durations.len() != scenario.segment_count()
             || transitions.len() + 1 != scenario.stance_count()
         {

@@ -112,6 +112,7 @@ impl Snapshot {
         w.f64(self.params.control_period);
         w.str(self.params.record_path.to_str().unwrap_or(""));
         w.str(self.params.script_params.to_str().unwrap_or(""));
+        w.f64(self.params.margin);
         for x in self.inputs {
             w.f64(x);
         }
@@ -135,6 +136,7 @@ impl Snapshot {
             w.0.extend_from_slice(&s.key.seed.to_le_bytes());
             w.i32(s.key.requested_seed);
             w.str(&s.key.script_params);
+            w.f64(s.key.requested_margin);
             w.vec(&s.durations);
             w.vec(&s.transitions);
             w.f64(s.total);
@@ -177,6 +179,7 @@ impl Snapshot {
             control_period: r.f64()?,
             record_path: CString::new(r.str()?).map_err(|_| "NUL in recordPath")?,
             script_params: CString::new(r.str()?).map_err(|_| "NUL in scriptParams")?,
+            margin: r.f64()?,
         };
         let mut inputs = [0.0; INPUT_COUNT];
         for x in &mut inputs {
@@ -196,12 +199,14 @@ impl Snapshot {
             let seed = u64::from_le_bytes(r.take(8)?.try_into().expect("8 bytes"));
             let requested_seed = r.i32()?;
             let script_params = r.str()?.to_string();
+            let requested_margin = r.f64()?;
             PlanRef::Saved(SavedPlan {
                 key: PlanKey {
                     scenario,
                     seed,
                     requested_seed,
                     script_params,
+                    requested_margin,
                 },
                 durations: r.vec()?,
                 transitions: r.vec()?,

@@ -48,6 +48,8 @@ pub enum Param {
     RecordPath,
     /// `scriptParams`: script parameters `name=value;...` (`mcdcm plan --param`).
     ScriptParams,
+    /// `margin` (m): the planner's robustness margin (−1: the scenario's `planner.margin`).
+    Margin,
 }
 
 /// Where a variable's value lives.
@@ -140,6 +142,8 @@ pub const DEFAULT_K_XI: f64 = mcdcm_sim::DEFAULT_K_XI;
 pub const DEFAULT_USE_INTERNAL_PLANT: bool = true;
 /// Default of `controlPeriod` (s).
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.001;
+/// Default of `margin`: −1 takes the scenario's `planner.margin`.
+pub const DEFAULT_MARGIN: f64 = -1.0;
 /// Default of `seed`: −1 takes the scenario's own seed.
 pub const DEFAULT_SEED: i32 = -1;
 /// Start value of the measured CoM input x (m): the default scenario's initial CoM x_0.
@@ -600,6 +604,15 @@ fn build() -> Vec<Var> {
         None,
         "Script parameters name=value separated by ';' (as mcdcm plan --param name=value), read by a Rhai scenario's param(name, default); they override a YAML script reference's params:. Empty (default): none",
         Param::ScriptParams,
+    );
+    // Added last so the value references of the variables before it stay.
+    b.param(
+        "margin",
+        VarType::Real,
+        format!("{DEFAULT_MARGIN:?}"),
+        Some("m"),
+        "Robustness margin of the planner: every sample stays feasible when the VRP moves anywhere in the square of this half-width (x, y) around the planned VRP; -1 (default) takes the scenario's planner.margin, otherwise in [0, 0.2] m",
+        Param::Margin,
     );
     debug_assert_eq!(LIMB_COUNT, 4);
     b.0

@@ -235,8 +235,17 @@ fn run_bench(paths: &[PathBuf], repeats: usize, closed_loop_only: bool) -> Resul
         "mcdcm bench: one thread, wall clock; the paper planned step_over in 0.345 s + 2.764 s\n"
     );
     println!(
-        "{:<11} {:<11} {:>10} {:>10} {:>10} {:>9} {:>9} {:>9}  decisions",
-        "scenario", "solver", "initial s", "improve s", "total s", "QPs", "µs/QP", "duration"
+        "{:<11} {:<11} {:>7} {:>10} {:>10} {:>10} {:>9} {:>10} {:>9} {:>9}  decisions",
+        "scenario",
+        "solver",
+        "margin",
+        "initial s",
+        "improve s",
+        "total s",
+        "QPs",
+        "certified",
+        "µs/QP",
+        "duration"
     );
     for s in &scenarios {
         eprintln!("planning {} with active-set ...", s.name);
@@ -251,13 +260,15 @@ fn run_bench(paths: &[PathBuf], repeats: usize, closed_loop_only: bool) -> Resul
             && fast.outcome.feasible == slow.outcome.feasible;
         for r in [&fast, &slow] {
             println!(
-                "{:<11} {:<11} {:>10.4} {:>10.4} {:>10.4} {:>9} {:>9.2} {:>8.3}s  {}",
+                "{:<11} {:<11} {:>5.1}mm {:>10.4} {:>10.4} {:>10.4} {:>9} {:>10} {:>9.2} {:>8.3}s  {}",
                 r.scenario,
                 r.outcome.solver,
+                1e3 * s.params.margin,
                 r.outcome.initial_s,
                 r.outcome.improve_s,
                 r.planning_s(),
                 r.outcome.qp_count,
+                r.outcome.certified,
                 r.us_per_qp(),
                 r.outcome.total,
                 if std::ptr::eq(r, &fast) {
@@ -320,8 +331,9 @@ fn run_plan(
     let mut reporter = progress::Reporter::new(quiet);
     let mut on_plan = |p: Progress| reporter.say(&progress::plan_line(p));
     let options = PlanOptions { seed, solver };
-    let outcome = plan(&scenario, &options, &mut on_plan);
+    let mut outcome = plan(&scenario, &options, &mut on_plan);
     reporter.finish_line();
+    outcome.compute_margins(&scenario, solver);
     let plan_json = outcome.to_json(&scenario);
     let text = serde_json::to_string_pretty(&plan_json).map_err(|e| e.to_string())?;
     outputs::write_atomically(&json_path, text.as_bytes())
@@ -386,6 +398,16 @@ fn print_summary(scenario: &Scenario, o: &PlanOutcome, json_path: &Path) {
         o.initial_s, o.iterations, o.evaluations, o.improve_s, o.improve_checks
     );
     let _ = writeln!(out, "QPs        {}", o.qp_count);
+    if let (Some((h, t, stance)), Some(m)) = (o.min_margin(scenario), &o.margins) {
+        let _ = writeln!(
+            out,
+            "margin     planned {:.1} mm; min {:.1} mm at t = {t:.2} s in σ{} ({:.3} s to compute)",
+            1e3 * scenario.params.margin,
+            1e3 * h,
+            stance + 1,
+            m.seconds
+        );
+    }
     match &o.failure {
         None => {
             let _ = writeln!(out, "result     feasible");

@@ -13,9 +13,10 @@ type ContactRows = (
     [[f64; 6]; CONSTRAINTS_PER_CONTACT],
     [f64; CONSTRAINTS_PER_CONTACT],
 );
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{Vector2, Vector3, Vector6};
 
 use crate::failure::{Constraint, Failure};
+use crate::margin::{corner_offsets, q_norm_sq, shifted_wrench};
 use crate::planner::SolverKind;
 use crate::scenario::Scenario;
 use crate::timeline::Timeline;
@@ -69,7 +70,15 @@ pub struct Checker<'s> {
     /// Optimal wrenches last found at each sample index, with their stance: the previous
     /// candidate's state at the same sample is usually close, so they make good certificates.
     sample_wrenches: Vec<Option<(usize, [Vector6<f64>; MAX_CONTACTS])>>,
-    last_failed_sample: Option<usize>,
+    /// The sample and VRP-offset corner that failed the previous rejected candidate.
+    last_failed_sample: Option<(usize, usize)>,
+    /// The VRP offsets δ checked at every sample: δ = 0 alone without a margin, else the four
+    /// corners of the square ([`crate::margin`]). Solvers, last wrenches and sample wrenches
+    /// are kept per (stance, corner) and (sample, corner).
+    corners: Vec<Vector2<f64>>,
+    /// Whether a sample's verdict is the corner criterion ‖w_div‖²_Q ≤ λ_min(Q) w²_div,max
+    /// (margin > 0) rather than the plain |w_div| ≤ w_div,max (margin 0).
+    corner_criterion: bool,
     q_min: f64,
     limit_checks: [LimitCheck; LIMB_COUNT],
     /// The 12 rows A_k w_k ≤ b_k of each contact of each stance.
@@ -161,6 +170,14 @@ impl<'s> Checker<'s> {
     pub fn new(scenario: &'s Scenario, kind: SolverKind) -> Self {
         let stance_contacts = stance_wrench_contacts(scenario);
         let n = scenario.stances.len();
+        let margin = scenario.params.margin;
+        let corner_criterion = margin > 0.0;
+        let corners: Vec<Vector2<f64>> = if corner_criterion {
+            corner_offsets(margin).to_vec()
+        } else {
+            vec![Vector2::zeros()]
+        };
+        let per_stance = corners.len();
         let stance_rows = stance_contacts
             .iter()
             .map(|cs: &Vec<WrenchContact>| {
@@ -169,7 +186,7 @@ impl<'s> Checker<'s> {
             .collect();
         Checker {
             scenario,
-            solvers: (0..n).map(|_| kind.make()).collect(),
+            solvers: (0..n * per_stance).map(|_| kind.make()).collect(),
             stance_rows,
             stance_contacts,
             segments: Vec::new(),
@@ -177,9 +194,11 @@ impl<'s> Checker<'s> {
             qp_count: 0,
             certified: 0,
             fast: kind == SolverKind::ActiveSet,
-            last_wrenches: vec![None; n],
+            last_wrenches: vec![None; n * per_stance],
             sample_wrenches: Vec::new(),
             last_failed_sample: None,
+            corners,
+            corner_criterion,
             q_min: scenario
                 .params
                 .q_diag
@@ -233,45 +252,91 @@ impl<'s> Checker<'s> {
         }
     }
 
-    /// Solves the wrench QP of `stance` at the reference `state`; returns (feasible, |w_div|).
+    /// Decides the wrench of `stance` at the reference `state`; returns (feasible, |w_div|).
+    /// With a margin (> 0) every corner of the square of VRP offsets is checked with the
+    /// corner criterion ([`crate::margin`]) and |w_div| is ‖w_div‖_Q / √λ_min(Q) at the
+    /// failing corner (the largest one found when all pass).
     pub fn wrench_feasible(&mut self, stance: usize, state: &DcmState) -> (bool, f64) {
-        self.wrench_feasible_at(stance, state, None)
+        let (ok, w_div, _) = self.wrench_feasible_at(stance, state, None, 0);
+        (ok, w_div)
     }
 
-    /// [`Checker::wrench_feasible`] at sample index `sample`, whose last optimum, if any, is
-    /// tried as a certificate too.
+    /// [`Checker::wrench_feasible`] at sample index `sample`, whose last optima, if any, are
+    /// tried as certificates too, starting with corner `first`. Returns (feasible, |w_div|,
+    /// failing corner).
     fn wrench_feasible_at(
         &mut self,
         stance: usize,
         state: &DcmState,
         sample: Option<usize>,
-    ) -> (bool, f64) {
+        first: usize,
+    ) -> (bool, f64, usize) {
         let robot = &self.scenario.robot;
+        let w_d = reference_wrench(robot.mass, robot.gravity, &state.com_acc);
+        let n = self.corners.len();
+        if n == 1 {
+            let (ok, w_div) = self.corner_feasible(stance, 0, state, w_d, sample, None);
+            return (ok, w_div, 0);
+        }
+        let b = robot.time_constant();
+        let mass = robot.mass;
+        let mut worst: f64 = 0.0;
+        let mut found: Option<[Vector6<f64>; MAX_CONTACTS]> = None;
+        for i in 0..n {
+            let c = (first + i) % n;
+            let w_c = shifted_wrench(&w_d, mass, b, &self.corners[c]);
+            let before = self.qp_count;
+            let (ok, w_div) = self.corner_feasible(stance, c, state, w_c, sample, found.as_ref());
+            if !ok {
+                return (false, w_div, c);
+            }
+            if self.fast && self.qp_count > before {
+                found = self.last_wrenches[stance * n + c];
+            }
+            worst = worst.max(w_div);
+        }
+        (true, worst, first)
+    }
+
+    /// The verdict at one corner `corner` of the VRP offsets (the only one, δ = 0, without a
+    /// margin) with the shifted reference wrench `w_d`: certificates first (the same sample's
+    /// optimum of the previous candidate, the stance's last optimum at this corner, `extra`:
+    /// an optimum just found at another corner of the same sample), then a QP.
+    fn corner_feasible(
+        &mut self,
+        stance: usize,
+        corner: usize,
+        state: &DcmState,
+        w_d: Vector6<f64>,
+        sample: Option<usize>,
+        extra: Option<&[Vector6<f64>; MAX_CONTACTS]>,
+    ) -> (bool, f64) {
+        let n = self.corners.len();
+        let slot = stance * n + corner;
         let problem = WrenchProblem {
             contacts: &self.stance_contacts[stance],
             com: state.com,
-            w_d: reference_wrench(robot.mass, robot.gravity, &state.com_acc),
+            w_d,
             q_diag: self.scenario.params.q_diag,
         };
         let w_div_max = self.scenario.params.w_div_max;
+        let limit = self.q_min * w_div_max * w_div_max;
         if self.fast {
             let at_sample = sample
-                .and_then(|k| self.sample_wrenches.get(k))
+                .and_then(|k| self.sample_wrenches.get(k * n + corner))
                 .and_then(|e| e.as_ref())
                 .filter(|(s, _)| *s == stance)
                 .map(|(_, w)| w);
-            let trials = [at_sample, self.last_wrenches[stance].as_ref()];
+            let trials = [at_sample, self.last_wrenches[slot].as_ref(), extra];
             let rows = &self.stance_rows[stance];
             let q = &problem.q_diag;
-            let limit = self.q_min * w_div_max * w_div_max;
-            let q_norm = |d: &Vector6<f64>| -> f64 { (0..6).map(|i| q[i] * d[i] * d[i]).sum() };
             // Plain certificates first (cheap), then the corrected ones.
-            let mut divergences = [None; 2];
+            let mut divergences = [None; 3];
             let mut verdict = None;
             for (slot, w) in trials.iter().enumerate() {
                 if let Some(w) = w {
                     let d = certificate_divergence(problem.contacts, &problem.com, w, &problem.w_d);
-                    let d_q = q_norm(&d);
+                    let d_q = q_norm_sq(q, &d);
                     if d_q <= limit {
                         verdict = Some(d_q);
                         break;
@@ -290,7 +355,8 @@ impl<'s> Checker<'s> {
                             &problem.w_d,
                             d,
                         );
-                        if let Some(b_q) = c.map(|b| q_norm(&b)).filter(|&b_q| b_q <= limit) {
+                        if let Some(b_q) = c.map(|b| q_norm_sq(q, &b)).filter(|&b_q| b_q <= limit)
+                        {
                             verdict = Some(b_q);
                             break;
                         }
@@ -299,22 +365,31 @@ impl<'s> Checker<'s> {
             }
             if let Some(d_q) = verdict {
                 self.certified += 1;
-                // An upper bound of |w_div*|.
+                // An upper bound of |w_div*| (and of ‖w_div*‖_Q / √λ_min(Q)).
                 return (true, (d_q / self.q_min).sqrt());
             }
         }
         self.qp_count += 1;
-        let sol = self.solvers[stance].solve(&problem);
+        let sol = self.solvers[slot].solve(&problem);
         if self.fast && sol.status == SolveStatus::Solved {
-            self.last_wrenches[stance] = Some(sol.wrenches);
+            self.last_wrenches[slot] = Some(sol.wrenches);
             if let Some(k) = sample {
-                if self.sample_wrenches.len() <= k {
-                    self.sample_wrenches.resize(k + 1, None);
+                let i = k * n + corner;
+                if self.sample_wrenches.len() <= i {
+                    self.sample_wrenches.resize(i + 1, None);
                 }
-                self.sample_wrenches[k] = Some((stance, sol.wrenches));
+                self.sample_wrenches[i] = Some((stance, sol.wrenches));
             }
         }
-        (sol.is_feasible(w_div_max), sol.w_div_norm())
+        if self.corner_criterion {
+            let d_q = q_norm_sq(&problem.q_diag, &sol.w_div);
+            (
+                sol.status == SolveStatus::Solved && d_q <= limit,
+                (d_q / self.q_min).sqrt(),
+            )
+        } else {
+            (sol.is_feasible(w_div_max), sol.w_div_norm())
+        }
     }
 
     /// Algorithm 1: the contact transition time t_{σi→σi+1} in the transition segment
@@ -502,12 +577,13 @@ impl<'s> Checker<'s> {
 
         // The sample that failed the previous rejected candidate, first.
         if mode == Mode::Decide && self.fast {
-            if let Some(k) = self.last_failed_sample.filter(|&k| k < n_samples) {
+            if let Some((k, corner)) = self.last_failed_sample.filter(|&(k, _)| k < n_samples) {
                 let t = sample_time(k);
                 let stance = stance_at(t);
                 let state = states[k];
-                let (ok, w_div) = self.wrench_feasible_at(stance, &state, Some(k));
+                let (ok, w_div, corner) = self.wrench_feasible_at(stance, &state, Some(k), corner);
                 if !ok {
+                    self.last_failed_sample = Some((k, corner));
                     let constraint = Constraint::Wrench { w_div, w_div_max };
                     let f = Failure {
                         time: t,
@@ -531,7 +607,8 @@ impl<'s> Checker<'s> {
                 continue;
             }
             let state = states[k];
-            let (ok, w_div) = self.wrench_feasible_at(stance, &state, Some(k));
+            let first = self.last_failed_sample.map_or(0, |(_, c)| c);
+            let (ok, w_div, corner) = self.wrench_feasible_at(stance, &state, Some(k), first);
             if !ok {
                 let f = Failure {
                     time: t,
@@ -540,7 +617,7 @@ impl<'s> Checker<'s> {
                     constraint: Constraint::Wrench { w_div, w_div_max },
                 };
                 if mode == Mode::Decide {
-                    self.last_failed_sample = Some(k);
+                    self.last_failed_sample = Some((k, corner));
                     return self.infeasible(f, transitions, total);
                 }
                 note(&mut failure, f);

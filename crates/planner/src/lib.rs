@@ -25,6 +25,7 @@ pub mod checker;
 pub mod env_spec;
 pub mod failure;
 pub mod improve;
+pub mod margin;
 pub mod overlap;
 pub mod params;
 pub mod plan_json;
@@ -43,7 +44,9 @@ pub use failure::{Constraint, Failure};
 pub use overlap::Warning;
 pub use params::{ImproveOrder, PlannerParams};
 pub use plan_json::PlanJson;
-pub use planner::{PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan};
+pub use planner::{
+    PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan, plan_with_margins,
+};
 pub use scenario::{
     EnvObject, MAX_SAMPLES, Scenario, ScenarioSpec, SwingSpec, build_scenario, load_scenario,
     parse_scenario,

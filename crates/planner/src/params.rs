@@ -26,7 +26,14 @@ pub struct PlannerParams {
     pub improve: bool,
     /// The order in which Algorithm 2 visits the segments.
     pub improve_order: ImproveOrder,
+    /// Robustness margin (m): half-width of the square of VRP offsets (x, y) around ν_d under
+    /// which every sample must stay feasible ([`crate::margin`]); 0 checks ν_d alone.
+    pub margin: f64,
 }
+
+/// The default robustness margin (m), see [`PlannerParams::margin`]: the largest round value
+/// for which step_over plans within 9 s and wall_lean (hand-fixed durations) stays feasible.
+pub const DEFAULT_MARGIN: f64 = 0.02;
 
 /// The order in which Algorithm 2 shortens the segments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -62,6 +69,7 @@ impl Default for PlannerParams {
             mutation: 0.3,
             improve: true,
             improve_order: ImproveOrder::Sequential,
+            margin: DEFAULT_MARGIN,
         }
     }
 }

@@ -60,6 +60,12 @@ pub struct PlanJson {
     /// The scenario's environment objects (empty in files written without it).
     #[serde(default)]
     pub environment: Vec<EnvObjectJson>,
+    /// The smallest per-sample margin h_k (m), `None` when the margins were not computed.
+    #[serde(default)]
+    pub min_margin: Option<f64>,
+    /// The time of the sample with [`PlanJson::min_margin`] (s).
+    #[serde(default)]
+    pub min_margin_time: Option<f64>,
 }
 
 /// An environment object of the scenario (m; `rotation` row-major, the box axes as columns).
@@ -179,6 +185,10 @@ pub struct PlannerJson {
     pub improve: bool,
     /// Order of Algorithm 2: `sequential` (the paper's) or `longest_first`.
     pub improve_order: String,
+    /// Robustness margin (m): half-width of the square of VRP offsets every sample tolerates
+    /// (0 in files written before it).
+    #[serde(default)]
+    pub margin: f64,
 }
 
 /// A stance.
@@ -244,6 +254,10 @@ pub struct TimingJson {
     pub initial_s: f64,
     /// Algorithm 2 (s).
     pub improve_s: f64,
+    /// The per-sample margins of the final plan, not part of the planning time (s); `None`
+    /// when they were not computed.
+    #[serde(default)]
+    pub margins_s: Option<f64>,
 }
 
 /// Search statistics.
@@ -276,4 +290,8 @@ pub struct SampleJson {
     pub vrp: [f64; 3],
     /// End-effector reference per limb (m), `null` where a limb has none.
     pub ee: BTreeMap<String, Option<[f64; 3]>>,
+    /// The largest half-width h_k (m) of the square of VRP offsets this sample tolerates
+    /// under the corner criterion; `None` when the margins were not computed.
+    #[serde(default)]
+    pub margin: Option<f64>,
 }

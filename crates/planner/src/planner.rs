@@ -9,6 +9,7 @@ use mcdcm_wrench::{ActiveSetSolver, ClarabelSolver, WrenchSolver};
 use crate::checker::{Checker, Evaluation, Mode, plan_segments};
 use crate::failure::{Constraint, Failure};
 use crate::improve::improve;
+use crate::margin::{SampleMargins, sample_margins};
 use crate::plan_json::*;
 use crate::scenario::Scenario;
 use crate::search::initial_search;
@@ -73,6 +74,9 @@ pub struct PlanOutcome {
     pub improve_s: f64,
     /// QPs solved.
     pub qp_count: u64,
+    /// Wrench checks (samples, or corners of the margin's square) decided by a certificate,
+    /// without a QP.
+    pub certified: u64,
     /// Search iterations.
     pub iterations: usize,
     /// Candidates evaluated by the search.
@@ -83,6 +87,9 @@ pub struct PlanOutcome {
     pub seed: u64,
     /// Name of the wrench solver.
     pub solver: &'static str,
+    /// The per-sample margins of the final plan ([`PlanOutcome::compute_margins`]), `None`
+    /// until computed; never part of the planning time.
+    pub margins: Option<SampleMargins>,
 }
 
 /// Plans `scenario`. Never fails: an infeasible scenario is an outcome.
@@ -136,12 +143,26 @@ pub fn plan(
         initial_s,
         improve_s,
         qp_count: checker.qp_count(),
+        certified: checker.certified_count(),
         iterations,
         evaluations,
         improve_checks,
         seed,
         solver: checker.solver_name(),
+        margins: None,
     }
+}
+
+/// [`plan`], then the per-sample margins of the final plan ([`PlanOutcome::compute_margins`]),
+/// timed apart from the planning.
+pub fn plan_with_margins(
+    scenario: &Scenario,
+    options: &PlanOptions,
+    progress: &mut dyn FnMut(Progress),
+) -> PlanOutcome {
+    let mut o = plan(scenario, options, progress);
+    o.compute_margins(scenario, options.solver);
+    o
 }
 
 fn v3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
@@ -149,6 +170,25 @@ fn v3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 }
 
 impl PlanOutcome {
+    /// Computes the per-sample margins h_k of the final plan ([`sample_margins`]) with solvers
+    /// of `kind` and keeps them in [`PlanOutcome::margins`].
+    pub fn compute_margins(&mut self, scenario: &Scenario, kind: SolverKind) {
+        self.margins = Some(sample_margins(
+            scenario,
+            &self.durations,
+            &self.transitions,
+            kind,
+        ));
+    }
+
+    /// The smallest per-sample margin (m) with its time (s) and stance index, when computed.
+    pub fn min_margin(&self, scenario: &Scenario) -> Option<(f64, f64, usize)> {
+        let (k, h) = self.margins.as_ref()?.min()?;
+        let t = k as f64 * scenario.params.dt;
+        let stance = self.transitions.iter().filter(|&&tr| t >= tr).count();
+        Some((h, t, stance))
+    }
+
     /// The plan file of this outcome, with one sample per Δt.
     pub fn to_json(&self, scenario: &Scenario) -> PlanJson {
         let robot = &scenario.robot;
@@ -167,6 +207,7 @@ impl PlanOutcome {
             None => 0,
         };
         let mut samples = Vec::with_capacity(n_samples);
+        let min_margin = self.min_margin(scenario);
         let mut stance = 0;
         for k in 0..n_samples {
             let t = k as f64 * p.dt;
@@ -194,6 +235,10 @@ impl PlanOutcome {
                 dcm: v3(&s.dcm),
                 vrp: v3(&s.vrp),
                 ee,
+                margin: self
+                    .margins
+                    .as_ref()
+                    .and_then(|m| m.margins.get(k).copied()),
             });
         }
         PlanJson {
@@ -243,6 +288,7 @@ impl PlanOutcome {
                 mutation: p.mutation,
                 improve: p.improve && scenario.fixed_durations.is_none(),
                 improve_order: p.improve_order.name().into(),
+                margin: p.margin,
             },
             stances: scenario
                 .stances
@@ -298,6 +344,7 @@ impl PlanOutcome {
             timing: TimingJson {
                 initial_s: self.initial_s,
                 improve_s: self.improve_s,
+                margins_s: self.margins.as_ref().map(|m| m.seconds),
             },
             qp_count: self.qp_count,
             search: SearchJson {
@@ -307,6 +354,8 @@ impl PlanOutcome {
             },
             samples,
             environment: scenario.environment.iter().map(env_json).collect(),
+            min_margin: min_margin.map(|m| m.0),
+            min_margin_time: min_margin.map(|m| m.1),
         }
     }
 }

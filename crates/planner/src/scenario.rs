@@ -32,6 +32,8 @@ pub const W_DIV_MAX_RANGE: Range = Range::new(1e-9, 1e6, "");
 pub const Q_DIAG_RANGE: Range = Range::new(1e-6, 1e9, "");
 /// Range of `planner.mutation`.
 pub const MUTATION_RANGE: Range = Range::new(1e-6, 10.0, "");
+/// Range of `planner.margin` (m).
+pub const MARGIN_RANGE: Range = Range::new(0.0, 0.2, "m");
 /// Largest `planner.i_max`.
 pub const MAX_ITERATIONS: usize = 1_000_000;
 /// Largest `planner.candidates`.
@@ -206,6 +208,8 @@ pub struct PlannerSpec {
     pub improve: Option<bool>,
     /// Order of Algorithm 2.
     pub improve_order: Option<ImproveOrderSpec>,
+    /// Robustness margin (m).
+    pub margin: Option<f64>,
 }
 
 /// Order of Algorithm 2 as written in files.
@@ -621,6 +625,7 @@ fn planner_params(
             Some(ImproveOrderSpec::Sequential) => ImproveOrder::Sequential,
             Some(ImproveOrderSpec::LongestFirst) => ImproveOrder::LongestFirst,
         },
+        margin: p.margin.unwrap_or(d.margin),
     };
     check_range(bad, "planner.dt", &[out.dt], DT_RANGE)?;
     check_range(bad, "planner.t_min", &[out.t_min], DURATION_RANGE)?;
@@ -628,6 +633,7 @@ fn planner_params(
     check_range(bad, "planner.w_div_max", &[out.w_div_max], W_DIV_MAX_RANGE)?;
     check_range(bad, "planner.mutation", &[out.mutation], MUTATION_RANGE)?;
     check_range(bad, "planner.q_diag", &out.q_diag, Q_DIAG_RANGE)?;
+    check_range(bad, "planner.margin", &[out.margin], MARGIN_RANGE)?;
     if out.t_max < out.t_min {
         return Err(bad("planner.t_max", "must be ≥ t_min".into()));
     }

@@ -308,6 +308,7 @@ impl ScenarioBuilder {
                 "t_max" => p.t_max = Some(num(&value, "planner.t_max")?),
                 "w_div_max" => p.w_div_max = Some(num(&value, "planner.w_div_max")?),
                 "mutation" => p.mutation = Some(num(&value, "planner.mutation")?),
+                "margin" => p.margin = Some(num(&value, "planner.margin")?),
                 "i_max" => p.i_max = Some(count(&value)?),
                 "candidates" => p.candidates = Some(count(&value)?),
                 "elites" => p.elites = Some(count(&value)?),
@@ -356,7 +357,7 @@ impl ScenarioBuilder {
                 other => {
                     return Err(rt(format!(
                         "unknown planner parameter '{other}' (known: dt, t_min, t_max, w_div_max, \
-                         i_max, q_diag, candidates, elites, mutation, improve, improve_order)"
+                         i_max, q_diag, candidates, elites, mutation, improve, improve_order, margin)"
                     )));
                 }
             }
