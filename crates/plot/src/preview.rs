@@ -18,6 +18,12 @@ pub const PREVIEW_SIZE: (u32, u32) = (1500, 1150);
 /// Smallest vertical axis range of a position panel (m).
 pub const POSITION_MIN_SPAN: f64 = 0.02;
 
+/// Smallest vertical axis range of the margin panel (m).
+pub const MARGIN_MIN_SPAN: f64 = 0.01;
+
+/// Colour of the per-sample margin (bluish green, Okabe-Ito).
+const MARGIN: plotters::style::RGBColor = plotters::style::RGBColor(0x00, 0x9E, 0x73);
+
 /// Draws the plan preview of `plan` into the PNG file `path`.
 ///
 /// Three stacked panels, x, y and z (m) over time t (s), each with the VRP ν_d, DCM ξ_d and
@@ -25,8 +31,10 @@ pub const POSITION_MIN_SPAN: f64 = 0.02;
 /// (stance i is active on `[t_{i−1}, t_i)` of `plan.transitions`), a vertical line at each
 /// transition, and one legend for the figure. An infeasible plan's first failure
 /// (`plan.failure`) is a red vertical line at its time in every panel, named in the legend.
-/// The panels are named `x`, `y` and `z` in the
-/// returned [`PlotInfo`].
+/// When every sample carries its margin h_k (a plan file written by `mcdcm plan`), a fourth
+/// panel `margin` shows h_k (m) over time with the planner's `margin` as a dashed line
+/// (`crates/planner/src/margin.rs`).
+/// The panels are named `x`, `y`, `z` (and `margin`) in the returned [`PlotInfo`].
 ///
 /// # Errors
 /// [`PlotError::EmptyData`] without samples, [`PlotError::NonFinite`] naming the series
@@ -84,11 +92,25 @@ pub fn plan_preview(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError>
             ),
         ));
     }
+    let margins: Option<Vec<(f64, f64)>> =
+        s.iter().map(|x| x.margin.map(|h| (x.t, h))).collect();
+    let margins = margins.filter(|m| m.iter().all(|p| p.1.is_finite()));
+    if margins.is_some() {
+        entries.push(Entry::new(
+            Swatch::Line(MARGIN, 2),
+            "per-sample margin h_k (corner criterion)",
+        ));
+        entries.push(Entry::new(
+            Swatch::Line(INK, 1),
+            format!("planned margin {:.1} mm (dashed)", 1e3 * plan.planner.margin),
+        ));
+    }
     let legend = legend::draw_rows(&legend_area, &entries)?;
 
-    let areas = panels_area.split_evenly((3, 1));
-    let mut panels = Vec::with_capacity(3);
-    for (axis, area) in areas.iter().enumerate() {
+    let n_panels = if margins.is_some() { 4 } else { 3 };
+    let areas = panels_area.split_evenly((n_panels, 1));
+    let mut panels = Vec::with_capacity(n_panels);
+    for (axis, area) in areas.iter().enumerate().take(3) {
         let name = ["x", "y", "z"][axis];
         let trace = |get: fn(&mcdcm_planner::plan_json::SampleJson) -> [f64; 3], color| Trace {
             points: s.iter().map(|x| (x.t, get(x)[axis])).collect(),
@@ -99,13 +121,46 @@ pub fn plan_preview(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError>
         let panel = Panel {
             name: name.into(),
             y_label: format!("{name} (m)"),
-            time_label: axis == 2,
+            time_label: axis == n_panels - 1,
             stance_labels: axis == 0,
             min_span: POSITION_MIN_SPAN,
             traces: vec![
                 trace(|x| x.vrp, VRP),
                 trace(|x| x.dcm, DCM),
                 trace(|x| x.com, COM),
+            ],
+            bands: vec![],
+            markers: failure
+                .map(|f| Marker {
+                    t: f.time.clamp(t_axis.min, t_axis.max),
+                    color: FAILURE,
+                })
+                .into_iter()
+                .collect(),
+        };
+        panels.push(panel::draw(area, &panel, &stances, t_axis)?);
+    }
+    if let (Some(points), Some(area)) = (margins, areas.get(3)) {
+        let planned = plan.planner.margin;
+        let panel = Panel {
+            name: "margin".into(),
+            y_label: "margin h_k (m)".into(),
+            time_label: true,
+            stance_labels: false,
+            min_span: MARGIN_MIN_SPAN,
+            traces: vec![
+                Trace {
+                    points,
+                    color: MARGIN,
+                    width: 2,
+                    dashed: false,
+                },
+                Trace {
+                    points: vec![(t_axis.min, planned), (t_axis.max, planned)],
+                    color: INK,
+                    width: 1,
+                    dashed: true,
+                },
             ],
             bands: vec![],
             markers: failure
