@@ -375,10 +375,12 @@ impl Instance {
             .to_string();
         if let Some(p) = &self.plan {
             // Reused only when made from the same effective inputs (`seed` −1 is not seed 5).
-            if p
-                .key
-                .made_from(&scenario, self.params.seed, &script_params, self.params.margin)
-            {
+            if p.key.made_from(
+                &scenario,
+                self.params.seed,
+                &script_params,
+                self.params.margin,
+            ) {
                 return Ok(());
             }
         }

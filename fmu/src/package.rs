@@ -57,8 +57,7 @@ fn collect(dir: &Path, prefix: &str, out: &mut Vec<(String, PathBuf)>) -> std::i
 /// Plans the default scenario (for DefaultExperiment's stop time) and writes the archive.
 pub fn package(spec: &PackageSpec) -> Result<PackageReport, String> {
     let scenarios = spec.workspace.join("scenarios");
-    let (plan, plan_line) =
-        PlanData::plan(
+    let (plan, plan_line) = PlanData::plan(
         DEFAULT_SCENARIO,
         Some(&spec.workspace),
         DEFAULT_SEED,

@@ -70,7 +70,11 @@ fn margin_parameter_replans_and_bad_values_are_errors() {
             Status::Error,
             "margin = {bad}"
         );
-        assert_eq!(real(&mut inst, "margin"), 0.01, "a rejected value changes nothing");
+        assert_eq!(
+            real(&mut inst, "margin"),
+            0.01,
+            "a rejected value changes nothing"
+        );
     }
 }
 

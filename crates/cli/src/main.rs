@@ -291,13 +291,29 @@ fn run_bench(paths: &[PathBuf], repeats: usize, closed_loop_only: bool) -> Resul
         "{:<11} {:>6} {:>8} {:>12} {:>16} {:>12}",
         "scenario", "max K", "samples", "fast path", "active-set QP", "clarabel QP"
     );
+    let mut margin_lines = Vec::new();
     for s in &scenarios {
-        let plan = plan_run(s, SolverKind::ActiveSet).outcome;
+        let mut plan = plan_run(s, SolverKind::ActiveSet).outcome;
         let c = sample_check_cost(s, &plan.durations, repeats);
         println!(
             "{:<11} {:>6} {:>8} {:>12.3} {:>16.3} {:>12.1}",
             c.scenario, c.max_contacts, c.samples, c.fast_us, c.active_set_us, c.clarabel_us
         );
+        plan.compute_margins(s, SolverKind::ActiveSet);
+        if let (Some((h, t, stance)), Some(m)) = (plan.min_margin(s), &plan.margins) {
+            margin_lines.push(format!(
+                "{:<11} min {:.1} mm at t = {t:.2} s in σ{}; {} QPs in {:.3} s (not planning time)",
+                s.name,
+                1e3 * h,
+                stance + 1,
+                m.qp_count,
+                m.seconds
+            ));
+        }
+    }
+    println!("\nper-sample margins of the final plan (bisection to 0.01 mm, active-set):");
+    for line in margin_lines {
+        println!("{line}");
     }
     println!();
     run::bench_closed_loop(&scenarios)

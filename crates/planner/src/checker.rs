@@ -57,6 +57,16 @@ pub struct Evaluation {
 ///   feasible without a QP. Otherwise the QP decides.
 /// - **Last failure first.** In [`Mode::Decide`], the sample whose wrench failed in the previous
 ///   rejected candidate is checked before the others.
+///
+/// With a robustness margin h > 0 (`planner.margin`, [`crate::margin`]) every wrench check
+/// (each sample, each trial of Algorithm 1) is made at the four corners δ = (±h, ±h) of the
+/// square of VRP offsets, with the shifted reference wrench w_d(δ) and the corner criterion
+/// ‖w_div‖²_Q ≤ λ_min(Q) w²_div,max; the first failing corner ends the check. Each (stance,
+/// corner) has its own solver (warm start) and last optimum, each (sample, corner) its last
+/// optimum; a corner's certificates are those two and the optimum just found at another corner
+/// of the same sample, each plain and corrected; the certificate bound is then exactly the
+/// corner criterion. The sample and corner that failed last are checked first. With h = 0 the
+/// check is the plain one at δ = 0, as before the margin existed.
 pub struct Checker<'s> {
     scenario: &'s Scenario,
     solvers: Vec<Box<dyn WrenchSolver>>,
@@ -355,8 +365,7 @@ impl<'s> Checker<'s> {
                             &problem.w_d,
                             d,
                         );
-                        if let Some(b_q) = c.map(|b| q_norm_sq(q, &b)).filter(|&b_q| b_q <= limit)
-                        {
+                        if let Some(b_q) = c.map(|b| q_norm_sq(q, &b)).filter(|&b_q| b_q <= limit) {
                             verdict = Some(b_q);
                             break;
                         }

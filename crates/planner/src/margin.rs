@@ -193,7 +193,11 @@ impl<'s> MarginProbe<'s> {
         let b = robot.time_constant();
         let q_diag = self.scenario.params.q_diag;
         let corners = corner_offsets(h);
-        let used = if h == 0.0 { &corners[..1] } else { &corners[..] };
+        let used = if h == 0.0 {
+            &corners[..1]
+        } else {
+            &corners[..]
+        };
         for (c, delta) in used.iter().enumerate() {
             let problem = WrenchProblem {
                 contacts: &self.contacts[stance],
@@ -211,12 +215,7 @@ impl<'s> MarginProbe<'s> {
     }
 
     /// The largest h in [0, MARGIN_UPPER] whose corners pass, to MARGIN_RESOLUTION.
-    fn largest(
-        &mut self,
-        stance: usize,
-        com: &nalgebra::Vector3<f64>,
-        w_d: &Vector6<f64>,
-    ) -> f64 {
+    fn largest(&mut self, stance: usize, com: &nalgebra::Vector3<f64>, w_d: &Vector6<f64>) -> f64 {
         if !self.holds(stance, com, w_d, 0.0) {
             return 0.0;
         }

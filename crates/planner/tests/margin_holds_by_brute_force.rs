@@ -63,7 +63,10 @@ impl Oracle<'_> {
 fn brute_force(file: &str, seed: u64) {
     let scenario = common::shipped(file);
     let margin = scenario.params.margin;
-    assert_eq!(margin, DEFAULT_MARGIN, "{file} plans with the default margin");
+    assert_eq!(
+        margin, DEFAULT_MARGIN,
+        "{file} plans with the default margin"
+    );
     assert!(margin > 0.0, "the default margin is a margin");
     let outcome = plan_with_margins(&scenario, &PlanOptions::default(), &mut |_| {});
     assert!(outcome.feasible, "{file}: {:?}", outcome.failure);

@@ -83,7 +83,10 @@ fn wall_lean_with_margin_zero_is_the_plan_of_before() {
     let o = planned("wall_lean.yaml", 0.0);
     assert!(o.feasible);
     assert_eq!(o.durations, [1.0, 1.5, 2.0, 1.5, 1.0]);
-    assert_eq!(bits(&o.transitions), [0x3ffc000000000000, 0x4015000000000000]);
+    assert_eq!(
+        bits(&o.transitions),
+        [0x3ffc000000000000, 0x4015000000000000]
+    );
     assert_eq!(o.qp_count, 130, "the same QPs: the same code path");
     let d = planned("wall_lean.yaml", mcdcm_planner::params::DEFAULT_MARGIN);
     assert!(d.feasible);

@@ -92,8 +92,7 @@ pub fn plan_preview(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError>
             ),
         ));
     }
-    let margins: Option<Vec<(f64, f64)>> =
-        s.iter().map(|x| x.margin.map(|h| (x.t, h))).collect();
+    let margins: Option<Vec<(f64, f64)>> = s.iter().map(|x| x.margin.map(|h| (x.t, h))).collect();
     let margins = margins.filter(|m| m.iter().all(|p| p.1.is_finite()));
     if margins.is_some() {
         entries.push(Entry::new(
@@ -102,7 +101,10 @@ pub fn plan_preview(plan: &PlanJson, path: &Path) -> Result<PlotInfo, PlotError>
         ));
         entries.push(Entry::new(
             Swatch::Line(INK, 1),
-            format!("planned margin {:.1} mm (dashed)", 1e3 * plan.planner.margin),
+            format!(
+                "planned margin {:.1} mm (dashed)",
+                1e3 * plan.planner.margin
+            ),
         ));
     }
     let legend = legend::draw_rows(&legend_area, &entries)?;

@@ -9,11 +9,10 @@ use mcdcm_planner::PlanOptions;
 
 #[test]
 fn preview_shows_the_per_sample_margin_and_the_planned_one() {
-    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios/wall_lean.yaml");
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/wall_lean.yaml");
     let scenario = mcdcm_planner::load_scenario(&file).expect("wall_lean.yaml loads");
-    let outcome =
-        mcdcm_planner::plan_with_margins(&scenario, &PlanOptions::default(), &mut |_| {});
+    let outcome = mcdcm_planner::plan_with_margins(&scenario, &PlanOptions::default(), &mut |_| {});
     let plan = outcome.to_json(&scenario);
     assert!(plan.samples.iter().all(|s| s.margin.is_some()));
     let png = temp_png("wall_lean_margin_preview.png");

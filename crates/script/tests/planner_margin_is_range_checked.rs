@@ -1,0 +1,42 @@
+//! `s.planner(#{ margin: ... })` sets the planner's robustness margin (m); a margin out of
+//! [0, 0.2] m (negative, NaN, too large) or not a number is an error naming `planner.margin`.
+
+use std::path::PathBuf;
+
+use mcdcm_script::{Params, ScriptOptions, run_script_text};
+
+fn script(margin: &str) -> String {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scripts/step_over.rhai");
+    let text = std::fs::read_to_string(path).unwrap();
+    let line = "s.planner(#{ improve_order: \"longest_first\" });";
+    assert!(text.contains(line));
+    text.replace(
+        line,
+        &format!("s.planner(#{{ improve_order: \"longest_first\", margin: {margin} }});"),
+    )
+}
+
+fn run(margin: &str) -> Result<mcdcm_planner::Scenario, String> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scripts/margin_test.rhai");
+    run_script_text(
+        &script(margin),
+        &path,
+        &Params::new(),
+        &ScriptOptions::default(),
+    )
+    .map_err(|e| e.to_string())
+}
+
+#[test]
+fn the_margin_reaches_the_planner() {
+    assert_eq!(run("0.015").unwrap().params.margin, 0.015);
+    assert_eq!(run("0.0").unwrap().params.margin, 0.0);
+}
+
+#[test]
+fn bad_margins_are_errors_naming_the_field() {
+    for bad in ["-0.01", "0.25", "1e3", "0.0 / 0.0", "\"2cm\""] {
+        let e = run(bad).expect_err(bad);
+        assert!(e.contains("planner.margin"), "{bad}: {e}");
+    }
+}
