@@ -121,6 +121,12 @@ pub struct BalanceData {
     tau: [f64; NUM_JOINTS],
     /// The joint positions held after [`BalanceController::enter_fallback`] (rad, m).
     fallback: Option<[f64; NUM_JOINTS]>,
+    /// The observer's estimate d̂ of the force on the CoM besides contacts and gravity (N).
+    disturbance: Vector3<f64>,
+    /// The measured CoM velocity of the last tick (m/s), `None` before the first tick.
+    last_com_velocity: Option<Vector3<f64>>,
+    /// The sum of the contact forces commanded in the last tick (N, world).
+    last_contact_force: Vector3<f64>,
 }
 
 /// The passivity-based whole-body balance controller of Henze, Roa and Ott (2016) with the DCM
@@ -190,6 +196,9 @@ impl BalanceController {
                 }),
                 tau: [0.0; NUM_JOINTS],
                 fallback: None,
+                disturbance: Vector3::zeros(),
+                last_com_velocity: None,
+                last_contact_force: Vector3::zeros(),
             },
         })
     }
@@ -272,8 +281,9 @@ impl BalanceController {
                         what: "contact scale",
                     });
                 }
+                let hand = self.model.config.limbs[limb].kind == LimbKind::Hand;
                 LimbTask::Contact {
-                    limits: conservative_limits(limits, &self.model.gains),
+                    limits: conservative_limits(limits, &self.model.gains, hand),
                     scale: scale.clamp(0.0, 1.0),
                 }
             }
@@ -340,7 +350,13 @@ impl BalanceController {
         self.model.torso_ref = orientation;
     }
 
-    /// Desired wrench at the CoM W = (f − m g, τ_torso) of the last tick (N, N·m, world axes).
+    /// The observer's estimate d̂ of the force on the CoM besides the commanded contact forces
+    /// and gravity after the last tick (N, world; [`BalanceGains::observer_rate`]).
+    pub fn disturbance_estimate(&self) -> Vector3<f64> {
+        self.data.disturbance
+    }
+
+    /// Desired wrench at the CoM W = (f − m g − d̂, τ_torso) of the last tick (N, N·m, world axes).
     pub fn desired_wrench(&self) -> Vector6<f64> {
         self.data.w_desired
     }
@@ -387,7 +403,24 @@ impl BalanceController {
             &reference.velocity,
             &reference.acceleration,
         ); // (13)
-        let f_contacts = f + Vector3::new(0.0, 0.0, mass * gravity); // f − m g
+        // Force-disturbance observer: what moved the CoM besides the commanded contact forces
+        // and gravity in the last tick.
+        let weight = Vector3::new(0.0, 0.0, mass * gravity);
+        if let Some(v_last) = data.last_com_velocity
+            && model.gains.observer_rate > 0.0
+        {
+            let dt = model.gains.dt;
+            let measured =
+                mass * (state.com_velocity - v_last) / dt - (data.last_contact_force - weight);
+            let alpha = (model.gains.observer_rate * dt).min(1.0);
+            data.disturbance += alpha * (measured - data.disturbance);
+            let norm = data.disturbance.norm();
+            if norm > model.gains.observer_max_force {
+                data.disturbance *= model.gains.observer_max_force / norm;
+            }
+        }
+        data.last_com_velocity = Some(state.com_velocity);
+        let f_contacts = f + weight - data.disturbance; // f − m g − d̂
         let error = (state.base.rotation * model.torso_ref.inverse()).scaled_axis();
         let tau_torso =
             -model.gains.k_torso * error - model.gains.d_torso * state.base_angular_velocity;
@@ -429,6 +462,7 @@ impl BalanceController {
 
         // 2. Wrench distribution.
         data.limb_wrench = [Vector6::zeros(); NUM_LIMBS];
+        data.last_contact_force = Vector3::zeros();
         if count > 0 {
             let solution = data.solver.solve(&WrenchProblem {
                 contacts: &data.contacts[..count],
@@ -443,6 +477,7 @@ impl BalanceController {
                 let torque = r * Vector3::new(wc[3], wc[4], wc[5]);
                 data.limb_wrench[data.contact_limb[i]] =
                     Vector6::new(force.x, force.y, force.z, torque.x, torque.y, torque.z);
+                data.last_contact_force += force;
             }
             data.solution = Some(solution);
         } else {
@@ -560,10 +595,17 @@ impl BalanceController {
 }
 
 /// `limits` made safe for the plant: μ and τ_z,max scaled by [`BalanceGains::friction_scale`]
-/// and [`BalanceGains::tau_z_scale`], the CoP box shrunk by [`BalanceGains::cop_margin`] (m) on
+/// (a hand's μ also by [`BalanceGains::hand_friction_scale`]) and [`BalanceGains::tau_z_scale`], the CoP box shrunk by [`BalanceGains::cop_margin`] (m) on
 /// every side, each side by at most 45 % of the box's extent along that axis.
-fn conservative_limits(mut limits: ContactLimits, gains: &BalanceGains) -> ContactLimits {
+fn conservative_limits(
+    mut limits: ContactLimits,
+    gains: &BalanceGains,
+    hand: bool,
+) -> ContactLimits {
     limits.mu *= gains.friction_scale;
+    if hand {
+        limits.mu *= gains.hand_friction_scale;
+    }
     limits.tau_z_max *= gains.tau_z_scale;
     let margin = gains.cop_margin;
     for i in 0..2 {

@@ -51,6 +51,21 @@ pub struct BalanceGains {
     pub d_contact_linear: f64,
     /// Rotational damping of a supporting end effector (N·m·s/rad).
     pub d_contact_angular: f64,
+    /// Factor on the hands' μ in the controller's QP, on top of [`Self::friction_scale`] (−):
+    /// a hand carries only up to its f_z,max (50 N on TORO), and rapier's soft contact creeps
+    /// under a tangential load near the cone, so its friction is used less.
+    pub hand_friction_scale: f64,
+    /// Rate of the CoM force-disturbance observer (1/s; 0 turns it off): the force d that acts
+    /// on the CoM besides the commanded contact forces and gravity (the inertia of the
+    /// supporting limbs moved by the swinging one, mass and contact-model mismatch, a push) is
+    /// estimated from the CoM momentum, d̂ ← d̂ + λ Δt (m (ẋ_k − ẋ_{k−1})/Δt − F_{k−1} − m g − d̂),
+    /// F_{k−1} the contact forces commanded in the previous tick, and subtracted from the force
+    /// the contacts are asked for.
+    pub observer_rate: f64,
+    /// Largest |d̂| the observer may feed back (N).
+    pub observer_max_force: f64,
+    /// Control period Δt the observer assumes between ticks (s).
+    pub dt: f64,
 }
 
 /// Gains of one kind of limb (feet or hands) while it does not support: the joint PD that holds
@@ -81,7 +96,9 @@ impl Default for BalanceGains {
     /// 1 kHz), Table I's Q, ε_rel = 10⁻⁵ (with 10⁻⁸ the internal forces between the feet swung
     /// by ±150 N from tick to tick when the CoP saturated during a push, and the feet slid), a
     /// 1 cm CoP margin, μ × 0.7, τ_z,max × 0.5 and end-effector dampers of 500 N·s/m and
-    /// 10 N·m·s/rad (K_d Δt / (m + armature) ≈ 0.1 for the foot links at 1 kHz).
+    /// 10 N·m·s/rad (K_d Δt / (m + armature) ≈ 0.1 for the foot links at 1 kHz); the hands'
+    /// μ × 0.6 more (step_over's hand crept 19–30 mm on the table under 10–15 N of tangential
+    /// force at 50 N; 4.6 mm with it), the force observer at 10 1/s up to 40 N, Δt = 1 ms.
     fn default() -> Self {
         Self {
             k_xi: Vector3::repeat(0.3),
@@ -116,6 +133,10 @@ impl Default for BalanceGains {
             tau_z_scale: 0.5,
             d_contact_linear: 500.0,
             d_contact_angular: 10.0,
+            hand_friction_scale: 0.6,
+            observer_rate: 10.0,
+            observer_max_force: 40.0,
+            dt: 1e-3,
         }
     }
 }
@@ -148,6 +169,8 @@ impl BalanceGains {
         positive("eps_rel", self.eps_rel)?;
         positive("friction_scale", self.friction_scale)?;
         positive("tau_z_scale", self.tau_z_scale)?;
+        positive("hand_friction_scale", self.hand_friction_scale)?;
+        positive("dt", self.dt)?;
         if !(self.cop_margin.is_finite() && self.cop_margin >= 0.0) {
             return Err(ControlError::InvalidGain {
                 name: "cop_margin",
@@ -160,6 +183,8 @@ impl BalanceGains {
         for (name, value) in [
             ("d_contact_linear", self.d_contact_linear),
             ("d_contact_angular", self.d_contact_angular),
+            ("observer_rate", self.observer_rate),
+            ("observer_max_force", self.observer_max_force),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(ControlError::InvalidGain { name, value });

@@ -9,7 +9,15 @@
 //!    f = K_c (x_d − x) + D_c (ẋ_d − ẋ) + m ẍ_d,  K_c = (m/b) K_ξ,  D_c = (m/b)(I + b K_ξ) (N),
 //!    and the desired wrench the contacts must exert at the CoM,
 //!    W = (f − m g, τ_torso),  g = (0, 0, −g),  τ_torso = −K_o log(R R_dᵀ) − D_o ω (N·m),
-//!    a PD keeping the torso (base) upright.
+//!    a PD keeping the torso (base) upright. The contacts are asked for f − m g − d̂, where d̂ is
+//!    a first-order observer of the force on the CoM besides the commanded contact forces and
+//!    gravity, from the CoM momentum: with F_{k−1} the contact forces commanded in the last tick,
+//!    d̂_k = d̂_{k−1} + λ Δt (m (ẋ_k − ẋ_{k−1})/Δt − F_{k−1} − m g − d̂_{k−1}), |d̂| ≤ d_max
+//!    ([`BalanceGains::observer_rate`] λ = 10 1/s, d_max = 40 N). Without it a constant unmodelled
+//!    force d leaves the DCM error b d / (m K_ξ) — 4 cm for d = 3 N at the paper's
+//!    K_ξ = 0.3 1/s (measured in step_over: the supporting limbs' inertia as the swing leg moves
+//!    the torso, and the soft contacts, gave 2–3.5 N); with it the error decays at K_ξ while d̂
+//!    follows d at λ.
 //! 2. W is distributed over the active contacts by the contact-wrench QP of Sec. V-C
 //!    (`mcdcm_wrench::ActiveSetSolver`: friction pyramid, f_z limits, |τ_z|, CoP box; weight Q;
 //!    small regularisation), torques taken about the measured CoM x:
@@ -30,9 +38,9 @@
 //!    posture. Tracking and free limbs meet a one-sided joint spring inside a margin of their
 //!    joint limits ([`BalanceController::set_joint_limits`]).
 //!
-//! With the paper's K_ξ = 0.3 1/s the CoM returns from a 15 N·s push in about 4 s (the slow
-//! closed-loop pole is −K_ξ); the plant tests use K_ξ = 2 1/s for the push and keep 0.3 for
-//! standing and tracking.
+//! With the paper's K_ξ = 0.3 1/s the CoM returns from a 15 N·s push within 5 s (the slow
+//! closed-loop pole is −K_ξ; the observer takes up the push force itself while it lasts); the
+//! plant tests push with K_ξ = 2 1/s and with 0.3.
 //!
 //! [`BalanceModel`] holds the parameters, [`BalanceData`] the preallocated scratch; a tick
 //! allocates nothing. Joint order and units are the plant's (`mcdcm_plant`): joint `6 l + k` is

@@ -12,16 +12,26 @@ use crate::error::SimError;
 use crate::initial::place_robot;
 use crate::metrics::{Metrics, Summary};
 use crate::plan::ExecutionPlan;
+use crate::push::Push;
 use crate::sample::Sample;
 use crate::schedule::{Schedule, ScheduleOptions};
 
-/// K_ξ of the closed loop on the built-in plant (1/s). The paper runs TORO with 0.3 1/s; the
-/// simulated robot starts at rest while the planned DCM at t = 0 (from the backward recursion
-/// 19) lies 1.5 cm from the CoM in step_over, and with 0.3 1/s that error decays too slowly
-/// (time constant 3.3 s) for the 0.3 s stances that follow: the CoM is still 1.3 cm behind when
-/// the right foot lifts and the robot falls at 2.2 s (measured with `mcdcm run --k-xi 0.3`).
-/// 2 1/s brings it back within a few tenths of a second.
-pub const DEFAULT_K_XI: f64 = 2.0;
+/// K_ξ of the closed loop on the built-in plant (1/s): the paper's 0.3 1/s (Sec. VI).
+///
+/// It used to be 2 1/s because step_over fell with 0.3 (at 2.22 s, then at 3.20 s once plans
+/// started at rest). The causes, measured in `trajectory.csv` (the sum of the measured contact
+/// forces against the commanded ones and against the DCM law's force): (1) in σ2–σ5 the
+/// contacts exerted 2–3.5 N less than commanded in x and y (the supporting limbs' inertia
+/// as the swing leg moves the torso, and the soft contacts), a force the DCM law only answers
+/// with a steady error b d / (m K_ξ) ≈ 4 cm at 0.3 1/s — the controller's force-disturbance
+/// observer ([`BalanceGains::observer_rate`]) now estimates it from the CoM momentum and
+/// cancels it; (2) σ3's VRP lies where, with the controller's conservative CoP boxes, the hand
+/// may carry only 20–26 N, so a few mm of DCM error toward the swing side drove the foot's CoP to
+/// its edge and the QP gave up the CoM force (the hand fell from 50 N to its f_z,min = 20 N and
+/// the DCM ran away); with the observer the error stays below that; (3) the hand crept on the
+/// table (19–30 mm) under tangential forces of 10–15 N at 50 N normal force: the hands now use
+/// 0.6 of the feet's friction in the QP ([`BalanceGains::hand_friction_scale`]).
+pub const DEFAULT_K_XI: f64 = 0.3;
 
 /// Options of a closed-loop run. SI units.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,6 +50,8 @@ pub struct SimOptions {
     pub fall_com_error: f64,
     /// Normal force above which an end effector counts as in contact (N).
     pub contact_threshold: f64,
+    /// A push on the torso during the run; none by default.
+    pub push: Option<Push>,
 }
 
 impl Default for SimOptions {
@@ -54,12 +66,16 @@ impl Default for SimOptions {
             fall_tilt: 30f64.to_radians(),
             fall_com_error: 0.3,
             contact_threshold: 10.0,
+            push: None,
         }
     }
 }
 
 impl SimOptions {
     fn validate(&self) -> Result<(), SimError> {
+        if let Some(push) = &self.push {
+            push.validate()?;
+        }
         let check = |name, value: f64, ok: bool, reason| {
             if ok && value.is_finite() {
                 Ok(())
@@ -166,6 +182,7 @@ impl ClosedLoop {
         let posture = place_robot(&mut plant, &config, &schedule, &plan.scenario.x0)?;
         let mut gains = options.gains;
         gains.b = robot.time_constant();
+        gains.dt = options.dt;
         let mut controller = BalanceController::new(&config, gains)?;
         controller.set_posture_reference(&posture.q);
         let mut lower = [f64::NEG_INFINITY; NUM_JOINTS];
@@ -354,6 +371,9 @@ impl ClosedLoop {
                 t,
                 what: "joint torque command",
             });
+        }
+        if let Some(push) = &self.options.push {
+            self.plant.set_base_external_force(push.force_at(t));
         }
         let start = std::time::Instant::now();
         self.plant.step(&tau, self.options.dt)?;

@@ -3,12 +3,14 @@
 //! and a fallen run writes only finite numbers. Before the fallback, step_over with
 //! K_ξ = 0.3 1/s fell at 2.22 s and the balance law kept driving the fallen robot until the
 //! rapier state overflowed and a torque became NaN at 2.793 s ("plant: joint 0 input NaN is not
-//! finite"); with K_ξ = 0.5 1/s the state reached 1e104 m and w_div turned infinite.
+//! finite"); with K_ξ = 0.5 1/s the state reached 1e104 m and w_div turned infinite. Since
+//! step_over executes with those gains, the fall is made by a push: 1000 N along −y (towards
+//! the swing side) for 0.2 s from 1.5 s, in σ3 (left foot and hand).
 
 mod common;
 
 use mcdcm_control::BalanceGains;
-use mcdcm_sim::{ClosedLoop, RunOutput, Sample, SimOptions, run};
+use mcdcm_sim::{ClosedLoop, Push, RunOutput, Sample, SimOptions, run};
 
 /// Every number of a sample.
 fn numbers(s: &Sample) -> Vec<f64> {
@@ -42,6 +44,11 @@ fn numbers(s: &Sample) -> Vec<f64> {
 fn options(k_xi: f64) -> SimOptions {
     SimOptions {
         gains: BalanceGains::with_k_xi(k_xi),
+        push: Some(Push {
+            start: 1.5,
+            force: [0.0, -1000.0],
+            duration: 0.2,
+        }),
         ..SimOptions::default()
     }
 }
@@ -87,7 +94,10 @@ fn a_fallen_run_writes_only_finite_numbers() {
         &mut |_, _| {},
     )
     .expect("run");
-    assert!(result.summary.fallen, "K_xi 0.3 falls in step_over");
+    assert!(
+        result.summary.fallen,
+        "pushed with 200 N·s, step_over falls"
+    );
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).expect("csv");
     let mut rows = 0;
     for (i, line) in csv.lines().enumerate().skip(1) {
@@ -105,7 +115,7 @@ fn a_fallen_run_writes_only_finite_numbers() {
         }
         rows += 1;
     }
-    assert!(rows > 2000, "{rows} rows");
+    assert!(rows > 1500, "{rows} rows: the run goes on to the fall after the push at 1.5 s");
     let summary = std::fs::read_to_string(dir.join("summary.json")).expect("summary");
     let value: serde_json::Value = serde_json::from_str(&summary).expect("summary is JSON");
     fn check(v: &serde_json::Value, path: &str) {
