@@ -133,8 +133,8 @@ pub const UNITS: [(&str, [i32; 4]); 8] = [
 /// Default of `scenario`, relative to resources/.
 pub const DEFAULT_SCENARIO: &str = "scenarios/step_over.yaml";
 /// Default of `K_xi` (1/s): the closed loop's on the built-in plant ([`mcdcm_sim::DEFAULT_K_XI`],
-/// also `mcdcm run`'s default), so the default instance runs what `mcdcm run` runs. The paper's
-/// 0.3 1/s lets the simulated TORO fall in step_over (see that constant's docs).
+/// also `mcdcm run`'s default), so the default instance runs what `mcdcm run` runs: the paper's
+/// 0.3 1/s.
 pub const DEFAULT_K_XI: f64 = mcdcm_sim::DEFAULT_K_XI;
 /// Default of `useInternalPlant`: the built-in rapier TORO.
 pub const DEFAULT_USE_INTERNAL_PLANT: bool = true;

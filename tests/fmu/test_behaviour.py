@@ -154,7 +154,7 @@ def test_reset_returns_to_the_start_values(make_slave):
     s.fmu.setupExperiment(startTime=0.0, stopTime=1.0)
     s.fmu.enterInitializationMode()
     # K_xi: the internal plant's closed-loop gain (mcdcm_sim::DEFAULT_K_XI), mcdcm run's default.
-    assert s.real("K_xi") == 2.0 and s.real("controlPeriod") == 0.001
+    assert s.real("K_xi") == 0.3 and s.real("controlPeriod") == 0.001
     assert s.boolean("useInternalPlant")
     assert s.integer("seed") == -1
     assert s.fmu.getString([s.vr["scenario"]])[0] == b"scenarios/step_over.yaml"

@@ -19,13 +19,22 @@ def errors(slave):
     return [m for s, _, m in slave.log.messages if s >= ERROR]
 
 
-def test_a_fall_steps_on_to_the_stop_time_with_finite_outputs(make_slave, model):
-    """step_over with K_xi = 0.05 falls at about 2.2 s; every doStep to the DefaultExperiment's
-    stop time (default step) is fmi2OK and every Real output finite at every point."""
+def test_a_fall_steps_on_to_the_stop_time_with_finite_outputs(make_slave, model, tmp_path):
+    """step_over without its table, sigma 3's VRP moved to y = 0.16 m where only the missing
+    table could hold it, falls at about 1.8 s (step_over itself executes with every K_xi since
+    the controller's force observer); every doStep to the DefaultExperiment's stop time
+    (default step) is fmi2OK and every Real output finite at every point."""
     stop = float(model.defaultExperiment.stopTime)
     h = float(model.defaultExperiment.stepSize)
+    text = (REPO / "scenarios" / "step_over.yaml").read_text(encoding="utf-8")
+    lines = [l for l in text.splitlines() if "name: support" not in l]
+    text = "\n".join(lines).replace(
+        "robot: robots/toro.yaml", f"robot: {REPO / 'scenarios' / 'robots' / 'toro.yaml'}"
+    ).replace("vrp: [0.04, 0.10, 0.90]}  # σ3", "vrp: [0.04, 0.16, 0.90]}  # σ3")
+    scenario = tmp_path / "tableless_step_over.yaml"
+    scenario.write_text(text, encoding="utf-8")
     s = make_slave(logging=False)
-    s.init(start=0.0, stop=stop, K_xi=0.05)
+    s.init(start=0.0, stop=stop, scenario=str(scenario))
     reals = [n for n in output_names(model) if s.var[n].type == "Real"]
     vrs = [s.vr[n] for n in reals]
     n = int(np.floor(stop / h + 1e-9))

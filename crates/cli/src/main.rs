@@ -68,10 +68,14 @@ enum Command {
         /// Output folder (default: out/NAME, NAME the scenario name).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// DCM gain K_ξ of (7), (13), (14), in 1/s, > 0 (the default 2 1/s tracks the paper
-        /// scenarios; the paper's 0.3 1/s lets the simulated robot fall in step_over).
+        /// DCM gain K_ξ of (7), (13), (14), in 1/s, > 0 (default: the paper's 0.3 1/s).
         #[arg(long, default_value_t = mcdcm_sim::DEFAULT_K_XI, allow_negative_numbers = true)]
         k_xi: f64,
+        /// Push the torso: a horizontal force (FX, FY) in N, world axes, from plan time T for
+        /// DURATION s (e.g. 7.2,150,0,0.1 is a 15 N·s push); the run then lasts at least until
+        /// 5 s after the push.
+        #[arg(long, value_name = "T,FX,FY,DURATION", value_parser = run::parse_push, allow_negative_numbers = true)]
+        push: Option<mcdcm_sim::Push>,
         /// Do not write DIR/run.mcap (the Foxglove recording).
         #[arg(long)]
         no_mcap: bool,
@@ -168,6 +172,7 @@ fn main() -> ExitCode {
             seed,
             out,
             k_xi,
+            push,
             no_mcap,
             scene_rate,
             quiet,
@@ -179,6 +184,7 @@ fn main() -> ExitCode {
                 seed,
                 out,
                 k_xi,
+                push,
                 (!no_mcap).then_some(scene_rate),
                 quiet,
             ) {

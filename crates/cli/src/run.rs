@@ -10,7 +10,31 @@ use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
 use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordOptions};
 use mcdcm_script::{Params, ScriptOptions, load_any_with_inputs};
-use mcdcm_sim::{ClosedLoop, ExecutionPlan, RunOutput, SimOptions, Summary, plant_config};
+use mcdcm_sim::{ClosedLoop, ExecutionPlan, Push, RunOutput, SimOptions, Summary, plant_config};
+
+/// Time a run goes on after a `--push` ends (s), so that the recovery can be seen.
+const AFTER_PUSH: f64 = 5.0;
+
+/// Parses `--push T,FX,FY,DURATION` (s, N, N, s).
+pub fn parse_push(text: &str) -> Result<Push, String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("{text:?}: {e} (expected T,FX,FY,DURATION in s, N, N, s)"))?;
+    let [start, fx, fy, duration] = values[..] else {
+        return Err(format!(
+            "{text:?}: expected four numbers T,FX,FY,DURATION (s, N, N, s)"
+        ));
+    };
+    let push = Push {
+        start,
+        force: [fx, fy],
+        duration,
+    };
+    push.validate().map_err(|e| e.to_string())?;
+    Ok(push)
+}
 
 /// How a run ended.
 pub enum RunStatus {
@@ -41,6 +65,7 @@ pub fn run_scenario(
     seed: Option<u64>,
     out: Option<PathBuf>,
     k_xi: f64,
+    push: Option<Push>,
     mcap: Option<f64>,
     quiet: bool,
 ) -> Result<RunStatus, String> {
@@ -95,9 +120,15 @@ pub fn run_scenario(
         outcome.seed
     );
     let exec = ExecutionPlan::from_outcome(scenario, &outcome).map_err(|e| e.to_string())?;
+    let defaults = SimOptions::default();
+    let settle_time = push.map_or(defaults.settle_time, |p| {
+        defaults.settle_time.max(p.end() + AFTER_PUSH - exec.total)
+    });
     let options = SimOptions {
         gains: BalanceGains::with_k_xi(k_xi),
-        ..SimOptions::default()
+        settle_time,
+        push,
+        ..defaults
     };
     let tty = reporter.is_terminal();
     let mut on_step = |t: f64, t_end: f64| {

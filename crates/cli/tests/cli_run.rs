@@ -45,16 +45,15 @@ fn run_writes_plan_summary_and_trajectory() {
 
 #[test]
 fn a_fall_is_reported_with_exit_code_3() {
-    // With the paper's K_xi = 0.3 1/s the simulated robot loses step_over at about 2.2 s (see
-    // mcdcm_sim::DEFAULT_K_XI).
+    // A 200 N·s push sideways in σ3 (left foot and hand) throws the simulated robot over.
     let dir = scratch("fall");
     let out = mcdcm(&[
         "run",
         "scenarios/step_over.yaml",
         "--out",
         dir.to_str().unwrap(),
-        "--k-xi",
-        "0.3",
+        "--push",
+        "1.5,0,-1000,0.2",
         "-q",
     ]);
     assert_eq!(out.status.code(), Some(3));

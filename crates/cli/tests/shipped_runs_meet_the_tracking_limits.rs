@@ -1,7 +1,8 @@
 //! Every shipped scenario (`scenarios/*.yaml`) and script (`scripts/*.rhai`), planned and
-//! executed by `mcdcm run` with the default options (1 kHz, K_ξ = 2 1/s, 1 s after the plan),
-//! meets the tracking limits of the paper scenarios: not fallen, CoM RMS ≤ 20 mm, max ≤ 50 mm,
-//! final ≤ 20 mm, torso tilt ≤ 5°, foot slip ≤ 10 mm, swing clearance > 0 where there are
+//! executed by `mcdcm run` with the default options (1 kHz, the paper's K_ξ = 0.3 1/s, 1 s after
+//! the plan), and the paper scenarios also with `--k-xi 2`, meets the tracking limits of the
+//! paper scenarios: not fallen, CoM RMS ≤ 20 mm, max ≤ 50 mm, final ≤ 20 mm, torso tilt ≤ 5°,
+//! foot slip ≤ 10 mm, hand slip ≤ 10 mm, swing clearance > 0 where there are
 //! swings, every planned touch-down and lift-off measured within 50 ms. The largest normal
 //! force over f_z,max is printed for each run and must stay below 1.3 (a touch-down that hits
 //! harder, or a contact the plan does not know, is a defect) unless the file explains a larger
@@ -34,15 +35,17 @@ fn shipped() -> Vec<String> {
     files
 }
 
-fn run(file: &str, out: &Path) -> serde_json::Value {
-    let output = mcdcm(&[
+fn run(file: &str, out: &Path, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
         "run",
         file,
         "--out",
         out.to_str().unwrap(),
         "--no-mcap",
         "-q",
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    let output = mcdcm(&args);
     assert_eq!(
         output.status.code(),
         Some(0),
@@ -81,6 +84,8 @@ fn violations(file: &str, s: &serde_json::Value) -> Vec<String> {
     limit(tilt <= 5.0, format!("torso tilt {tilt}° > 5"));
     let slip = num(s, "max_foot_slip_m");
     limit(slip <= 0.01, format!("foot slip {slip} m > 0.01"));
+    let hand = num(s, "max_hand_slip_m");
+    limit(hand <= 0.01, format!("hand slip {hand} m > 0.01"));
     if let Some(c) = s["min_swing_clearance_m"].as_f64() {
         limit(c > 0.0, format!("swing clearance {c} m"));
     }
@@ -125,16 +130,24 @@ fn every_shipped_scenario_and_script_executes_within_the_limits() {
     );
     let dir = scratch("shipped");
     let mut bad = Vec::new();
-    for (k, file) in files.iter().enumerate() {
-        let s = run(file, &dir.join(k.to_string()));
+    // Every file with the default gain, the paper scenarios also with K_ξ = 2 1/s.
+    let mut runs: Vec<(&str, &[&str])> = files.iter().map(|f| (f.as_str(), &[][..])).collect();
+    for paper in ["scenarios/step_over.yaml", "scenarios/wall_lean.yaml"] {
+        assert!(files.iter().any(|f| f == paper), "{paper} is shipped");
+        runs.push((paper, &["--k-xi", "2"][..]));
+    }
+    for (k, (file, extra)) in runs.iter().enumerate() {
+        let file = *file;
+        let s = run(file, &dir.join(k.to_string()), extra);
         eprintln!(
-            "{file}: CoM RMS {:.1} mm, max {:.1} mm, final {:.1} mm, tilt {:.2}°, foot slip {:.1} mm, \
-             clearance {}, timing {}, force ratio {:.2}",
+            "{file} {extra:?}: CoM RMS {:.1} mm, max {:.1} mm, final {:.1} mm, tilt {:.2}°, foot slip {:.1} mm, \
+             hand slip {:.1} mm, clearance {}, timing {}, force ratio {:.2}",
             1e3 * num(&s, "com_rms_m"),
             1e3 * num(&s, "com_max_m"),
             1e3 * num(&s, "final_com_error_m"),
             num(&s, "max_torso_tilt_deg"),
             1e3 * num(&s, "max_foot_slip_m"),
+            1e3 * num(&s, "max_hand_slip_m"),
             s["min_swing_clearance_m"],
             s["contact_timing_error_s"],
             num(&s, "max_contact_force_ratio"),
