@@ -43,7 +43,10 @@ fn steady_force(observer_rate: f64) -> (f64, Vector3<f64>) {
 #[test]
 fn a_steady_push_is_estimated_and_cancelled() {
     let (err, d) = steady_force(BalanceGains::default().observer_rate);
-    assert!((d - Vector3::new(20.0, 0.0, 0.0)).norm() < 1.0, "estimate {d:?}");
+    assert!(
+        (d - Vector3::new(20.0, 0.0, 0.0)).norm() < 1.0,
+        "estimate {d:?}"
+    );
     assert!(err < 0.003, "CoM error {err} m");
 }
 

@@ -115,7 +115,10 @@ fn a_fallen_run_writes_only_finite_numbers() {
         }
         rows += 1;
     }
-    assert!(rows > 1500, "{rows} rows: the run goes on to the fall after the push at 1.5 s");
+    assert!(
+        rows > 1500,
+        "{rows} rows: the run goes on to the fall after the push at 1.5 s"
+    );
     let summary = std::fs::read_to_string(dir.join("summary.json")).expect("summary");
     let value: serde_json::Value = serde_json::from_str(&summary).expect("summary is JSON");
     fn check(v: &serde_json::Value, path: &str) {
