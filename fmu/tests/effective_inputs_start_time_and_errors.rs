@@ -5,32 +5,13 @@
 //! measured-CoM inputs beyond ±1e6 are rejected and the outputs stay finite up to it;
 //! `scriptParams` reach the script and a malformed one is fmi2Error.
 
-use std::ffi::CString;
-use std::path::PathBuf;
+mod common;
 
-use MultiContactDcm::fmi2_types::{Fmi2CallbackFunctions, Status};
+use common::{instance, vr};
+
+use MultiContactDcm::fmi2_types::Status;
 use MultiContactDcm::instance::{Instance, State};
-use MultiContactDcm::logger::Logger;
-use MultiContactDcm::variables::{VarType, by_name, variables};
-
-fn instance() -> Instance {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
-    let log = Logger::new(callbacks, CString::new("t").unwrap(), false);
-    Instance::new(
-        log,
-        Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")),
-    )
-}
-
-fn vr(name: &str) -> u32 {
-    by_name(name).unwrap_or_else(|| panic!("{name}")).vr
-}
+use MultiContactDcm::variables::{VarType, variables};
 
 fn real(inst: &mut Instance, name: &str) -> f64 {
     let mut v = [f64::NAN];

@@ -5,33 +5,13 @@
 //! plan's own (ξ_d(0) = x_0, ẋ_d(0) = 0). The start state survives a serialized FMU state in a
 //! fresh instance, and fmi2Reset forgets it.
 
-use std::ffi::CString;
-use std::path::PathBuf;
+mod common;
 
-use MultiContactDcm::fmi2_types::{Fmi2CallbackFunctions, Status};
+use common::{instance, vr};
+
+use MultiContactDcm::fmi2_types::Status;
 use MultiContactDcm::instance::Instance;
-use MultiContactDcm::logger::Logger;
 use MultiContactDcm::snapshot::Snapshot;
-use MultiContactDcm::variables::by_name;
-
-fn instance() -> Instance {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
-    let log = Logger::new(callbacks, CString::new("t").unwrap(), false);
-    Instance::new(
-        log,
-        Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")),
-    )
-}
-
-fn vr(name: &str) -> u32 {
-    by_name(name).unwrap_or_else(|| panic!("{name}")).vr
-}
 
 fn vec3(inst: &mut Instance, name: &str) -> [f64; 3] {
     let vrs = ["x", "y", "z"].map(|a| vr(&format!("{name}.{a}")));

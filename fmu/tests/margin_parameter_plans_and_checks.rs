@@ -3,32 +3,13 @@
 //! replans again; NaN, negative values other than −1 and values above 0.2 m are fmi2Error and
 //! change nothing; an FMU state keeps the margin through serialization.
 
-use std::ffi::CString;
-use std::path::PathBuf;
+mod common;
 
-use MultiContactDcm::fmi2_types::{Fmi2CallbackFunctions, Status};
+use common::{instance, vr};
+
+use MultiContactDcm::fmi2_types::Status;
 use MultiContactDcm::instance::Instance;
-use MultiContactDcm::logger::Logger;
 use MultiContactDcm::variables::{DEFAULT_MARGIN, by_name};
-
-fn instance() -> Instance {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
-    let log = Logger::new(callbacks, CString::new("t").unwrap(), false);
-    Instance::new(
-        log,
-        Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")),
-    )
-}
-
-fn vr(name: &str) -> u32 {
-    by_name(name).unwrap_or_else(|| panic!("{name}")).vr
-}
 
 fn real(inst: &mut Instance, name: &str) -> f64 {
     let mut v = [f64::NAN];

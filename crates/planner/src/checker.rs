@@ -2,7 +2,7 @@
 //! (Sec. V-B) and dynamic (Sec. V-C) checks at every sample t_k = k Δt.
 
 use mcdcm_dcm::{DcmError, DcmState, SegmentSpec, Trajectory};
-use mcdcm_robot::{LIMB_COUNT, Limb, LimitCheck, inverse_kinematics};
+use mcdcm_robot::{Contact, LIMB_COUNT, Limb, LimitCheck, RobotModel, inverse_kinematics};
 use mcdcm_wrench::{
     CONSTRAINTS_PER_CONTACT, ContactLimits, MAX_CONTACTS, SolveStatus, WrenchContact,
     WrenchProblem, WrenchSolver, contact_constraints,
@@ -142,24 +142,27 @@ pub fn stance_wrench_contacts(scenario: &Scenario) -> Vec<Vec<WrenchContact>> {
         .map(|s| {
             s.contacts
                 .iter()
-                .map(|c| {
-                    let p = scenario.robot.limb(c.limb);
-                    WrenchContact {
-                        position: c.position,
-                        rotation: c.rotation,
-                        limits: ContactLimits {
-                            mu: p.mu,
-                            fz_min: p.fz_min,
-                            fz_max: p.fz_max,
-                            tau_z_max: p.tau_z_max,
-                            cop_min: p.cop_min,
-                            cop_max: p.cop_max,
-                        },
-                    }
-                })
+                .map(|c| wrench_contact(&scenario.robot, c))
                 .collect()
         })
         .collect()
+}
+
+/// One contact with its limb's limits (Table I), as the wrench QP takes it.
+pub fn wrench_contact(robot: &RobotModel, c: &Contact) -> WrenchContact {
+    let p = robot.limb(c.limb);
+    WrenchContact {
+        position: c.position,
+        rotation: c.rotation,
+        limits: ContactLimits {
+            mu: p.mu,
+            fz_min: p.fz_min,
+            fz_max: p.fz_max,
+            tau_z_max: p.tau_z_max,
+            cop_min: p.cop_min,
+            cop_max: p.cop_max,
+        },
+    }
 }
 
 /// The reference wrench at the CoM, w_d = (m ẍ_d − m g, 0) with g = (0, 0, −g) (Sec. V-C).

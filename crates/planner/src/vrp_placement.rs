@@ -79,8 +79,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use mcdcm_robot::{Joint, Limb, LimitCheck, RobotModel, Stance, inverse_kinematics};
 use mcdcm_wrench::{
-    CONSTRAINTS_PER_CONTACT, ContactLimits, MAX_CONTACTS, WrenchContact, contact_constraints,
-    grasp_block,
+    CONSTRAINTS_PER_CONTACT, MAX_CONTACTS, WrenchContact, contact_constraints, grasp_block,
 };
 use nalgebra::{Vector2, Vector3};
 
@@ -176,21 +175,7 @@ pub fn stance_contacts(robot: &RobotModel, stance: &Stance) -> Vec<WrenchContact
     let mut list: Vec<_> = stance.contacts.iter().collect();
     list.sort_by(|a, b| a.name.cmp(&b.name));
     list.into_iter()
-        .map(|c| {
-            let p = robot.limb(c.limb);
-            WrenchContact {
-                position: c.position,
-                rotation: c.rotation,
-                limits: ContactLimits {
-                    mu: p.mu,
-                    fz_min: p.fz_min,
-                    fz_max: p.fz_max,
-                    tau_z_max: p.tau_z_max,
-                    cop_min: p.cop_min,
-                    cop_max: p.cop_max,
-                },
-            }
-        })
+        .map(|c| crate::checker::wrench_contact(robot, c))
         .collect()
 }
 
