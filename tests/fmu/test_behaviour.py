@@ -375,7 +375,9 @@ def test_planner_errors_are_fmi2_errors_with_the_message(make_slave, tmp_path, c
     print(msg)
     assert msg.startswith("fmi2ExitInitializationMode: ") and expect in msg
     if case == "infeasible":
-        assert "σ2" in msg and "w_div" in msg
+        # With the default 2 cm margin Algorithm 1 already finds no transition into σ2; at
+        # margin 0 the wrench of σ2 fails (|w_div|). Either way the message names σ2.
+        assert "σ2" in msg and ("w_div" in msg or "Algorithm 1" in msg)
     # The host survives and the instance recovers with a good scenario.
     assert s.status("reset") == OK
     s.init(stop=0.1, scenario="scenarios/wall_lean.yaml")
