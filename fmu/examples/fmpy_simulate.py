@@ -13,7 +13,7 @@ result = simulate_fmu(
     fmu,
     stop_time=stop,
     output_interval=0.01,
-    start_values={"K_xi": 2.0, "scenario": "scenarios/step_over.yaml"},
+    start_values={"K_xi": 0.3, "scenario": "scenarios/step_over.yaml"},
     output=["plant.com.x", "plant.com.z", "x_d.x", "x_d.z", "fallen", "stance"],
 )
 err = np.hypot(result["plant.com.x"] - result["x_d.x"], result["plant.com.z"] - result["x_d.z"])

@@ -71,7 +71,7 @@ def test_fmu_closed_loop_reproduces_mcdcm_run(make_slave, tmp_path, scenario):
     stop = n * H
     assert abs(stop - (summary["plan_total_s"] + 1.0)) <= H / 2
     s.init(stop=stop, scenario=f"scenarios/{scenario}.yaml")  # useInternalPlant, K_xi: defaults
-    assert s.boolean("useInternalPlant") and s.real("K_xi") == 2.0
+    assert s.boolean("useInternalPlant") and s.real("K_xi") == 0.3
     real_cols, real_vrs = list(reals), [s.vr[v] for v in reals.values()]
     bool_cols, bool_vrs = list(bools), [s.vr[v] for v in bools.values()]
     stance_vr, fallen_vr = [s.vr["stance"]], [s.vr["fallen"]]

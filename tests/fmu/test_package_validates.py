@@ -63,7 +63,7 @@ def test_model_description_structure(model, cli_plan):
     assert {"m", "m/s", "m/s2", "N", "N.m", "s", "1/s", "rad"} <= units
     assert {c.name for c in model.logCategories} >= {"logEvents", "logPlanner", "logStatusError"}
     k = next(v for v in model.modelVariables if v.name == "K_xi")
-    assert (k.causality, k.unit, float(k.start)) == ("parameter", "1/s", 2.0)
+    assert (k.causality, k.unit, float(k.start)) == ("parameter", "1/s", 0.3)
     p = next(v for v in model.modelVariables if v.name == "useInternalPlant")
     assert (p.causality, p.start) == ("parameter", "true")
     # The internal plant's outputs depend on no input, and carry their units.

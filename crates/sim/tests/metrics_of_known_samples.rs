@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 #[test]
 fn metrics_match_hand_computed_values() {
     // wall_lean's schedule: hands touch down at 1.75 s and lift off at 5.25 s.
-    let plan = common::planned("wall_lean");
+    let plan = common::planned_at_margin_zero("wall_lean");
     let schedule = Schedule::new(&plan, ScheduleOptions::default());
     let mut m = Metrics::new([true, true, false, false]);
     let up = Some(Vector3::z());

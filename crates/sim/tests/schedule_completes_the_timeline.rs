@@ -28,7 +28,7 @@ fn reference(schedule: &Schedule, limb: Limb, t: f64) -> Vector3<f64> {
 
 #[test]
 fn hands_approach_hold_and_retreat() {
-    let plan = common::planned("wall_lean");
+    let plan = common::planned_at_margin_zero("wall_lean");
     assert_eq!(plan.transitions, vec![1.75, 5.25]);
     let schedule = Schedule::new(&plan, ScheduleOptions::default());
     let hand = Limb::HandR;
@@ -153,7 +153,9 @@ fn an_early_first_contact_is_approached_from_nearer() {
         "durations: [0.1, 0.2, 2.0, 1.5, 1.0]",
     );
     assert!(text.contains("[0.1, 0.2, 2.0"), "durations replaced");
-    let scenario = mcdcm_planner::parse_scenario(&text, &path).expect("parses");
+    let mut scenario = mcdcm_planner::parse_scenario(&text, &path).expect("parses");
+    // The plain check: with the margin's corners σ1 cannot start this early.
+    scenario.params.margin = 0.0;
     let outcome = mcdcm_planner::plan(
         &scenario,
         &mcdcm_planner::PlanOptions::default(),
