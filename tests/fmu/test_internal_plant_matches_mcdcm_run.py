@@ -110,7 +110,7 @@ def test_fmu_closed_loop_reproduces_mcdcm_run(make_slave, tmp_path, scenario):
 
 
 def test_default_instance_runs_the_internal_plant_through_step_over(fmu_path, cli_plan):
-    """No parameter set: the internal plant on step_over with K_xi = 2 1/s; the robot does not
+    """No parameter set: the internal plant on step_over with K_xi = 0.3 1/s; the robot does not
     fall and its CoM stays within 5 cm of x_d through the plan and 1 s after."""
     total = cli_plan("step_over")["total"]
     names = ["fallen", "stance"] + [f"plant.com.{a}" for a in AXES] + [f"x_d.{a}" for a in AXES]
