@@ -150,9 +150,11 @@ fn an_early_first_contact_is_approached_from_nearer() {
     let text = std::fs::read_to_string(&path).expect("wall_lean.yaml");
     let text = text.replace(
         "durations: [1.0, 1.5, 2.0, 1.5, 1.0]",
-        "durations: [0.1, 0.2, 2.0, 1.5, 1.0]",
+        "durations: [0.5, 0.2, 2.0, 1.5, 1.0]",
     );
-    assert!(text.contains("[0.1, 0.2, 2.0"), "durations replaced");
+    // (A first segment of 0.1 s no longer plans: starting at rest, its solved start VRP is
+    // far from σ1's and the start acceleration is beyond the feet.)
+    assert!(text.contains("[0.5, 0.2, 2.0"), "durations replaced");
     let mut scenario = mcdcm_planner::parse_scenario(&text, &path).expect("parses");
     // The plain check: with the margin's corners σ1 cannot start this early.
     scenario.params.margin = 0.0;
@@ -163,8 +165,13 @@ fn an_early_first_contact_is_approached_from_nearer() {
     );
     let plan = mcdcm_sim::ExecutionPlan::from_outcome(scenario, &outcome).expect("executable");
     let t1 = plan.transitions[0];
-    assert!(t1 < 0.5, "first touch-down at {t1} s");
-    let schedule = Schedule::new(&plan, ScheduleOptions::default());
+    // An approach time longer than the time to the first touch-down.
+    let options = ScheduleOptions {
+        approach_time: 1.0,
+        ..ScheduleOptions::default()
+    };
+    assert!(t1 < options.approach_time, "first touch-down at {t1} s");
+    let schedule = Schedule::new(&plan, options);
     let hand = Limb::HandR;
     let contact = Vector3::new(0.62, -0.30, 1.20);
     let start = schedule
@@ -174,7 +181,7 @@ fn an_early_first_contact_is_approached_from_nearer() {
         .vector;
     let off = (start - contact).norm();
     assert!(
-        (off - 0.02 * t1 / 0.5).abs() < 1e-12,
+        (off - 0.02 * t1 / options.approach_time).abs() < 1e-12,
         "starts {off} m off the wall"
     );
     assert!((reference(&schedule, hand, t1 - 1e-9) - contact).norm() < 1e-9);
