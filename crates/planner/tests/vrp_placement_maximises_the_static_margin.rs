@@ -221,30 +221,12 @@ fn the_reach_restricts_the_placement_towards_the_support_centre() {
     assert_eq!(r.best_margin, full.best_margin);
 }
 
-/// The scenario text with every stance's `vrp: [...]` removed.
-fn strip_vrps(text: &str) -> String {
-    let mut out = String::new();
-    for line in text.lines() {
-        match line.find("vrp:") {
-            Some(k) if line.trim_start().starts_with("- {contacts") => {
-                let i = line[..k].rfind(',').expect("a comma before vrp");
-                let j = k + line[k..].find(']').expect("the vrp's ]") + 1;
-                out.push_str(&line[..i]);
-                out.push_str(&line[j..]);
-            }
-            _ => out.push_str(line),
-        }
-        out.push('\n');
-    }
-    out
-}
-
 #[test]
 fn paper_scenarios_without_vrps_plan_feasibly_with_larger_margins() {
     for name in ["step_over.yaml", "wall_lean.yaml"] {
         let path = common::root().join("scenarios").join(name);
         let text = std::fs::read_to_string(&path).unwrap();
-        let stripped = strip_vrps(&text);
+        let stripped = mcdcm_testkit::strip_vrps(&text);
         assert!(!stripped.contains("vrp:"), "{stripped}");
         let given = parse_scenario(&text, &path).unwrap();
         let start = Instant::now();

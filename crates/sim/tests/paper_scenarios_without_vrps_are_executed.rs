@@ -12,27 +12,9 @@ mod common;
 use mcdcm_planner::{PlanOptions, parse_scenario, plan};
 use mcdcm_sim::{ExecutionPlan, RunOutput, SimOptions, run};
 
-/// The scenario text with every stance's `vrp: [...]` removed.
-fn strip_vrps(text: &str) -> String {
-    let mut out = String::new();
-    for line in text.lines() {
-        match line.find("vrp:") {
-            Some(k) if line.trim_start().starts_with("- {contacts") => {
-                let i = line[..k].rfind(',').expect("a comma before vrp");
-                let j = k + line[k..].find(']').expect("the vrp's ]") + 1;
-                out.push_str(&line[..i]);
-                out.push_str(&line[j..]);
-            }
-            _ => out.push_str(line),
-        }
-        out.push('\n');
-    }
-    out
-}
-
 fn execute_without_vrps(name: &str, hand_slip_limit: f64) {
     let path = common::scenario_path(name);
-    let text = strip_vrps(&std::fs::read_to_string(&path).unwrap());
+    let text = mcdcm_testkit::strip_vrps(&std::fs::read_to_string(&path).unwrap());
     assert!(!text.contains("vrp:"), "{name}: every vrp removed");
     let scenario = parse_scenario(&text, &path).expect("loads without VRPs");
     assert!(scenario.vrp_auto.iter().all(|&a| a), "{name}: all placed");

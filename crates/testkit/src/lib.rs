@@ -62,3 +62,23 @@ unsafe impl GlobalAlloc for CountingAllocator {
 pub fn allocations() -> usize {
     ALLOCATIONS.with(|c| c.get())
 }
+
+/// Scenario YAML text with every stance's `vrp: [...]` removed (stances written one per line as
+/// `- {contacts: [...], vrp: [...]}`), so a test can let the planner place the VRPs of a shipped
+/// scenario without shipping a copy of it.
+pub fn strip_vrps(text: &str) -> String {
+    let mut out = String::new();
+    for line in text.lines() {
+        match line.find("vrp:") {
+            Some(k) if line.trim_start().starts_with("- {contacts") => {
+                let i = line[..k].rfind(',').expect("a comma before vrp");
+                let j = k + line[k..].find(']').expect("the vrp's ]") + 1;
+                out.push_str(&line[..i]);
+                out.push_str(&line[j..]);
+            }
+            _ => out.push_str(line),
+        }
+        out.push('\n');
+    }
+    out
+}
