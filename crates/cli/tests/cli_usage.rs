@@ -63,7 +63,7 @@ fn help_texts_give_values_and_units() {
     let help = String::from_utf8_lossy(&out.stdout);
     assert!(!help.contains("DEFAULT_K_XI"), "{help}");
     assert!(
-        help.contains("1/s") && help.contains("[default: 2]"),
+        help.contains("1/s") && help.contains("[default: 0.3]"),
         "{help}"
     );
     let out = mcdcm(&["bench", "--help"]);
