@@ -28,8 +28,16 @@ use common::root;
 /// that hangs without computing.
 const TIME_LIMIT_S: u64 = 20;
 
-/// Wall-clock guard per mutant (s), see [`TIME_LIMIT_S`].
+/// Wall-clock guard per mutant (s), see [`TIME_LIMIT_S`]: past it a mutant that has gained no
+/// processor time for [`STALL_S`] is a hang; one still computing runs on (a loaded machine
+/// gives a 15-s plan a fraction of a core) up to [`HARD_CAP`] × the guard.
 const WALL_GUARD_S: u64 = 120;
+
+/// Seconds without any processor time that make a mutant past the wall-clock guard a hang.
+const STALL_S: u64 = 20;
+
+/// The wall-clock guard's multiple at which a mutant is killed regardless.
+const HARD_CAP: u32 = 5;
 
 /// The processor time (user + system) of process `pid` so far (s), from `/proc` (Linux; the
 /// kernel's clock tick is 100 Hz there); `None` elsewhere.
@@ -562,18 +570,29 @@ fn check(
         .unwrap();
     let mut cpu = 0.0;
     let mut over = None;
+    // When the process last gained processor time: past the wall-clock guard a mutant is
+    // killed only once it has stalled for STALL_S (a hang), or at HARD_CAP × the guard; a
+    // process that computes on a loaded machine is judged by its processor time alone.
+    let mut progress = (Instant::now(), 0.0);
     let status = loop {
         if let Some(s) = child.try_wait().unwrap() {
             break Some(s);
         }
         // Wall clock where /proc is missing.
         cpu = cpu_seconds(child.id()).unwrap_or_else(|| start.elapsed().as_secs_f64());
+        if cpu > progress.1 + 0.05 {
+            progress = (Instant::now(), cpu);
+        }
+        let stalled = progress.0.elapsed() > Duration::from_secs(STALL_S);
         if cpu > cpu_limit {
             over = Some(format!("more than {cpu_limit} s of processor time"));
-        } else if start.elapsed() > wall_guard {
+        } else if start.elapsed() > wall_guard && stalled || start.elapsed() > HARD_CAP * wall_guard
+        {
             over = Some(format!(
-                "no exit within {} s of wall clock ({cpu:.1} s processor time)",
-                wall_guard.as_secs()
+                "no exit within {} s of wall clock ({cpu:.1} s processor time, none gained in \
+                 the last {:.0} s)",
+                start.elapsed().as_secs(),
+                progress.0.elapsed().as_secs_f64()
             ));
         }
         if over.is_some() {
