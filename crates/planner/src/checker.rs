@@ -15,6 +15,7 @@ type ContactRows = (
 );
 use nalgebra::{Vector2, Vector3, Vector6};
 
+use crate::check_stats::CheckStats;
 use crate::failure::{Constraint, Failure};
 use crate::margin::{corner_offsets, q_norm_sq, shifted_wrench};
 use crate::planner::SolverKind;
@@ -75,6 +76,7 @@ pub struct Checker<'s> {
     trajectory: Option<Trajectory>,
     qp_count: u64,
     certified: u64,
+    stats: CheckStats,
     fast: bool,
     last_wrenches: Vec<Option<[Vector6<f64>; MAX_CONTACTS]>>,
     /// Optimal wrenches last found at each sample index, with their stance: the previous
@@ -206,6 +208,7 @@ impl<'s> Checker<'s> {
             trajectory: None,
             qp_count: 0,
             certified: 0,
+            stats: CheckStats::new(n),
             fast: kind == SolverKind::ActiveSet,
             last_wrenches: vec![None; n * per_stance],
             sample_wrenches: Vec::new(),
@@ -243,6 +246,11 @@ impl<'s> Checker<'s> {
     /// Samples found feasible by a certificate, without a QP, so far.
     pub fn certified_count(&self) -> u64 {
         self.certified
+    }
+
+    /// How the wrench checks so far were decided, per stance.
+    pub fn stats(&self) -> &CheckStats {
+        &self.stats
     }
 
     /// The trajectory of the last candidate set with [`Checker::set_durations`].
@@ -287,8 +295,10 @@ impl<'s> Checker<'s> {
         let robot = &self.scenario.robot;
         let w_d = reference_wrench(robot.mass, robot.gravity, &state.com_acc);
         let n = self.corners.len();
+        self.stats.stances[stance].checks += 1;
         if n == 1 {
             let (ok, w_div) = self.corner_feasible(stance, 0, state, w_d, sample, None);
+            self.stats.stances[stance].rejected += u64::from(!ok);
             return (ok, w_div, 0);
         }
         let b = robot.time_constant();
@@ -301,6 +311,7 @@ impl<'s> Checker<'s> {
             let before = self.qp_count;
             let (ok, w_div) = self.corner_feasible(stance, c, state, w_c, sample, found.as_ref());
             if !ok {
+                self.stats.stances[stance].rejected += 1;
                 return (false, w_div, c);
             }
             if self.fast && self.qp_count > before {
@@ -334,6 +345,7 @@ impl<'s> Checker<'s> {
         };
         let w_div_max = self.scenario.params.w_div_max;
         let limit = self.q_min * w_div_max * w_div_max;
+        self.stats.stances[stance].corners += 1;
         if self.fast {
             let at_sample = sample
                 .and_then(|k| self.sample_wrenches.get(k * n + corner))
@@ -352,13 +364,14 @@ impl<'s> Checker<'s> {
                     let d_q = q_norm_sq(q, &d);
                     if d_q <= limit {
                         verdict = Some(d_q);
+                        self.stats.stances[stance].plain[slot] += 1;
                         break;
                     }
                     divergences[slot] = Some(d);
                 }
             }
             if verdict.is_none() {
-                for (w, d) in trials.iter().zip(&divergences) {
+                for (i, (w, d)) in trials.iter().zip(&divergences).enumerate() {
                     if let (Some(w), Some(d)) = (w, d) {
                         let c = corrected_certificate(
                             problem.contacts,
@@ -370,6 +383,7 @@ impl<'s> Checker<'s> {
                         );
                         if let Some(b_q) = c.map(|b| q_norm_sq(q, &b)).filter(|&b_q| b_q <= limit) {
                             verdict = Some(b_q);
+                            self.stats.stances[stance].corrected[i] += 1;
                             break;
                         }
                     }
@@ -383,6 +397,9 @@ impl<'s> Checker<'s> {
         }
         self.qp_count += 1;
         let sol = self.solvers[slot].solve(&problem);
+        let st = &mut self.stats.stances[stance];
+        st.qps += 1;
+        st.qps_reused += u64::from(self.solvers[slot].last_reused());
         if self.fast && sol.status == SolveStatus::Solved {
             self.last_wrenches[slot] = Some(sol.wrenches);
             if let Some(k) = sample {
@@ -393,7 +410,7 @@ impl<'s> Checker<'s> {
                 self.sample_wrenches[i] = Some((stance, sol.wrenches));
             }
         }
-        if self.corner_criterion {
+        let verdict = if self.corner_criterion {
             let d_q = q_norm_sq(&problem.q_diag, &sol.w_div);
             (
                 sol.status == SolveStatus::Solved && d_q <= limit,
@@ -401,7 +418,9 @@ impl<'s> Checker<'s> {
             )
         } else {
             (sol.is_feasible(w_div_max), sol.w_div_norm())
-        }
+        };
+        self.stats.stances[stance].qps_failed += u64::from(!verdict.0);
+        verdict
     }
 
     /// Algorithm 1: the contact transition time t_{σi→σi+1} in the transition segment

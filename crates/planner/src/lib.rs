@@ -22,6 +22,7 @@
 //! outcome ([`PlanOutcome::failure`]: time, stance, limb, constraint), never a panic.
 
 pub mod bench;
+pub mod check_stats;
 pub mod checker;
 pub mod env_spec;
 pub mod failure;
@@ -47,7 +48,8 @@ pub use overlap::Warning;
 pub use params::{ImproveOrder, PlannerParams};
 pub use plan_json::PlanJson;
 pub use planner::{
-    PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan, plan_with_margins,
+    PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan, plan_profiled,
+    plan_with_margins,
 };
 pub use scenario::{
     EnvObject, MAX_SAMPLES, Scenario, ScenarioSpec, SwingSpec, build_scenario, build_scenario_with,

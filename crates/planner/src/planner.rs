@@ -6,6 +6,7 @@ use std::time::Instant;
 use mcdcm_robot::{Joint, Limb};
 use mcdcm_wrench::{ActiveSetSolver, ClarabelSolver, WrenchSolver};
 
+use crate::check_stats::CheckStats;
 use crate::checker::{Checker, Evaluation, Mode, plan_segments};
 use crate::failure::{Constraint, Failure};
 use crate::improve::improve;
@@ -98,6 +99,16 @@ pub fn plan(
     options: &PlanOptions,
     progress: &mut dyn FnMut(Progress),
 ) -> PlanOutcome {
+    plan_profiled(scenario, options, progress).0
+}
+
+/// [`plan`], with the counters of how its wrench checks were decided (the same plan: the
+/// counters change nothing).
+pub fn plan_profiled(
+    scenario: &Scenario,
+    options: &PlanOptions,
+    progress: &mut dyn FnMut(Progress),
+) -> (PlanOutcome, CheckStats) {
     let seed = options.seed.unwrap_or(scenario.seed);
     let mut checker = Checker::new(scenario, options.solver);
     let i_max = scenario.params.i_max;
@@ -133,7 +144,7 @@ pub fn plan(
     } else {
         checker.evaluate(&durations, Mode::Count)
     };
-    PlanOutcome {
+    let outcome = PlanOutcome {
         feasible: final_eval.feasible,
         failure: final_eval.failure,
         initial_durations,
@@ -150,7 +161,8 @@ pub fn plan(
         seed,
         solver: checker.solver_name(),
         margins: None,
-    }
+    };
+    (outcome, checker.stats().clone())
 }
 
 /// [`plan`], then the per-sample margins of the final plan ([`PlanOutcome::compute_margins`]),

@@ -93,6 +93,11 @@ pub trait WrenchSolver {
     fn name(&self) -> &'static str;
     /// Solves one instance. `problem.contacts.len()` must be in `1..=MAX_CONTACTS`.
     fn solve(&mut self, problem: &WrenchProblem<'_>) -> WrenchSolution;
+    /// Whether the last solve confirmed a remembered active set directly, the cheap warm
+    /// start (for profiles; `false` for solvers without one).
+    fn last_reused(&self) -> bool {
+        false
+    }
 }
 
 /// The block G_k mapping a contact-frame wrench at `contact` to the equivalent wrench at `com`.

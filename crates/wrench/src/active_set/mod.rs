@@ -472,6 +472,10 @@ impl WrenchSolver for ActiveSetSolver {
         "active-set"
     }
 
+    fn last_reused(&self) -> bool {
+        self.stats.reused
+    }
+
     fn solve(&mut self, problem: &WrenchProblem<'_>) -> WrenchSolution {
         self.stats = Stats::default();
         self.data.x = [0.0; N_MAX];
