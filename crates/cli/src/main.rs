@@ -108,6 +108,10 @@ enum Command {
         /// Only the closed-loop real-time factor (skip the planner and its clarabel reference).
         #[arg(long)]
         closed_loop_only: bool,
+        /// Candidates of each active-set plan checked again with clarabel, verdict by verdict
+        /// (the last ones, closest to the final plan).
+        #[arg(long, default_value_t = 16)]
+        replay: usize,
     },
 }
 
@@ -208,7 +212,8 @@ fn main() -> ExitCode {
             scenarios,
             repeats,
             closed_loop_only,
-        } => match run_bench(&scenarios, repeats, closed_loop_only) {
+            replay,
+        } => match run_bench(&scenarios, repeats, closed_loop_only, replay) {
             Ok(()) => ExitCode::SUCCESS,
             Err(msg) => {
                 eprintln!("error: {msg}");
@@ -219,8 +224,13 @@ fn main() -> ExitCode {
 }
 
 #[allow(clippy::print_stdout)]
-fn run_bench(paths: &[PathBuf], repeats: usize, closed_loop_only: bool) -> Result<(), String> {
-    use mcdcm_planner::bench::{plan_run, sample_check_cost};
+fn run_bench(
+    paths: &[PathBuf],
+    repeats: usize,
+    closed_loop_only: bool,
+    replay: usize,
+) -> Result<(), String> {
+    use mcdcm_planner::bench::{plan_run, replay_with_clarabel, sample_check_cost};
     let default = [
         PathBuf::from("scenarios/step_over.yaml"),
         PathBuf::from("scenarios/wall_lean.yaml"),
@@ -237,11 +247,17 @@ fn run_bench(paths: &[PathBuf], repeats: usize, closed_loop_only: bool) -> Resul
     if closed_loop_only {
         return run::bench_closed_loop(&scenarios);
     }
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
-        "mcdcm bench: one thread, wall clock; the paper planned step_over in 0.345 s + 2.764 s\n"
+        "mcdcm bench: one thread, wall clock (load average {}); the paper planned step_over in \
+         0.345 s + 2.764 s to 7.92 s\n",
+        load.split_whitespace()
+            .take(3)
+            .collect::<Vec<_>>()
+            .join(" ")
     );
     println!(
-        "{:<11} {:<11} {:>7} {:>10} {:>10} {:>10} {:>9} {:>10} {:>9} {:>9}  decisions",
+        "{:<11} {:<11} {:>7} {:>10} {:>10} {:>10} {:>9} {:>10} {:>9} {:>9} {:>7}",
         "scenario",
         "solver",
         "margin",
@@ -251,25 +267,24 @@ fn run_bench(paths: &[PathBuf], repeats: usize, closed_loop_only: bool) -> Resul
         "QPs",
         "certified",
         "µs/QP",
-        "duration"
+        "duration",
+        "paper"
     );
+    let mut finals = Vec::new();
     for s in &scenarios {
         eprintln!("planning {} with active-set ...", s.name);
         let fast = plan_run(s, SolverKind::ActiveSet);
-        eprintln!(
-            "planning {} with clarabel (the reference; slow) ...",
-            s.name
-        );
-        let slow = plan_run(s, SolverKind::Clarabel);
-        let same = fast.outcome.durations == slow.outcome.durations
-            && fast.outcome.transitions == slow.outcome.transitions
-            && fast.outcome.feasible == slow.outcome.feasible;
-        for r in [&fast, &slow] {
+        let mut zero_scenario = s.clone();
+        zero_scenario.params.margin = 0.0;
+        eprintln!("planning {} with active-set at margin 0 ...", s.name);
+        let zero = plan_run(&zero_scenario, SolverKind::ActiveSet);
+        let paper = if s.name == "step_over" { "7.92s" } else { "" };
+        for (r, margin) in [(&fast, s.params.margin), (&zero, 0.0)] {
             println!(
-                "{:<11} {:<11} {:>5.1}mm {:>10.4} {:>10.4} {:>10.4} {:>9} {:>10} {:>9.2} {:>8.3}s  {}",
+                "{:<11} {:<11} {:>5.1}mm {:>10.4} {:>10.4} {:>10.4} {:>9} {:>10} {:>9.2} {:>8.3}s {:>7}",
                 r.scenario,
                 r.outcome.solver,
-                1e3 * s.params.margin,
+                1e3 * margin,
                 r.outcome.initial_s,
                 r.outcome.improve_s,
                 r.planning_s(),
@@ -277,20 +292,59 @@ fn run_bench(paths: &[PathBuf], repeats: usize, closed_loop_only: bool) -> Resul
                 r.outcome.certified,
                 r.us_per_qp(),
                 r.outcome.total,
-                if std::ptr::eq(r, &fast) {
-                    ""
-                } else if same {
-                    "identical"
-                } else {
-                    "DIFFERENT"
-                }
+                paper
             );
         }
-        println!(
-            "{:<11} ratio clarabel / active-set: {:.1}x (total planning time)\n",
-            s.name,
-            slow.planning_s() / fast.planning_s()
+        if s.params.margin > 0.0 {
+            println!(
+                "{:<11} ratio margin {:.1} mm / margin 0: {:.2}x (planning time, this run)",
+                s.name,
+                1e3 * s.params.margin,
+                fast.planning_s() / zero.planning_s()
+            );
+        }
+        eprintln!(
+            "checking the last {replay} candidates of {} with clarabel (the reference; slow) ...",
+            s.name
         );
+        let r = replay_with_clarabel(s, &fast, replay);
+        println!(
+            "{:<11} clarabel replay of candidates {}..{} of {} ({} rejected): {}; {} QPs in {:.2} s",
+            s.name,
+            r.first + 1,
+            r.candidates,
+            r.candidates,
+            r.rejected,
+            match r.first_difference {
+                None => "identical verdicts".to_string(),
+                Some(i) => format!("DIFFERENT verdict at candidate {}", i + 1),
+            },
+            r.qp_count,
+            r.seconds
+        );
+        println!(
+            "{:<11} wrench checks per stance (margin {:.1} mm): checks / rejected / corners / \
+             certified (plain, corrected) / QPs (warm active set confirmed, failed)",
+            s.name,
+            1e3 * s.params.margin
+        );
+        for (i, st) in fast.stats.stances.iter().enumerate() {
+            println!(
+                "  σ{:<2} {:>8} {:>6} {:>9} {:>9} ({:>8}, {:>8}) {:>8} ({:>8}, {:>5})",
+                i + 1,
+                st.checks,
+                st.rejected,
+                st.corners,
+                st.certified(),
+                st.plain.iter().sum::<u64>(),
+                st.corrected.iter().sum::<u64>(),
+                st.qps,
+                st.qps_reused,
+                st.qps_failed
+            );
+        }
+        println!();
+        finals.push(fast.outcome);
     }
     println!("per-sample dynamic check on the final plan (µs per sample, mean over all samples):");
     println!(
@@ -298,8 +352,7 @@ fn run_bench(paths: &[PathBuf], repeats: usize, closed_loop_only: bool) -> Resul
         "scenario", "max K", "samples", "fast path", "active-set QP", "clarabel QP"
     );
     let mut margin_lines = Vec::new();
-    for s in &scenarios {
-        let mut plan = plan_run(s, SolverKind::ActiveSet).outcome;
+    for (s, mut plan) in scenarios.iter().zip(finals) {
         let c = sample_check_cost(s, &plan.durations, repeats);
         println!(
             "{:<11} {:>6} {:>8} {:>12.3} {:>16.3} {:>12.1}",

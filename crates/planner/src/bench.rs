@@ -3,8 +3,9 @@
 
 use std::time::Instant;
 
-use crate::checker::{Checker, Mode};
-use crate::planner::{PlanOptions, PlanOutcome, SolverKind, plan};
+use crate::check_stats::CheckStats;
+use crate::checker::{Candidate, Checker, Evaluation, Mode};
+use crate::planner::{PlanOptions, PlanOutcome, SolverKind, plan_recorded};
 use crate::scenario::Scenario;
 
 /// One planning run of a benchmark.
@@ -16,6 +17,10 @@ pub struct PlanRun {
     pub solver: SolverKind,
     /// The outcome (its `initial_s`, `improve_s` and `qp_count` are the figures).
     pub outcome: PlanOutcome,
+    /// How its wrench checks were decided, per stance.
+    pub stats: CheckStats,
+    /// Every candidate it checked, in order.
+    pub candidates: Vec<Candidate>,
 }
 
 impl PlanRun {
@@ -47,13 +52,82 @@ pub struct SampleCheckCost {
     pub clarabel_us: f64,
 }
 
-/// Plans `scenario` with `solver`.
+/// Plans `scenario` with `solver`, recording the candidates (a copy of each candidate's
+/// durations and verdict, inside the planning time: microseconds per plan).
 pub fn plan_run(scenario: &Scenario, solver: SolverKind) -> PlanRun {
     let options = PlanOptions { seed: None, solver };
+    let (outcome, stats, candidates) = plan_recorded(scenario, &options, true, &mut |_| {});
     PlanRun {
         scenario: scenario.name.clone(),
         solver,
-        outcome: plan(scenario, &options, &mut |_| {}),
+        outcome,
+        stats,
+        candidates,
+    }
+}
+
+/// Candidates of a planning run checked again with the clarabel reference (no certificates,
+/// every corner solved, samples in plain order), verdict by verdict.
+#[derive(Debug, Clone)]
+pub struct Replay {
+    /// Candidates of the run.
+    pub candidates: usize,
+    /// Index of the first replayed candidate (the replay takes the last ones, the plans
+    /// closest to the final one; the first ones are up to ten times longer).
+    pub first: usize,
+    /// Candidates replayed.
+    pub replayed: usize,
+    /// Replayed candidates the run rejected.
+    pub rejected: usize,
+    /// Index of the first candidate whose verdict differs, `None` when all agree.
+    pub first_difference: Option<usize>,
+    /// QPs clarabel solved.
+    pub qp_count: u64,
+    /// Wall-clock time of the replay (s).
+    pub seconds: f64,
+}
+
+/// The parts of a verdict both paths must agree on: feasibility and the transition times
+/// always; in [`Mode::Count`] also the number of infeasible samples and the earliest failure
+/// (time, stance, limb). In [`Mode::Decide`] the failure reported is the first one found,
+/// and the fast path looks first where the previous candidate failed, so only the verdict
+/// is compared there.
+pub fn same_verdict(mode: Mode, a: &Evaluation, b: &Evaluation) -> bool {
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let basic = a.feasible == b.feasible && bits(&a.transitions) == bits(&b.transitions);
+    match mode {
+        Mode::Decide => basic,
+        Mode::Count => {
+            let at = |e: &Evaluation| e.failure.map(|f| (f.time.to_bits(), f.stance, f.limb));
+            basic && a.infeasible_samples == b.infeasible_samples && at(a) == at(b)
+        }
+    }
+}
+
+/// Checks the last `last` candidates of `run` (all when fewer) again with clarabel and
+/// compares every verdict ([`same_verdict`]).
+pub fn replay_with_clarabel(scenario: &Scenario, run: &PlanRun, last: usize) -> Replay {
+    let start = Instant::now();
+    let n = run.candidates.len();
+    let first = n.saturating_sub(last);
+    let mut checker = Checker::new(scenario, SolverKind::Clarabel);
+    let mut first_difference = None;
+    let mut rejected = 0;
+    for (i, c) in run.candidates.iter().enumerate().skip(first) {
+        let e = checker.evaluate(&c.durations, c.mode);
+        rejected += usize::from(!c.evaluation.feasible);
+        if first_difference.is_none() && !same_verdict(c.mode, &c.evaluation, &e) {
+            first_difference = Some(i);
+        }
+    }
+    Replay {
+        candidates: n,
+        first,
+        replayed: n - first,
+        rejected,
+        first_difference,
+        qp_count: checker.qp_count(),
+        seconds: start.elapsed().as_secs_f64(),
     }
 }
 

@@ -4,17 +4,12 @@
 use mcdcm_dcm::{DcmError, DcmState, SegmentSpec, Trajectory};
 use mcdcm_robot::{Contact, LIMB_COUNT, Limb, LimitCheck, RobotModel, inverse_kinematics};
 use mcdcm_wrench::{
-    CONSTRAINTS_PER_CONTACT, ContactLimits, MAX_CONTACTS, SolveStatus, WrenchContact,
-    WrenchProblem, WrenchSolver, contact_constraints,
+    ContactLimits, MAX_CONTACTS, SolveStatus, WrenchContact, WrenchProblem, WrenchSolver,
 };
 
-/// The rows (A, b) of one contact's inequalities A w ≤ b.
-type ContactRows = (
-    [[f64; 6]; CONSTRAINTS_PER_CONTACT],
-    [f64; CONSTRAINTS_PER_CONTACT],
-);
 use nalgebra::{Vector2, Vector3, Vector6};
 
+use crate::certificate::{SparseRows, certificate_divergence, corrected_certificate};
 use crate::check_stats::CheckStats;
 use crate::failure::{Constraint, Failure};
 use crate::margin::{corner_offsets, q_norm_sq, shifted_wrench};
@@ -44,6 +39,17 @@ pub struct Evaluation {
     pub transitions: Vec<f64>,
     /// Total duration (s).
     pub total: f64,
+}
+
+/// One candidate checked by a [`Checker`] while recording ([`Checker::start_log`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// Its segment durations (s).
+    pub durations: Vec<f64>,
+    /// How much of it was checked.
+    pub mode: Mode,
+    /// The verdict.
+    pub evaluation: Evaluation,
 }
 
 /// Checks candidate plans of one scenario. Holds one solver per stance (so each keeps its own
@@ -77,6 +83,7 @@ pub struct Checker<'s> {
     qp_count: u64,
     certified: u64,
     stats: CheckStats,
+    log: Option<Vec<Candidate>>,
     fast: bool,
     last_wrenches: Vec<Option<[Vector6<f64>; MAX_CONTACTS]>>,
     /// Optimal wrenches last found at each sample index, with their stance: the previous
@@ -94,7 +101,7 @@ pub struct Checker<'s> {
     q_min: f64,
     limit_checks: [LimitCheck; LIMB_COUNT],
     /// The 12 rows A_k w_k ≤ b_k of each contact of each stance.
-    stance_rows: Vec<Vec<ContactRows>>,
+    stance_rows: Vec<Vec<SparseRows>>,
     states: Vec<DcmState>,
     infeasible: Vec<bool>,
 }
@@ -195,9 +202,7 @@ impl<'s> Checker<'s> {
         let per_stance = corners.len();
         let stance_rows = stance_contacts
             .iter()
-            .map(|cs: &Vec<WrenchContact>| {
-                cs.iter().map(|c| contact_constraints(&c.limits)).collect()
-            })
+            .map(|cs: &Vec<WrenchContact>| cs.iter().map(|c| SparseRows::new(&c.limits)).collect())
             .collect();
         Checker {
             scenario,
@@ -209,6 +214,7 @@ impl<'s> Checker<'s> {
             qp_count: 0,
             certified: 0,
             stats: CheckStats::new(n),
+            log: None,
             fast: kind == SolverKind::ActiveSet,
             last_wrenches: vec![None; n * per_stance],
             sample_wrenches: Vec::new(),
@@ -352,27 +358,39 @@ impl<'s> Checker<'s> {
                 .and_then(|e| e.as_ref())
                 .filter(|(s, _)| *s == stance)
                 .map(|(_, w)| w);
+            // Kinds (as counted in the stats): 0 the same sample's optimum of the previous
+            // candidate, 1 the stance's last optimum at this corner, 2 another corner's optimum
+            // of this sample. The last optimum is the likeliest, so it is tried first; the
+            // order changes which certificate is found, never whether one is (so never whether
+            // a QP is solved).
             let trials = [at_sample, self.last_wrenches[slot].as_ref(), extra];
+            const ORDER: [usize; 3] = [1, 0, 2];
             let rows = &self.stance_rows[stance];
             let q = &problem.q_diag;
-            // Plain certificates first (cheap), then the corrected ones.
-            let mut divergences = [None; 3];
+            // Plain certificates first (cheap), then the corrected ones, the smallest
+            // divergence first.
+            let mut divergences: [Option<(Vector6<f64>, f64)>; 3] = [None; 3];
             let mut verdict = None;
-            for (slot, w) in trials.iter().enumerate() {
-                if let Some(w) = w {
+            for kind in ORDER {
+                if let Some(w) = trials[kind] {
                     let d = certificate_divergence(problem.contacts, &problem.com, w, &problem.w_d);
                     let d_q = q_norm_sq(q, &d);
                     if d_q <= limit {
                         verdict = Some(d_q);
-                        self.stats.stances[stance].plain[slot] += 1;
+                        self.stats.stances[stance].plain[kind] += 1;
                         break;
                     }
-                    divergences[slot] = Some(d);
+                    divergences[kind] = Some((d, d_q));
                 }
             }
             if verdict.is_none() {
-                for (i, (w, d)) in trials.iter().zip(&divergences).enumerate() {
-                    if let (Some(w), Some(d)) = (w, d) {
+                let mut order = ORDER;
+                order.sort_by(|&a, &b| {
+                    let size = |k: usize| divergences[k].map_or(f64::INFINITY, |(_, d_q)| d_q);
+                    size(a).total_cmp(&size(b))
+                });
+                for kind in order {
+                    if let (Some(w), Some((d, _))) = (trials[kind], &divergences[kind]) {
                         let c = corrected_certificate(
                             problem.contacts,
                             rows,
@@ -383,7 +401,7 @@ impl<'s> Checker<'s> {
                         );
                         if let Some(b_q) = c.map(|b| q_norm_sq(q, &b)).filter(|&b_q| b_q <= limit) {
                             verdict = Some(b_q);
-                            self.stats.stances[stance].corrected[i] += 1;
+                            self.stats.stances[stance].corrected[kind] += 1;
                             break;
                         }
                     }
@@ -450,6 +468,28 @@ impl<'s> Checker<'s> {
 
     /// Checks the candidate with segment durations `durations`.
     pub fn evaluate(&mut self, durations: &[f64], mode: Mode) -> Evaluation {
+        let e = self.evaluate_unlogged(durations, mode);
+        if let Some(log) = &mut self.log {
+            log.push(Candidate {
+                durations: durations.to_vec(),
+                mode,
+                evaluation: e.clone(),
+            });
+        }
+        e
+    }
+
+    /// Starts (or restarts) recording every candidate [`Checker::evaluate`] checks.
+    pub fn start_log(&mut self) {
+        self.log = Some(Vec::new());
+    }
+
+    /// The candidates recorded since [`Checker::start_log`] (empty when not recording).
+    pub fn take_log(&mut self) -> Vec<Candidate> {
+        self.log.take().unwrap_or_default()
+    }
+
+    fn evaluate_unlogged(&mut self, durations: &[f64], mode: Mode) -> Evaluation {
         if let Err(e) = self.set_durations(durations) {
             let f = Failure {
                 time: 0.0,
@@ -683,72 +723,4 @@ fn dcm_error_what(e: &DcmError) -> &'static str {
         DcmError::NonFinite { what, .. } => what,
         _ => "reference trajectory",
     }
-}
-
-/// G w̃ − w_d for contact wrenches `w` (contact frames) at the CoM `com` (Sec. V-C): the
-/// divergence a known constraint-satisfying distribution leaves.
-fn certificate_divergence(
-    contacts: &[WrenchContact],
-    com: &Vector3<f64>,
-    w: &[Vector6<f64>; MAX_CONTACTS],
-    w_d: &Vector6<f64>,
-) -> Vector6<f64> {
-    let mut f = Vector3::zeros();
-    let mut tau = Vector3::zeros();
-    for (c, wk) in contacts.iter().zip(w) {
-        let fk = c.rotation * wk.fixed_rows::<3>(0);
-        f += fk;
-        tau += (c.position - com).cross(&fk) + c.rotation * wk.fixed_rows::<3>(3);
-    }
-    Vector6::new(f.x, f.y, f.z, tau.x, tau.y, tau.z) - w_d
-}
-
-/// Rows may be exceeded by this much (N, N·m) in a corrected certificate: the size of the
-/// solvers' own primal tolerance, so the certificate is no looser than a solve.
-const CERTIFICATE_ROW_TOLERANCE: f64 = 1e-9;
-
-/// A second certificate: the divergence `d` of the known wrenches `w` is shared among the
-/// contacts in proportion to their normal forces, force first, then the torque that remains
-/// about the CoM, so that G w' = w_d up to rounding. If every w'_k still satisfies its rows,
-/// w' is a feasible distribution with (almost) no divergence, and the optimum can only do as
-/// well: returns the divergence G w' − w_d, to be bounded by the caller. `None` when w'
-/// leaves a row.
-fn corrected_certificate(
-    contacts: &[WrenchContact],
-    rows: &[ContactRows],
-    com: &Vector3<f64>,
-    w: &[Vector6<f64>; MAX_CONTACTS],
-    w_d: &Vector6<f64>,
-    d: &Vector6<f64>,
-) -> Option<Vector6<f64>> {
-    let fz_sum: f64 = w.iter().take(contacts.len()).map(|wk| wk[2]).sum();
-    if fz_sum <= 0.0 {
-        return None;
-    }
-    let shares: [f64; MAX_CONTACTS] = std::array::from_fn(|k| w[k][2] / fz_sum);
-    let mut w2 = *w;
-    let df = -d.fixed_rows::<3>(0);
-    for ((c, wk), share) in contacts.iter().zip(w2.iter_mut()).zip(shares) {
-        let f_local = c.rotation.transpose() * (share * df);
-        wk[0] += f_local.x;
-        wk[1] += f_local.y;
-        wk[2] += f_local.z;
-    }
-    let d2 = certificate_divergence(contacts, com, &w2, w_d);
-    let dtau = -d2.fixed_rows::<3>(3);
-    for ((c, wk), share) in contacts.iter().zip(w2.iter_mut()).zip(shares) {
-        let t_local = c.rotation.transpose() * (share * dtau);
-        wk[3] += t_local.x;
-        wk[4] += t_local.y;
-        wk[5] += t_local.z;
-    }
-    for ((a, b), wk) in rows.iter().zip(&w2) {
-        for (row, &bound) in a.iter().zip(b) {
-            let lhs: f64 = (0..6).map(|i| row[i] * wk[i]).sum();
-            if lhs > bound + CERTIFICATE_ROW_TOLERANCE {
-                return None;
-            }
-        }
-    }
-    Some(certificate_divergence(contacts, com, &w2, w_d))
 }

@@ -22,6 +22,7 @@
 //! outcome ([`PlanOutcome::failure`]: time, stance, limb, constraint), never a panic.
 
 pub mod bench;
+pub mod certificate;
 pub mod check_stats;
 pub mod checker;
 pub mod env_spec;
@@ -40,7 +41,7 @@ pub mod timeline;
 pub mod vrp_placement;
 
 pub use checker::{
-    Checker, Evaluation, Mode, plan_segments, reference_wrench, stance_wrench_contacts,
+    Candidate, Checker, Evaluation, Mode, plan_segments, reference_wrench, stance_wrench_contacts,
     vrp_segments,
 };
 pub use failure::{Constraint, Failure};
@@ -49,7 +50,7 @@ pub use params::{ImproveOrder, PlannerParams};
 pub use plan_json::PlanJson;
 pub use planner::{
     PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan, plan_profiled,
-    plan_with_margins,
+    plan_recorded, plan_with_margins,
 };
 pub use scenario::{
     EnvObject, MAX_SAMPLES, Scenario, ScenarioSpec, SwingSpec, build_scenario, build_scenario_with,

@@ -7,7 +7,7 @@ use mcdcm_robot::{Joint, Limb};
 use mcdcm_wrench::{ActiveSetSolver, ClarabelSolver, WrenchSolver};
 
 use crate::check_stats::CheckStats;
-use crate::checker::{Checker, Evaluation, Mode, plan_segments};
+use crate::checker::{Candidate, Checker, Evaluation, Mode, plan_segments};
 use crate::failure::{Constraint, Failure};
 use crate::improve::improve;
 use crate::margin::{SampleMargins, sample_margins};
@@ -109,8 +109,23 @@ pub fn plan_profiled(
     options: &PlanOptions,
     progress: &mut dyn FnMut(Progress),
 ) -> (PlanOutcome, CheckStats) {
+    let (o, s, _) = plan_recorded(scenario, options, false, progress);
+    (o, s)
+}
+
+/// [`plan_profiled`], and with `record` every candidate the planner checked, in order (the
+/// same plan: recording changes nothing, but its copies are inside the planning time).
+pub fn plan_recorded(
+    scenario: &Scenario,
+    options: &PlanOptions,
+    record: bool,
+    progress: &mut dyn FnMut(Progress),
+) -> (PlanOutcome, CheckStats, Vec<Candidate>) {
     let seed = options.seed.unwrap_or(scenario.seed);
     let mut checker = Checker::new(scenario, options.solver);
+    if record {
+        checker.start_log();
+    }
     let i_max = scenario.params.i_max;
 
     let start = Instant::now();
@@ -162,7 +177,7 @@ pub fn plan_profiled(
         solver: checker.solver_name(),
         margins: None,
     };
-    (outcome, checker.stats().clone())
+    (outcome, checker.stats().clone(), checker.take_log())
 }
 
 /// [`plan`], then the per-sample margins of the final plan ([`PlanOutcome::compute_margins`]),
