@@ -110,7 +110,7 @@ enum Command {
         closed_loop_only: bool,
         /// Candidates of each active-set plan checked again with clarabel, verdict by verdict
         /// (the last ones, closest to the final plan).
-        #[arg(long, default_value_t = 16)]
+        #[arg(long, default_value_t = 8)]
         replay: usize,
     },
 }

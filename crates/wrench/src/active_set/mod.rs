@@ -203,6 +203,12 @@ struct Data {
     qg: [Matrix6<f64>; MAX_CONTACTS],
     /// Warm-start check: per-contact bases of the active rows and their null spaces.
     basis: [ContactBasis; MAX_CONTACTS],
+    /// Which ordered active rows each `basis` (and `x_p`) was factored from
+    /// ([`warm::basis_key`]), 0 when none: the rows are constant while the limits are, so an
+    /// equal key means the same basis, bit for bit.
+    basis_key: [u64; MAX_CONTACTS],
+    /// Warm-start check: the least-norm x_p of each contact's active rows.
+    x_p: [Vector6<f64>; MAX_CONTACTS],
     /// Warm-start check: columns of `P = G Z` (world wrench per unit null-space coordinate).
     p_cols: [Vector6<f64>; N_MAX],
     /// Warm-start check: the reduced Hessian `Zᵀ H Z`, then its Cholesky factor.
@@ -256,6 +262,8 @@ impl ActiveSetSolver {
                 grasp: [Matrix6::zeros(); MAX_CONTACTS],
                 qg: [Matrix6::zeros(); MAX_CONTACTS],
                 basis: [ContactBasis::new(); MAX_CONTACTS],
+                basis_key: [0; MAX_CONTACTS],
+                x_p: [Vector6::zeros(); MAX_CONTACTS],
                 p_cols: [Vector6::zeros(); N_MAX],
                 reduced: [[0.0; N_MAX]; N_MAX],
             },
@@ -484,6 +492,7 @@ impl WrenchSolver for ActiveSetSolver {
         let k_count = problem.contacts.len();
         if k_count > MAX_CONTACTS || !is_finite(problem) {
             self.rows.invalidate();
+            self.data.basis_key = [0; MAX_CONTACTS];
             self.data.grasp = [Matrix6::zeros(); MAX_CONTACTS];
             return self.fail(problem);
         }
@@ -493,6 +502,9 @@ impl WrenchSolver for ActiveSetSolver {
             return self.solution(problem, SolveStatus::Solved);
         }
         let same_rows = self.rows.update(problem.contacts);
+        if !same_rows {
+            self.data.basis_key = [0; MAX_CONTACTS];
+        }
         if !self.rows.supported() {
             self.rows.invalidate();
             return self.fail(problem);

@@ -22,6 +22,14 @@ use super::null_space::ContactBasis;
 use super::{ActiveSetSolver, DEP_TOL, equality_minimum, remove_active};
 use crate::problem::{CONSTRAINTS_PER_CONTACT, MAX_CONTACTS, WrenchProblem};
 
+/// The key of one contact's ordered active rows `rows` (indices into the stance's rows, at
+/// most 6, each < 64): 7 bits per row (a marker bit and the index) after a leading 1, so
+/// different lists give different keys, and never 0.
+pub(super) fn basis_key(rows: &[u8]) -> u64 {
+    rows.iter()
+        .fold(1u64, |key, &i| (key << 7) | 0x40 | u64::from(i & 0x3f))
+}
+
 impl ActiveSetSolver {
     /// Checks whether the remembered active set S is optimal for the current problem; if so,
     /// installs its point and multipliers and returns `true`. Needs only the grasp blocks and
@@ -61,20 +69,30 @@ impl ActiveSetSolver {
         let mut nr = 0;
         let mut e = -problem.w_d;
         for k in 0..k_count {
-            let mut a = [Vector6::zeros(); 6];
-            let mut b = [0.0; 6];
-            for s in 0..count[k] {
-                let row = self.rows.row(active[position[k][s]] as usize);
-                for (i, v) in row.entries() {
-                    a[s][i - 6 * k] += v;
+            let mut rows_k = [0u8; 6];
+            for (r, &pos) in rows_k.iter_mut().zip(&position[k][..count[k]]) {
+                *r = active[pos];
+            }
+            let key = basis_key(&rows_k[..count[k]]);
+            if data.basis_key[k] != key {
+                let mut a = [Vector6::zeros(); 6];
+                let mut b = [0.0; 6];
+                for s in 0..count[k] {
+                    let row = self.rows.row(active[position[k][s]] as usize);
+                    for (i, v) in row.entries() {
+                        a[s][i - 6 * k] += v;
+                    }
+                    b[s] = row.b;
                 }
-                b[s] = row.b;
+                data.basis_key[k] = 0;
+                if !data.basis[k].factor(&a[..count[k]]) {
+                    return false;
+                }
+                data.x_p[k] = data.basis[k].particular(&b[..count[k]]);
+                data.basis_key[k] = key;
             }
-            let basis = &mut data.basis[k];
-            if !basis.factor(&a[..count[k]]) {
-                return false;
-            }
-            x_p[k] = basis.particular(&b[..count[k]]);
+            let basis = &data.basis[k];
+            x_p[k] = data.x_p[k];
             e += data.grasp[k] * x_p[k];
             offset[k] = nr;
             for c in count[k]..6 {
