@@ -1,5 +1,9 @@
-//! Measurements behind `mcdcm bench`: whole plans with both wrench solvers in one run, and the
-//! cost of the per-sample dynamic check. Wall-clock figures on one thread.
+//! Measurements behind `mcdcm bench`: whole plans with the active-set fast path (the
+//! scenario's margin, and margin 0 in the same run for the ratio), the clarabel reference
+//! checking the last candidates of the fast plan verdict by verdict ([`replay_with_clarabel`]:
+//! a whole clarabel plan with the default margin's four corners runs for far longer than a CI
+//! budget), the counters of how the checks were decided, and the cost of the per-sample
+//! dynamic check. Wall-clock figures on one thread.
 
 use std::time::Instant;
 

@@ -80,7 +80,7 @@ pub fn certificate_divergence(
 
 /// Rows may be exceeded by this much (N, N·m) in a corrected certificate: the size of the
 /// solvers' own primal tolerance, so the certificate is no looser than a solve.
-const CERTIFICATE_ROW_TOLERANCE: f64 = 1e-9;
+pub const CERTIFICATE_ROW_TOLERANCE: f64 = 1e-9;
 
 /// A second certificate: the divergence `d` of the known wrenches `w` is shared among the
 /// contacts in proportion to their normal forces, force first, then the torque that remains

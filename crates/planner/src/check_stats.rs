@@ -12,9 +12,6 @@ pub struct StanceCheckStats {
     pub rejected: u64,
     /// Corner verdicts (the four corners of the margin's square, or δ = 0 without a margin).
     pub corners: u64,
-    /// Corners decided together by the square certificate ([`crate::square`]), without a
-    /// certificate or QP of their own.
-    pub square: u64,
     /// Corners certified by a known optimum as it is: the same sample's of the previous
     /// candidate, the stance's last one at this corner, another corner's of this sample.
     pub plain: [u64; 3],
@@ -31,7 +28,7 @@ pub struct StanceCheckStats {
 impl StanceCheckStats {
     /// Corners certified without a QP.
     pub fn certified(&self) -> u64 {
-        self.square + self.plain.iter().sum::<u64>() + self.corrected.iter().sum::<u64>()
+        self.plain.iter().sum::<u64>() + self.corrected.iter().sum::<u64>()
     }
 
     /// Adds `other` to these counts.
@@ -39,7 +36,6 @@ impl StanceCheckStats {
         self.checks += other.checks;
         self.rejected += other.rejected;
         self.corners += other.corners;
-        self.square += other.square;
         for i in 0..3 {
             self.plain[i] += other.plain[i];
             self.corrected[i] += other.corrected[i];

@@ -72,7 +72,11 @@ pub struct Candidate {
 /// corner) has its own solver (warm start) and last optimum, each (sample, corner) its last
 /// optimum; a corner's certificates are those two and the optimum just found at another corner
 /// of the same sample, each plain and corrected; the certificate bound is then exactly the
-/// corner criterion. The sample and corner that failed last are checked first. With h = 0 the
+/// corner criterion. The stance's last optimum is tried first and the corrected certificates
+/// in increasing order of their plain divergence: the order decides which certificate is
+/// found, never whether one is, so the same corners reach a QP in any order
+/// ([`crate::certificate`]). How every check was decided is counted per stance
+/// ([`Checker::stats`], [`crate::check_stats`]). The sample and corner that failed last are checked first. With h = 0 the
 /// check is the plain one at δ = 0, as before the margin existed.
 pub struct Checker<'s> {
     scenario: &'s Scenario,
