@@ -6,7 +6,8 @@ use std::time::Instant;
 use mcdcm_robot::{Joint, Limb};
 use mcdcm_wrench::{ActiveSetSolver, ClarabelSolver, WrenchSolver};
 
-use crate::checker::{Checker, Evaluation, Mode, plan_segments};
+use crate::check_stats::CheckStats;
+use crate::checker::{Candidate, Checker, Evaluation, Mode, plan_segments};
 use crate::failure::{Constraint, Failure};
 use crate::improve::improve;
 use crate::margin::{SampleMargins, sample_margins};
@@ -98,8 +99,33 @@ pub fn plan(
     options: &PlanOptions,
     progress: &mut dyn FnMut(Progress),
 ) -> PlanOutcome {
+    plan_profiled(scenario, options, progress).0
+}
+
+/// [`plan`], with the counters of how its wrench checks were decided (the same plan: the
+/// counters change nothing).
+pub fn plan_profiled(
+    scenario: &Scenario,
+    options: &PlanOptions,
+    progress: &mut dyn FnMut(Progress),
+) -> (PlanOutcome, CheckStats) {
+    let (o, s, _) = plan_recorded(scenario, options, false, progress);
+    (o, s)
+}
+
+/// [`plan_profiled`], and with `record` every candidate the planner checked, in order (the
+/// same plan: recording changes nothing, but its copies are inside the planning time).
+pub fn plan_recorded(
+    scenario: &Scenario,
+    options: &PlanOptions,
+    record: bool,
+    progress: &mut dyn FnMut(Progress),
+) -> (PlanOutcome, CheckStats, Vec<Candidate>) {
     let seed = options.seed.unwrap_or(scenario.seed);
     let mut checker = Checker::new(scenario, options.solver);
+    if record {
+        checker.start_log();
+    }
     let i_max = scenario.params.i_max;
 
     let start = Instant::now();
@@ -133,7 +159,7 @@ pub fn plan(
     } else {
         checker.evaluate(&durations, Mode::Count)
     };
-    PlanOutcome {
+    let outcome = PlanOutcome {
         feasible: final_eval.feasible,
         failure: final_eval.failure,
         initial_durations,
@@ -150,7 +176,8 @@ pub fn plan(
         seed,
         solver: checker.solver_name(),
         margins: None,
-    }
+    };
+    (outcome, checker.stats().clone(), checker.take_log())
 }
 
 /// [`plan`], then the per-sample margins of the final plan ([`PlanOutcome::compute_margins`]),
