@@ -16,6 +16,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use mcdcm_planner::{PlanOptions, PlanOutcome, Progress, Scenario, SolverKind, plan};
 use mcdcm_script::{Params, ScriptOptions, load_any, load_any_with_inputs};
 
+mod export;
 mod outputs;
 mod progress;
 mod run;
@@ -95,6 +96,38 @@ enum Command {
         /// Output folder (default: the plan file's folder).
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Write the plant's TORO as MJCF (MuJoCo: robot, the scenario's environment, a motor per
+    /// joint, the keyframe `init` with the posture the closed loop starts from) and URDF; the
+    /// scenario is planned for that posture (docs/robot-export.md).
+    Export {
+        /// Scenario file (YAML, possibly naming a `script:`) or Rhai script (.rhai).
+        scenario: PathBuf,
+        /// Script parameter NAME=VALUE (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_param)]
+        params: Vec<(String, String)>,
+        /// Seed of the randomized search (default: the scenario's `seed`).
+        #[arg(long, allow_negative_numbers = true)]
+        seed: Option<u64>,
+        /// Where to write the MJCF file.
+        #[arg(long, value_name = "PATH")]
+        mjcf: PathBuf,
+        /// Where to write the URDF file.
+        #[arg(long, value_name = "PATH")]
+        urdf: Option<PathBuf>,
+        /// Tests: write the rapier plant's mass, CoM, gravity torques and joint-space mass
+        /// matrix at seeded random configurations as JSON.
+        #[arg(long, value_name = "PATH", hide = true)]
+        dynamics_json: Option<PathBuf>,
+        /// Tests: number of configurations in --dynamics-json.
+        #[arg(long, default_value_t = 100, hide = true)]
+        dynamics_samples: usize,
+        /// Tests: seed of the configurations in --dynamics-json.
+        #[arg(long, default_value_t = 1, hide = true)]
+        dynamics_seed: u64,
+        /// No progress messages.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Benchmark the planner and the closed loop: the scenarios planned with both wrench solvers
     /// in one run, the per-sample check, then the closed loop's real-time factor and the cost of
@@ -204,6 +237,39 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         },
+        Command::Export {
+            scenario,
+            params,
+            seed,
+            mjcf,
+            urdf,
+            dynamics_json,
+            dynamics_samples,
+            dynamics_seed,
+            quiet,
+        } => {
+            let params: Params = params.into_iter().collect();
+            let request = export::ExportRequest {
+                mjcf,
+                urdf,
+                dynamics: dynamics_json,
+                samples: dynamics_samples,
+                sample_seed: dynamics_seed,
+            };
+            match export::run_export(&scenario, &params, seed, &request, quiet) {
+                Ok(export::ExportStatus::Written) => ExitCode::SUCCESS,
+                Ok(export::ExportStatus::Infeasible(why)) => {
+                    eprintln!(
+                        "error: infeasible plan, so no initial posture; nothing written: {why}"
+                    );
+                    ExitCode::from(2)
+                }
+                Err(msg) => {
+                    eprintln!("error: {msg}");
+                    ExitCode::from(1)
+                }
+            }
+        }
         Command::Bench {
             scenarios,
             repeats,

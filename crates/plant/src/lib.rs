@@ -22,6 +22,7 @@ mod config;
 mod convert;
 mod environment;
 mod error;
+pub mod export;
 mod kinematics;
 mod plant;
 mod wrench;
@@ -32,5 +33,5 @@ pub use config::{
 pub use environment::{EnvBox, EnvSphere, Environment};
 pub use error::PlantError;
 pub use kinematics::{limb_inverse_kinematics, limb_link_frames};
-pub use plant::Plant;
+pub use plant::{JointSpaceDynamics, Plant};
 pub use wrench::ContactWrench;

@@ -11,7 +11,7 @@ use crate::error::PlantError;
 use crate::kinematics::{JointKind, LIMB_JOINTS};
 
 /// Half-extent of the ground cuboid in x and y (m), and its half thickness (m).
-const GROUND_HALF: [f64; 3] = [50.0, 50.0, 0.5];
+pub(crate) const GROUND_HALF: [f64; 3] = [50.0, 50.0, 0.5];
 
 impl Plant {
     /// Builds the robot in its nominal posture (see [`PlantConfig::nominal_posture`]) and the

@@ -11,7 +11,11 @@ use crate::kinematics::{JointKind, LIMB_JOINTS};
 use crate::wrench::{ContactWrench, contact_wrench};
 
 mod build;
+mod dynamics;
 mod loose_box;
+
+pub(crate) use build::GROUND_HALF;
+pub use dynamics::JointSpaceDynamics;
 
 /// The simulated robot and its world. See the crate docs for the joint order and units.
 pub struct Plant {

@@ -1,0 +1,273 @@
+//! `mcdcm export`: the plant's TORO of a scenario as MJCF (with the scenario's environment and
+//! the initial posture) and URDF, and, hidden for the model-equality tests, the rapier plant's
+//! joint-space dynamics at seeded random configurations as JSON (`docs/robot-export.md`).
+
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
+use mcdcm_plant::export::{JointRanges, RobotExport, joint_name, to_mjcf, to_urdf};
+use mcdcm_plant::{Environment, JOINTS_PER_LIMB, NUM_JOINTS, Plant, PlantConfig, Posture};
+use mcdcm_robot::Limb;
+use mcdcm_script::{Params, ScriptOptions, load_any_with_inputs};
+use mcdcm_sim::{ClosedLoop, ExecutionPlan, SimOptions, plant_config, plant_environment};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use serde_json::json;
+
+use crate::outputs::check_output_file;
+use crate::progress::{Reporter, plan_line};
+
+/// What to write.
+pub struct ExportRequest {
+    /// The MJCF file.
+    pub mjcf: PathBuf,
+    /// The URDF file, if wanted.
+    pub urdf: Option<PathBuf>,
+    /// The dynamics JSON, if wanted (tests).
+    pub dynamics: Option<PathBuf>,
+    /// Random configurations in the dynamics JSON.
+    pub samples: usize,
+    /// Seed of those configurations.
+    pub sample_seed: u64,
+}
+
+/// How an export ended.
+pub enum ExportStatus {
+    /// Files written.
+    Written,
+    /// The scenario has no feasible plan, so no initial posture: nothing written.
+    Infeasible(String),
+}
+
+/// Plans the scenario (the initial posture is where the closed loop starts, which depends on the
+/// schedule), then writes the files; on any error nothing is written.
+pub fn run_export(
+    path: &Path,
+    params: &Params,
+    seed: Option<u64>,
+    request: &ExportRequest,
+    quiet: bool,
+) -> Result<ExportStatus, String> {
+    if request.dynamics.is_some() && !(1..=100_000).contains(&request.samples) {
+        return Err(format!(
+            "--dynamics-samples {}: must be in [1, 100000]",
+            request.samples
+        ));
+    }
+    let options = ScriptOptions {
+        on_print: Some(Rc::new(|line: &str| eprintln!("{line}"))),
+        ..ScriptOptions::default()
+    };
+    let (scenario, inputs) =
+        load_any_with_inputs(path, params, &options).map_err(|e| e.to_string())?;
+    for w in &scenario.warnings {
+        eprintln!("warning: {}: {w}", scenario.path.display());
+    }
+    let outputs: Vec<&PathBuf> = std::iter::once(&request.mjcf)
+        .chain(request.urdf.iter())
+        .chain(request.dynamics.iter())
+        .collect();
+    for (i, out) in outputs.iter().enumerate() {
+        check_output_file(out, &inputs)?;
+        if outputs[..i].iter().any(|o| same_path(o, out)) {
+            return Err(format!(
+                "{}: given for two outputs; each file needs its own path",
+                out.display()
+            ));
+        }
+    }
+    let mut reporter = Reporter::new(quiet);
+    let outcome = plan(
+        &scenario,
+        &PlanOptions {
+            seed,
+            solver: SolverKind::ActiveSet,
+        },
+        &mut |p: Progress| reporter.say(&plan_line(p)),
+    );
+    reporter.finish_line();
+    if !outcome.feasible {
+        let why = outcome.failure.map(|f| f.to_string()).unwrap_or_default();
+        return Ok(ExportStatus::Infeasible(why));
+    }
+    let config = plant_config(&scenario.robot);
+    let environment = plant_environment(&scenario.environment).map_err(|e| e.to_string())?;
+    let mut ranges = JointRanges::default();
+    for limb in Limb::ALL {
+        let p = scenario.robot.limb(limb);
+        let base = JOINTS_PER_LIMB * limb.index();
+        ranges.lower[base..base + 3].copy_from_slice(&p.q_min);
+        ranges.upper[base..base + 3].copy_from_slice(&p.q_max);
+    }
+    let name = scenario.robot.name.clone();
+    let exec = ExecutionPlan::from_outcome(scenario, &outcome).map_err(|e| e.to_string())?;
+    let closed_loop = ClosedLoop::new(exec, SimOptions::default()).map_err(|e| e.to_string())?;
+    let posture = Posture {
+        base: closed_loop.plant().base_pose(),
+        q: closed_loop.plant().joint_positions(),
+    };
+    let export = RobotExport {
+        name: &name,
+        config: &config,
+        environment: &environment,
+        posture: &posture,
+        ranges: &ranges,
+    };
+    let mut files: Vec<(&PathBuf, String)> = Vec::new();
+    files.push((
+        &request.mjcf,
+        to_mjcf(&export).map_err(|e| format!("MJCF: {e}"))?,
+    ));
+    if let Some(urdf) = &request.urdf {
+        files.push((urdf, to_urdf(&export).map_err(|e| format!("URDF: {e}"))?));
+    }
+    if let Some(dynamics) = &request.dynamics {
+        let value = dynamics_json(&config, &ranges, request.samples, request.sample_seed)?;
+        files.push((dynamics, value));
+    }
+    write_all(&files)?;
+    Ok(ExportStatus::Written)
+}
+
+/// Whether two output paths name the same file.
+fn same_path(a: &Path, b: &Path) -> bool {
+    let canon = |p: &Path| {
+        let parent = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        parent
+            .canonicalize()
+            .ok()
+            .map(|d| d.join(p.file_name().unwrap_or_default()))
+    };
+    a == b || matches!((canon(a), canon(b)), (Some(x), Some(y)) if x == y)
+}
+
+/// Writes every file through `NAME.partial` and renames them only when all were written; on a
+/// failure every partial file is removed, so nothing is left.
+fn write_all(files: &[(&PathBuf, String)]) -> Result<(), String> {
+    let partial = |p: &Path| {
+        let mut name = p.file_name().unwrap_or_default().to_os_string();
+        name.push(".partial");
+        p.with_file_name(name)
+    };
+    let mut written: Vec<PathBuf> = Vec::new();
+    for (path, text) in files {
+        let tmp = partial(path);
+        if let Err(e) = std::fs::write(&tmp, text.as_bytes()) {
+            for t in &written {
+                let _ = std::fs::remove_file(t);
+            }
+            let _ = std::fs::remove_file(&tmp);
+            return Err(format!("{}: cannot write: {e}", path.display()));
+        }
+        written.push(tmp);
+    }
+    for ((path, _), tmp) in files.iter().zip(&written) {
+        std::fs::rename(tmp, path).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// SplitMix64: a seed means the same configurations whatever the build.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+/// Range of the random γ joints (rad), which have no range in the robot file.
+const GAMMA_RANGE: f64 = 1.0;
+
+/// The rapier plant's total mass, CoM, gravity torques and joint-space mass matrix at `samples`
+/// seeded configurations: base position in [−1, 1]² × [0.5, 1.5] m, a uniformly random base
+/// orientation (Shoemake), α, β, d uniform in their ranges, γ in [−1, 1] rad.
+fn dynamics_json(
+    config: &PlantConfig,
+    ranges: &JointRanges,
+    samples: usize,
+    seed: u64,
+) -> Result<String, String> {
+    let empty = Environment {
+        ground_height: None,
+        boxes: Vec::new(),
+        spheres: Vec::new(),
+    };
+    let mut plant = Plant::new(config, &empty).map_err(|e| e.to_string())?;
+    // rapier reads the masses of bodies with only additional mass properties after a step.
+    plant
+        .step(&[0.0; NUM_JOINTS], 1e-3)
+        .map_err(|e| e.to_string())?;
+    let mut rng = SplitMix64(seed);
+    let mut list = Vec::with_capacity(samples);
+    for _ in 0..samples {
+        let p = Vector3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(0.5, 1.5),
+        );
+        let (u1, u2, u3) = (rng.unit(), rng.unit(), rng.unit());
+        let tau = std::f64::consts::TAU;
+        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(
+            b * (tau * u3).cos(),
+            a * (tau * u2).sin(),
+            a * (tau * u2).cos(),
+            b * (tau * u3).sin(),
+        ));
+        let mut joints = [0.0; NUM_JOINTS];
+        for (j, v) in joints.iter_mut().enumerate() {
+            let (lo, hi) = (ranges.lower[j], ranges.upper[j]);
+            *v = if lo.is_finite() && hi.is_finite() {
+                rng.range(lo, hi)
+            } else {
+                rng.range(-GAMMA_RANGE, GAMMA_RANGE)
+            };
+        }
+        let base = Isometry3::from_parts(Translation3::from(p), q);
+        plant
+            .set_configuration(&base, &joints)
+            .map_err(|e| e.to_string())?;
+        let dynamics = plant
+            .joint_space_dynamics()
+            .ok_or("the plant's multibody has no mass matrix")?;
+        // Read back what rapier holds (its quaternion renormalised, its joint coordinates).
+        let pose = plant.base_pose();
+        let rq = pose.rotation.quaternion();
+        let t = pose.translation.vector;
+        let com = plant.com();
+        list.push(json!({
+            "base_position": [t.x, t.y, t.z],
+            "base_quaternion_wxyz": [rq.w, rq.i, rq.j, rq.k],
+            "q": plant.joint_positions().to_vec(),
+            "total_mass": plant.total_mass(),
+            "com": [com.x, com.y, com.z],
+            "gravity_torques": dynamics.gravity_torques.to_vec(),
+            "mass_matrix": dynamics.mass_matrix.iter().map(|r| r.to_vec()).collect::<Vec<_>>(),
+        }));
+    }
+    let names: Vec<String> = (0..NUM_JOINTS).map(|j| joint_name(config, j)).collect();
+    let value = json!({
+        "format": "mcdcm robot dynamics 1",
+        "seed": seed,
+        "joints": names,
+        "samples": list,
+    });
+    serde_json::to_string(&value).map_err(|e| e.to_string())
+}
