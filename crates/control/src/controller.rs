@@ -222,6 +222,20 @@ impl BalanceController {
         Ok(())
     }
 
+    /// What the controller carries from one tick to the next (the observer, the QP's warm start,
+    /// the fallback, the last tick's results): a copy restored with [`Self::restore_data`] makes
+    /// the next tick bit-identical to the one after the copy was taken. Fixed-size, so copying
+    /// it allocates nothing.
+    pub fn data(&self) -> &BalanceData {
+        &self.data
+    }
+
+    /// Puts back a copy of [`Self::data`] of this controller (or of a clone of it). Allocates
+    /// nothing.
+    pub fn restore_data(&mut self, data: &BalanceData) {
+        self.data.clone_from(data);
+    }
+
     /// Whether the controller runs the fallback of [`Self::enter_fallback`].
     pub fn in_fallback(&self) -> bool {
         self.data.fallback.is_some()

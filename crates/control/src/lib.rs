@@ -42,6 +42,11 @@
 //! closed-loop pole is −K_ξ; the observer takes up the push force itself while it lasts); the
 //! plant tests push with K_ξ = 2 1/s and with 0.3.
 //!
+//! The whole-body CoM x and ẋ the controller uses are its own, computed from the measured base
+//! pose and twist and joint state ([`WholeBodyCom`], [`RobotState::from_measured`]), so the
+//! controller acts the same on the built-in rapier plant and on any simulator that measures that
+//! state.
+//!
 //! [`BalanceModel`] holds the parameters, [`BalanceData`] the preallocated scratch; a tick
 //! allocates nothing. Joint order and units are the plant's (`mcdcm_plant`): joint `6 l + k` is
 //! joint `k` ∈ (α, β, d, γ₁, γ₂, γ₃) of limb `l` ∈ (foot_r, foot_l, hand_r, hand_l); SI units.
@@ -51,6 +56,7 @@ mod error;
 mod gains;
 mod jacobian;
 mod state;
+mod whole_body_com;
 
 pub use controller::{
     BalanceController, BalanceData, BalanceModel, ComReference, LimbTask, PoseReference,
@@ -59,3 +65,4 @@ pub use error::ControlError;
 pub use gains::{BalanceGains, LimbGains};
 pub use jacobian::LimbKinematics;
 pub use state::RobotState;
+pub use whole_body_com::{MeasuredState, WholeBodyCom};

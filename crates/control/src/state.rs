@@ -4,7 +4,10 @@ use nalgebra::{Isometry3, Vector3};
 
 use mcdcm_plant::{NUM_JOINTS, Plant};
 
-/// Measured state of the floating-base robot, world frame, SI units.
+use crate::whole_body_com::{MeasuredState, WholeBodyCom};
+
+/// Measured state of the floating-base robot, world frame, SI units: the [`MeasuredState`] and
+/// the whole-body CoM computed from it by [`WholeBodyCom`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotState {
     /// Pose of the base (torso) frame in the world.
@@ -24,7 +27,34 @@ pub struct RobotState {
 }
 
 impl RobotState {
-    /// Reads the state of the simulated robot.
+    /// The state `m` with its whole-body CoM and CoM velocity from `model` (the controller's
+    /// kinematics; the same numbers whichever simulator measured `m`). Allocates nothing.
+    pub fn from_measured(model: &WholeBodyCom, m: &MeasuredState) -> Self {
+        let (com, com_velocity) = model.com(m);
+        Self {
+            base: m.base,
+            base_linear_velocity: m.base_linear_velocity,
+            base_angular_velocity: m.base_angular_velocity,
+            q: m.q,
+            q_dot: m.q_dot,
+            com,
+            com_velocity,
+        }
+    }
+
+    /// Reads the state of the simulated robot ([`MeasuredState::from_plant`]) and computes its
+    /// CoM with a [`WholeBodyCom`] of the plant's configuration, built for this call (it
+    /// allocates; a loop keeps one and calls [`Self::from_measured`]).
+    pub fn from_plant(plant: &Plant) -> Self {
+        Self::from_measured(
+            &WholeBodyCom::new(plant.config()),
+            &MeasuredState::from_plant(plant),
+        )
+    }
+}
+
+impl MeasuredState {
+    /// The base pose and twist and the joint state of the simulated robot.
     pub fn from_plant(plant: &Plant) -> Self {
         let (v, w) = plant.base_twist();
         Self {
@@ -33,8 +63,6 @@ impl RobotState {
             base_angular_velocity: w,
             q: plant.joint_positions(),
             q_dot: plant.joint_velocities(),
-            com: plant.com(),
-            com_velocity: plant.com_velocity(),
         }
     }
 }

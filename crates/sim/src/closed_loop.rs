@@ -2,16 +2,16 @@
 //! controller computes joint torques from the measured state and the reference CoM of the plan,
 //! and the plant advances by Δt under them.
 
-use mcdcm_control::{BalanceController, BalanceGains, ComReference, RobotState};
-use mcdcm_plant::{JOINTS_PER_LIMB, NUM_JOINTS, NUM_LIMBS, Plant, PlantConfig};
+use mcdcm_control::{BalanceGains, MeasuredState};
+use mcdcm_plant::{NUM_LIMBS, Plant, PlantConfig};
 use mcdcm_robot::{Limb, RobotModel};
 use nalgebra::{Vector3, Vector6};
 
 use crate::environment::plant_environment;
 use crate::error::SimError;
-use crate::initial::place_robot;
 use crate::metrics::{Metrics, Summary};
 use crate::plan::ExecutionPlan;
+use crate::plan_controller::PlanController;
 use crate::push::Push;
 use crate::sample::Sample;
 use crate::schedule::{Schedule, ScheduleOptions};
@@ -72,7 +72,7 @@ impl Default for SimOptions {
 }
 
 impl SimOptions {
-    fn validate(&self) -> Result<(), SimError> {
+    pub(crate) fn validate(&self) -> Result<(), SimError> {
         if let Some(push) = &self.push {
             push.validate()?;
         }
@@ -149,15 +149,14 @@ pub fn plant_config(robot: &RobotModel) -> PlantConfig {
     config
 }
 
-/// A plan executed on the rapier plant. A clone is a checkpoint: it continues bit-identically
-/// to the original (the rapier world is cloned with its contact and solver state).
+/// A plan executed on the rapier plant: the controller half ([`PlanController`]) on the
+/// plant's measured state, then the plant half — the measured contact wrenches, the metrics, the
+/// push, one rapier step. A clone is a checkpoint: it continues bit-identically to the original
+/// (the rapier world is cloned with its contact and solver state).
 #[derive(Clone)]
 pub struct ClosedLoop {
-    plan: ExecutionPlan,
-    schedule: Schedule,
+    control: PlanController,
     plant: Plant,
-    controller: BalanceController,
-    options: SimOptions,
     b: f64,
     mass: f64,
     gravity: f64,
@@ -174,41 +173,24 @@ impl ClosedLoop {
     /// (CoM at x₀, at rest), and sets up the controller.
     pub fn new(plan: ExecutionPlan, options: SimOptions) -> Result<Self, SimError> {
         options.validate()?;
-        let robot = &plan.scenario.robot;
-        let config = plant_config(robot);
         let env = plant_environment(&plan.scenario.environment)?;
-        let mut plant = Plant::new(&config, &env)?;
-        let schedule = Schedule::new(&plan, options.schedule);
-        let posture = place_robot(&mut plant, &config, &schedule, &plan.scenario.x0)?;
-        let mut gains = options.gains;
-        gains.b = robot.time_constant();
-        gains.dt = options.dt;
-        let mut controller = BalanceController::new(&config, gains)?;
-        controller.set_posture_reference(&posture.q);
-        let mut lower = [f64::NEG_INFINITY; NUM_JOINTS];
-        let mut upper = [f64::INFINITY; NUM_JOINTS];
+        let control = PlanController::new(plan, options)?;
+        let mut plant = Plant::new(control.config(), &env)?;
+        let posture = control.initial_posture();
+        plant.set_configuration(&posture.base, &posture.q)?;
+        let plan = control.plan();
+        let robot = &plan.scenario.robot;
         let mut fz_max = [0.0; NUM_LIMBS];
         for limb in Limb::ALL {
-            let p = robot.limb(limb);
-            let base = JOINTS_PER_LIMB * limb.index();
-            lower[base..base + 3].copy_from_slice(&p.q_min);
-            upper[base..base + 3].copy_from_slice(&p.q_max);
-            fz_max[limb.index()] = p.fz_max;
+            fz_max[limb.index()] = robot.limb(limb).fz_max;
         }
-        controller.set_joint_limits(&lower, &upper)?;
-        let mut initial = [false; NUM_LIMBS];
-        for limb in Limb::ALL {
-            initial[limb.index()] = schedule.command(limb, 0.0).holding;
-        }
-        let b = robot.time_constant();
-        let (mass, gravity) = (robot.mass, robot.gravity);
-        let last_tick = ((plan.total + options.settle_time) / options.dt).round() as u64;
+        let initial = control.commands().map(|c| c.holding);
+        let (b, mass, gravity) = (robot.time_constant(), robot.mass, robot.gravity);
+        let last_tick = ((plan.total + control.options().settle_time) / control.options().dt)
+            .round() as u64;
         Ok(Self {
-            plan,
-            schedule,
+            control,
             plant,
-            controller,
-            options,
             b,
             mass,
             gravity,
@@ -223,12 +205,17 @@ impl ClosedLoop {
 
     /// The plan.
     pub fn plan(&self) -> &ExecutionPlan {
-        &self.plan
+        self.control.plan()
     }
 
     /// The schedule of every limb.
     pub fn schedule(&self) -> &Schedule {
-        &self.schedule
+        self.control.schedule()
+    }
+
+    /// The controller half of the loop.
+    pub fn controller(&self) -> &PlanController {
+        &self.control
     }
 
     /// The simulated robot.
@@ -243,12 +230,12 @@ impl ClosedLoop {
 
     /// The options.
     pub fn options(&self) -> &SimOptions {
-        &self.options
+        self.control.options()
     }
 
     /// Time of the next tick t_k = k Δt (s).
     pub fn time(&self) -> f64 {
-        self.k as f64 * self.options.dt
+        self.k as f64 * self.options().dt
     }
 
     /// Ticks run so far.
@@ -282,101 +269,60 @@ impl ClosedLoop {
         &self.sample
     }
 
-    /// One tick at t_k: read the plant, set the limbs' tasks, run the controller, step the
-    /// plant by Δt. Returns the record of t_k. Ticks past the end or after a fall still run
-    /// (the plan's last stance stays active); [`Self::finished`] says when a run is over.
+    /// One tick at t_k: read the plant, run the controller half ([`PlanController::tick`]:
+    /// the limbs' tasks, the balance controller, fall detection), record the plant's contact
+    /// wrenches and the metrics, step the plant by Δt. Returns the record of t_k. Ticks past
+    /// the end or after a fall still run (the plan's last stance stays active);
+    /// [`Self::finished`] says when a run is over.
     ///
     /// From the tick after a fall on, the controller runs its safe fallback
     /// ([`BalanceController::enter_fallback`]): every joint a spring-damper about the posture
     /// measured at that tick, no balance task, so the commands stay finite and the robot comes
     /// to rest wherever it fell. A non-finite measured state or command is
     /// [`SimError::NonFinite`] (and the plant is not stepped), never a NaN in a sample.
+    ///
+    /// [`BalanceController::enter_fallback`]: mcdcm_control::BalanceController::enter_fallback
     pub fn step(&mut self) -> Result<&Sample, SimError> {
         let t = self.time();
-        let state = RobotState::from_plant(&self.plant);
-        if let Some(what) = non_finite_state(&state) {
-            return Err(SimError::NonFinite { t, what });
+        let measured = MeasuredState::from_plant(&self.plant);
+        let s = &mut self.sample;
+        for l in 0..NUM_LIMBS {
+            let w = self.plant.contact_wrench(l);
+            s.wrench[l] = Vector6::new(
+                w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
+            );
+            s.normal_force[l] = w.normal_force;
+            s.measured_contact[l] = w.normal_force > self.control.options().contact_threshold;
+            s.ee_position[l] = self.plant.end_effector_pose(l).translation.vector;
         }
-        if self.metrics.fallen() && !self.controller.in_fallback() {
-            self.controller.enter_fallback(&state.q)?;
-        }
-        let reference = self.plan.trajectory.eval(t);
+        let was_fallen = self.control.fell_at().is_some();
+        let tau = self.control.tick(t, &measured, s)?;
         let mut normals = [None; NUM_LIMBS];
         let mut clearance: Option<f64> = None;
-        let s = &mut self.sample;
-        for limb in Limb::ALL {
-            let l = limb.index();
-            let command = self.schedule.command(limb, t);
-            self.controller.set_limb_task(l, command.task)?;
-            s.planned_contact[l] = command.holding;
+        for (l, command) in self.control.commands().iter().enumerate() {
             normals[l] = command.contact_normal;
             if command.swinging
                 && let Some((d, _)) = self.plant.end_effector_clearance(l)
             {
                 clearance = Some(clearance.map_or(d, |c: f64| c.min(d)));
             }
-            let w = self.plant.contact_wrench(l);
-            s.wrench[l] = Vector6::new(
-                w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
-            );
-            s.normal_force[l] = w.normal_force;
-            s.measured_contact[l] = w.normal_force > self.options.contact_threshold;
-            s.ee_position[l] = self.plant.end_effector_pose(l).translation.vector;
         }
-        let tau = *self
-            .controller
-            .tick(&state, &ComReference::from_dcm_state(&reference));
-        s.t = t;
-        s.stance = self.plan.stance_at(t.min(self.plan.total));
-        s.com_ref = reference.com;
-        s.com_vel_ref = reference.com_vel;
-        s.com_acc_ref = reference.com_acc;
-        s.com = state.com;
-        s.com_vel = state.com_velocity;
-        s.dcm_ref = reference.dcm;
-        s.dcm = state.com + self.b * state.com_velocity; // (1)
-        s.vrp_ref = reference.vrp;
         let total_force: Vector3<f64> = s
             .wrench
             .iter()
             .map(|w| w.fixed_rows::<3>(0).into_owned())
             .sum();
         let com_acc = total_force / self.mass - Vector3::new(0.0, 0.0, self.gravity);
-        s.vrp = state.com - self.b * self.b * com_acc;
-        s.base_position = state.base.translation.vector;
-        s.torso = state.base.rotation;
-        s.torso_tilt = (state.base.rotation * Vector3::z())
-            .z
-            .clamp(-1.0, 1.0)
-            .acos();
-        s.q = state.q;
-        s.tau = tau;
-        for l in 0..NUM_LIMBS {
-            // Zero for limbs that do not support (the controller commands only QP contacts).
-            s.wrench_cmd[l] = self.controller.commanded_limb_wrench(l);
-        }
-        s.w_div = self
-            .controller
-            .last_solution()
-            .map_or(0.0, |sol| sol.w_div_norm());
+        s.vrp = s.com - self.b * self.b * com_acc;
         self.metrics.add(s, &normals, &self.fz_max, clearance);
-        if !self.metrics.fallen()
-            && (s.torso_tilt > self.options.fall_tilt
-                || (s.com - s.com_ref).norm() > self.options.fall_com_error)
-        {
-            self.metrics.fell(t);
+        if !was_fallen && let Some(at) = self.control.fell_at() {
+            self.metrics.fell(at);
         }
-        if tau.iter().any(|v| !v.is_finite()) {
-            return Err(SimError::NonFinite {
-                t,
-                what: "joint torque command",
-            });
-        }
-        if let Some(push) = &self.options.push {
+        if let Some(push) = &self.control.options().push {
             self.plant.set_base_external_force(push.force_at(t));
         }
         let start = std::time::Instant::now();
-        self.plant.step(&tau, self.options.dt)?;
+        self.plant.step(&tau, self.control.options().dt)?;
         self.plant_seconds += start.elapsed().as_secs_f64();
         self.k += 1;
         Ok(&self.sample)
@@ -384,33 +330,15 @@ impl ClosedLoop {
 
     /// The metrics of the run so far; `wall_s` is the wall-clock time it took (s).
     pub fn summary(&self, wall_s: f64) -> Summary {
+        let plan = self.control.plan();
         self.metrics.summary(
-            &self.plan.scenario.name,
-            self.plan.seed,
-            &self.schedule,
-            self.options.dt,
-            self.plan.total,
+            &plan.scenario.name,
+            plan.seed,
+            self.control.schedule(),
+            self.control.options().dt,
+            plan.total,
             wall_s,
-            self.options.contact_threshold,
+            self.control.options().contact_threshold,
         )
-    }
-}
-
-/// Which part of a measured state is not finite, if any.
-fn non_finite_state(s: &RobotState) -> Option<&'static str> {
-    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    if !(finite(s.base.translation.vector.as_slice()) && finite(s.base.rotation.coords.as_slice()))
-    {
-        Some("base pose")
-    } else if !(finite(s.base_linear_velocity.as_slice())
-        && finite(s.base_angular_velocity.as_slice()))
-    {
-        Some("base twist")
-    } else if !(finite(&s.q) && finite(&s.q_dot)) {
-        Some("joint state")
-    } else if !(finite(s.com.as_slice()) && finite(s.com_velocity.as_slice())) {
-        Some("CoM")
-    } else {
-        None
     }
 }
