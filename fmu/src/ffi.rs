@@ -520,6 +520,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             if size.is_null() {
                 return Err("NULL size pointer".into());
             }
+            s.check_serializable()?;
             unsafe { *size = s.serialize().len() };
             Ok(())
         })
@@ -540,6 +541,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     guard(c, "fmi2SerializeFMUstate", |inst| {
         inst.state_function("fmi2SerializeFMUstate", || {
             let s = unsafe { snapshot(state) }.ok_or("NULL or foreign FMUstate")?;
+            s.check_serializable()?;
             let data = s.serialize();
             if data.len() > size {
                 return Err(format!(

@@ -51,12 +51,14 @@ use nalgebra::Vector3;
 use crate::controller::{ControllerData, Outputs};
 use crate::fmi2_types::{Status, status_kind};
 use crate::internal_plant::InternalPlant;
+use crate::joints_plant::JointsPlant;
 use crate::logger::{Category, Logger};
 use crate::plan_data::{PlanData, parse_script_params};
 use crate::snapshot::{PlanRef, Snapshot};
 use crate::variables::{
-    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_MARGIN, DEFAULT_SCENARIO, DEFAULT_SEED,
-    DEFAULT_USE_INTERNAL_PLANT, INPUT_COUNT, INPUT_X_START, Param, Slot, VarType, by_vr,
+    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_MARGIN, DEFAULT_PLANT, DEFAULT_SCENARIO,
+    DEFAULT_SEED, INPUT_COUNT, PLANT_INTERFACE, Param, PlantInterface, Slot, VarType, by_vr, input,
+    variables,
 };
 
 /// States of the FMI 2.0 co-simulation state machine, as bits so a function lists its allowed
@@ -133,8 +135,8 @@ pub struct Params {
     pub seed: i32,
     /// `K_xi` (1/s).
     pub k_xi: f64,
-    /// `useInternalPlant`.
-    pub use_internal_plant: bool,
+    /// `plant`.
+    pub plant: PlantInterface,
     /// `controlPeriod` (s).
     pub control_period: f64,
     /// `recordPath` (empty: no recording).
@@ -151,7 +153,7 @@ impl Default for Params {
             scenario: CString::new(DEFAULT_SCENARIO).expect("no NUL"),
             seed: DEFAULT_SEED,
             k_xi: DEFAULT_K_XI,
-            use_internal_plant: DEFAULT_USE_INTERNAL_PLANT,
+            plant: DEFAULT_PLANT,
             control_period: DEFAULT_CONTROL_PERIOD,
             record_path: CString::default(),
             script_params: CString::default(),
@@ -160,10 +162,15 @@ impl Default for Params {
     }
 }
 
-/// Start values of the inputs.
+/// Start values of the inputs, as in modelDescription.xml.
 pub fn input_start() -> [f64; INPUT_COUNT] {
-    let [x, y, z] = INPUT_X_START;
-    [x, y, z, 0.0, 0.0, 0.0]
+    let mut u = [0.0; INPUT_COUNT];
+    for v in variables() {
+        if let (Slot::Input(i), Some(start)) = (v.slot, &v.start) {
+            u[i] = start.parse().expect("a Real start value");
+        }
+    }
+    u
 }
 
 /// The time and stop time of the experiment.
@@ -202,8 +209,10 @@ pub struct Instance {
     /// Whether `outputs` belong to the current tick and inputs.
     pub(crate) outputs_valid: bool,
     controller: ControllerData,
-    /// The closed loop on the built-in plant (`useInternalPlant`), once initialized.
+    /// The closed loop on the built-in plant (`plant = internal`), once initialized.
     pub(crate) plant: Option<InternalPlant>,
+    /// The whole-body controller of an external plant's joints (`plant = joints`).
+    pub(crate) joints: Option<JointsPlant>,
     /// Whether `recordPath` has been opened since instantiation or Reset (a loop rebuilt for
     /// a state restore does not record again, so the file is never overwritten).
     pub(crate) recording_started: bool,
@@ -212,7 +221,7 @@ pub struct Instance {
     /// With an external plant: the measured state (x, ẋ) the reference starts from, taken at
     /// fmi2ExitInitializationMode when the importer set a measured input before it; `None`
     /// starts at the scenario's x_0 at rest (the plan's own reference).
-    pub(crate) start_state: Option<[f64; INPUT_COUNT]>,
+    pub(crate) start_state: Option<[f64; input::COM_COUNT]>,
     /// The reference built from `start_state` (built again when missing, e.g. after a restore).
     start_reference: Option<Trajectory>,
 }
@@ -243,6 +252,7 @@ impl Instance {
             outputs_valid: false,
             controller: ControllerData::default(),
             plant: None,
+            joints: None,
             recording_started: false,
             inputs_set_before_start: false,
             start_state: None,
@@ -352,20 +362,29 @@ impl Instance {
         self.call("fmi2ExitInitializationMode", INIT, |s| {
             s.ensure_plan()?;
             let recording = !s.params.record_path.as_bytes().is_empty();
-            if s.params.use_internal_plant {
+            if recording && s.params.plant != PlantInterface::Internal {
+                return Err(format!(
+                    "recordPath records the internal plant's run; with plant = {} leave \
+                     recordPath empty",
+                    s.params.plant.name()
+                ));
+            }
+            if s.params.plant == PlantInterface::Internal {
+                s.joints = None;
                 s.sync_plant(s.tick_index(s.clock.time))?;
                 if recording && !s.recording_started {
                     s.start_recording()?;
                 }
-            } else {
-                if recording {
-                    return Err("recordPath records the internal plant's run; set \
-                                useInternalPlant = true or leave recordPath empty"
-                        .into());
-                }
+            } else if s.params.plant == PlantInterface::Joints {
                 s.plant = None;
+                s.ensure_joints()?;
+            } else {
+                s.plant = None;
+                s.joints = None;
                 // The reference starts from the measured state the importer set, if any.
-                s.start_state = s.inputs_set_before_start.then_some(s.inputs);
+                let mut start = [0.0; input::COM_COUNT];
+                start.copy_from_slice(&s.inputs[..input::COM_COUNT]);
+                s.start_state = s.inputs_set_before_start.then_some(start);
                 s.start_reference = None;
                 s.external_reference()?;
             }
@@ -475,6 +494,7 @@ impl Instance {
             s.clock = Clock::default();
             s.plan = None;
             s.plant = None;
+            s.joints = None;
             s.recording_started = false;
             s.inputs_set_before_start = false;
             s.start_state = None;
@@ -487,7 +507,7 @@ impl Instance {
 
     /// Sets the external plant's start state (a restored FMU state); its reference is built
     /// again at the next tick.
-    pub(crate) fn set_start_state(&mut self, start: Option<[f64; INPUT_COUNT]>) {
+    pub(crate) fn set_start_state(&mut self, start: Option<[f64; input::COM_COUNT]>) {
         self.start_state = start;
         self.start_reference = None;
     }
@@ -587,6 +607,24 @@ impl Instance {
         Ok(())
     }
 
+    /// With `plant = joints`: builds the controller unless the instance has one of the current
+    /// plan, K_xi and controlPeriod (at tick 0 when built).
+    fn ensure_joints(&mut self) -> Result<(), String> {
+        let Some(plan) = self.plan.clone() else {
+            return Err("no plan: initialization has not completed".into());
+        };
+        let (k_xi, dt) = (self.params.k_xi, self.params.control_period);
+        if !self
+            .joints
+            .as_ref()
+            .is_some_and(|j| j.fits(&plan, k_xi, dt))
+        {
+            self.joints = Some(JointsPlant::new(plan, k_xi, dt)?);
+            self.outputs_valid = false;
+        }
+        Ok(())
+    }
+
     /// Computes the outputs of the current tick unless they are up to date.
     fn ensure_outputs(&mut self) -> Result<(), String> {
         if self.outputs_valid {
@@ -605,7 +643,7 @@ impl Instance {
         if self.state == State::InitializationMode {
             self.ensure_plan()?;
         }
-        if self.params.use_internal_plant {
+        if self.params.plant == PlantInterface::Internal {
             self.sync_plant(self.tick_index(self.clock.time))?;
             let p = self.plant.as_ref().expect("synced");
             p.fill(&mut self.outputs);
@@ -613,6 +651,14 @@ impl Instance {
             return Ok(());
         }
         self.plant = None;
+        if self.params.plant == PlantInterface::Joints {
+            self.ensure_joints()?;
+            let j = self.joints.as_mut().expect("ensured");
+            j.tick(&self.inputs, &mut self.outputs)?;
+            self.outputs_valid = true;
+            return Ok(());
+        }
+        self.joints = None;
         let Some(plan) = self.plan.clone() else {
             return Err("no plan: initialization has not completed".into());
         };
@@ -653,7 +699,7 @@ impl Instance {
     /// fail before they change anything, and [`Self::call`] computes the outputs then.) With
     /// the internal plant this is a copy of the last tick's sample.
     fn keep_outputs(&mut self) -> Result<(), String> {
-        if self.state == State::StepComplete && self.params.use_internal_plant {
+        if self.state == State::StepComplete && self.params.plant == PlantInterface::Internal {
             self.ensure_outputs()?;
         }
         Ok(())
@@ -661,7 +707,9 @@ impl Instance {
 
     fn var_checked(vr: u32, ty: VarType) -> Result<&'static crate::variables::Var, String> {
         let v = by_vr(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
-        if v.ty != ty {
+        // An Enumeration is set and got as an Integer (FMI 2.0, 2.1.7).
+        let as_integer = ty == VarType::Integer && v.ty == VarType::Enumeration;
+        if v.ty != ty && !as_integer {
             return Err(format!(
                 "value reference {vr} ('{}') is a {}, not a {}",
                 v.name,
@@ -712,6 +760,7 @@ impl Instance {
                 let v = Self::var_checked(*vr, VarType::Integer)?;
                 *out = match v.slot {
                     Slot::Param(Param::Seed) => s.params.seed,
+                    Slot::Param(Param::Plant) => s.params.plant as i32,
                     Slot::IntOut(i) => s.outputs.ints[i],
                     _ => unreachable!("the table gives Integer variables only these slots"),
                 };
@@ -729,7 +778,6 @@ impl Instance {
             for (vr, out) in vrs.iter().zip(values.iter_mut()) {
                 let v = Self::var_checked(*vr, VarType::Boolean)?;
                 *out = match v.slot {
-                    Slot::Param(Param::UseInternalPlant) => s.params.use_internal_plant,
                     Slot::BoolOut(i) => s.outputs.bools[i],
                     _ => unreachable!("the table gives Boolean variables only these slots"),
                 };
@@ -810,7 +858,9 @@ impl Instance {
                     Slot::Param(Param::Margin) => s.params.margin = x,
                     Slot::Input(i) => {
                         s.inputs[i] = x;
-                        if matches!(s.state, State::Instantiated | State::InitializationMode) {
+                        if i < input::COM_COUNT
+                            && matches!(s.state, State::Instantiated | State::InitializationMode)
+                        {
                             s.inputs_set_before_start = true;
                         }
                     }
@@ -828,12 +878,32 @@ impl Instance {
             for (&vr, &x) in vrs.iter().zip(values) {
                 let v = Self::var_checked(vr, VarType::Integer)?;
                 s.settable(v)?;
-                if x < -1 {
-                    return Err(format!("seed = {x} must be -1 (the scenario's) or >= 0"));
+                match v.slot {
+                    Slot::Param(Param::Plant) if PlantInterface::from_value(x).is_none() => {
+                        let items: Vec<String> = PLANT_INTERFACE
+                            .iter()
+                            .enumerate()
+                            .map(|(i, (name, _))| format!("{} {name}", i + 1))
+                            .collect();
+                        return Err(format!(
+                            "plant = {x} is not an item of PlantInterface: {}",
+                            items.join(", ")
+                        ));
+                    }
+                    Slot::Param(Param::Seed) if x < -1 => {
+                        return Err(format!("seed = {x} must be -1 (the scenario's) or >= 0"));
+                    }
+                    _ => {}
                 }
             }
-            for &x in values.iter().take(vrs.len()) {
-                s.params.seed = x;
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = Self::var_checked(vr, VarType::Integer)?;
+                match v.slot {
+                    Slot::Param(Param::Plant) => {
+                        s.params.plant = PlantInterface::from_value(x).expect("checked above");
+                    }
+                    _ => s.params.seed = x,
+                }
                 s.outputs_valid = false;
             }
             Ok(Status::Ok)
@@ -843,11 +913,10 @@ impl Instance {
     /// fmi2SetBoolean.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
         self.call("fmi2SetBoolean", SETTERS, |s| {
-            for (&vr, &x) in vrs.iter().zip(values) {
+            // Every Boolean variable is an output: settable() refuses each.
+            for &vr in vrs.iter().take(values.len()) {
                 let v = Self::var_checked(vr, VarType::Boolean)?;
                 s.settable(v)?;
-                s.params.use_internal_plant = x;
-                s.outputs_valid = false;
             }
             Ok(Status::Ok)
         })
@@ -906,8 +975,22 @@ impl Instance {
                     ));
                 }
             }
-            if s.params.use_internal_plant {
-                s.sync_plant(s.tick_index(end))?;
+            match s.params.plant {
+                PlantInterface::Internal => s.sync_plant(s.tick_index(end))?,
+                PlantInterface::Joints => {
+                    let dt = s.params.control_period;
+                    if !close(h, dt) {
+                        return Err(format!(
+                            "communication step size h = {h} s: with plant = joints every doStep \
+                             is one controller tick, h = controlPeriod = {dt} s (set sensor.*, \
+                             doStep(controlPeriod), read tau.*)"
+                        ));
+                    }
+                    // The tick of this point, on the inputs as they are now, is committed.
+                    s.ensure_outputs()?;
+                    s.joints.as_mut().expect("ensured by the outputs").commit();
+                }
+                PlantInterface::Com => {}
             }
             if s.log.enabled(Status::Ok, Category::Events) {
                 if let Some(p) = &s.plan {
@@ -1019,6 +1102,14 @@ impl Instance {
                 }
             };
             snap.restore_into(s, plan);
+            match snap.joints() {
+                Some(js) => {
+                    s.ensure_joints()?;
+                    s.joints.as_mut().expect("ensured").restore(js);
+                    s.outputs_valid = false;
+                }
+                None => s.joints = None,
+            }
             match snap.plant_tick() {
                 Some(k) => {
                     let start = Instant::now();

@@ -1,4 +1,4 @@
-//! `useInternalPlant = true`: the plan executed closed loop on the built-in rapier TORO with the
+//! `plant = internal`: the plan executed closed loop on the built-in rapier TORO with the
 //! whole-body balance controller ([`mcdcm_sim::ClosedLoop`], the loop `mcdcm run` runs), and the
 //! outputs of its last tick.
 //!
@@ -19,6 +19,7 @@ use std::sync::Arc;
 use mcdcm_control::BalanceGains;
 use mcdcm_dcm::DcmController;
 use mcdcm_planner::PlanOutcome;
+use mcdcm_plant::Posture;
 use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordStats};
 use mcdcm_robot::Limb;
 use mcdcm_sim::{Checkpoints, ClosedLoop, Sample, SimOptions};
@@ -189,66 +190,92 @@ impl InternalPlant {
         self.sim.last_sample()
     }
 
-    /// The outputs of the last tick: the references (x_d, ẋ_d, ẍ_d, ξ_d, ν_d), measured state,
-    /// commanded and measured wrenches, joints of its [`Sample`] (the row `mcdcm run` writes
-    /// for it), the limbs' references from the plan at the sample's time, and f of eq. (13) at
-    /// the measured CoM (the balance controller's DCM force).
+    /// The outputs of the last tick ([`fill_from_sample`]) and the starting posture.
     pub fn fill(&self, out: &mut Outputs) {
-        let plan = &self.plan;
-        let s = self.sim.last_sample();
-        let robot = &plan.scenario.robot;
-        let b = plan.trajectory.b();
-        let r = &mut out.reals;
-        put(r, real_out::X_D, &s.com_ref);
-        put(r, real_out::XDOT_D, &s.com_vel_ref);
-        put(r, real_out::XDDOT_D, &s.com_acc_ref);
-        put(r, real_out::XI_D, &s.dcm_ref);
-        put(r, real_out::NU_D, &s.vrp_ref);
-        put(r, real_out::XI, &s.dcm);
-        put(r, real_out::E_XI, &(s.dcm - s.dcm_ref));
-        let controller = DcmController::new(robot.mass, b, Vector3::repeat(self.k_xi));
-        let f = controller.force(
-            &s.com,
-            &s.com_vel,
-            &s.com_ref,
-            &s.com_vel_ref,
-            &s.com_acc_ref,
-        ); // (13), (14)
-        put(r, real_out::F, &f);
-        r[real_out::TOTAL] = plan.total;
-        r[real_out::W_DIV] = s.w_div;
-        let t_ref = s.t.min(plan.total);
-        for limb in Limb::ALL {
-            let l = limb.index();
-            let base = real_out::LIMBS + l * real_out::LIMB_STRIDE;
-            r[base..base + 6].copy_from_slice(s.wrench_cmd[l].as_slice());
-            let p_d = plan.timeline.reference(limb, t_ref);
-            put(r, base + real_out::P_D, &p_d.unwrap_or_else(Vector3::zeros));
-            out.bools[bool_out::HAS_REFERENCE + l] = p_d.is_some();
-            out.bools[bool_out::ACTIVE + l] = plan.stance_active[s.stance][l];
-            let m = real_out::MEASURED + l * real_out::MEASURED_STRIDE;
-            r[m..m + 6].copy_from_slice(s.wrench[l].as_slice());
-            r[m + 6] = s.normal_force[l];
-            out.bools[bool_out::MEASURED_CONTACT + l] = s.measured_contact[l];
-        }
-        put(r, real_out::PLANT_COM, &s.com);
-        put(r, real_out::PLANT_COMDOT, &s.com_vel);
-        put(r, real_out::PLANT_NU, &s.vrp);
-        put(r, real_out::PLANT_BASE, &s.base_position);
-        let q = s.torso.quaternion();
-        r[real_out::TORSO_Q..real_out::TORSO_Q + 4].copy_from_slice(&[q.w, q.i, q.j, q.k]);
-        r[real_out::TORSO_TILT] = s.torso_tilt;
-        r[real_out::Q..real_out::Q + 24].copy_from_slice(&s.q);
-        r[real_out::TAU..real_out::TAU + 24].copy_from_slice(&s.tau);
-        out.bools[bool_out::FALLEN] = self.sim.fallen();
-        out.ints[int_out::STANCE] = s.stance as i32;
-        let mut status = 0;
-        if s.t > plan.total {
-            status |= STATUS_PLAN_ENDED;
-        }
-        if s.w_div > plan.scenario.params.w_div_max {
-            status |= STATUS_WRENCH_DIVERGENT;
-        }
-        out.ints[int_out::STATUS] = status;
+        fill_from_sample(
+            &self.plan,
+            self.k_xi,
+            self.sim.last_sample(),
+            self.fallen(),
+            out,
+        );
+        fill_initial_posture(self.sim.controller().initial_posture(), out);
     }
+}
+
+/// `init.*`: the posture the controller starts from.
+pub(crate) fn fill_initial_posture(posture: &Posture, out: &mut Outputs) {
+    let r = &mut out.reals;
+    put(r, real_out::INIT, &posture.base.translation.vector);
+    let q = posture.base.rotation.quaternion();
+    r[real_out::INIT + 3..real_out::INIT + 7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    r[real_out::INIT + 7..real_out::INIT + 31].copy_from_slice(&posture.q);
+}
+
+/// The outputs of one tick's [`Sample`] `s` of the plan `plan` with gain `k_xi` (1/s): the
+/// references (x_d, ẋ_d, ẍ_d, ξ_d, ν_d), measured state, commanded and measured wrenches,
+/// joints (the row `mcdcm run` writes for it), the limbs' references from the plan at the
+/// sample's time, and f of eq. (13) at the measured CoM (the balance controller's DCM force).
+/// Allocates nothing.
+pub(crate) fn fill_from_sample(
+    plan: &PlanData,
+    k_xi: f64,
+    s: &Sample,
+    fallen: bool,
+    out: &mut Outputs,
+) {
+    let robot = &plan.scenario.robot;
+    let b = plan.trajectory.b();
+    let r = &mut out.reals;
+    put(r, real_out::X_D, &s.com_ref);
+    put(r, real_out::XDOT_D, &s.com_vel_ref);
+    put(r, real_out::XDDOT_D, &s.com_acc_ref);
+    put(r, real_out::XI_D, &s.dcm_ref);
+    put(r, real_out::NU_D, &s.vrp_ref);
+    put(r, real_out::XI, &s.dcm);
+    put(r, real_out::E_XI, &(s.dcm - s.dcm_ref));
+    let controller = DcmController::new(robot.mass, b, Vector3::repeat(k_xi));
+    let f = controller.force(
+        &s.com,
+        &s.com_vel,
+        &s.com_ref,
+        &s.com_vel_ref,
+        &s.com_acc_ref,
+    ); // (13), (14)
+    put(r, real_out::F, &f);
+    r[real_out::TOTAL] = plan.total;
+    r[real_out::W_DIV] = s.w_div;
+    let t_ref = s.t.min(plan.total);
+    for limb in Limb::ALL {
+        let l = limb.index();
+        let base = real_out::LIMBS + l * real_out::LIMB_STRIDE;
+        r[base..base + 6].copy_from_slice(s.wrench_cmd[l].as_slice());
+        let p_d = plan.timeline.reference(limb, t_ref);
+        put(r, base + real_out::P_D, &p_d.unwrap_or_else(Vector3::zeros));
+        out.bools[bool_out::HAS_REFERENCE + l] = p_d.is_some();
+        out.bools[bool_out::ACTIVE + l] = plan.stance_active[s.stance][l];
+        let m = real_out::MEASURED + l * real_out::MEASURED_STRIDE;
+        r[m..m + 6].copy_from_slice(s.wrench[l].as_slice());
+        r[m + 6] = s.normal_force[l];
+        out.bools[bool_out::MEASURED_CONTACT + l] = s.measured_contact[l];
+    }
+    put(r, real_out::PLANT_COM, &s.com);
+    put(r, real_out::PLANT_COMDOT, &s.com_vel);
+    put(r, real_out::PLANT_NU, &s.vrp);
+    put(r, real_out::PLANT_BASE, &s.base_position);
+    let q = s.torso.quaternion();
+    r[real_out::TORSO_Q..real_out::TORSO_Q + 4].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    r[real_out::TORSO_TILT] = s.torso_tilt;
+    r[real_out::Q..real_out::Q + 24].copy_from_slice(&s.q);
+    r[real_out::TAU..real_out::TAU + 24].copy_from_slice(&s.tau);
+    out.bools[bool_out::FALLEN] = fallen;
+    out.ints[int_out::STANCE] = s.stance as i32;
+    let mut status = 0;
+    if s.t > plan.total {
+        status |= STATUS_PLAN_ENDED;
+    }
+    if s.w_div > plan.scenario.params.w_div_max {
+        status |= STATUS_WRENCH_DIVERGENT;
+    }
+    out.ints[int_out::STATUS] = status;
 }

@@ -33,6 +33,7 @@ pub mod ffi;
 pub mod fmi2_types;
 pub mod instance;
 pub mod internal_plant;
+pub mod joints_plant;
 pub mod logger;
 pub mod model_description;
 pub mod package;

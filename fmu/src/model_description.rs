@@ -9,7 +9,10 @@ use std::fmt::Write as _;
 use std::sync::OnceLock;
 
 use crate::logger::LOG_CATEGORIES;
-use crate::variables::{Feedthrough, Param, ParamDeps, Slot, UNITS, Var, variables};
+use crate::variables::{
+    Feedthrough, PLANT_INTERFACE, PLANT_INTERFACE_TYPE, Param, ParamDeps, Slot, UNITS, Var,
+    VarType, input, variables,
+};
 
 /// The model identifier (and the shared library's name).
 pub const MODEL_IDENTIFIER: &str = "MultiContactDcm";
@@ -80,7 +83,14 @@ fn input_indices(ft: Feedthrough) -> Vec<usize> {
         .iter()
         .filter_map(|v| match (v.slot, ft) {
             (Slot::Input(_), Feedthrough::All) => Some(index(v)),
-            (Slot::Input(i), Feedthrough::Axis(a)) if i % 3 == a => Some(index(v)),
+            (Slot::Input(i), Feedthrough::Axis(a)) if i < input::COM_COUNT && i % 3 == a => {
+                Some(index(v))
+            }
+            (Slot::Input(i), Feedthrough::Axis(_) | Feedthrough::Sensors)
+                if input::SENSORS.contains(&i) =>
+            {
+                Some(index(v))
+            }
             _ => None,
         })
         .collect()
@@ -98,7 +108,7 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Multi-contact DCM planner (Mesesan et al., ICRA 2017) and DCM tracking controller, eqs. (7), (13), (14), with the desired contact wrenches, closed loop on a built-in rapier TORO (useInternalPlant) or on an external plant" generationTool="mcdcm-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Multi-contact DCM planner (Mesesan et al., ICRA 2017) and DCM tracking controller, eqs. (7), (13), (14), with the desired contact wrenches, closed loop on a built-in rapier TORO (plant = internal), on an external plant's CoM (com) or as the whole-body controller of an external plant's joints (joints)" generationTool="mcdcm-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(
@@ -115,7 +125,23 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
         }
         let _ = writeln!(x, r#"    <Unit name="{name}"><BaseUnit{attrs}/></Unit>"#);
     }
-    x.push_str("  </UnitDefinitions>\n  <LogCategories>\n");
+    x.push_str("  </UnitDefinitions>\n  <TypeDefinitions>\n");
+    let _ = writeln!(
+        x,
+        r#"    <SimpleType name="{PLANT_INTERFACE_TYPE}" description="The plant the FMU closes the loop with">"#
+    );
+    x.push_str("      <Enumeration>\n");
+    for (i, (name, d)) in PLANT_INTERFACE.iter().enumerate() {
+        let _ = writeln!(
+            x,
+            r#"        <Item name="{name}" value="{}" description="{}"/>"#,
+            i + 1,
+            esc(d)
+        );
+    }
+    x.push_str(
+        "      </Enumeration>\n    </SimpleType>\n  </TypeDefinitions>\n  <LogCategories>\n",
+    );
     for (name, d) in LOG_CATEGORIES {
         let _ = writeln!(
             x,
@@ -148,6 +174,9 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
                 .unwrap_or_default()
         );
         let mut attrs = String::new();
+        if v.ty == VarType::Enumeration {
+            let _ = write!(attrs, r#" declaredType="{PLANT_INTERFACE_TYPE}""#);
+        }
         if let Some(u) = v.unit {
             let _ = write!(attrs, r#" unit="{u}""#);
         }
@@ -184,7 +213,7 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
                 param_index(Param::ScriptParams),
                 param_index(Param::Margin),
                 param_index(Param::KXi),
-                param_index(Param::UseInternalPlant),
+                param_index(Param::Plant),
             ],
         };
         deps.extend(input_indices(v.feedthrough));

@@ -7,6 +7,9 @@
 //! no memory beyond that (its QP runs without warm start), so a restored instance continues
 //! bit-identically.
 //!
+//! A state of `plant = joints` keeps the controller's committed state (observer, QP warm
+//! start, fallback) and tick count, in memory only: it has no byte form.
+//!
 //! A state of the internal plant records only its tick count k (fmi2GetFMUstate also keeps a
 //! checkpoint of the loop at k, in the instance, see [`crate::internal_plant`]). Setting the
 //! state brings the instance's closed loop to tick k: it continues the loop it has when that
@@ -19,9 +22,10 @@ use std::sync::Arc;
 
 use crate::controller::Outputs;
 use crate::instance::{Clock, Instance, Params, State};
+use crate::joints_plant::JointsState;
 use crate::model_description::guid;
 use crate::plan_data::{PlanData, PlanKey};
-use crate::variables::{INPUT_COUNT, bool_out, int_out, real_out};
+use crate::variables::{INPUT_COUNT, PlantInterface, bool_out, input, int_out, real_out};
 
 /// A plan as saved in a snapshot.
 #[derive(Clone)]
@@ -68,13 +72,34 @@ pub struct Snapshot {
     /// Whether a measured input was set before the start.
     inputs_set_before_start: bool,
     /// The measured state the external plant's reference starts from.
-    start_state: Option<[f64; INPUT_COUNT]>,
+    start_state: Option<[f64; input::COM_COUNT]>,
+    /// With `plant = joints`: the controller's committed state and tick count (in memory only).
+    joints: Option<JointsState>,
 }
 
 impl Snapshot {
     /// The tick the internal plant was at, if the instance had one.
     pub fn plant_tick(&self) -> Option<u64> {
         self.plant_tick
+    }
+
+    /// The joint-level controller's state, if the instance had one.
+    pub fn joints(&self) -> Option<&JointsState> {
+        self.joints.as_ref()
+    }
+
+    /// Whether this state has a byte form: not with `plant = joints` after initialization, whose
+    /// controller state (the wrench QP's warm start among it) lives in memory only.
+    pub fn check_serializable(&self) -> Result<(), String> {
+        if self.joints.is_some() {
+            return Err(
+                "a state of plant = joints holds the whole-body controller's memory (force \
+                        observer, wrench-QP warm start, fallback) in memory only: use \
+                        fmi2GetFMUstate/fmi2SetFMUstate without serializing"
+                    .into(),
+            );
+        }
+        Ok(())
     }
 
     /// The state of `inst`.
@@ -91,6 +116,7 @@ impl Snapshot {
             plant_tick: inst.plant.as_ref().map(|p| p.last_tick()),
             inputs_set_before_start: inst.inputs_set_before_start,
             start_state: inst.start_state,
+            joints: inst.joints.as_ref().map(|j| j.save()),
         }
     }
 
@@ -116,7 +142,7 @@ impl Snapshot {
         w.str(self.params.scenario.to_str().unwrap_or(""));
         w.i32(self.params.seed);
         w.f64(self.params.k_xi);
-        w.0.push(self.params.use_internal_plant as u8);
+        w.0.push(self.params.plant as u8);
         w.f64(self.params.control_period);
         w.str(self.params.record_path.to_str().unwrap_or(""));
         w.str(self.params.script_params.to_str().unwrap_or(""));
@@ -163,7 +189,7 @@ impl Snapshot {
         w.0.extend_from_slice(&self.plant_tick.unwrap_or(0).to_le_bytes());
         w.0.push(self.inputs_set_before_start as u8);
         w.0.push(self.start_state.is_some() as u8);
-        for x in self.start_state.unwrap_or([0.0; INPUT_COUNT]) {
+        for x in self.start_state.unwrap_or([0.0; input::COM_COUNT]) {
             w.f64(x);
         }
         w.0
@@ -188,7 +214,7 @@ impl Snapshot {
             scenario,
             seed: r.i32()?,
             k_xi: r.f64()?,
-            use_internal_plant: r.u8()? != 0,
+            plant: PlantInterface::from_value(i32::from(r.u8()?)).ok_or("bad plant byte")?,
             control_period: r.f64()?,
             record_path: CString::new(r.str()?).map_err(|_| "NUL in recordPath")?,
             script_params: CString::new(r.str()?).map_err(|_| "NUL in scriptParams")?,
@@ -244,7 +270,7 @@ impl Snapshot {
         let plant_tick = has_plant.then_some(tick);
         let inputs_set_before_start = r.u8()? != 0;
         let has_start = r.u8()? != 0;
-        let mut start = [0.0; INPUT_COUNT];
+        let mut start = [0.0; input::COM_COUNT];
         for x in &mut start {
             *x = r.f64()?;
         }
@@ -267,6 +293,7 @@ impl Snapshot {
             plant_tick,
             inputs_set_before_start,
             start_state,
+            joints: None,
         })
     }
 }

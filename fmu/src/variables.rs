@@ -17,6 +17,8 @@ pub enum VarType {
     Boolean,
     /// fmi2String.
     String,
+    /// An Enumeration (set and got as fmi2Integer), of the type [`PLANT_INTERFACE`].
+    Enumeration,
 }
 
 impl VarType {
@@ -27,6 +29,7 @@ impl VarType {
             VarType::Integer => "Integer",
             VarType::Boolean => "Boolean",
             VarType::String => "String",
+            VarType::Enumeration => "Enumeration",
         }
     }
 }
@@ -40,8 +43,8 @@ pub enum Param {
     Seed,
     /// `K_xi`: DCM gain (1/s).
     KXi,
-    /// `useInternalPlant`.
-    UseInternalPlant,
+    /// `plant`: which plant the FMU closes the loop with ([`PlantInterface`]).
+    Plant,
     /// `controlPeriod` (s).
     ControlPeriod,
     /// `recordPath`: MCAP file the internal plant's run is recorded to (empty: none).
@@ -52,12 +55,61 @@ pub enum Param {
     Margin,
 }
 
+/// The values of the `plant` parameter (Enumeration type `PlantInterface`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlantInterface {
+    /// 1: the built-in rapier TORO closed loop.
+    Internal = 1,
+    /// 2: an external plant at the CoM level (measured CoM in, CoM force and contact wrenches
+    /// out).
+    Com = 2,
+    /// 3: an external plant at the joint level (measured base and joint state in, joint
+    /// torques out).
+    Joints = 3,
+}
+
+impl PlantInterface {
+    /// The value of an item (1, 2, 3), if it is one.
+    pub fn from_value(v: i32) -> Option<Self> {
+        match v {
+            1 => Some(Self::Internal),
+            2 => Some(Self::Com),
+            3 => Some(Self::Joints),
+            _ => None,
+        }
+    }
+
+    /// The item's name.
+    pub fn name(self) -> &'static str {
+        PLANT_INTERFACE[self as usize - 1].0
+    }
+}
+
+/// Name of the Enumeration type of `plant` in the TypeDefinitions.
+pub const PLANT_INTERFACE_TYPE: &str = "PlantInterface";
+
+/// The items of `PlantInterface`, value 1, 2, 3 in order: name and description.
+pub const PLANT_INTERFACE: [(&str, &str); 3] = [
+    (
+        "internal",
+        "the plan closed loop on the built-in rapier TORO with the whole-body controller (inputs ignored)",
+    ),
+    (
+        "com",
+        "an external plant at the CoM level: measured CoM x, xdot in; reference, CoM force (13) and desired contact wrenches out",
+    ),
+    (
+        "joints",
+        "an external plant at the joint level: measured base pose and twist and joint state sensor.* in; joint torques tau.* of the whole-body controller out, one tick per doStep of controlPeriod",
+    ),
+];
+
 /// Where a variable's value lives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Slot {
     /// A parameter.
     Param(Param),
-    /// Input `i` of [`INPUT_COUNT`]: measured x (0..3, m), ẋ (3..6, m/s).
+    /// Input `i` of [`INPUT_COUNT`], laid out as in [`input`].
     Input(usize),
     /// A Real output, index into [`crate::controller::Outputs::reals`].
     RealOut(usize),
@@ -72,10 +124,13 @@ pub enum Slot {
 pub enum Feedthrough {
     /// Only on time (the references).
     None,
-    /// On measured x and ẋ of one axis (0, 1, 2).
+    /// On measured x and ẋ of one axis (0, 1, 2) (`plant = com`) and on every `sensor.*` input
+    /// (`plant = joints`, through the whole-body CoM).
     Axis(usize),
-    /// On all six inputs (through the wrench QP).
+    /// On every input (through the wrench QP).
     All,
+    /// On the `sensor.*` inputs (`plant = joints`).
+    Sensors,
 }
 
 /// Which parameters an output's initial value depends on (the InitialUnknowns' dependencies,
@@ -84,7 +139,7 @@ pub enum Feedthrough {
 pub enum ParamDeps {
     /// The plan only: `scenario`, `seed`.
     Plan,
-    /// The measured state and what acts on it: `scenario`, `seed`, `K_xi`, `useInternalPlant`
+    /// The measured state and what acts on it: `scenario`, `seed`, `K_xi`, `plant`
     /// (with the internal plant the measured state is the simulated robot's, which the gain
     /// steers; with the external plant it comes from the inputs).
     Measured,
@@ -121,7 +176,7 @@ pub struct Var {
 }
 
 /// Units with their SI base-unit exponents (kg, m, s, rad).
-pub const UNITS: [(&str, [i32; 4]); 8] = [
+pub const UNITS: [(&str, [i32; 4]); 9] = [
     ("m", [0, 1, 0, 0]),
     ("m/s", [0, 1, -1, 0]),
     ("m/s2", [0, 1, -2, 0]),
@@ -130,6 +185,7 @@ pub const UNITS: [(&str, [i32; 4]); 8] = [
     ("s", [0, 0, 1, 0]),
     ("1/s", [0, 0, -1, 0]),
     ("rad", [0, 0, 0, 1]),
+    ("rad/s", [0, 0, -1, 1]),
 ];
 
 /// Default of `scenario`, relative to resources/.
@@ -138,8 +194,8 @@ pub const DEFAULT_SCENARIO: &str = "scenarios/step_over.yaml";
 /// also `mcdcm run`'s default), so the default instance runs what `mcdcm run` runs: the paper's
 /// 0.3 1/s.
 pub const DEFAULT_K_XI: f64 = mcdcm_sim::DEFAULT_K_XI;
-/// Default of `useInternalPlant`: the built-in rapier TORO.
-pub const DEFAULT_USE_INTERNAL_PLANT: bool = true;
+/// Default of `plant`: the built-in rapier TORO.
+pub const DEFAULT_PLANT: PlantInterface = PlantInterface::Internal;
 /// Default of `controlPeriod` (s).
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.001;
 /// Default of `margin`: −1 takes the scenario's `planner.margin`.
@@ -148,8 +204,31 @@ pub const DEFAULT_MARGIN: f64 = -1.0;
 pub const DEFAULT_SEED: i32 = -1;
 /// Start value of the measured CoM input x (m): the default scenario's initial CoM x_0.
 pub const INPUT_X_START: [f64; 3] = [0.03, 0.0, 0.9];
-/// Number of inputs (x, ẋ).
-pub const INPUT_COUNT: usize = 6;
+/// The inputs: the measured CoM of `plant = com`, then the measured state of `plant = joints`.
+pub mod input {
+    /// Measured CoM x (3, m), then ẋ (3, m/s).
+    pub const COM: usize = 0;
+    /// Number of CoM inputs.
+    pub const COM_COUNT: usize = 6;
+    /// `sensor.base.p.{x,y,z}`: torso frame origin (m).
+    pub const BASE_P: usize = 6;
+    /// `sensor.base.q.{w,x,y,z}`: torso orientation, unit quaternion.
+    pub const BASE_Q: usize = 9;
+    /// `sensor.base.v.{x,y,z}`: velocity of the torso frame origin (m/s).
+    pub const BASE_V: usize = 13;
+    /// `sensor.base.omega.{x,y,z}`: torso angular velocity (rad/s).
+    pub const BASE_OMEGA: usize = 16;
+    /// `sensor.q.<limb>.<joint>`, 24 (rad; m for `d`).
+    pub const Q: usize = 19;
+    /// `sensor.qd.<limb>.<joint>`, 24 (rad/s; m/s for `d`).
+    pub const QD: usize = 43;
+    /// Number of inputs.
+    pub const COUNT: usize = 67;
+    /// The `sensor.*` inputs.
+    pub const SENSORS: std::ops::Range<usize> = BASE_P..COUNT;
+}
+/// Number of inputs.
+pub const INPUT_COUNT: usize = input::COUNT;
 
 /// Real outputs: x_d (0..3), ẋ_d, ẍ_d, ξ_d, ν_d, ξ, e_ξ, f, then per limb 9 (wrench 6, p_d 3),
 /// then `total`, `w_div`, then the internal plant's measurements (zero with the external
@@ -203,8 +282,13 @@ pub mod real_out {
     pub const MEASURED: usize = TAU + 24;
     /// Size of one measured-wrench block: fx, fy, fz, tx, ty, tz, fn.
     pub const MEASURED_STRIDE: usize = 7;
+    /// `init.base.p.{x,y,z}`, `init.base.q.{w,x,y,z}`, `init.q.<limb>.<joint>` (24): the posture
+    /// the controller starts from.
+    pub const INIT: usize = MEASURED + 4 * MEASURED_STRIDE;
+    /// Number of `init.*` outputs.
+    pub const INIT_COUNT: usize = 31;
     /// Number of Real outputs.
-    pub const COUNT: usize = MEASURED + 4 * MEASURED_STRIDE;
+    pub const COUNT: usize = INIT + INIT_COUNT;
     /// The internal plant's block: `PLANT_COM..COUNT`.
     pub const PLANT_BLOCK: std::ops::Range<usize> = PLANT_COM..COUNT;
 }
@@ -405,8 +489,8 @@ fn build() -> Vec<Var> {
         "DCM feedback gain K_xi (the same on all three axes), eqs. (7), (13), (14)",
         Param::KXi,
     );
-    b.param("useInternalPlant", VarType::Boolean, DEFAULT_USE_INTERNAL_PLANT.to_string(), None,
-        "true: run the plan closed loop on the built-in rapier TORO with the whole-body controller (the measured CoM inputs are ignored); false: tick the DCM controller on the measured CoM inputs x, xdot of an external plant", Param::UseInternalPlant);
+    b.param("plant", VarType::Enumeration, (DEFAULT_PLANT as i32).to_string(), None,
+        "Which plant closes the loop: 1 internal (default): the built-in rapier TORO with the whole-body controller, inputs ignored; 2 com: an external plant at the CoM level (inputs x, xdot; outputs the CoM force and contact wrenches); 3 joints: an external plant at the joint level (inputs sensor.*; outputs the joint torques tau.*)", Param::Plant);
     b.param(
         "controlPeriod",
         VarType::Real,
@@ -420,7 +504,7 @@ fn build() -> Vec<Var> {
         VarType::String,
         String::new(),
         None,
-        "MCAP file (for Foxglove) to record the internal plant's run to, every tick, as mcdcm run's run.mcap: an absolute path or relative to the importer's working directory; empty: no recording. Needs useInternalPlant = true",
+        "MCAP file (for Foxglove) to record the internal plant's run to, every tick, as mcdcm run's run.mcap: an absolute path or relative to the importer's working directory; empty: no recording. Needs plant = internal",
         Param::RecordPath,
     );
     for (i, ax) in AXES.iter().enumerate() {
@@ -431,7 +515,7 @@ fn build() -> Vec<Var> {
             "continuous",
             Some(format!("{:?}", INPUT_X_START[i])),
             Some("m"),
-            format!("Measured CoM position x, {ax} (world frame)"),
+            format!("Measured CoM position x, {ax} (world frame; plant = com)"),
             Slot::Input(i),
             Ft::None,
             Pd::Plan,
@@ -445,7 +529,7 @@ fn build() -> Vec<Var> {
             "continuous",
             Some("0.0".into()),
             Some("m/s"),
-            format!("Measured CoM velocity, {ax} (world frame)"),
+            format!("Measured CoM velocity, {ax} (world frame; plant = com)"),
             Slot::Input(3 + i),
             Ft::None,
             Pd::Plan,
@@ -489,7 +573,7 @@ fn build() -> Vec<Var> {
         b.out_real(
             format!("xi.{ax}"),
             "m",
-            format!("Measured DCM xi = x + b xdot, eq. (1), {ax}: of the inputs (external plant) or of the simulated robot (internal plant)"),
+            format!("Measured DCM xi = x + b xdot, eq. (1), {ax}: of the inputs x, xdot (plant = com), of the simulated robot (internal) or of the measured state sensor.* (joints)"),
             real_out::XI + i,
             Ft::Axis(i),
             Pd::Measured,
@@ -614,11 +698,144 @@ fn build() -> Vec<Var> {
         "Robustness margin of the planner: every sample stays feasible when the VRP moves anywhere in the square of this half-width (x, y) around the planned VRP; -1 (default) takes the scenario's planner.margin, otherwise in [0, 0.2] m",
         Param::Margin,
     );
+    sensor_inputs(&mut b);
+    init_outputs(&mut b);
     debug_assert_eq!(LIMB_COUNT, 4);
     b.0
 }
 
-/// The internal plant's measurements (zero, false with the external plant).
+/// The joint-level plant's inputs (`plant = joints`; ignored otherwise), start values the
+/// default robot's nominal standing posture at rest.
+fn sensor_inputs(b: &mut Builder) {
+    let nominal = mcdcm_plant::PlantConfig::toro().nominal_posture();
+    let p = nominal.base.translation.vector;
+    let mut input = |name: String, start: f64, unit: Option<&'static str>, d: String, i: usize| {
+        b.push(
+            name,
+            VarType::Real,
+            "input",
+            "continuous",
+            Some(format!("{start:?}")),
+            unit,
+            format!("{d} (plant = joints; ignored otherwise)"),
+            Slot::Input(i),
+            Feedthrough::None,
+            ParamDeps::Plan,
+        );
+    };
+    for (i, ax) in AXES.iter().enumerate() {
+        input(
+            format!("sensor.base.p.{ax}"),
+            p[i],
+            Some("m"),
+            format!("Measured position of the torso (base) frame origin, {ax}, world frame"),
+            input::BASE_P + i,
+        );
+    }
+    for (i, c) in ["w", "x", "y", "z"].iter().enumerate() {
+        input(
+            format!("sensor.base.q.{c}"),
+            if i == 0 { 1.0 } else { 0.0 },
+            None,
+            format!(
+                "Measured torso orientation in the world, unit quaternion (norm 1 within 1e-6), {c}"
+            ),
+            input::BASE_Q + i,
+        );
+    }
+    for (i, ax) in AXES.iter().enumerate() {
+        input(
+            format!("sensor.base.v.{ax}"),
+            0.0,
+            Some("m/s"),
+            format!("Measured velocity of the torso frame origin, {ax}, world axes"),
+            input::BASE_V + i,
+        );
+    }
+    for (i, ax) in AXES.iter().enumerate() {
+        input(
+            format!("sensor.base.omega.{ax}"),
+            0.0,
+            Some("rad/s"),
+            format!("Measured torso angular velocity, {ax}, world axes"),
+            input::BASE_OMEGA + i,
+        );
+    }
+    for limb in Limb::ALL {
+        let l = limb.name();
+        for (k, j) in JOINT_NAMES.iter().enumerate() {
+            let unit = if *j == "d" { "m" } else { "rad" };
+            input(
+                format!("sensor.q.{l}.{j}"),
+                nominal.q[6 * limb.index() + k],
+                Some(unit),
+                format!("Measured joint position {j} of {l}"),
+                input::Q + 6 * limb.index() + k,
+            );
+        }
+    }
+    for limb in Limb::ALL {
+        let l = limb.name();
+        for (k, j) in JOINT_NAMES.iter().enumerate() {
+            let unit = if *j == "d" { "m/s" } else { "rad/s" };
+            input(
+                format!("sensor.qd.{l}.{j}"),
+                0.0,
+                Some(unit),
+                format!("Measured joint velocity {j} of {l}"),
+                input::QD + 6 * limb.index() + k,
+            );
+        }
+    }
+}
+
+/// The posture the whole-body controller starts from (`plant = internal` and `joints`; 0 with
+/// `com`): for the importer to initialize its model with.
+fn init_outputs(b: &mut Builder) {
+    use Feedthrough as Ft;
+    use ParamDeps as Pd;
+    const WHEN: &str = "the posture the controller starts from, at rest; available after initialization (plant = internal or joints; 0 with com)";
+    for (i, ax) in AXES.iter().enumerate() {
+        b.out_discrete(
+            format!("init.base.p.{ax}"),
+            VarType::Real,
+            Some("m"),
+            format!("Initial position of the torso (base) frame origin, {ax}, world frame: {WHEN}"),
+            Slot::RealOut(real_out::INIT + i),
+            Ft::None,
+            Pd::Plan,
+        );
+    }
+    for (i, c) in ["w", "x", "y", "z"].iter().enumerate() {
+        b.out_discrete(
+            format!("init.base.q.{c}"),
+            VarType::Real,
+            None,
+            format!("Initial torso orientation, unit quaternion, {c}: {WHEN}"),
+            Slot::RealOut(real_out::INIT + 3 + i),
+            Ft::None,
+            Pd::Plan,
+        );
+    }
+    for limb in Limb::ALL {
+        let l = limb.name();
+        for (k, j) in JOINT_NAMES.iter().enumerate() {
+            let unit = if *j == "d" { "m" } else { "rad" };
+            b.out_discrete(
+                format!("init.q.{l}.{j}"),
+                VarType::Real,
+                Some(unit),
+                format!("Initial joint position {j} of {l}: {WHEN}"),
+                Slot::RealOut(real_out::INIT + 7 + 6 * limb.index() + k),
+                Ft::None,
+                Pd::Plan,
+            );
+        }
+    }
+}
+
+/// The internal plant's measurements (zero, false with `plant = com`; of the measured state
+/// with `plant = joints`, the contact measurements zero there).
 fn plant_outputs(b: &mut Builder) {
     use Feedthrough as Ft;
     use ParamDeps as Pd;
@@ -657,7 +874,7 @@ fn plant_outputs(b: &mut Builder) {
                 unit,
                 format!("{d}, {ax}, world frame ({ZERO})"),
                 slot + i,
-                Ft::None,
+                Ft::Sensors,
                 Pd::Measured,
             );
         }
@@ -665,14 +882,14 @@ fn plant_outputs(b: &mut Builder) {
     for (i, c) in ["w", "x", "y", "z"].iter().enumerate() {
         b.out_real_opt(format!("torso.q.{c}"), None,
             format!("Torso orientation in the world, unit quaternion, {c} ({ZERO}, so the quaternion reads 0 0 0 0 there)"),
-            real_out::TORSO_Q + i, Ft::None, Pd::Measured);
+            real_out::TORSO_Q + i, Ft::Sensors, Pd::Measured);
     }
     b.out_real(
         "torso.tilt".into(),
         "rad",
         format!("Angle between the torso's z axis and the world's ({ZERO})"),
         real_out::TORSO_TILT,
-        Ft::None,
+        Ft::Sensors,
         Pd::Measured,
     );
     for limb in Limb::ALL {
@@ -684,7 +901,7 @@ fn plant_outputs(b: &mut Builder) {
                 unit,
                 format!("Joint position {j} of {l} ({ZERO})"),
                 real_out::Q + 6 * limb.index() + k,
-                Ft::None,
+                Ft::Sensors,
                 Pd::Measured,
             );
         }
@@ -698,7 +915,7 @@ fn plant_outputs(b: &mut Builder) {
                 unit,
                 format!("Joint torque {j} of {l} applied from this tick on ({ZERO})"),
                 real_out::TAU + 6 * limb.index() + k,
-                Ft::None,
+                Ft::Sensors,
                 Pd::Measured,
             );
         }
@@ -714,14 +931,14 @@ fn plant_outputs(b: &mut Builder) {
             };
             b.out_real(format!("{l}.measured.{c}"), unit,
                 format!("Measured contact wrench on {l} over the step that ended at this tick, {what}, world axes ({ZERO})"),
-                base + k, Ft::None, Pd::Measured);
+                base + k, Ft::Sensors, Pd::Measured);
         }
         b.out_real(
             format!("{l}.measured.fn"),
             "N",
             format!("Measured normal contact force on {l} ({ZERO})"),
             base + 6,
-            Ft::None,
+            Ft::Sensors,
             Pd::Measured,
         );
     }
@@ -729,11 +946,11 @@ fn plant_outputs(b: &mut Builder) {
         let l = limb.name();
         b.out_discrete(format!("{l}.measured_contact"), VarType::Boolean, None,
             format!("Whether {l} measures a normal force above the contact threshold of {} N (internal plant; false with the external plant)", o.contact_threshold),
-            Slot::BoolOut(bool_out::MEASURED_CONTACT + limb.index()), Ft::None, Pd::Measured);
+            Slot::BoolOut(bool_out::MEASURED_CONTACT + limb.index()), Ft::Sensors, Pd::Measured);
     }
     b.out_discrete("fallen".into(), VarType::Boolean, None,
         format!("Whether the simulated robot has fallen (torso tilt above {:.0} deg or CoM farther than {} m from x_d); it stays true and the simulation goes on (internal plant; false with the external plant)", o.fall_tilt.to_degrees(), o.fall_com_error),
-        Slot::BoolOut(bool_out::FALLEN), Ft::None, Pd::Measured);
+        Slot::BoolOut(bool_out::FALLEN), Ft::Sensors, Pd::Measured);
 }
 
 #[cfg(test)]

@@ -1,5 +1,4 @@
-//! The control loop of an initialized instance with the external plant (`useInternalPlant =
-//! false`) — set the measured CoM, read every output (which
+//! The control loop of an initialized instance with the external plant (`plant = com`) — set the measured CoM, read every output (which
 //! runs the tick: reference, eq. (13), wrench QP), fmi2DoStep — allocates nothing once warm,
 //! through a whole plan including its stance transitions. A counting global allocator checks it;
 //! the measured cost per 1 ms step is printed.
@@ -37,8 +36,8 @@ fn control_tick_allocates_nothing_and_costs_microseconds() {
         Status::Ok
     );
     // The external plant: the tick runs on the measured-CoM inputs.
-    let internal = by_name("useInternalPlant").unwrap().vr;
-    assert_eq!(inst.set_boolean(&[internal], &[false]), Status::Ok);
+    let plant = by_name("plant").unwrap().vr;
+    assert_eq!(inst.set_integer(&[plant], &[2]), Status::Ok); // com
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
     let inputs: Vec<u32> = ["x.x", "x.y", "x.z", "xdot.x", "xdot.y", "xdot.z"]
         .iter()

@@ -36,7 +36,7 @@ fn initialized(t0: f64, internal: bool) -> Instance {
     assert_eq!(inst.setup_experiment(t0, None), Status::Ok);
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
     assert_eq!(
-        inst.set_boolean(&[vr("useInternalPlant")], &[internal]),
+        inst.set_integer(&[vr("plant")], &[if internal { 1 } else { 2 }]),
         Status::Ok
     );
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);

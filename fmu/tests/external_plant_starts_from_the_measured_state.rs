@@ -34,10 +34,7 @@ fn external(start: Option<([f64; 3], [f64; 3])>) -> Instance {
     let mut inst = instance();
     assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-    assert_eq!(
-        inst.set_boolean(&[vr("useInternalPlant")], &[false]),
-        Status::Ok
-    );
+    assert_eq!(inst.set_integer(&[vr("plant")], &[2]), Status::Ok);
     if let Some((x, v)) = start {
         set3(&mut inst, "x", x);
         set3(&mut inst, "xdot", v);
@@ -115,10 +112,7 @@ fn the_start_survives_a_serialized_state_and_reset_forgets_it() {
     assert_eq!(inst.reset(), Status::Ok);
     assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-    assert_eq!(
-        inst.set_boolean(&[vr("useInternalPlant")], &[false]),
-        Status::Ok
-    );
+    assert_eq!(inst.set_integer(&[vr("plant")], &[2]), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
     assert!(dist(vec3(&mut inst, "xi_d"), [0.03, 0.0, 0.9]) < 1e-12);
 }

@@ -33,7 +33,7 @@ struct Vrs {
     stance: u32,
     total: u32,
     scenario: u32,
-    internal: u32,
+    plant: u32,
     k_xi: u32,
 }
 
@@ -60,7 +60,7 @@ fn vrs(import: &Fmi2Import) -> Vrs {
         stance: vr("stance"),
         total: vr("total"),
         scenario: vr("scenario"),
-        internal: vr("useInternalPlant"),
+        plant: vr("plant"),
         k_xi: vr("K_xi"),
     }
 }
@@ -132,7 +132,7 @@ fn fmi_crate_closes_the_loop_and_restores_states() {
     let name = std::ffi::CString::new("scenarios/wall_lean.yaml").unwrap();
     inst.set_string(&[v.scenario], &[name]).unwrap();
     // The external plant, with the paper's gain.
-    inst.set_boolean(&[v.internal], &[0]).unwrap();
+    inst.set_integer(&[v.plant], &[2]).unwrap(); // com
     inst.set_real(&[v.k_xi], &[0.3]).unwrap();
     inst.exit_initialization_mode().unwrap();
     let mut total = [0.0];

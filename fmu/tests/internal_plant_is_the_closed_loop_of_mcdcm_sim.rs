@@ -1,4 +1,4 @@
-//! `useInternalPlant = true` (the default): an instance stepped by 1 ms through the first
+//! `plant = internal` (the default): an instance stepped by 1 ms through the first
 //! 1.5 s of step_over outputs exactly (bit for bit) the samples of `mcdcm_sim::ClosedLoop` run
 //! on the same plan with K_ξ = `mcdcm_sim::DEFAULT_K_XI` — the loop `mcdcm run` runs — and an
 //! FMU state saved mid-run continues bit-identically, in memory and serialized into a fresh

@@ -52,7 +52,7 @@ fn start(inst: &mut Instance, record: Option<&str>, internal: bool) -> Status {
         );
     }
     assert_eq!(
-        inst.set_boolean(&[vr("useInternalPlant")], &[internal]),
+        inst.set_integer(&[vr("plant")], &[if internal { 1 } else { 2 }]),
         Status::Ok
     );
     inst.exit_initialization_mode()

@@ -43,7 +43,10 @@ fn the_com_velocity_is_the_derivative_of_the_com() {
     let model = WholeBodyCom::new(&config);
     let nominal = config.nominal_posture();
     let (x, v) = model.com(&MeasuredState::at_rest(nominal.base, nominal.q));
-    assert!((x - nominal.base.translation.vector).norm() < 1e-12, "{x:?}");
+    assert!(
+        (x - nominal.base.translation.vector).norm() < 1e-12,
+        "{x:?}"
+    );
     assert!(v.norm() == 0.0);
     let mut rng = Rng(7);
     let mut worst = 0.0f64;

@@ -186,8 +186,8 @@ impl ClosedLoop {
         }
         let initial = control.commands().map(|c| c.holding);
         let (b, mass, gravity) = (robot.time_constant(), robot.mass, robot.gravity);
-        let last_tick = ((plan.total + control.options().settle_time) / control.options().dt)
-            .round() as u64;
+        let last_tick =
+            ((plan.total + control.options().settle_time) / control.options().dt).round() as u64;
         Ok(Self {
             control,
             plant,
