@@ -223,7 +223,7 @@ class Progress:
         pct = int(100 * k / self.total)
         if pct != self.last:
             self.last = pct
-            bar = "#" * (pct // 2.5).__int__()
+            bar = "#" * int(pct / 2.5)
             sys.stderr.write(f"\r[{bar:<40}] {pct:3d} % ({k * DT:6.2f} s)")
             sys.stderr.flush()
 
