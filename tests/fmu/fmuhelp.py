@@ -97,10 +97,20 @@ class Slave:
                 self.fmu.setReal(vr, [float(value)])
             elif t == "Integer":
                 self.fmu.setInteger(vr, [int(value)])
+            elif t == "Enumeration":
+                # An item name ("internal", "com", "joints") or its value (1, 2, 3).
+                if isinstance(value, str):
+                    value = self.item_value(name, value)
+                self.fmu.setInteger(vr, [int(value)])
             elif t == "Boolean":
                 self.fmu.setBoolean(vr, [bool(value)])
             else:
                 self.fmu.setString(vr, [value])
+
+    def item_value(self, name, item):
+        """The value of the item `item` of the Enumeration variable `name`."""
+        items = self.var[name].declaredType.items
+        return int(next(i.value for i in items if i.name == item))
 
     def reals(self, names):
         return self.fmu.getReal([self.vr[n] for n in names])

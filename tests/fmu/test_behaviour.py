@@ -148,14 +148,14 @@ def test_reset_returns_to_the_start_values(make_slave):
     want = trace(fresh, 50)
     s = make_slave("used")
     s.init(stop=1.0, K_xi=0.9, controlPeriod=0.002, scenario="scenarios/wall_lean.yaml", seed=5,
-           useInternalPlant=False)
+           plant="com")
     trace(s, 30)
     s.fmu.reset()
     s.fmu.setupExperiment(startTime=0.0, stopTime=1.0)
     s.fmu.enterInitializationMode()
     # K_xi: the internal plant's closed-loop gain (mcdcm_sim::DEFAULT_K_XI), mcdcm run's default.
     assert s.real("K_xi") == 0.3 and s.real("controlPeriod") == 0.001
-    assert s.boolean("useInternalPlant")
+    assert s.integer("plant") == 1
     assert s.integer("seed") == -1
     assert s.fmu.getString([s.vr["scenario"]])[0] == b"scenarios/step_over.yaml"
     assert s.reals(["x.x", "x.y", "x.z", "xdot.x"]) == [0.03, 0.0, 0.9, 0.0]
@@ -166,7 +166,7 @@ def test_reset_returns_to_the_start_values(make_slave):
 def test_fmu_state_get_set_serialize_continue_identically(make_slave):
     """External plant; the internal plant's states: test_internal_plant_states.py."""
     s = make_slave("a")
-    s.init(stop=8.0, useInternalPlant=False)
+    s.init(stop=8.0, plant="com")
     trace(s, 300)
     state = s.fmu.getFMUstate()
     t_saved = s.fmu.getRealStatus(fmi2LastSuccessfulTime)
@@ -298,7 +298,7 @@ def test_set_string_copies_its_argument(make_slave):
 def test_two_instances_stay_independent_also_in_two_threads(make_slave):
     def setup(name, **p):
         s = make_slave(name)
-        s.init(stop=3.0, useInternalPlant=False, **p)
+        s.init(stop=3.0, plant="com", **p)
         return s
 
     alone = {}
@@ -332,10 +332,10 @@ def test_steps_between_ticks_hold_the_last_tick(make_slave):
     """Declared: the controller ticks at t_k = k controlPeriod; a step ending between ticks
     keeps the outputs of the last tick (zero-order hold)."""
     fine = make_slave("fine")
-    fine.init(stop=1.0, useInternalPlant=False)
+    fine.init(stop=1.0, plant="com")
     ref = trace(fine, 10, inputs=[0.03, 0.0, 0.9])  # rows at t = 0, 1, ..., 9 ms
     s = make_slave("coarse")
-    s.init(stop=1.0, useInternalPlant=False)
+    s.init(stop=1.0, plant="com")
     got = trace(s, 4, h=0.0025, inputs=[0.03, 0.0, 0.9])  # rows at t = 0, 2.5, 5, 7.5 ms
     for row, tick in zip(got, [0, 2, 5, 7]):
         assert np.array_equal(row, ref[tick])
@@ -391,11 +391,11 @@ def test_internal_plant_errors_are_fmi2_errors_with_the_message(make_slave):
     s.fmu.setupExperiment(startTime=0.0)
     s.fmu.enterInitializationMode()
     s.set(controlPeriod=0.02)
-    assert s.boolean("useInternalPlant")  # the default
+    assert s.integer("plant") == 1  # the default
     assert s.status("exitInitializationMode") == ERROR
     msg = errors(s)[-1]
     print(msg)
     assert msg.startswith("fmi2ExitInitializationMode: internal plant: ") and "dt = 0.02" in msg
     assert s.status("reset") == OK
-    s.init(stop=0.1, controlPeriod=0.02, useInternalPlant=False)
+    s.init(stop=0.1, controlPeriod=0.02, plant="com")
     assert s.status("doStep", 0.0, 0.1) == OK

@@ -1,4 +1,4 @@
-"""Closed loop with an external plant (useInternalPlant = false, K_xi = 0.3 1/s, the paper's): a point mass m ẍ = Σ_k f_k + m g, the f_k being the
+"""Closed loop with an external plant (plant = com, K_xi = 0.3 1/s, the paper's): a point mass m ẍ = Σ_k f_k + m g, the f_k being the
 FMU's desired contact forces, stepped every 1 ms with FMU2Slave through the whole step-over plan.
 
 Expected physics: with m ẍ = f of eq. (13) the DCM error obeys ė_ξ = −K_ξ e_ξ (8), so
@@ -20,7 +20,7 @@ H = 0.001
 def run(slave, plan, stop, push=None, k_xi=0.3):
     """Simulates to `stop` (s); push = (t, impulse vector N·s). Returns arrays over the ticks."""
     m, g, b = plan["robot"]["mass"], plan["robot"]["gravity"], plan["b"]
-    slave.init(stop=stop, K_xi=k_xi, useInternalPlant=False)
+    slave.init(stop=stop, K_xi=k_xi, plant="com")
     force_names = [f"{l}.wrench.f{a}" for l in LIMBS for a in AXES]
     ref_names = [f"x_d.{a}" for a in AXES] + [f"xi_d.{a}" for a in AXES]
     x = np.array(slave.reals([f"x_d.{a}" for a in AXES]))

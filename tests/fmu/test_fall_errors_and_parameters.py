@@ -72,8 +72,8 @@ def test_seed_back_to_minus_one_plans_again(make_slave):
 
 def test_external_plant_starts_the_plan_at_start_time(make_slave):
     a, b = make_slave("at0"), make_slave("at10")
-    a.init(start=0.0, useInternalPlant=False)
-    b.init(start=10.0, useInternalPlant=False)
+    a.init(start=0.0, plant="com")
+    b.init(start=10.0, plant="com")
     names = ["x_d.x", "x_d.z", "nu_d.x", "f.x", "foot_l.wrench.fz"]
     stances = set()
     for k in range(400):
@@ -90,7 +90,7 @@ def test_external_plant_starts_the_plan_at_start_time(make_slave):
 def test_getters_after_an_error_return_the_last_communication_point(make_slave):
     for internal in (True, False):
         s = make_slave(f"err{internal}")
-        s.init(useInternalPlant=internal)
+        s.init(plant="internal" if internal else "com")
         s.fmu.doStep(0.0, 1e-3)
         assert s.status("setReal", [s.vr["x.x"]], [float("nan")]) == ERROR
         assert abs(s.real("x_d.x") - 0.030003) < 1e-5, internal
@@ -100,13 +100,13 @@ def test_getters_after_an_error_return_the_last_communication_point(make_slave):
 def test_huge_inputs_are_errors_with_a_message(make_slave):
     for x in (1e154, -1e308):
         s = make_slave(f"huge{x}")
-        s.init(useInternalPlant=False)
+        s.init(plant="com")
         before = s.reals(["x_d.x", "f.x", "w_div"])
         assert s.status("setReal", [s.vr["x.x"]], [x]) == ERROR
         assert any("beyond" in m and "x.x" in m for m in errors(s)), s.log.text()
         assert s.reals(["x_d.x", "f.x", "w_div"]) == before
     s = make_slave("large")
-    s.init(useInternalPlant=False)
+    s.init(plant="com")
     s.set_inputs([1e6, 0.0, 0.9], [0.0, 0.0, -1e6])
     values = s.reals([n for n in output_names(s.model) if s.var[n].type == "Real"])
     assert np.isfinite(values).all()

@@ -1,4 +1,4 @@
-"""useInternalPlant = true: the FMU runs the plan closed loop on the built-in rapier TORO, the
+"""plant = internal (the default): the FMU runs the plan closed loop on the built-in rapier TORO, the
 loop `mcdcm run` runs. Issue 6 acceptance line: "The FMU closed loop driven by fmpy reproduces
 mcdcm run's trajectory (same scenario, seed and step) within 1e-9". Stepped by FMU2Slave every
 1 ms from 0 to the end of the CLI's run (plan total + 1 s), the outputs after each step are the
@@ -70,8 +70,8 @@ def test_fmu_closed_loop_reproduces_mcdcm_run(make_slave, tmp_path, scenario):
     # The end of the CLI's run: its last row is tick n - 1, plan total + 1 s rounded to the tick.
     stop = n * H
     assert abs(stop - (summary["plan_total_s"] + 1.0)) <= H / 2
-    s.init(stop=stop, scenario=f"scenarios/{scenario}.yaml")  # useInternalPlant, K_xi: defaults
-    assert s.boolean("useInternalPlant") and s.real("K_xi") == 0.3
+    s.init(stop=stop, scenario=f"scenarios/{scenario}.yaml")  # plant = internal, K_xi: defaults
+    assert s.integer("plant") == 1 and s.real("K_xi") == 0.3
     real_cols, real_vrs = list(reals), [s.vr[v] for v in reals.values()]
     bool_cols, bool_vrs = list(bools), [s.vr[v] for v in bools.values()]
     stance_vr, fallen_vr = [s.vr["stance"]], [s.vr["fallen"]]

@@ -94,7 +94,7 @@ def test_record_path_writes_an_mcap_file(make_slave, tmp_path):
     assert len(data) > 100_000
     e = make_slave("ext")
     e.fmu.setupExperiment(startTime=0.0, stopTime=1.0)
-    e.set(useInternalPlant=False, recordPath=str(tmp_path / "never.mcap"))
+    e.set(plant="com", recordPath=str(tmp_path / "never.mcap"))
     assert e.status("enterInitializationMode") == 0
     assert e.status("exitInitializationMode") != 0
     assert "recordPath records the internal plant's run" in e.log.text()

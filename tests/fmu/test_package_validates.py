@@ -55,19 +55,30 @@ def test_model_description_structure(model, cli_plan):
     assert {u.variable.name for u in model.initialUnknowns} == {v.name for v in outputs}
     by_name = {u.variable.name: u for u in model.outputs}
     # References do not depend on the inputs; the measured DCM of one axis depends on that
-    # axis's inputs only; the wrenches on all six.
+    # axis's CoM inputs (plant = com) and on every sensor.* input (plant = joints); the wrenches
+    # on all 67 inputs.
+    sensors = sorted(v.name for v in model.modelVariables if v.name.startswith("sensor."))
+    assert len(sensors) == 3 + 4 + 3 + 3 + 24 + 24
     assert by_name["x_d.x"].dependencies == []
-    assert sorted(d.name for d in by_name["xi.y"].dependencies) == ["x.y", "xdot.y"]
-    assert len(by_name["foot_l.wrench.fz"].dependencies) == 6
+    assert sorted(d.name for d in by_name["xi.y"].dependencies) == sorted(["x.y", "xdot.y"] + sensors)
+    assert len(by_name["foot_l.wrench.fz"].dependencies) == 6 + len(sensors)
     units = {u.name for u in model.unitDefinitions}
-    assert {"m", "m/s", "m/s2", "N", "N.m", "s", "1/s", "rad"} <= units
+    assert {"m", "m/s", "m/s2", "N", "N.m", "s", "1/s", "rad", "rad/s"} <= units
     assert {c.name for c in model.logCategories} >= {"logEvents", "logPlanner", "logStatusError"}
     k = next(v for v in model.modelVariables if v.name == "K_xi")
     assert (k.causality, k.unit, float(k.start)) == ("parameter", "1/s", 0.3)
-    p = next(v for v in model.modelVariables if v.name == "useInternalPlant")
-    assert (p.causality, p.start) == ("parameter", "true")
-    # The internal plant's outputs depend on no input, and carry their units.
-    assert by_name["plant.com.x"].dependencies == []
+    # plant: an Enumeration of the type PlantInterface, 1 internal (default), 2 com, 3 joints.
+    p = next(v for v in model.modelVariables if v.name == "plant")
+    assert (p.causality, p.type, p.start) == ("parameter", "Enumeration", "1")
+    assert p.declaredType.name == "PlantInterface"
+    assert [(i.name, int(i.value)) for i in p.declaredType.items] == [
+        ("internal", 1), ("com", 2), ("joints", 3)]
+    assert not any(v.name == "useInternalPlant" for v in model.modelVariables)
+    # The plant's outputs depend on the sensor.* inputs only (plant = joints), and carry units.
+    assert sorted(d.name for d in by_name["plant.com.x"].dependencies) == sensors
+    assert sorted(d.name for d in by_name["tau.foot_r.alpha"].dependencies) == sensors
+    assert by_name["init.q.foot_r.d"].dependencies == [] and by_name["init.q.foot_r.d"].variable.unit == "m"
+    assert by_name["init.base.q.w"].variable.unit is None
     assert by_name["q.foot_r.d"].variable.unit == "m" and by_name["q.foot_r.alpha"].variable.unit == "rad"
     assert by_name["tau.hand_l.d"].variable.unit == "N" and by_name["tau.hand_l.gamma1"].variable.unit == "N.m"
     assert by_name["torso.tilt"].variable.unit == "rad" and by_name["torso.q.w"].variable.unit is None

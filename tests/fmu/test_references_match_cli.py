@@ -55,7 +55,7 @@ def test_start_values_wall_lean_and_another_gain(fmu_path, cli_plan):
     plan = cli_plan("wall_lean")
     result = simulate_fmu(str(fmu_path), stop_time=plan["total"], output_interval=0.01,
                           start_values={"scenario": "scenarios/wall_lean.yaml", "K_xi": 0.6,
-                                        "useInternalPlant": False})
+                                        "plant": 2})
     worst = compare(result, plan)
     print(f"wall_lean: max |FMU - CLI| = {worst:.3e} over {len(plan['samples'])} samples")
     assert worst < TOL
@@ -76,7 +76,7 @@ def test_a_script_scenario_runs_and_matches_the_cli(fmu_path, cli_plan):
     plan = cli_plan("scripts/wall_lean.rhai")
     result = simulate_fmu(str(fmu_path), stop_time=plan["total"], output_interval=0.01,
                           start_values={"scenario": "scripts/wall_lean.rhai",
-                                        "useInternalPlant": False, "K_xi": 0.3})
+                                        "plant": 2, "K_xi": 0.3})
     worst = compare(result, plan)
     print(f"wall_lean.rhai: max |FMU - CLI| = {worst:.3e} over {len(plan['samples'])} samples")
     assert worst < TOL
