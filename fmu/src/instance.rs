@@ -21,7 +21,7 @@
 //! internal plant, which computes the current point's outputs before it advances the loop.
 //! With no communication point before the error the output getters are fmi2Error.
 //!
-//! **Two plants.** With `useInternalPlant = true` (the default) the instance runs the plan
+//! **Three plants.** With `plant = internal` (the default) the instance runs the plan
 //! closed loop on the built-in rapier TORO ([`crate::internal_plant`]): tick k at
 //! t_k = startTime + k controlPeriod (plan time k controlPeriod) reads the simulated robot,
 //! runs the whole-body controller and advances the robot to t_{k+1}. Tick 0 runs at
@@ -29,7 +29,9 @@
 //! runs the ticks in (t, t + h], and the outputs are those of the last tick t_k ≤ t; the
 //! measured-CoM inputs are ignored. A fall is no error: `fallen` turns true, the controller
 //! switches to its safe fallback (joint spring-dampers about the fallen posture) and the loop
-//! goes on with finite outputs. With `useInternalPlant = false` the plant is external:
+//! goes on with finite outputs. With `plant = joints` it runs only the controller half of that
+//! loop on the measured `sensor.*` state ([`crate::joints_plant`]), one tick per fmi2DoStep of
+//! `controlPeriod`. With `plant = com` the plant is external at the CoM level:
 //!
 //! **Sampled-data controller.** The controller ticks at t_k = startTime + k controlPeriod. The
 //! outputs after a step to t are those of the last tick t_k ≤ t (zero-order hold), computed with

@@ -190,7 +190,8 @@ impl InternalPlant {
         self.sim.last_sample()
     }
 
-    /// The outputs of the last tick ([`fill_from_sample`]) and the starting posture.
+    /// The outputs of the last tick's sample (the references, measured state, wrenches, joints
+    /// and status) and the starting posture `init.*`.
     pub fn fill(&self, out: &mut Outputs) {
         fill_from_sample(
             &self.plan,

@@ -37,9 +37,7 @@ fn initialized(plant: i32) -> Instance {
 /// The value references of the `sensor.*` inputs in the order of [`sensor_values`].
 fn sensor_names() -> Vec<u32> {
     let mut n: Vec<String> = vec![];
-    for g in ["p"] {
-        n.extend(["x", "y", "z"].map(|a| format!("sensor.base.{g}.{a}")));
-    }
+    n.extend(["x", "y", "z"].map(|a| format!("sensor.base.p.{a}")));
     n.extend(["w", "x", "y", "z"].map(|c| format!("sensor.base.q.{c}")));
     for g in ["v", "omega"] {
         n.extend(["x", "y", "z"].map(|a| format!("sensor.base.{g}.{a}")));

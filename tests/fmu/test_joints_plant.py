@@ -137,3 +137,27 @@ def test_a_step_other_than_the_control_period_is_an_error(make_slave):
     s.log.clear()
     assert s.status("doStep", 0.0, 0.002) == ERROR
     assert "controlPeriod" in s.log.text()
+
+
+def test_plant_outside_its_items_is_an_error_that_changes_nothing(make_slave):
+    s = make_slave("items")
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.set(plant="joints")
+    for bad in (0, 4, -1):
+        s.log.clear()
+        assert s.status("setInteger", [s.vr["plant"]], [bad]) == ERROR
+        text = s.log.text()
+        assert f"plant = {bad}" in text and "1 internal, 2 com, 3 joints" in text, text
+        assert s.integer("plant") == 3  # unchanged
+        s.fmu.reset()
+        s.fmu.setupExperiment(startTime=0.0)
+        s.fmu.enterInitializationMode()
+        s.set(plant="joints")
+    # Part of a serialized FMU state (before initialization there is no controller memory).
+    state = s.fmu.getFMUstate()
+    data = s.fmu.serializeFMUstate(state)
+    fresh = make_slave("fresh")
+    restored = fresh.fmu.deSerializeFMUstate(data)
+    fresh.fmu.setFMUstate(restored)
+    assert fresh.integer("plant") == 3
