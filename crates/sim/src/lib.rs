@@ -12,7 +12,12 @@
 //!    ẋ_d, ẍ_d; torso PD; wrench QP; τ = −Σ J_kᵀ F_k − Q_g and the impedances),
 //! 4. one plant step of Δt under τ,
 //!
-//! and records a [`Sample`] per tick and the [`Summary`] metrics. [`run`] does a whole run
+//! and records a [`Sample`] per tick and the [`Summary`] metrics. Steps 2 and 3 (with the
+//! whole-body CoM computed from the measured base pose/twist and joint state by the
+//! controller's own kinematics, and the fall detection) are [`PlanController`], the controller
+//! half, which reads nothing from rapier: the FMU's `plant = joints` runs it alone on an
+//! external simulator's measured state, and fed with the rapier plant's state it gives the
+//! loop's torques bit for bit (`tests/controller_com_matches_the_plant.rs`). [`run`] does a whole run
 //! and writes `summary.json` and `trajectory.csv`. [`Checkpoints`] keeps bounded copies of a loop
 //! so that going back to an earlier tick costs the ticks since the nearest copy. Everything is deterministic: the same plan
 //! and options give the same samples bit for bit.
