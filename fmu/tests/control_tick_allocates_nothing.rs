@@ -1,16 +1,22 @@
 //! The control loop of an initialized instance with the external plant (`plant = com`) — set the measured CoM, read every output (which
 //! runs the tick: reference, eq. (13), wrench QP), fmi2DoStep — allocates nothing once warm,
 //! through a whole plan including its stance transitions. A counting global allocator checks it;
-//! the measured cost per 1 ms step is printed.
+//! the measured cost per 1 ms step is printed. So does the joint-level tick (`plant = joints`:
+//! set the 61 `sensor.*` inputs of the rapier plant's run, read every output, doStep) over 3000
+//! ticks through stance changes.
 
 use std::ffi::CString;
 use std::path::PathBuf;
 use std::time::Instant;
 
+use mcdcm_sim::{ClosedLoop, SimOptions};
+
 use MultiContactDcm::fmi2_types::{Fmi2CallbackFunctions, Status};
 use MultiContactDcm::instance::Instance;
 use MultiContactDcm::logger::Logger;
 use MultiContactDcm::variables::{VarType, by_name, variables};
+
+mod common;
 
 #[global_allocator]
 static GLOBAL: mcdcm_testkit::CountingAllocator = mcdcm_testkit::CountingAllocator;
@@ -83,6 +89,58 @@ fn control_tick_allocates_nothing_and_costs_microseconds() {
         stances,
         [true, true, true, true, true, true, true, false],
         "every stance"
+    );
+    assert_eq!(allocations, 0);
+}
+
+#[test]
+fn the_joint_level_tick_allocates_nothing() {
+    // The states first (rapier allocates), then only the FMU's ticks are counted.
+    let mut sim = ClosedLoop::new(common::executed_plan(), SimOptions::default()).unwrap();
+    let mut states = Vec::with_capacity(3000);
+    for _ in 0..3000 {
+        states.push(common::sensor_values(
+            &mcdcm_control::MeasuredState::from_plant(sim.plant()),
+        ));
+        sim.step().unwrap();
+    }
+    let mut joints = common::initialized(3);
+    let sensors = common::sensor_names();
+    let reals: Vec<u32> = variables()
+        .iter()
+        .filter(|v| v.causality == "output" && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let mut out = vec![0.0; reals.len()];
+    let stance = [by_name("stance").unwrap().vr];
+    let mut s = [0];
+    let mut stances = [false; 8];
+    let mut step = |inst: &mut Instance, k: usize| {
+        assert_eq!(inst.set_real(&sensors, &states[k]), Status::Ok);
+        assert_eq!(inst.get_real(&reals, &mut out), Status::Ok);
+        assert_eq!(inst.get_integer(&stance, &mut s), Status::Ok);
+        assert_eq!(inst.do_step(k as f64 * 1e-3, 1e-3), Status::Ok);
+        s[0] as usize
+    };
+    for k in 0..10 {
+        step(&mut joints, k);
+    }
+    let before = mcdcm_testkit::allocations();
+    let start = std::time::Instant::now();
+    for k in 10..3000 {
+        stances[step(&mut joints, k)] = true;
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    let allocations = mcdcm_testkit::allocations() - before;
+    eprintln!(
+        "plant = joints: {:.1} us per 1 ms step (set 67 inputs, get {} outputs with the tick, \
+         doStep), {allocations} allocations, stances {stances:?}",
+        elapsed / 2990.0 * 1e6,
+        reals.len()
+    );
+    assert!(
+        stances.iter().filter(|&&x| x).count() >= 3,
+        "stance changes"
     );
     assert_eq!(allocations, 0);
 }
