@@ -2,10 +2,9 @@
 //! places the VRPs, `planner::vrp_placement`) plan feasibly and execute on the rapier plant with
 //! the paper's K_ξ = 0.3 1/s (the default) within the limits of
 //! `paper_scenarios_meet_the_tracking_limits.rs`: not fallen, CoM RMS ≤ 2 cm, max ≤ 5 cm,
-//! final ≤ 2 cm, tilt ≤ 5°, foot and hand slip ≤ 1 cm, contact timing ≤ 50 ms — except the
-//! hand in step_over: with the placed VRPs the left hand carries more of σ3 and creeps 14.2 mm
-//! on the table (hand-placed VRPs: 4.6 mm), over the 1 cm. That shortfall is measured
-//! here with its own bound of 15 mm so it cannot grow unnoticed.
+//! final ≤ 2 cm, tilt ≤ 5°, foot and hand slip ≤ 1 cm, contact timing ≤ 50 ms. (Before the
+//! plant solved friction in rapier's bias pass too, step_over's hand crept 14.2 mm on the table
+//! with the placed VRPs; now 0.8 mm.)
 
 mod common;
 
@@ -63,7 +62,7 @@ fn execute_without_vrps(name: &str, hand_slip_limit: f64) {
 
 #[test]
 fn step_over_without_vrps_is_executed_within_the_limits() {
-    execute_without_vrps("step_over", 0.015);
+    execute_without_vrps("step_over", 0.01);
 }
 
 #[test]

@@ -137,6 +137,12 @@ impl Plant {
             ..Default::default()
         };
         params.dt = 1e-3;
+        // Friction in both passes of each substep. With rapier's default (friction only in the
+        // unbiased pass) the position-correction pass moves loaded contacts unresisted and a
+        // sole or palm held well inside its friction cone creeps: step_over's hand on the table
+        // crept 4.4 mm (14.2 mm with placed VRPs) at |f_t|/f_n ≈ 0.2, μ = 0.4; with friction
+        // in the bias pass 1.6 mm (0.8 mm), the feet 3.3 → 0.2 mm.
+        params.friction_in_bias_pass = true;
         let mut plant = Self {
             config: config.clone(),
             torso_com,
