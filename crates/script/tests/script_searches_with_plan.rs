@@ -1,7 +1,8 @@
 //! A script can plan and inspect the outcome: starting from a VRP 40 cm ahead of the ankles
 //! (the wrench is infeasible for a standing stance), it moves the VRP back in 5 cm steps until
 //! the plan is feasible, and returns that scenario. Standing on both feet the CoM rest
-//! position must lie over the soles (x ≤ 0.11 m), so the search stops at x = 0.10 m.
+//! position must lie over the soles (x ≤ 0.11 m) with the default robustness margin of 2 cm to
+//! spare (x ≤ 0.09 m), so the search stops at x = 0.05 m.
 
 use std::cell::RefCell;
 use std::path::Path;
@@ -42,14 +43,19 @@ s
     let s =
         run_script_text(text, &path, &Params::new(), &options).unwrap_or_else(|e| panic!("{e}"));
     let x = s.vrps[0].x;
-    assert!((x - 0.10).abs() < 1e-9, "stopped at x = {x}");
+    assert!((x - 0.05).abs() < 1e-9, "stopped at x = {x}");
     let lines = lines.borrow();
-    assert_eq!(lines.len(), 7, "{lines:?}");
+    assert_eq!(lines.len(), 8, "{lines:?}");
     assert!(
         lines[0].starts_with("x = 0.4: wrench at stance 0"),
         "{}",
         lines[0]
     );
-    assert!(lines[6].contains("feasible, total 1"), "{}", lines[6]);
-    assert!(lines[6].contains("1 segments"), "{}", lines[6]);
+    assert!(
+        lines[6].starts_with("x = 0.1") && lines[6].contains("wrench"),
+        "{}",
+        lines[6]
+    );
+    assert!(lines[7].contains("feasible, total 1"), "{}", lines[7]);
+    assert!(lines[7].contains("1 segments"), "{}", lines[7]);
 }
