@@ -16,7 +16,9 @@ use nalgebra::{Vector3, Vector6};
 /// The 12 rows A_k w_k ≤ b_k of one contact ([`contact_constraints`]) with their nonzero
 /// entries only (each row has one or two): a row is evaluated as the sum of its nonzero
 /// products in index order, which is the dense sum's value exactly (the skipped products are
-/// zeros).
+/// zeros). Rows with at most two nonzeros (all of today's) are stored as exactly two, a single
+/// nonzero padded with a zero coefficient on the same entry (adding that zero product changes
+/// no finite sum), so a row costs two multiply-adds without a loop.
 #[derive(Debug, Clone, Copy)]
 pub struct SparseRows {
     /// Per row: the column indices and coefficients of its nonzeros (unused slots 0).
@@ -25,6 +27,8 @@ pub struct SparseRows {
     counts: [usize; CONSTRAINTS_PER_CONTACT],
     /// Per row: the bound b.
     bounds: [f64; CONSTRAINTS_PER_CONTACT],
+    /// Whether every row has at most two nonzeros (then `entries[r][..2]` is the row).
+    pairs: bool,
 }
 
 impl SparseRows {
@@ -40,16 +44,27 @@ impl SparseRows {
                     counts[r] += 1;
                 }
             }
+            if counts[r] == 1 {
+                entries[r][1] = (entries[r][0].0, 0.0);
+            }
         }
         SparseRows {
             entries,
             counts,
             bounds: b,
+            pairs: counts.iter().all(|&c| c <= 2),
         }
     }
 
-    /// Whether `w` meets every row to [`CERTIFICATE_ROW_TOLERANCE`].
+    /// Whether `w` (finite) meets every row to [`CERTIFICATE_ROW_TOLERANCE`].
     pub fn hold(&self, w: &Vector6<f64>) -> bool {
+        if self.pairs {
+            return self.entries.iter().zip(&self.bounds).all(|(e, &b)| {
+                let (i, u) = e[0];
+                let (j, v) = e[1];
+                u * w[i] + v * w[j] <= b + CERTIFICATE_ROW_TOLERANCE
+            });
+        }
         (0..CONSTRAINTS_PER_CONTACT).all(|r| {
             let lhs: f64 = self.entries[r][..self.counts[r]]
                 .iter()
@@ -82,43 +97,63 @@ pub fn certificate_divergence(
 /// solvers' own primal tolerance, so the certificate is no looser than a solve.
 pub const CERTIFICATE_ROW_TOLERANCE: f64 = 1e-9;
 
-/// A second certificate: the divergence `d` of the known wrenches `w` is shared among the
-/// contacts in proportion to their normal forces, force first, then the torque that remains
-/// about the CoM, so that G w' = w_d up to rounding. If every w'_k still satisfies its rows,
-/// w' is a feasible distribution with (almost) no divergence, and the optimum can only do as
-/// well: returns the divergence G w' − w_d, to be bounded by the caller. `None` when w'
-/// leaves a row.
+/// Bound (N, N·m) on each component of the divergence G w' − w_d that a corrected certificate
+/// leaves. In exact arithmetic the correction cancels the divergence (see
+/// [`corrected_certificate`]); in floating point each corrected entry carries a rounding error
+/// of a few ulps of the wrenches (≤ 10³ N, so ≈ 10⁻¹² N) and the lever arms (≤ a few metres)
+/// multiply it by at most ten: 10⁻⁶ is five orders above that and eight below w_div,max.
+pub const CORRECTION_ROUNDING: f64 = 1e-6;
+
+/// A second certificate: the divergence `d = G w − w_d` of the known wrenches `w` (from
+/// [`certificate_divergence`]) is shared among the contacts in proportion to their normal
+/// forces s_k = f_z,k / Σ f_z, force first, then the torque that remains about the CoM:
+///
+/// ```text
+/// f'_k = f_k − s_k R_kᵀ d_f,                      (world forces change by −s_k d_f, Σ = −d_f)
+/// d'_τ = d_τ − r̄ × d_f,   r̄ = Σ_k s_k (p_k − x),  (the torque the force change adds)
+/// τ'_k = τ_k − s_k R_kᵀ d'_τ,                     (world torques change by −d'_τ in sum)
+/// ```
+///
+/// so that G w' − w_d = 0 in exact arithmetic (Σ s_k = 1, R_k R_kᵀ = I); both remaining
+/// divergences are written in closed form rather than recomputed from w'. If every w'_k still
+/// satisfies its rows, w' is a feasible distribution with no divergence beyond rounding, and
+/// the optimum can only do as well: returns a bound on the divergence of w' (each component
+/// [`CORRECTION_ROUNDING`]), to be checked by the caller. `None` when w' leaves a row.
 pub fn corrected_certificate(
     contacts: &[WrenchContact],
     rows: &[SparseRows],
     com: &Vector3<f64>,
     w: &[Vector6<f64>; MAX_CONTACTS],
-    w_d: &Vector6<f64>,
     d: &Vector6<f64>,
 ) -> Option<Vector6<f64>> {
-    let fz_sum: f64 = w.iter().take(contacts.len()).map(|wk| wk[2]).sum();
+    let n = contacts.len();
+    let fz_sum: f64 = w.iter().take(n).map(|wk| wk[2]).sum();
     if fz_sum <= 0.0 {
         return None;
     }
-    let shares: [f64; MAX_CONTACTS] = std::array::from_fn(|k| w[k][2] / fz_sum);
-    let mut w2 = *w;
-    let df = -d.fixed_rows::<3>(0);
-    for ((c, wk), share) in contacts.iter().zip(w2.iter_mut()).zip(shares) {
-        let f_local = c.rotation.transpose() * (share * df);
-        wk[0] += f_local.x;
-        wk[1] += f_local.y;
-        wk[2] += f_local.z;
+    let inv = 1.0 / fz_sum;
+    let d_f = d.fixed_rows::<3>(0).into_owned();
+    let mut lever = Vector3::zeros();
+    for (c, wk) in contacts.iter().zip(w) {
+        lever += (c.position - com) * (wk[2] * inv);
     }
-    let d2 = certificate_divergence(contacts, com, &w2, w_d);
-    let dtau = -d2.fixed_rows::<3>(3);
-    for ((c, wk), share) in contacts.iter().zip(w2.iter_mut()).zip(shares) {
-        let t_local = c.rotation.transpose() * (share * dtau);
-        wk[3] += t_local.x;
-        wk[4] += t_local.y;
-        wk[5] += t_local.z;
+    let d_tau = d.fixed_rows::<3>(3) - lever.cross(&d_f);
+    for ((c, wk), r) in contacts.iter().zip(w).zip(rows) {
+        let share = wk[2] * inv;
+        let rt = c.rotation.transpose();
+        let f_local = rt * (-share * d_f);
+        let t_local = rt * (-share * d_tau);
+        let w2 = Vector6::new(
+            wk[0] + f_local.x,
+            wk[1] + f_local.y,
+            wk[2] + f_local.z,
+            wk[3] + t_local.x,
+            wk[4] + t_local.y,
+            wk[5] + t_local.z,
+        );
+        if !r.hold(&w2) {
+            return None;
+        }
     }
-    if !rows.iter().zip(&w2).all(|(r, wk)| r.hold(wk)) {
-        return None;
-    }
-    Some(certificate_divergence(contacts, com, &w2, w_d))
+    Some(Vector6::repeat(CORRECTION_ROUNDING))
 }

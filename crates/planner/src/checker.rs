@@ -400,7 +400,6 @@ impl<'s> Checker<'s> {
                             rows,
                             &problem.com,
                             w,
-                            &problem.w_d,
                             d,
                         );
                         if let Some(b_q) = c.map(|b| q_norm_sq(q, &b)).filter(|&b_q| b_q <= limit) {
