@@ -17,6 +17,9 @@ pub struct StanceCheckStats {
     pub plain: [u64; 3],
     /// Corners certified by the same optima with their divergence shared among the contacts.
     pub corrected: [u64; 3],
+    /// Corners certified by a Newton step of the corner's solver from its last optimum on its
+    /// active set ([`mcdcm_wrench::WrenchSolver::certify`]).
+    pub newton: u64,
     /// Corners decided by a QP.
     pub qps: u64,
     /// QPs whose warm start confirmed the remembered active set directly (the cheap path).
@@ -28,7 +31,7 @@ pub struct StanceCheckStats {
 impl StanceCheckStats {
     /// Corners certified without a QP.
     pub fn certified(&self) -> u64 {
-        self.plain.iter().sum::<u64>() + self.corrected.iter().sum::<u64>()
+        self.plain.iter().sum::<u64>() + self.corrected.iter().sum::<u64>() + self.newton
     }
 
     /// Adds `other` to these counts.
@@ -40,6 +43,7 @@ impl StanceCheckStats {
             self.plain[i] += other.plain[i];
             self.corrected[i] += other.corrected[i];
         }
+        self.newton += other.newton;
         self.qps += other.qps;
         self.qps_reused += other.qps_reused;
         self.qps_failed += other.qps_failed;

@@ -410,6 +410,18 @@ impl<'s> Checker<'s> {
                     }
                 }
             }
+            if verdict.is_none() {
+                // A Newton step of this corner's solver from its last optimum on its active
+                // set: constraint-satisfying, so its divergence is a certificate too.
+                if let Some(sol) = self.solvers[slot].certify(&problem) {
+                    let d_q = q_norm_sq(q, &sol.w_div);
+                    if d_q <= limit {
+                        verdict = Some(d_q);
+                        self.stats.stances[stance].newton += 1;
+                        self.last_wrenches[slot] = Some(sol.wrenches);
+                    }
+                }
+            }
             if let Some(d_q) = verdict {
                 self.certified += 1;
                 // An upper bound of |w_div*| (and of ‖w_div*‖_Q / √λ_min(Q)).

@@ -93,6 +93,13 @@ pub trait WrenchSolver {
     fn name(&self) -> &'static str;
     /// Solves one instance. `problem.contacts.len()` must be in `1..=MAX_CONTACTS`.
     fn solve(&mut self, problem: &WrenchProblem<'_>) -> WrenchSolution;
+    /// A constraint-satisfying distribution for `problem` found without a solve, from what the
+    /// last solve left (`None` when the solver has none, the default): its `w_div` bounds the
+    /// optimal divergence from above, so a small one proves the sample feasible. Changes
+    /// nothing the next solve uses.
+    fn certify(&mut self, _problem: &WrenchProblem<'_>) -> Option<WrenchSolution> {
+        None
+    }
     /// Whether the last solve confirmed a remembered active set directly, the cheap warm
     /// start (for profiles; `false` for solvers without one).
     fn last_reused(&self) -> bool {

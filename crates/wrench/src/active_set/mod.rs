@@ -168,6 +168,8 @@ pub struct ActiveSetSolver {
     memory: ActiveMemory,
     /// Counters of the last solve.
     stats: Stats,
+    /// The last optimum found on the remembered active set, for [`ActiveSetSolver::certify`].
+    newton: Option<warm::Newton>,
 }
 
 /// Preallocated scratch of one solve.
@@ -273,6 +275,7 @@ impl ActiveSetSolver {
                 len: 0,
             },
             stats: Stats::default(),
+            newton: None,
         }
     }
 
@@ -484,8 +487,13 @@ impl WrenchSolver for ActiveSetSolver {
         self.stats.reused
     }
 
+    fn certify(&mut self, problem: &WrenchProblem<'_>) -> Option<WrenchSolution> {
+        ActiveSetSolver::certify(self, problem)
+    }
+
     fn solve(&mut self, problem: &WrenchProblem<'_>) -> WrenchSolution {
         self.stats = Stats::default();
+        self.newton = None;
         self.data.x = [0.0; N_MAX];
         self.data.is_active = 0;
         self.data.factor.clear();

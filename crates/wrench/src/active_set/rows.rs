@@ -103,6 +103,15 @@ impl ConstraintRows {
         &self.rows[i]
     }
 
+    /// Whether the rows describe `contacts`: the same contact count and limits.
+    pub fn matches(&self, contacts: &[WrenchContact]) -> bool {
+        contacts.len() == self.count
+            && contacts
+                .iter()
+                .zip(&self.limits)
+                .all(|(c, l)| l.as_ref() == Some(&c.limits))
+    }
+
     /// Makes the rows describe `contacts` (at most [`MAX_CONTACTS`]). Returns `true` when they
     /// already did, i.e. the contact count and every contact's limits are unchanged.
     pub fn update(&mut self, contacts: &[WrenchContact]) -> bool {

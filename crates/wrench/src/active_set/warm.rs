@@ -30,7 +30,101 @@ pub(super) fn basis_key(rows: &[u8]) -> u64 {
         .fold(1u64, |key, &i| (key << 7) | 0x40 | u64::from(i & 0x3f))
 }
 
+/// What [`certify`](ActiveSetSolver::certify) needs of the last optimum found on the
+/// remembered active set S: the point and the layout of its null-space coordinates (the
+/// bases, `P` and the reduced factor themselves stay in the solver's data until the next
+/// solve).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Newton {
+    /// The optimum x_S (stacked contact wrenches).
+    x: [f64; super::rows::N_MAX],
+    /// Active rows per contact.
+    count: [usize; MAX_CONTACTS],
+    /// First null-space coordinate of each contact.
+    offset: [usize; MAX_CONTACTS],
+    /// Number of null-space coordinates.
+    nr: usize,
+    /// Number of variables.
+    n: usize,
+}
+
 impl ActiveSetSolver {
+    /// A constraint-satisfying distribution for `problem` (same contacts and limits as the
+    /// last solve, any CoM and w_d), found without a solve: one Newton step from the last
+    /// optimum x_S on its active set S with the factorisation of that solve,
+    ///
+    /// ```text
+    /// d = G x_S − w_d,   u = −(ε I + P_Sᵀ Q P_S)⁻¹ P_Sᵀ Q d,   x = x_S + Z u,
+    /// ```
+    ///
+    /// where G is the new problem's grasp matrix and P_S = G_S Z that of the last solve. x holds
+    /// the rows of S as equalities (Z spans their null space); every row of the stance is then
+    /// checked to the solver's primal tolerance and w_div = G x − w_d is computed with the new
+    /// G. When S is still the optimal set and the CoM has not moved, x is the new optimum;
+    /// otherwise it is only feasible, so ‖w_div‖_Q bounds the optimal divergence from above —
+    /// a certificate: whether it is small enough is the caller's test. `None` when there is no
+    /// last optimum, the rows differ, the input is not finite or x leaves a row. Changes
+    /// nothing the next solve uses.
+    pub fn certify(&mut self, problem: &WrenchProblem<'_>) -> Option<crate::WrenchSolution> {
+        let newton = self.newton.as_ref()?;
+        let n = newton.n;
+        if !self.warm_start
+            || !self.memory.valid
+            || problem.contacts.len() * 6 != n
+            || !self.rows.matches(problem.contacts)
+            || !super::is_finite(problem)
+        {
+            return None;
+        }
+        let k_count = n / 6;
+        let data = &self.data;
+        let q_diag = Vector6::from_column_slice(&problem.q_diag);
+        let mut grasp = [nalgebra::Matrix6::zeros(); MAX_CONTACTS];
+        let mut x = [Vector6::zeros(); MAX_CONTACTS];
+        let mut d = -problem.w_d;
+        for k in 0..k_count {
+            grasp[k] = crate::problem::grasp_block(&problem.contacts[k], &problem.com);
+            x[k] = Vector6::from_column_slice(&newton.x[6 * k..6 * k + 6]);
+            d += grasp[k] * x[k];
+        }
+        let qd = q_diag.component_mul(&d);
+        let mut u = [0.0; super::rows::N_MAX];
+        for (a, ua) in u.iter_mut().enumerate().take(newton.nr) {
+            *ua = -data.p_cols[a].dot(&qd);
+        }
+        solve_lower(&data.reduced, newton.nr, &mut u);
+        solve_upper_t(&data.reduced, newton.nr, &mut u);
+        let mut w_div = -problem.w_d;
+        let mut stacked = [0.0; super::rows::N_MAX];
+        for k in 0..k_count {
+            for (j, c) in (newton.count[k]..6).enumerate() {
+                x[k] += data.basis[k].q_mat.column(c) * u[newton.offset[k] + j];
+            }
+            w_div += grasp[k] * x[k];
+            stacked[6 * k..6 * k + 6].copy_from_slice(x[k].as_slice());
+        }
+        let scale = (0..self.rows.len())
+            .map(|i| self.rows.row(i).b.abs())
+            .chain(problem.w_d.iter().map(|v| v.abs()))
+            .fold(0.0, f64::max);
+        let tol = super::FEAS_TOL * (scale / super::FEAS_SCALE).max(1.0);
+        let holds = (0..self.rows.len()).all(|i| {
+            let row = self.rows.row(i);
+            row.residual(&stacked) * row.inv_norm <= tol
+        });
+        let objective = 0.5 * w_div.dot(&q_diag.component_mul(&w_div));
+        if !holds || !objective.is_finite() {
+            return None;
+        }
+        Some(crate::WrenchSolution {
+            status: crate::SolveStatus::Solved,
+            wrenches: x,
+            count: k_count,
+            w_div,
+            objective,
+        })
+    }
+
     /// Checks whether the remembered active set S is optimal for the current problem; if so,
     /// installs its point and multipliers and returns `true`. Needs only the grasp blocks and
     /// the rows (no Hessian): with the per-contact bases of [`ContactBasis`], `x = x_p + Z u`
@@ -156,6 +250,15 @@ impl ActiveSetSolver {
         data.x[..n].copy_from_slice(&data.d[..n]);
         data.active[..q_total].copy_from_slice(active);
         data.is_active = mask;
+        // The factorisation of S now in `data` (bases, P, the reduced factor) and this optimum
+        // are what [`certify`](ActiveSetSolver::certify) steps from.
+        self.newton = Some(Newton {
+            x: data.d,
+            count,
+            offset,
+            nr,
+            n,
+        });
         true
     }
 
