@@ -7,6 +7,12 @@
 //! ‖G w̃ − w_d‖²_Q ≤ λ_min(Q) w²_div,max proves the sample feasible by the planner's criterion
 //! (and by the corner criterion of [`crate::margin`]). The rows are checked to
 //! [`CERTIFICATE_ROW_TOLERANCE`], the solvers' own primal tolerance.
+//!
+//! Three sources of w̃, tried in this order by [`crate::checker`]: an earlier optimum as it is
+//! (plain), the same with its divergence shared among the contacts ([`corrected_certificate`],
+//! closed form), and a Newton step of the corner's own solver on its last active set
+//! (`mcdcm_wrench::WrenchSolver::certify`). Which one certifies never changes a verdict: each
+//! is feasible, so each only bounds the optimum; a QP decides whatever none certifies.
 
 use mcdcm_wrench::{
     CONSTRAINTS_PER_CONTACT, ContactLimits, MAX_CONTACTS, WrenchContact, contact_constraints,

@@ -1,7 +1,8 @@
 //! With `margin` 0 the planner takes the plain check at ν_d alone: step_over and wall_lean plan
 //! bit for bit as before the margin existed. The bits below were printed by the planner of the
-//! commit before the margin (810ad4f, default options, the scenarios' own seeds): durations,
-//! transitions and even the number of QPs are the same. The default margin (> 0) plans
+//! commit before the margin (810ad4f, default options, the scenarios' own seeds): durations and
+//! transitions are the same (and the number of QPs was, 23 375 and 130, until the Newton
+//! certificates decided most of them without a solve). The default margin (> 0) plans
 //! differently, so the comparison can fail.
 
 mod common;
@@ -70,7 +71,8 @@ fn step_over_with_margin_zero_is_the_plan_of_before() {
         ]
     );
     assert_eq!(o.total.to_bits(), 7.405671448311306f64.to_bits());
-    assert_eq!(o.qp_count, 23375, "the same QPs: the same code path");
+    // 23 375 QPs then; the Newton certificates decide most of them without a solve now.
+    assert!(o.qp_count <= 23375, "{} QPs", o.qp_count);
 
     // The default margin plans another motion.
     let d = planned("step_over.yaml", mcdcm_planner::params::DEFAULT_MARGIN);
@@ -87,7 +89,7 @@ fn wall_lean_with_margin_zero_is_the_plan_of_before() {
         bits(&o.transitions),
         [0x3ffc000000000000, 0x4015000000000000]
     );
-    assert_eq!(o.qp_count, 130, "the same QPs: the same code path");
+    assert!(o.qp_count <= 130, "{} QPs", o.qp_count);
     let d = planned("wall_lean.yaml", mcdcm_planner::params::DEFAULT_MARGIN);
     assert!(d.feasible);
     assert_ne!(bits(&d.transitions), bits(&o.transitions));

@@ -73,6 +73,26 @@
 //! Either way the start is a valid Goldfarb–Idnani starting pair (or already the KKT point), and
 //! the strictly convex QP has one optimum: a wrong guess costs time, never the answer.
 //!
+//! ## Certificates without a solve
+//! [`certify`](ActiveSetSolver::certify) offers a constraint-satisfying distribution for a new
+//! problem (same contacts and limits; CoM and w_d may change) from what the last solve left:
+//! its optimum x_S on the active set S and, from the null-space solve of S (warm start or
+//! polish), the bases Z, `P_S = G_S Z` and the Cholesky factor of `ε I + P_Sᵀ Q P_S`. One
+//! Newton step on S,
+//!
+//! ```text
+//! d = G x_S − w_d,   u = −(ε I + P_Sᵀ Q P_S)⁻¹ P_Sᵀ Q d,   x = x_S + Z u,
+//! ```
+//!
+//! keeps `A_S x = b_S` (Z spans their null space) and minimises the objective on that face
+//! exactly when G is unchanged (w_d enters linearly: on a fixed active set the optimum is affine
+//! in w_d); with a moved CoM the step uses the old `P_S`, so x is near, not at, the face's
+//! minimum. Every row is checked to the solver's primal tolerance and `w_div = G x − w_d` is
+//! computed with the new G: a feasible x, so `‖w_div‖_Q` bounds the optimal divergence from
+//! above whatever S is. When S is optimal for the new problem too (its multipliers stay ≥ 0),
+//! the step from an unchanged G is the new optimum itself. It costs two grasp products, two
+//! triangular solves of size n − q and the row checks, no factorisation.
+//!
 //! ## Outcomes
 //! [`SolveStatus::Solved`] with a large `|w_div|` is the normal answer when the stance cannot
 //! produce `w_d`. [`SolveStatus::Failed`] is returned for non-finite input, more than

@@ -73,6 +73,8 @@ pub(super) struct ConstraintRows {
     limits: [Option<ContactLimits>; MAX_CONTACTS],
     /// Whether every row has at most two nonzeros.
     supported: bool,
+    /// The largest |b_i| of the rows.
+    max_abs_b: f64,
 }
 
 impl ConstraintRows {
@@ -82,7 +84,14 @@ impl ConstraintRows {
             count: 0,
             limits: [None; MAX_CONTACTS],
             supported: true,
+            max_abs_b: 0.0,
         }
+    }
+
+    /// The largest |b_i| of the rows (N or N·m).
+    #[inline]
+    pub fn max_abs_b(&self) -> f64 {
+        self.max_abs_b
     }
 
     /// Whether the rows fit the two-nonzero storage (always, for today's
@@ -155,6 +164,9 @@ impl ConstraintRows {
             }
         }
         self.count = contacts.len();
+        self.max_abs_b = (0..self.len())
+            .map(|i| self.rows[i].b.abs())
+            .fold(0.0, f64::max);
         false
     }
 

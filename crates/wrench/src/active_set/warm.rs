@@ -63,8 +63,9 @@ impl ActiveSetSolver {
     /// G. When S is still the optimal set and the CoM has not moved, x is the new optimum;
     /// otherwise it is only feasible, so ‖w_div‖_Q bounds the optimal divergence from above —
     /// a certificate: whether it is small enough is the caller's test. `None` when there is no
-    /// last optimum, the rows differ, the input is not finite or x leaves a row. Changes
-    /// nothing the next solve uses.
+    /// last optimum, the rows differ, x leaves a row or the objective is not finite (input
+    /// that is not finite ends here: a NaN fails every row test). Changes nothing the next
+    /// solve uses.
     pub fn certify(&mut self, problem: &WrenchProblem<'_>) -> Option<crate::WrenchSolution> {
         let newton = self.newton.as_ref()?;
         let n = newton.n;
@@ -72,7 +73,6 @@ impl ActiveSetSolver {
             || !self.memory.valid
             || problem.contacts.len() * 6 != n
             || !self.rows.matches(problem.contacts)
-            || !super::is_finite(problem)
         {
             return None;
         }
@@ -103,10 +103,11 @@ impl ActiveSetSolver {
             w_div += grasp[k] * x[k];
             stacked[6 * k..6 * k + 6].copy_from_slice(x[k].as_slice());
         }
-        let scale = (0..self.rows.len())
-            .map(|i| self.rows.row(i).b.abs())
-            .chain(problem.w_d.iter().map(|v| v.abs()))
-            .fold(0.0, f64::max);
+        let scale = problem
+            .w_d
+            .iter()
+            .map(|v| v.abs())
+            .fold(self.rows.max_abs_b(), f64::max);
         let tol = super::FEAS_TOL * (scale / super::FEAS_SCALE).max(1.0);
         let holds = (0..self.rows.len()).all(|i| {
             let row = self.rows.row(i);

@@ -1,0 +1,58 @@
+//! `ActiveSetSolver::certify` (a Newton step from the last optimum on its active set, no solve):
+//! on random trajectories of the Sec. V-C QP (K = 1..4 contacts, tilted frames, swaying CoM),
+//! whenever it returns a distribution, that distribution meets every contact row to the
+//! solver's tolerance and its divergence is never below the optimum's (a fresh cold solve's),
+//! so it is a sound certificate; at the problem of the last solve it is that optimum itself.
+//! It succeeds on most samples 20 ms on, and it changes nothing the next solve returns.
+
+mod common_active_set;
+
+use common_active_set::{max_violation, random_set};
+use mcdcm_wrench::{ActiveSetSolver, SolveStatus, WrenchSolver};
+
+fn q_norm_sq(q: &[f64; 6], v: &nalgebra::Vector6<f64>) -> f64 {
+    (0..6).map(|i| q[i] * v[i] * v[i]).sum()
+}
+
+#[test]
+fn certified_distributions_are_feasible_and_never_beat_the_optimum() {
+    let set = random_set(0xCE27_1F1E, 300, 20);
+    let (mut offered, mut tried, mut same_point, mut solved) = (0usize, 0usize, 0usize, 0usize);
+    for sc in &set {
+        let mut warm = ActiveSetSolver::new();
+        let mut shadow = ActiveSetSolver::new();
+        for i in 0..sc.len() {
+            let p = sc.problem(i);
+            if i > 0 {
+                tried += 1;
+                if let Some(c) = warm.certify(&p) {
+                    offered += 1;
+                    assert_eq!(c.status, SolveStatus::Solved);
+                    assert!(max_violation(&sc.contacts, &c) <= 1e-7, "rows held");
+                    let opt = ActiveSetSolver::new().solve(&p);
+                    if opt.status == SolveStatus::Solved {
+                        let (a, b) = (q_norm_sq(&p.q_diag, &c.w_div), q_norm_sq(&p.q_diag, &opt.w_div));
+                        // The optimum of the regularised QP (ε ≈ 1e-10) may exceed the exact
+                        // minimum by O(ε |w|²) ≈ 1e-4; nothing feasible is further below it.
+                        assert!(a >= b - 1e-3 - 1e-6 * b, "certificate {a} below the optimum {b}");
+                    }
+                }
+            }
+            // The solver that certified solves next exactly as one that never certified.
+            let s = warm.solve(&p);
+            let t = shadow.solve(&p);
+            assert_eq!(s, t, "certify changed a solve");
+            if s.status == SolveStatus::Solved {
+                solved += 1;
+                // (None only when the final polish was not kept, see the solver's docs.)
+                if let Some(c) = warm.certify(&p) {
+                    let gap = (c.w_div - s.w_div).norm();
+                    assert!(gap <= 1e-6 * (1.0 + s.w_div.norm()), "{gap}");
+                    same_point += 1;
+                }
+            }
+        }
+    }
+    assert!(offered * 2 > tried, "certify offered {offered} of {tried}");
+    assert!(same_point * 20 > solved * 19, "{same_point} of {solved}");
+}
