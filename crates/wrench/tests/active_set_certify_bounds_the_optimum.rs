@@ -31,10 +31,16 @@ fn certified_distributions_are_feasible_and_never_beat_the_optimum() {
                     assert!(max_violation(&sc.contacts, &c) <= 1e-7, "rows held");
                     let opt = ActiveSetSolver::new().solve(&p);
                     if opt.status == SolveStatus::Solved {
-                        let (a, b) = (q_norm_sq(&p.q_diag, &c.w_div), q_norm_sq(&p.q_diag, &opt.w_div));
+                        let (a, b) = (
+                            q_norm_sq(&p.q_diag, &c.w_div),
+                            q_norm_sq(&p.q_diag, &opt.w_div),
+                        );
                         // The optimum of the regularised QP (ε ≈ 1e-10) may exceed the exact
                         // minimum by O(ε |w|²) ≈ 1e-4; nothing feasible is further below it.
-                        assert!(a >= b - 1e-3 - 1e-6 * b, "certificate {a} below the optimum {b}");
+                        assert!(
+                            a >= b - 1e-3 - 1e-6 * b,
+                            "certificate {a} below the optimum {b}"
+                        );
                     }
                 }
             }
