@@ -301,6 +301,7 @@ def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, plot_path=None,
             }
             bench_result["rapier_step_us_estimate"] = (
                 bench_result["fmu_internal_doStep_us"] - bench_result["fmu_joints_doStep_us"])
+            bench_result["rapier_step_us"] = rapier_step_us(scenario)
         if csv_path is not None:
             header = (["t"] + [f"com_ref_{a}" for a in AXES] + [f"com_{a}" for a in AXES]
                       + ["torso_tilt"] + [f"{l}_fn" for l in LIMBS]
@@ -326,6 +327,24 @@ def internal_step_us(fmu_path, scenario, ticks):
         return 1e6 * (time.perf_counter() - c0) / ticks
     finally:
         fmu.free()
+
+
+def rapier_step_us(scenario):
+    """µs per 1 ms rapier plant step, timed inside the loop by `mcdcm bench --closed-loop-only`
+    (its "plant µs" column, best of 3 runs of the same scenario); None when it cannot be run."""
+    name = None
+    for line in Path(scenario).read_text().splitlines():
+        if line.startswith("name:"):
+            name = line.split(":", 1)[1].strip()
+    if name is None:
+        return None
+    out = subprocess.run([cli_binary(), "bench", "--closed-loop-only", str(scenario)],
+                         capture_output=True, text=True)
+    for line in out.stdout.splitlines():
+        cols = line.split()
+        if len(cols) >= 7 and cols[0] == name:
+            return float(cols[5])
+    return None
 
 
 def plot(csv_path, png_path, summary):
@@ -364,7 +383,7 @@ def main():
     p.add_argument("--plot", default="mujoco_closed_loop.png")
     p.add_argument("--summary", default="mujoco_closed_loop.json")
     p.add_argument("--bench", action="store_true",
-                   help="report µs per mj_step, per FMU joint-mode doStep and per internal-plant doStep")
+                   help="report µs per mj_step, per FMU joint-mode doStep, per internal-plant doStep and per rapier step (mcdcm bench --closed-loop-only)")
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args()
     summary, bench = run(a.fmu, a.scenario, a.mjcf, a.stop, a.csv, a.plot, not a.quiet, a.bench)
