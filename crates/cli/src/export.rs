@@ -3,19 +3,17 @@
 //! joint-space dynamics at seeded random configurations as JSON (`docs/robot-export.md`).
 
 use std::path::{Path, PathBuf};
-use std::rc::Rc;
 
-use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
+use mcdcm_planner::{PlanOptions, SolverKind};
 use mcdcm_plant::export::{JointRanges, RobotExport, joint_name, to_mjcf, to_urdf};
 use mcdcm_plant::{Environment, JOINTS_PER_LIMB, NUM_JOINTS, Plant, PlantConfig, Posture};
 use mcdcm_robot::Limb;
-use mcdcm_script::{Params, ScriptOptions, load_any_with_inputs};
+use mcdcm_script::Params;
 use mcdcm_sim::{ClosedLoop, ExecutionPlan, SimOptions, plant_config, plant_environment};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde_json::json;
 
 use crate::outputs::check_output_file;
-use crate::progress::{Reporter, plan_line};
 
 /// What to write.
 pub struct ExportRequest {
@@ -54,15 +52,7 @@ pub fn run_export(
             request.samples
         ));
     }
-    let options = ScriptOptions {
-        on_print: Some(Rc::new(|line: &str| eprintln!("{line}"))),
-        ..ScriptOptions::default()
-    };
-    let (scenario, inputs) =
-        load_any_with_inputs(path, params, &options).map_err(|e| e.to_string())?;
-    for w in &scenario.warnings {
-        eprintln!("warning: {}: {w}", scenario.path.display());
-    }
+    let (scenario, inputs) = crate::outputs::load_input(path, params)?;
     let outputs: Vec<&PathBuf> = std::iter::once(&request.mjcf)
         .chain(request.urdf.iter())
         .chain(request.dynamics.iter())
@@ -76,16 +66,14 @@ pub fn run_export(
             ));
         }
     }
-    let mut reporter = Reporter::new(quiet);
-    let outcome = plan(
+    let outcome = crate::progress::plan_reported(
         &scenario,
-        &PlanOptions {
+        PlanOptions {
             seed,
             solver: SolverKind::ActiveSet,
         },
-        &mut |p: Progress| reporter.say(&plan_line(p)),
+        quiet,
     );
-    reporter.finish_line();
     if !outcome.feasible {
         let why = outcome.failure.map(|f| f.to_string()).unwrap_or_default();
         return Ok(ExportStatus::Infeasible(why));

@@ -9,12 +9,11 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::rc::Rc;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use mcdcm_planner::{PlanOptions, PlanOutcome, Progress, Scenario, SolverKind, plan};
-use mcdcm_script::{Params, ScriptOptions, load_any, load_any_with_inputs};
+use mcdcm_planner::{PlanOptions, PlanOutcome, Scenario, SolverKind};
+use mcdcm_script::{Params, load_any};
 
 mod export;
 mod outputs;
@@ -456,24 +455,11 @@ fn run_plan(
     solver: SolverKind,
     quiet: bool,
 ) -> Result<bool, String> {
-    // The script's print() and debug() go to stderr, like the progress messages.
-    let options = ScriptOptions {
-        on_print: Some(Rc::new(|line: &str| eprintln!("{line}"))),
-        ..ScriptOptions::default()
-    };
-    let (scenario, inputs) =
-        load_any_with_inputs(path, params, &options).map_err(|e| e.to_string())?;
-    for w in &scenario.warnings {
-        eprintln!("warning: {}: {w}", scenario.path.display());
-    }
+    let (scenario, inputs) = outputs::load_input(path, params)?;
     let json_path =
         json.unwrap_or_else(|| PathBuf::from(format!("out/{}.plan.json", scenario.name)));
     outputs::check_output_file(&json_path, &inputs)?;
-    let mut reporter = progress::Reporter::new(quiet);
-    let mut on_plan = |p: Progress| reporter.say(&progress::plan_line(p));
-    let options = PlanOptions { seed, solver };
-    let mut outcome = plan(&scenario, &options, &mut on_plan);
-    reporter.finish_line();
+    let mut outcome = progress::plan_reported(&scenario, PlanOptions { seed, solver }, quiet);
     outcome.compute_margins(&scenario, solver);
     let plan_json = outcome.to_json(&scenario);
     let text = serde_json::to_string_pretty(&plan_json).map_err(|e| e.to_string())?;

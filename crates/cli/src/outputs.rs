@@ -83,3 +83,22 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
     result
 }
+
+/// Loads a scenario YAML or Rhai script for a command: the script's print() and debug() go to
+/// stderr like the progress messages, load-time warnings are printed there as `warning:` lines.
+/// Returns the scenario and every file it read (outputs may not overwrite them).
+pub fn load_input(
+    path: &Path,
+    params: &mcdcm_script::Params,
+) -> Result<(mcdcm_planner::Scenario, Vec<PathBuf>), String> {
+    let options = mcdcm_script::ScriptOptions {
+        on_print: Some(std::rc::Rc::new(|line: &str| eprintln!("{line}"))),
+        ..mcdcm_script::ScriptOptions::default()
+    };
+    let (scenario, inputs) =
+        mcdcm_script::load_any_with_inputs(path, params, &options).map_err(|e| e.to_string())?;
+    for w in &scenario.warnings {
+        eprintln!("warning: {}: {w}", scenario.path.display());
+    }
+    Ok((scenario, inputs))
+}

@@ -82,3 +82,18 @@ pub fn simulate_line(t: f64, t_end: f64, width: usize) -> String {
         100.0 * f
     )
 }
+
+/// Plans `scenario` with `options`, reporting Algorithm 1/2 progress in the one style unless
+/// `quiet`.
+pub fn plan_reported(
+    scenario: &mcdcm_planner::Scenario,
+    options: mcdcm_planner::PlanOptions,
+    quiet: bool,
+) -> mcdcm_planner::PlanOutcome {
+    let mut reporter = Reporter::new(quiet);
+    let outcome = mcdcm_planner::plan(scenario, &options, &mut |p: Progress| {
+        reporter.say(&plan_line(p))
+    });
+    reporter.finish_line();
+    outcome
+}

@@ -2,14 +2,13 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::rc::Rc;
 
 use crate::progress::{Reporter, plan_line, simulate_line};
 use mcdcm_control::BalanceGains;
 use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
 use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordOptions};
-use mcdcm_script::{Params, ScriptOptions, load_any_with_inputs};
+use mcdcm_script::Params;
 use mcdcm_sim::{ClosedLoop, ExecutionPlan, Push, RunOutput, SimOptions, Summary, plant_config};
 
 /// Time a run goes on after a `--push` ends (s), so that the recovery can be seen.
@@ -77,15 +76,7 @@ pub fn run_scenario(
             "--scene-rate {rate}: must be a positive number (Hz)"
         ));
     }
-    let options = ScriptOptions {
-        on_print: Some(Rc::new(|line: &str| eprintln!("{line}"))),
-        ..ScriptOptions::default()
-    };
-    let (scenario, inputs) =
-        load_any_with_inputs(path, params, &options).map_err(|e| e.to_string())?;
-    for w in &scenario.warnings {
-        eprintln!("warning: {}: {w}", scenario.path.display());
-    }
+    let (scenario, inputs) = crate::outputs::load_input(path, params)?;
     let dir = out.unwrap_or_else(|| PathBuf::from(format!("out/{}", scenario.name)));
     crate::outputs::check_output_dir(&dir, OUTPUT_FILES, &inputs)?;
     let mut reporter = Reporter::new(quiet);
