@@ -2,6 +2,8 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
+use crate::error::PlantError;
+
 /// An axis-aligned-in-its-frame box: a wall, a table, a step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvBox {
@@ -41,5 +43,42 @@ impl Default for Environment {
             boxes: Vec::new(),
             spheres: Vec::new(),
         }
+    }
+}
+
+impl Environment {
+    /// Checks every object: a finite ground height, boxes with positive sizes and finite centres
+    /// and rotations, spheres with positive radii and finite centres. The first bad object is an
+    /// [`PlantError::InvalidEnvironment`] naming its kind and index. The plant and the exported
+    /// files ([`crate::export`]) both check with this.
+    pub fn validate(&self) -> Result<(), PlantError> {
+        if self.ground_height.is_some_and(|h| !h.is_finite()) {
+            return Err(PlantError::InvalidEnvironment {
+                index: 0,
+                kind: "ground",
+                reason: "height is not finite",
+            });
+        }
+        for (index, b) in self.boxes.iter().enumerate() {
+            let finite = b.center.iter().chain(b.size.iter()).all(|v| v.is_finite())
+                && b.rotation.coords.iter().all(|v| v.is_finite());
+            if !finite || b.size.iter().any(|&s| s <= 0.0) {
+                return Err(PlantError::InvalidEnvironment {
+                    index,
+                    kind: "box",
+                    reason: "size must be positive and every value finite",
+                });
+            }
+        }
+        for (index, s) in self.spheres.iter().enumerate() {
+            if !(s.radius.is_finite() && s.radius > 0.0 && s.center.iter().all(|v| v.is_finite())) {
+                return Err(PlantError::InvalidEnvironment {
+                    index,
+                    kind: "sphere",
+                    reason: "radius must be positive and every value finite",
+                });
+            }
+        }
+        Ok(())
     }
 }

@@ -106,34 +106,7 @@ fn joint_axis(k: usize) -> (Vector3<f64>, bool) {
 /// and ranges that are not inverted or NaN.
 fn validate(export: &RobotExport<'_>) -> Result<(), PlantError> {
     export.config.validate()?;
-    let env = export.environment;
-    if env.ground_height.is_some_and(|h| !h.is_finite()) {
-        return Err(PlantError::InvalidEnvironment {
-            index: 0,
-            kind: "ground",
-            reason: "height is not finite",
-        });
-    }
-    for (index, b) in env.boxes.iter().enumerate() {
-        let finite = b.center.iter().chain(b.size.iter()).all(|v| v.is_finite())
-            && b.rotation.coords.iter().all(|v| v.is_finite());
-        if !finite || b.size.iter().any(|&s| s <= 0.0) {
-            return Err(PlantError::InvalidEnvironment {
-                index,
-                kind: "box",
-                reason: "size must be positive and every value finite",
-            });
-        }
-    }
-    for (index, s) in env.spheres.iter().enumerate() {
-        if !(s.radius.is_finite() && s.radius > 0.0 && s.center.iter().all(|v| v.is_finite())) {
-            return Err(PlantError::InvalidEnvironment {
-                index,
-                kind: "sphere",
-                reason: "radius must be positive and every value finite",
-            });
-        }
-    }
+    export.environment.validate()?;
     let p = export.posture;
     if let Some((joint, value)) = p.q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(PlantError::NonFiniteInput {

@@ -212,15 +212,9 @@ fn add_environment(
     env: &Environment,
     mu: f64,
 ) -> Result<Vec<ColliderHandle>, PlantError> {
+    env.validate()?;
     let mut handles = Vec::new();
     if let Some(h) = env.ground_height {
-        if !h.is_finite() {
-            return Err(PlantError::InvalidEnvironment {
-                index: 0,
-                kind: "ground",
-                reason: "height is not finite",
-            });
-        }
         let [hx, hy, hz] = GROUND_HALF;
         handles.push(
             colliders.insert(
@@ -231,15 +225,7 @@ fn add_environment(
             ),
         );
     }
-    for (index, b) in env.boxes.iter().enumerate() {
-        let finite = b.center.iter().chain(b.size.iter()).all(|v| v.is_finite());
-        if !finite || b.size.iter().any(|&s| s <= 0.0) {
-            return Err(PlantError::InvalidEnvironment {
-                index,
-                kind: "box",
-                reason: "size must be positive and every value finite",
-            });
-        }
+    for b in &env.boxes {
         let half = 0.5 * b.size;
         handles.push(
             colliders.insert(
@@ -253,14 +239,7 @@ fn add_environment(
             ),
         );
     }
-    for (index, s) in env.spheres.iter().enumerate() {
-        if !(s.radius.is_finite() && s.radius > 0.0 && s.center.iter().all(|v| v.is_finite())) {
-            return Err(PlantError::InvalidEnvironment {
-                index,
-                kind: "sphere",
-                reason: "radius must be positive and every value finite",
-            });
-        }
+    for s in &env.spheres {
         handles.push(
             colliders.insert(
                 ColliderBuilder::ball(s.radius)
