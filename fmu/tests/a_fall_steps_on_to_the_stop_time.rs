@@ -6,32 +6,13 @@
 //! controller's fallback the loop failed about 0.57 s after the fall with "plant: joint 0 input
 //! NaN is not finite" (and with K_ξ = 0.5 w_div was infinite).
 
-use std::ffi::CString;
+mod common;
+
 use std::path::PathBuf;
 
-use MultiContactDcm::fmi2_types::{Fmi2CallbackFunctions, Status};
-use MultiContactDcm::instance::Instance;
-use MultiContactDcm::logger::Logger;
-use MultiContactDcm::variables::{VarType, by_name, variables};
-
-fn instance() -> Instance {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
-    let log = Logger::new(callbacks, CString::new("fall").unwrap(), false);
-    Instance::new(
-        log,
-        Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")),
-    )
-}
-
-fn vr(name: &str) -> u32 {
-    by_name(name).expect("variable").vr
-}
+use MultiContactDcm::fmi2_types::Status;
+use MultiContactDcm::variables::{VarType, variables};
+use common::{instance, vr};
 
 /// step_over without the table its left hand leans on, σ3's VRP where only that hand can
 /// hold it: an absolute path to the written file.
