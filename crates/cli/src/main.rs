@@ -288,6 +288,9 @@ fn main() -> ExitCode {
     }
 }
 
+/// Planning runs per scenario and margin in `mcdcm bench`; the fastest is reported.
+const PLAN_REPEATS: usize = 3;
+
 #[allow(clippy::print_stdout)]
 fn run_bench(
     paths: &[PathBuf],
@@ -314,7 +317,7 @@ fn run_bench(
     }
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!(
-        "mcdcm bench: one thread, wall clock (load average {}); the paper planned step_over in \
+        "mcdcm bench: one thread, wall clock, planning times best of {PLAN_REPEATS} runs (load average {}); the paper planned step_over in \
          0.345 s + 2.764 s to 7.92 s\n",
         load.split_whitespace()
             .take(3)
@@ -337,12 +340,36 @@ fn run_bench(
     );
     let mut finals = Vec::new();
     for s in &scenarios {
-        eprintln!("planning {} with active-set ...", s.name);
-        let fast = plan_run(s, SolverKind::ActiveSet);
         let mut zero_scenario = s.clone();
         zero_scenario.params.margin = 0.0;
-        eprintln!("planning {} with active-set at margin 0 ...", s.name);
-        let zero = plan_run(&zero_scenario, SolverKind::ActiveSet);
+        // Best of PLAN_REPEATS runs each, alternating, so both see the same load; every run
+        // must give the same plan (determinism).
+        let (mut fast, mut zero) = (
+            None::<mcdcm_planner::bench::PlanRun>,
+            None::<mcdcm_planner::bench::PlanRun>,
+        );
+        for i in 0..PLAN_REPEATS {
+            eprintln!(
+                "planning {} with active-set (run {}/{PLAN_REPEATS}) ...",
+                s.name,
+                i + 1
+            );
+            for (scenario, best) in [(s, &mut fast), (&zero_scenario, &mut zero)] {
+                let r = plan_run(scenario, SolverKind::ActiveSet);
+                if let Some(b) = best.as_ref() {
+                    if b.outcome.durations != r.outcome.durations {
+                        return Err(format!("{}: two runs gave different plans", s.name));
+                    }
+                }
+                if best
+                    .as_ref()
+                    .is_none_or(|b| r.planning_s() < b.planning_s())
+                {
+                    *best = Some(r);
+                }
+            }
+        }
+        let (fast, zero) = (fast.expect("one run"), zero.expect("one run"));
         let paper = if s.name == "step_over" { "7.92s" } else { "" };
         for (r, margin) in [(&fast, s.params.margin), (&zero, 0.0)] {
             println!(
@@ -389,13 +416,14 @@ fn run_bench(
         );
         println!(
             "{:<11} wrench checks per stance (margin {:.1} mm): checks / rejected / corners / \
-             certified (plain, corrected) / QPs (warm active set confirmed, failed)",
+             certified (plain, corrected, Newton, interpolated) / refuted / QPs (warm active set \
+             confirmed, failed)",
             s.name,
             1e3 * s.params.margin
         );
         for (i, st) in fast.stats.stances.iter().enumerate() {
             println!(
-                "  σ{:<2} {:>8} {:>6} {:>9} {:>9} ({:>8}, {:>8}) {:>8} ({:>8}, {:>5})",
+                "  σ{:<2} {:>8} {:>6} {:>9} {:>9} ({:>7}, {:>7}, {:>7}, {:>8}) {:>5} {:>7} ({:>6}, {:>5})",
                 i + 1,
                 st.checks,
                 st.rejected,
@@ -403,6 +431,9 @@ fn run_bench(
                 st.certified(),
                 st.plain.iter().sum::<u64>(),
                 st.corrected.iter().sum::<u64>(),
+                st.newton,
+                st.interpolated,
+                st.refuted,
                 st.qps,
                 st.qps_reused,
                 st.qps_failed

@@ -81,6 +81,63 @@ impl SparseRows {
     }
 }
 
+/// The resultant of contact wrenches about the world origin,
+///
+/// ```text
+/// F = Σ_k R_k f_k,    T = Σ_k (p_k × R_k f_k + R_k τ_k),
+/// ```
+///
+/// which is all a certificate's divergence depends on: about the CoM x the contacts exert
+/// (F, T − x × F), so G w̃ − w_d = (F − w_d,f, T − x × F − w_d,τ) ([`Resultant::divergence`],
+/// a dozen multiply-adds per sample instead of a pass over the contacts). The map w ↦ (F, T)
+/// is linear, so the resultant of a convex combination (1 − θ) w_a + θ w_b of two
+/// distributions is the same combination of their resultants ([`Resultant::lerp`]); and when
+/// w_a and w_b satisfy the stance's rows A w ≤ b, so does every such combination (the rows are
+/// a convex set). That is what lets [`crate::checker`] certify the samples between two
+/// certified samples with the interpolated distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Resultant {
+    /// F (N), world frame.
+    pub force: Vector3<f64>,
+    /// T (N·m) about the world origin.
+    pub torque: Vector3<f64>,
+}
+
+impl Resultant {
+    /// The resultant of wrenches `w` (contact frames) at `contacts`.
+    pub fn of(contacts: &[WrenchContact], w: &[Vector6<f64>; MAX_CONTACTS]) -> Self {
+        let mut force = Vector3::zeros();
+        let mut torque = Vector3::zeros();
+        for (c, wk) in contacts.iter().zip(w) {
+            let fk = c.rotation * wk.fixed_rows::<3>(0);
+            force += fk;
+            torque += c.position.cross(&fk) + c.rotation * wk.fixed_rows::<3>(3);
+        }
+        Resultant { force, torque }
+    }
+
+    /// G w̃ − w_d at the CoM `com`: (F − w_d,f, T − com × F − w_d,τ).
+    pub fn divergence(&self, com: &Vector3<f64>, w_d: &Vector6<f64>) -> Vector6<f64> {
+        let t = self.torque - com.cross(&self.force);
+        Vector6::new(
+            self.force.x - w_d[0],
+            self.force.y - w_d[1],
+            self.force.z - w_d[2],
+            t.x - w_d[3],
+            t.y - w_d[4],
+            t.z - w_d[5],
+        )
+    }
+
+    /// (1 − θ) self + θ other: the resultant of the same combination of the distributions.
+    pub fn lerp(&self, other: &Resultant, theta: f64) -> Resultant {
+        Resultant {
+            force: self.force + (other.force - self.force) * theta,
+            torque: self.torque + (other.torque - self.torque) * theta,
+        }
+    }
+}
+
 /// G w̃ − w_d for contact wrenches `w` (contact frames) at the CoM `com` (Sec. V-C): the
 /// divergence a known constraint-satisfying distribution leaves.
 pub fn certificate_divergence(
@@ -124,13 +181,16 @@ pub const CORRECTION_ROUNDING: f64 = 1e-6;
 /// divergences are written in closed form rather than recomputed from w'. If every w'_k still
 /// satisfies its rows, w' is a feasible distribution with no divergence beyond rounding, and
 /// the optimum can only do as well: returns a bound on the divergence of w' (each component
-/// [`CORRECTION_ROUNDING`]), to be checked by the caller. `None` when w' leaves a row.
+/// [`CORRECTION_ROUNDING`]), to be checked by the caller, and writes w' to `out` (entries past
+/// the stance's contacts are copied from `w`). `None` when w' leaves a row (`out` then holds a
+/// partial w' and must not be used).
 pub fn corrected_certificate(
     contacts: &[WrenchContact],
     rows: &[SparseRows],
     com: &Vector3<f64>,
     w: &[Vector6<f64>; MAX_CONTACTS],
     d: &Vector6<f64>,
+    out: &mut [Vector6<f64>; MAX_CONTACTS],
 ) -> Option<Vector6<f64>> {
     let n = contacts.len();
     let fz_sum: f64 = w.iter().take(n).map(|wk| wk[2]).sum();
@@ -144,7 +204,8 @@ pub fn corrected_certificate(
         lever += (c.position - com) * (wk[2] * inv);
     }
     let d_tau = d.fixed_rows::<3>(3) - lever.cross(&d_f);
-    for ((c, wk), r) in contacts.iter().zip(w).zip(rows) {
+    *out = *w;
+    for (((c, wk), r), o) in contacts.iter().zip(w).zip(rows).zip(out.iter_mut()) {
         let share = wk[2] * inv;
         let rt = c.rotation.transpose();
         let f_local = rt * (-share * d_f);
@@ -160,6 +221,69 @@ pub fn corrected_certificate(
         if !r.hold(&w2) {
             return None;
         }
+        *o = w2;
     }
     Some(Vector6::repeat(CORRECTION_ROUNDING))
+}
+
+/// The support function σ_P(y) = max { yᵀ G w : A w ≤ b } of the stance's realisable wrenches
+/// P = {G w : A w ≤ b} at the CoM `com`, in closed form.
+///
+/// It separates over the contacts, σ_P(y) = Σ_k max { c_kᵀ w_k : A_k w_k ≤ b_k } with
+/// c_k = G_kᵀ y: in contact k's frame, with r_k = p_k − x, c_f = R_kᵀ (y_f + y_τ × r_k) and
+/// c_τ = R_kᵀ y_τ. The rows of [`mcdcm_wrench::contact_constraints`] say that for a normal
+/// force f_z ∈ [f_z,min, f_z,max] the other five components range over a box: |f_x|, |f_y| ≤
+/// μ f_z, τ_x ∈ [c_y,min f_z, c_y,max f_z], τ_y ∈ [−c_x,max f_z, −c_x,min f_z], |τ_z| ≤ τ_z,max.
+/// The maximum over the box is s f_z + τ_z,max |c_τz| with
+///
+/// ```text
+/// s = c_fz + μ (|c_fx| + |c_fy|) + max(c_τx c_y,min, c_τx c_y,max) + max(−c_τy c_x,max, −c_τy c_x,min),
+/// ```
+///
+/// linear in f_z, so the contact's maximum is at f_z,max when s > 0 and at f_z,min otherwise.
+pub fn support(contacts: &[WrenchContact], com: &Vector3<f64>, y: &Vector6<f64>) -> f64 {
+    let y_f = Vector3::new(y[0], y[1], y[2]);
+    let y_t = Vector3::new(y[3], y[4], y[5]);
+    contacts
+        .iter()
+        .map(|c| {
+            let rt = c.rotation.transpose();
+            let r = c.position - com;
+            let cf = rt * (y_f + y_t.cross(&r));
+            let ct = rt * y_t;
+            let l = &c.limits;
+            let s = cf.z
+                + l.mu * (cf.x.abs() + cf.y.abs())
+                + (ct.x * l.cop_min[1]).max(ct.x * l.cop_max[1])
+                + (-ct.y * l.cop_max[0]).max(-ct.y * l.cop_min[0]);
+            let fz = if s > 0.0 { l.fz_max } else { l.fz_min };
+            s * fz + l.tau_z_max * ct.z.abs()
+        })
+        .sum()
+}
+
+/// A lower bound on the Q-distance D(w_d) = min { ‖G w − w_d‖_Q : A w ≤ b } from any direction
+/// `y` ≠ 0: for every realisable z, yᵀ (w_d − z) ≤ ‖y‖_{Q⁻¹} ‖w_d − z‖_Q (Cauchy–Schwarz in
+/// the Q metric) and yᵀ z ≤ σ_P(y) ([`support`]), so
+///
+/// ```text
+/// D(w_d) ≥ (yᵀ w_d − σ_P(y)) / ‖y‖_{Q⁻¹},   ‖y‖²_{Q⁻¹} = Σ y_i² / q_i,
+/// ```
+///
+/// with equality at y = Q (w_d − G w*) for the optimum w* (weak duality is tight there). The QP's
+/// divergence w_div = G w* − w_d therefore has ‖w_div‖_Q ≥ this bound: when it exceeds
+/// √λ_min(Q) w_div,max, the corner criterion fails without a QP. Negative when `y` proves
+/// nothing.
+pub fn divergence_lower_bound(
+    contacts: &[WrenchContact],
+    com: &Vector3<f64>,
+    w_d: &Vector6<f64>,
+    y: &Vector6<f64>,
+    q_diag: &[f64; 6],
+) -> f64 {
+    let dual_norm = (0..6).map(|i| y[i] * y[i] / q_diag[i]).sum::<f64>().sqrt();
+    if dual_norm == 0.0 || !dual_norm.is_finite() {
+        return f64::NEG_INFINITY;
+    }
+    (y.dot(w_d) - support(contacts, com, y)) / dual_norm
 }

@@ -20,6 +20,11 @@ pub struct StanceCheckStats {
     /// Corners certified by a Newton step of the corner's solver from its last optimum on its
     /// active set ([`mcdcm_wrench::WrenchSolver::certify`]).
     pub newton: u64,
+    /// Corners certified inside an interpolated block, between two certified samples
+    /// ([`crate::checker`]).
+    pub interpolated: u64,
+    /// Corners of Algorithm 1's trials found infeasible by a dual lower bound, without a QP.
+    pub refuted: u64,
     /// Corners decided by a QP.
     pub qps: u64,
     /// QPs whose warm start confirmed the remembered active set directly (the cheap path).
@@ -31,7 +36,10 @@ pub struct StanceCheckStats {
 impl StanceCheckStats {
     /// Corners certified without a QP.
     pub fn certified(&self) -> u64 {
-        self.plain.iter().sum::<u64>() + self.corrected.iter().sum::<u64>() + self.newton
+        self.plain.iter().sum::<u64>()
+            + self.corrected.iter().sum::<u64>()
+            + self.newton
+            + self.interpolated
     }
 
     /// Adds `other` to these counts.
@@ -44,6 +52,8 @@ impl StanceCheckStats {
             self.corrected[i] += other.corrected[i];
         }
         self.newton += other.newton;
+        self.interpolated += other.interpolated;
+        self.refuted += other.refuted;
         self.qps += other.qps;
         self.qps_reused += other.qps_reused;
         self.qps_failed += other.qps_failed;

@@ -9,7 +9,7 @@ use mcdcm_wrench::{
 
 use nalgebra::{Vector2, Vector3, Vector6};
 
-use crate::certificate::{SparseRows, certificate_divergence, corrected_certificate};
+use crate::certificate::{Resultant, SparseRows, corrected_certificate, divergence_lower_bound};
 use crate::check_stats::CheckStats;
 use crate::failure::{Constraint, Failure};
 use crate::margin::{corner_offsets, q_norm_sq, shifted_wrench};
@@ -69,6 +69,21 @@ pub struct Candidate {
 ///   is checked, so its divergence bounds the optimum's like any certificate. Along a
 ///   trajectory S changes rarely, so this replaces most QPs (step_over, default margin:
 ///   101 920 QPs → 6 164, every decision the same).
+/// - **Interpolated blocks.** After a sample found feasible at every corner, the sample e = k + L
+///   further on in the same stance is checked; if it is feasible too, every sample between
+///   them is tried with the convex combination of the two distributions that decided the ends
+///   (feasible for the stance's rows, which are convex), whose divergence needs only their
+///   resultants ([`crate::certificate::Resultant`]): a dozen multiply-adds per sample and
+///   corner instead of a certificate search. L adapts (doubles after a certified block, halves
+///   after one that is not, 2 ≤ L ≤ 128); a sample no block certifies is checked on its own,
+///   and an infeasible end sends the check back to k + 1, so the first infeasible sample is the
+///   one the plain order finds (step_over, default margin: 93 % of the corner verdicts).
+/// - **Dual refutation of trials.** A trial of Algorithm 1 (same transition, same bisection
+///   step, same side) whose QP failed in the previous candidate is first tried with that QP's
+///   dual direction y = −Q w_div: the closed-form bound of
+///   [`crate::certificate::divergence_lower_bound`] on ‖w_div‖_Q, when it exceeds the
+///   criterion, decides the trial infeasible without a QP; the trial's distributions of the
+///   previous candidate are certificates as well, and its failing corner is checked first.
 /// - **Last failure first.** In [`Mode::Decide`], the sample whose wrench failed in the previous
 ///   rejected candidate is checked before the others.
 ///
@@ -96,10 +111,26 @@ pub struct Checker<'s> {
     stats: CheckStats,
     log: Option<Vec<Candidate>>,
     fast: bool,
-    last_wrenches: Vec<Option<[Vector6<f64>; MAX_CONTACTS]>>,
+    last_wrenches: Vec<Option<Known>>,
     /// Optimal wrenches last found at each sample index, with their stance: the previous
     /// candidate's state at the same sample is usually close, so they make good certificates.
-    sample_wrenches: Vec<Option<(usize, [Vector6<f64>; MAX_CONTACTS])>>,
+    sample_wrenches: Vec<Option<(usize, Known)>>,
+    /// The distributions that decided each trial of Algorithm 1 of the previous candidate,
+    /// per (transition, step of the bisection, side): while the transition's segment keeps its
+    /// duration the bisection visits the same offsets into it, at nearly the same states.
+    trial_wrenches: Vec<Option<(usize, Known)>>,
+    /// Per trial of Algorithm 1 and corner: the dual direction y = −Q w_div of the QP that
+    /// failed there in the previous candidate, and per trial the corner that failed: the
+    /// bound of [`divergence_lower_bound`] then refutes the same trial without a QP.
+    trial_dirs: Vec<Option<Vector6<f64>>>,
+    trial_failed_corner: Vec<usize>,
+    /// Per corner, the resultant of the distribution that decided the last feasible verdict
+    /// of [`Checker::corner_feasible`] (`None` after an infeasible one): the ends of an
+    /// interpolated block.
+    found: [Option<Resultant>; 4],
+    /// Samples spanned by the next interpolated block tried (adapted: doubled after a block
+    /// that certifies, halved after one that does not).
+    block_len: usize,
     /// The sample and VRP-offset corner that failed the previous rejected candidate.
     last_failed_sample: Option<(usize, usize)>,
     /// The VRP offsets δ checked at every sample: δ = 0 alone without a margin, else the four
@@ -110,12 +141,50 @@ pub struct Checker<'s> {
     /// (margin > 0) rather than the plain |w_div| ≤ w_div,max (margin 0).
     corner_criterion: bool,
     q_min: f64,
+    q_max: f64,
     limit_checks: [LimitCheck; LIMB_COUNT],
     /// The 12 rows A_k w_k ≤ b_k of each contact of each stance.
     stance_rows: Vec<Vec<SparseRows>>,
     states: Vec<DcmState>,
     infeasible: Vec<bool>,
 }
+
+/// A constraint-satisfying distribution kept as a certificate, with its resultant.
+#[derive(Debug, Clone, Copy)]
+struct Known {
+    wrenches: [Vector6<f64>; MAX_CONTACTS],
+    resultant: Resultant,
+}
+
+impl Known {
+    fn new(contacts: &[WrenchContact], wrenches: [Vector6<f64>; MAX_CONTACTS]) -> Self {
+        Known {
+            resultant: Resultant::of(contacts, &wrenches),
+            wrenches,
+        }
+    }
+}
+
+/// Where the previous candidate's distribution for a check is kept: at a sample index, or at
+/// a trial of Algorithm 1 ((transition · [`TRIAL_STEPS`] + step) · 2 + side).
+#[derive(Debug, Clone, Copy)]
+enum Memo {
+    Sample(usize),
+    Trial(usize),
+}
+
+/// Relative slack by which a dual lower bound must exceed the criterion to refute a trial:
+/// far above the rounding of the bound (a few ulps of wrenches ≤ 10³ N), far below any
+/// divergence that decides.
+const REFUTATION_SLACK: f64 = 1e-9;
+
+/// Steps of each bisection of Algorithm 1 whose distributions are kept.
+const TRIAL_STEPS: usize = 32;
+
+/// Samples spanned by the first interpolated block a checker tries.
+const BLOCK_START: usize = 8;
+/// The longest interpolated block (samples).
+const BLOCK_MAX: usize = 128;
 
 /// The segments of a candidate plan of `scenario` with durations `durations`: the VRP plan of
 /// [`vrp_segments`] with the first segment's start VRP solved so that the plan starts at rest,
@@ -229,6 +298,11 @@ impl<'s> Checker<'s> {
             fast: kind == SolverKind::ActiveSet,
             last_wrenches: vec![None; n * per_stance],
             sample_wrenches: Vec::new(),
+            trial_wrenches: Vec::new(),
+            trial_dirs: Vec::new(),
+            trial_failed_corner: Vec::new(),
+            found: [None; 4],
+            block_len: BLOCK_START,
             last_failed_sample: None,
             corners,
             corner_criterion,
@@ -238,6 +312,7 @@ impl<'s> Checker<'s> {
                 .iter()
                 .copied()
                 .fold(f64::INFINITY, f64::min),
+            q_max: scenario.params.q_diag.iter().copied().fold(0.0, f64::max),
             limit_checks: Limb::ALL.map(|l| LimitCheck::new(scenario.robot.limb(l))),
 
             states: Vec::new(),
@@ -299,14 +374,37 @@ impl<'s> Checker<'s> {
         (ok, w_div)
     }
 
-    /// [`Checker::wrench_feasible`] at sample index `sample`, whose last optima, if any, are
-    /// tried as certificates too, starting with corner `first`. Returns (feasible, |w_div|,
-    /// failing corner).
+    /// The memo entry of `memo` at `corner` (the previous candidate's distribution there).
+    fn memo_entry(&self, memo: Option<Memo>, corner: usize) -> Option<&(usize, Known)> {
+        let n = self.corners.len();
+        match memo? {
+            Memo::Sample(k) => self.sample_wrenches.get(k * n + corner),
+            Memo::Trial(t) => self.trial_wrenches.get(t * n + corner),
+        }
+        .and_then(|e| e.as_ref())
+    }
+
+    /// Stores `known` as the memo entry of `memo` at `corner`.
+    fn set_memo(&mut self, memo: Memo, corner: usize, stance: usize, known: Known) {
+        let n = self.corners.len();
+        let (table, i) = match memo {
+            Memo::Sample(k) => (&mut self.sample_wrenches, k * n + corner),
+            Memo::Trial(t) => (&mut self.trial_wrenches, t * n + corner),
+        };
+        if table.len() <= i {
+            table.resize(i + 1, None);
+        }
+        table[i] = Some((stance, known));
+    }
+
+    /// [`Checker::wrench_feasible`] at the sample or trial `sample`, whose last optima, if any,
+    /// are tried as certificates too, starting with corner `first`. Returns (feasible,
+    /// |w_div|, failing corner).
     fn wrench_feasible_at(
         &mut self,
         stance: usize,
         state: &DcmState,
-        sample: Option<usize>,
+        sample: Option<Memo>,
         first: usize,
     ) -> (bool, f64, usize) {
         let robot = &self.scenario.robot;
@@ -321,7 +419,7 @@ impl<'s> Checker<'s> {
         let b = robot.time_constant();
         let mass = robot.mass;
         let mut worst: f64 = 0.0;
-        let mut found: Option<[Vector6<f64>; MAX_CONTACTS]> = None;
+        let mut found: Option<Known> = None;
         for i in 0..n {
             let c = (first + i) % n;
             let w_c = shifted_wrench(&w_d, mass, b, &self.corners[c]);
@@ -349,8 +447,8 @@ impl<'s> Checker<'s> {
         corner: usize,
         state: &DcmState,
         w_d: Vector6<f64>,
-        sample: Option<usize>,
-        extra: Option<&[Vector6<f64>; MAX_CONTACTS]>,
+        sample: Option<Memo>,
+        extra: Option<&Known>,
     ) -> (bool, f64) {
         let n = self.corners.len();
         let slot = stance * n + corner;
@@ -363,6 +461,27 @@ impl<'s> Checker<'s> {
         let w_div_max = self.scenario.params.w_div_max;
         let limit = self.q_min * w_div_max * w_div_max;
         self.stats.stances[stance].corners += 1;
+        self.found[corner] = None;
+        let trial = match sample {
+            Some(Memo::Trial(t)) if self.fast => Some(t * n + corner),
+            _ => None,
+        };
+        if let Some(y) = trial.and_then(|i| self.trial_dirs.get(i).copied().flatten()) {
+            // The previous candidate's failure here, as a dual certificate: a lower bound on
+            // ‖w_div‖_Q that exceeds the criterion decides the trial infeasible.
+            let q = &problem.q_diag;
+            let lb = divergence_lower_bound(problem.contacts, &problem.com, &problem.w_d, &y, q);
+            let bound = if self.corner_criterion {
+                limit.sqrt()
+            } else {
+                // ‖·‖₂ ≥ ‖·‖_Q / √λ_max(Q): the plain criterion |w_div| ≤ w_div,max.
+                w_div_max * self.q_max.sqrt()
+            };
+            if lb > bound * (1.0 + REFUTATION_SLACK) {
+                self.stats.stances[stance].refuted += 1;
+                return (false, lb / self.q_min.sqrt());
+            }
+        }
         if self.fast {
             // Kinds (as counted in the stats): 1 the stance's last optimum at this corner, 0 the
             // same sample's optimum of the previous candidate, 2 another corner's optimum of
@@ -373,28 +492,39 @@ impl<'s> Checker<'s> {
             let rows = &self.stance_rows[stance];
             let q = &problem.q_diag;
             let mut verdict = None;
+            let mut corrected = [Vector6::zeros(); MAX_CONTACTS];
             for kind in [1, 0, 2] {
                 let w = match kind {
                     1 => self.last_wrenches[slot].as_ref(),
-                    0 => sample
-                        .and_then(|k| self.sample_wrenches.get(k * n + corner))
-                        .and_then(|e| e.as_ref())
+                    0 => self
+                        .memo_entry(sample, corner)
                         .filter(|(s, _)| *s == stance)
                         .map(|(_, w)| w),
                     _ => extra,
                 };
-                let Some(w) = w else { continue };
-                let d = certificate_divergence(problem.contacts, &problem.com, w, &problem.w_d);
+                let Some(known) = w else { continue };
+                let d = known.resultant.divergence(&problem.com, &problem.w_d);
                 let d_q = q_norm_sq(q, &d);
                 if d_q <= limit {
-                    verdict = Some(d_q);
+                    verdict = Some((d_q, known.resultant));
                     self.stats.stances[stance].plain[kind] += 1;
                     break;
                 }
-                let c = corrected_certificate(problem.contacts, rows, &problem.com, w, &d);
+                let c = corrected_certificate(
+                    problem.contacts,
+                    rows,
+                    &problem.com,
+                    &known.wrenches,
+                    &d,
+                    &mut corrected,
+                );
                 if let Some(b_q) = c.map(|b| q_norm_sq(q, &b)).filter(|&b_q| b_q <= limit) {
-                    verdict = Some(b_q);
+                    // The corrected distribution meets this sample's reference: the next
+                    // sample's plain certificate starts from it.
+                    let k = Known::new(problem.contacts, corrected);
+                    verdict = Some((b_q, k.resultant));
                     self.stats.stances[stance].corrected[kind] += 1;
+                    self.last_wrenches[slot] = Some(k);
                     break;
                 }
             }
@@ -404,14 +534,19 @@ impl<'s> Checker<'s> {
                 if let Some(sol) = self.solvers[slot].certify(&problem) {
                     let d_q = q_norm_sq(q, &sol.w_div);
                     if d_q <= limit {
-                        verdict = Some(d_q);
+                        let k = Known::new(problem.contacts, sol.wrenches);
+                        verdict = Some((d_q, k.resultant));
                         self.stats.stances[stance].newton += 1;
-                        self.last_wrenches[slot] = Some(sol.wrenches);
+                        self.last_wrenches[slot] = Some(k);
                     }
                 }
             }
-            if let Some(d_q) = verdict {
+            if let Some((d_q, resultant)) = verdict {
                 self.certified += 1;
+                if let (Some(m @ Memo::Trial(_)), Some(k)) = (sample, self.last_wrenches[slot]) {
+                    self.set_memo(m, corner, stance, k);
+                }
+                self.found[corner] = Some(resultant);
                 // An upper bound of |w_div*| (and of ‖w_div*‖_Q / √λ_min(Q)).
                 return (true, (d_q / self.q_min).sqrt());
             }
@@ -421,16 +556,8 @@ impl<'s> Checker<'s> {
         let st = &mut self.stats.stances[stance];
         st.qps += 1;
         st.qps_reused += u64::from(self.solvers[slot].last_reused());
-        if self.fast && sol.status == SolveStatus::Solved {
-            self.last_wrenches[slot] = Some(sol.wrenches);
-            if let Some(k) = sample {
-                let i = k * n + corner;
-                if self.sample_wrenches.len() <= i {
-                    self.sample_wrenches.resize(i + 1, None);
-                }
-                self.sample_wrenches[i] = Some((stance, sol.wrenches));
-            }
-        }
+        let known = (self.fast && sol.status == SolveStatus::Solved)
+            .then(|| Known::new(problem.contacts, sol.wrenches));
         let verdict = if self.corner_criterion {
             let d_q = q_norm_sq(&problem.q_diag, &sol.w_div);
             (
@@ -440,7 +567,25 @@ impl<'s> Checker<'s> {
         } else {
             (sol.is_feasible(w_div_max), sol.w_div_norm())
         };
+        if let Some(known) = known {
+            self.last_wrenches[slot] = Some(known);
+            if let Some(m) = sample {
+                self.set_memo(m, corner, stance, known);
+            }
+        }
+        if let Some(i) = trial {
+            let q_diag = self.scenario.params.q_diag;
+            if self.trial_dirs.len() <= i {
+                self.trial_dirs.resize(i + 1, None);
+            }
+            // y = Q (w_d − G w*) = −Q w_div: the optimal dual direction of this QP.
+            self.trial_dirs[i] = (!verdict.0 && sol.status == SolveStatus::Solved)
+                .then(|| -Vector6::from_fn(|r, _| q_diag[r] * sol.w_div[r]));
+        }
         self.stats.stances[stance].qps_failed += u64::from(!verdict.0);
+        if verdict.0 {
+            self.found[corner] = known.map(|k| k.resultant);
+        }
         verdict
     }
 
@@ -452,11 +597,15 @@ impl<'s> Checker<'s> {
         let mut t_min = traj.segment_start_time(j); // line 1
         let mut t_max = t_min + traj.segment(j).duration(); // line 2
         let dt = self.scenario.params.dt;
+        let mut step = 0;
         loop {
             let t_c = 0.5 * (t_min + t_max); // line 4
             let state = self.trajectory().eval(t_c); // line 5
-            let (a, _) = self.wrench_feasible(i, &state); // lines 6-8
-            let (b, _) = self.wrench_feasible(i + 1, &state);
+            let slot =
+                |side: usize| (step < TRIAL_STEPS).then_some((i * TRIAL_STEPS + step) * 2 + side);
+            let a = self.trial_feasible(i, &state, slot(0)); // lines 6-8
+            let b = self.trial_feasible(i + 1, &state, slot(1));
+            step += 1;
             match (a, b) {
                 (true, true) => return Some(t_c), // line 9
                 (false, true) => t_max = t_c,     // line 11
@@ -467,6 +616,22 @@ impl<'s> Checker<'s> {
                 return None; // line 17: the interval closed without a common time
             }
         }
+    }
+
+    /// One trial of Algorithm 1: the wrench of `stance` at `state`, with the memo `slot` of
+    /// this (transition, step, side), starting with the corner that failed there last.
+    fn trial_feasible(&mut self, stance: usize, state: &DcmState, slot: Option<usize>) -> bool {
+        let first = slot
+            .and_then(|t| self.trial_failed_corner.get(t).copied())
+            .unwrap_or(0);
+        let (ok, _, corner) = self.wrench_feasible_at(stance, state, slot.map(Memo::Trial), first);
+        if let (Some(t), false) = (slot, ok) {
+            if self.trial_failed_corner.len() <= t {
+                self.trial_failed_corner.resize(t + 1, 0);
+            }
+            self.trial_failed_corner[t] = corner;
+        }
+        ok
     }
 
     /// Checks the candidate with segment durations `durations`.
@@ -655,7 +820,8 @@ impl<'s> Checker<'s> {
                 let t = sample_time(k);
                 let stance = stance_at(t);
                 let state = states[k];
-                let (ok, w_div, corner) = self.wrench_feasible_at(stance, &state, Some(k), corner);
+                let (ok, w_div, corner) =
+                    self.wrench_feasible_at(stance, &state, Some(Memo::Sample(k)), corner);
                 if !ok {
                     self.last_failed_sample = Some((k, corner));
                     let constraint = Constraint::Wrench { w_div, w_div_max };
@@ -670,19 +836,35 @@ impl<'s> Checker<'s> {
             }
         }
 
-        // Dynamics at every sample not already known to be infeasible.
+        // Dynamics at every sample not already known to be infeasible. With the fast path, each
+        // sample found feasible starts interpolated blocks over the next samples of its stance
+        // ([`Checker::extend_blocks`]); a sample they do not certify is checked on its own.
         let mut stance = 0;
-        for k in 0..n_samples {
+        let mut k = 0;
+        let mut run_end = 0;
+        while k < n_samples {
             let t = sample_time(k);
             while stance < transitions.len() && t >= transitions[stance] {
                 stance += 1;
             }
             if infeasible[k] {
+                k += 1;
                 continue;
+            }
+            if k >= run_end || k == 0 {
+                // The last sample of this stance.
+                run_end = n_samples - 1;
+                if let Some(&tr) = transitions.get(stance) {
+                    run_end = k;
+                    while run_end + 1 < n_samples && sample_time(run_end + 1) < tr {
+                        run_end += 1;
+                    }
+                }
             }
             let state = states[k];
             let first = self.last_failed_sample.map_or(0, |(_, c)| c);
-            let (ok, w_div, corner) = self.wrench_feasible_at(stance, &state, Some(k), first);
+            let (ok, w_div, corner) =
+                self.wrench_feasible_at(stance, &state, Some(Memo::Sample(k)), first);
             if !ok {
                 let f = Failure {
                     time: t,
@@ -696,7 +878,10 @@ impl<'s> Checker<'s> {
                 }
                 note(&mut failure, f);
                 infeasible[k] = true;
+            } else if self.fast {
+                k = self.extend_blocks(k, stance, run_end, states, infeasible);
             }
+            k += 1;
         }
 
         let count = infeasible.iter().filter(|&&b| b).count();
@@ -707,6 +892,97 @@ impl<'s> Checker<'s> {
             transitions,
             total,
         }
+    }
+
+    /// Interpolated blocks after sample `k` of `stance`, just found feasible at every corner.
+    ///
+    /// Let w_a be the distribution that decided corner c at sample a = k ([`Checker::found`])
+    /// and try e = a + L (L adapted, at most the stance's last sample `run_end`): when sample e
+    /// is feasible at every corner, with distributions w_e, each sample j of a < j < e has the
+    /// candidate w_j = (1 − θ) w_a + θ w_e, θ = (j − a)/(e − a). It meets the stance's rows
+    /// (they are convex and both ends meet them), so if its divergence passes the corner
+    /// criterion ‖G w_j − w_d,c(j)‖²_Q ≤ λ_min(Q) w²_div,max, sample j is feasible at corner c
+    /// exactly as by any certificate. The divergence needs only the resultants
+    /// ([`Resultant::lerp`], [`Resultant::divergence`]): a dozen multiply-adds per sample and
+    /// corner. A block whose interior all passes is certified and e becomes the next a, L
+    /// doubles; otherwise L halves and the block is tried again, down to two samples, after
+    /// which the caller checks sample a + 1 on its own. When e itself is infeasible the caller
+    /// goes on from a + 1 as well, so the first infeasible sample is the one the plain order
+    /// finds. Returns the last sample certified (`k` when no block was).
+    fn extend_blocks(
+        &mut self,
+        mut k: usize,
+        stance: usize,
+        run_end: usize,
+        states: &[DcmState],
+        infeasible: &[bool],
+    ) -> usize {
+        let n = self.corners.len();
+        loop {
+            let mut a = [Resultant::default(); 4];
+            for c in 0..n {
+                match self.found[c] {
+                    Some(r) => a[c] = r,
+                    None => return k,
+                }
+            }
+            let mut len = self.block_len;
+            loop {
+                let e = (k + len).min(run_end);
+                if e < k + 2 || infeasible[k + 1..=e].iter().any(|&b| b) {
+                    return k;
+                }
+                let first = self.last_failed_sample.map_or(0, |(_, c)| c);
+                let (ok, _, _) =
+                    self.wrench_feasible_at(stance, &states[e], Some(Memo::Sample(e)), first);
+                let mut b = [Resultant::default(); 4];
+                let ends = ok && (0..n).all(|c| self.found[c].map(|r| b[c] = r).is_some());
+                if ends && self.interior_certified(&a, &b, k, e, states) {
+                    let inner = (e - k - 1) as u64;
+                    let st = &mut self.stats.stances[stance];
+                    st.checks += inner;
+                    st.corners += inner * n as u64;
+                    st.interpolated += inner * n as u64;
+                    self.certified += inner * n as u64;
+                    self.block_len = (len * 2).min(BLOCK_MAX);
+                    k = e;
+                    break;
+                }
+                len /= 2;
+                self.block_len = len.max(2);
+                if !ok || len < 2 {
+                    return k;
+                }
+            }
+        }
+    }
+
+    /// Whether every sample strictly between `k` and `e` passes the corner criterion at every
+    /// corner with the resultant interpolated between `a` (at k) and `b` (at e).
+    fn interior_certified(
+        &self,
+        a: &[Resultant; 4],
+        b: &[Resultant; 4],
+        k: usize,
+        e: usize,
+        states: &[DcmState],
+    ) -> bool {
+        let robot = &self.scenario.robot;
+        let (mass, tc) = (robot.mass, robot.time_constant());
+        let q = &self.scenario.params.q_diag;
+        let w_div_max = self.scenario.params.w_div_max;
+        let limit = self.q_min * w_div_max * w_div_max;
+        let span = (e - k) as f64;
+        (k + 1..e).all(|j| {
+            let theta = (j - k) as f64 / span;
+            let state = &states[j];
+            let w_d = reference_wrench(mass, robot.gravity, &state.com_acc);
+            self.corners.iter().enumerate().all(|(c, delta)| {
+                let w_c = shifted_wrench(&w_d, mass, tc, delta);
+                let d = a[c].lerp(&b[c], theta).divergence(&state.com, &w_c);
+                q_norm_sq(q, &d) <= limit
+            })
+        })
     }
 
     fn infeasible(&self, f: Failure, transitions: Vec<f64>, total: f64) -> Evaluation {

@@ -84,8 +84,22 @@ fn wall_lean_checks_are_decided_alike() {
 fn the_planners_own_candidates_get_the_plain_verdicts() {
     for file in ["step_over.yaml", "wall_lean.yaml"] {
         let s = common::shipped(file);
-        let (_, _, log) = plan_recorded(&s, &PlanOptions::default(), true, &mut |_| {});
+        let (_, stats, log) = plan_recorded(&s, &PlanOptions::default(), true, &mut |_| {});
         assert!(!log.is_empty());
+        let t = stats.total();
+        eprintln!("{file}: {t:?}");
+        // Every way of deciding was taken (so the comparison below covers them): interpolated
+        // blocks, plain, corrected and Newton certificates, QPs, and on step_over (whose
+        // transitions have trials that fail) dual refutations.
+        assert!(t.interpolated > t.corners / 2, "{file}: {t:?}");
+        assert!(t.plain.iter().sum::<u64>() > 0 && t.corrected.iter().sum::<u64>() > 0);
+        assert!(
+            t.qps > 0 && t.certified() + t.qps + t.refuted == t.corners,
+            "{t:?}"
+        );
+        if file == "step_over.yaml" {
+            assert!(t.newton > 0 && t.refuted > 0, "{t:?}");
+        }
         let mut plain = Checker::new(&s, SolverKind::ActiveSet);
         plain.set_fast(false);
         // The last 40 (the first ones are plans up to ten times longer).
