@@ -183,6 +183,11 @@ const TRIAL_STEPS: usize = 32;
 
 /// Samples spanned by the first interpolated block a checker tries.
 const BLOCK_START: usize = 8;
+/// A certified block is followed by one twice as long when its largest ‖w_div‖²_Q was below
+/// this fraction of the criterion's bound: the interpolation error grows about as L², its
+/// square as L⁴, so a block twice as long stays within the bound when this one used less than
+/// a sixteenth of it.
+const BLOCK_GROWTH_BELOW: f64 = 1.0 / 16.0;
 /// The longest interpolated block (samples).
 const BLOCK_MAX: usize = 128;
 
@@ -861,10 +866,10 @@ impl<'s> Checker<'s> {
                     }
                 }
             }
-            let state = states[k];
+            let state = &states[k];
             let first = self.last_failed_sample.map_or(0, |(_, c)| c);
             let (ok, w_div, corner) =
-                self.wrench_feasible_at(stance, &state, Some(Memo::Sample(k)), first);
+                self.wrench_feasible_at(stance, state, Some(Memo::Sample(k)), first);
             if !ok {
                 let f = Failure {
                     time: t,
@@ -937,14 +942,22 @@ impl<'s> Checker<'s> {
                     self.wrench_feasible_at(stance, &states[e], Some(Memo::Sample(e)), first);
                 let mut b = [Resultant::default(); 4];
                 let ends = ok && (0..n).all(|c| self.found[c].map(|r| b[c] = r).is_some());
-                if ends && self.interior_certified(&a, &b, k, e, states) {
+                let interior = if ends {
+                    self.interior_certified(&a, &b, k, e, states)
+                } else {
+                    None
+                };
+                if let Some(worst) = interior {
                     let inner = (e - k - 1) as u64;
                     let st = &mut self.stats.stances[stance];
                     st.checks += inner;
                     st.corners += inner * n as u64;
                     st.interpolated += inner * n as u64;
                     self.certified += inner * n as u64;
-                    self.block_len = (len * 2).min(BLOCK_MAX);
+                    // L doubles only when the block left room for it.
+                    if worst < BLOCK_GROWTH_BELOW {
+                        self.block_len = (len * 2).min(BLOCK_MAX);
+                    }
                     k = e;
                     break;
                 }
@@ -966,23 +979,28 @@ impl<'s> Checker<'s> {
         k: usize,
         e: usize,
         states: &[DcmState],
-    ) -> bool {
+    ) -> Option<f64> {
         let robot = &self.scenario.robot;
         let (mass, tc) = (robot.mass, robot.time_constant());
         let q = &self.scenario.params.q_diag;
         let w_div_max = self.scenario.params.w_div_max;
         let limit = self.q_min * w_div_max * w_div_max;
         let span = (e - k) as f64;
-        (k + 1..e).all(|j| {
+        let mut worst: f64 = 0.0;
+        for j in k + 1..e {
             let theta = (j - k) as f64 / span;
             let state = &states[j];
             let w_d = reference_wrench(mass, robot.gravity, &state.com_acc);
-            self.corners.iter().enumerate().all(|(c, delta)| {
+            for (c, delta) in self.corners.iter().enumerate() {
                 let w_c = shifted_wrench(&w_d, mass, tc, delta);
-                let d = a[c].lerp(&b[c], theta).divergence(&state.com, &w_c);
-                q_norm_sq(q, &d) <= limit
-            })
-        })
+                let d_q = q_norm_sq(q, &a[c].lerp(&b[c], theta).divergence(&state.com, &w_c));
+                if d_q > limit {
+                    return None;
+                }
+                worst = worst.max(d_q);
+            }
+        }
+        Some(worst / limit)
     }
 
     fn infeasible(&self, f: Failure, transitions: Vec<f64>, total: f64) -> Evaluation {

@@ -62,3 +62,61 @@ fn certified_distributions_are_feasible_and_never_beat_the_optimum() {
     assert!(offered * 2 > tried, "certify offered {offered} of {tried}");
     assert!(same_point * 20 > solved * 19, "{same_point} of {solved}");
 }
+
+/// The precomputed step (x = x_S + K d, built once per solve for the solve's contact frames)
+/// is the step formed from the factor: the same problem with every contact position moved by
+/// one ulp (so the frames differ and certify forms the step directly) gives the same
+/// divergence to rounding, and the same verdict (offered or not) but where a row lies within
+/// rounding of its bound (at most 1 % of the samples). The distributions themselves may differ
+/// along internal forces (directions the regularised reduced Hessian barely sees); the fast
+/// path's divergence is that of its own distribution, by an independent grasp product.
+#[test]
+fn the_precomputed_step_is_the_direct_step() {
+    let set = random_set(0x5EED_0F57, 120, 20);
+    let (mut compared, mut offered, mut split) = (0usize, 0usize, 0usize);
+    for sc in &set {
+        let mut solver = ActiveSetSolver::new();
+        let nudged: Vec<_> = sc
+            .contacts
+            .iter()
+            .map(|c| {
+                let mut c = *c;
+                c.position.x = f64::from_bits(c.position.x.to_bits() + 1);
+                c
+            })
+            .collect();
+        for i in 0..sc.len() {
+            let p = sc.problem(i);
+            if i > 0 {
+                let fast = solver.certify(&p);
+                let direct = solver.certify(&mcdcm_wrench::WrenchProblem {
+                    contacts: &nudged,
+                    ..p
+                });
+                compared += 1;
+                match (fast, direct) {
+                    (Some(a), Some(b)) => {
+                        offered += 1;
+                        let gap = (a.w_div - b.w_div).amax();
+                        assert!(gap <= 1e-6, "w_div differs by {gap}");
+                        let mut own = -p.w_d;
+                        for (c, w) in sc.contacts.iter().zip(&a.wrenches) {
+                            own += mcdcm_wrench::grasp_block(c, &p.com) * w;
+                        }
+                        let g = (own - a.w_div).amax();
+                        assert!(g <= 1e-9 * (1.0 + p.w_d.amax()), "own divergence {g}");
+                    }
+                    (None, None) => {}
+                    _ => split += 1,
+                }
+            }
+            solver.solve(&p);
+        }
+    }
+    eprintln!("{compared} compared, {offered} offered by both, {split} split");
+    assert!(offered * 2 > compared, "{offered} of {compared} offered");
+    assert!(
+        split * 100 <= compared,
+        "{split} of {compared} verdicts differ"
+    );
+}

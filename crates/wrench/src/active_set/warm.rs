@@ -14,7 +14,7 @@
 //!   `J̃`, `R`, drop rows with negative multipliers until the equality-constrained minimum is
 //!   dual feasible, and let the dual iteration continue from there.
 
-use nalgebra::Vector6;
+use nalgebra::{Matrix3, Vector3, Vector6};
 
 use super::cholesky::{cholesky, solve_lower, solve_upper_t};
 #[cfg(doc)]
@@ -46,6 +46,32 @@ pub(super) struct Newton {
     nr: usize,
     /// Number of variables.
     n: usize,
+    /// The step as a map of the divergence, x = x_S + K d with K = −Z (ε I + P_Sᵀ Q P_S)⁻¹
+    /// P_Sᵀ Q (row i of K is `k_x[i]`): built once per solve, so a certificate costs a 24 × 6
+    /// product instead of two triangular solves.
+    k_x: [[f64; 6]; super::rows::N_MAX],
+    /// The resultant about the world origin of x_S, (F, T): d = (F − w_d,f, T − x × F − w_d,τ)
+    /// at any CoM x.
+    resultant: (Vector3<f64>, Vector3<f64>),
+    /// The contact positions and frames these were built for.
+    frames: [(Vector3<f64>, Matrix3<f64>); MAX_CONTACTS],
+    /// Whether `k_x` and `m_o` are built (on the first certificate after the solve).
+    mapped: bool,
+    /// The weights Q of that solve.
+    q_diag: [f64; 6],
+}
+
+/// The resultant about the world origin of stacked contact wrenches `x` (contact frames) at
+/// `frames`: (Σ R_k f_k, Σ p_k × R_k f_k + R_k τ_k).
+fn resultant(frames: &[(Vector3<f64>, Matrix3<f64>)], x: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+    let mut f = Vector3::zeros();
+    let mut t = Vector3::zeros();
+    for (k, (p, r)) in frames.iter().enumerate() {
+        let fk = r * Vector3::new(x[6 * k], x[6 * k + 1], x[6 * k + 2]);
+        f += fk;
+        t += p.cross(&fk) + r * Vector3::new(x[6 * k + 3], x[6 * k + 4], x[6 * k + 5]);
+    }
+    (f, t)
 }
 
 impl ActiveSetSolver {
@@ -66,6 +92,13 @@ impl ActiveSetSolver {
     /// last optimum, the rows differ, x leaves a row or the objective is not finite (input
     /// that is not finite ends here: a NaN fails every row test). Changes nothing the next
     /// solve uses.
+    ///
+    /// The step is linear in d: x = x_S + K d with K = −Z (ε I + P_Sᵀ Q P_S)⁻¹ P_Sᵀ Q. When the
+    /// contact frames and Q are those of the last solve (the planner's case: one solver per
+    /// stance), K is built on the first certificate after the solve and d comes from the
+    /// resultant of x_S about the origin (d = (F − w_d,f, T − x × F − w_d,τ)), so a certificate
+    /// costs a 24 × 6 product, the resultant of x and the row check; otherwise the step is
+    /// formed from the factor directly.
     pub fn certify(&mut self, problem: &WrenchProblem<'_>) -> Option<crate::WrenchSolution> {
         let newton = self.newton.as_ref()?;
         let n = newton.n;
@@ -77,6 +110,18 @@ impl ActiveSetSolver {
             return None;
         }
         let k_count = n / 6;
+        let same_frames = problem.q_diag == newton.q_diag
+            && problem
+                .contacts
+                .iter()
+                .zip(&newton.frames)
+                .all(|(c, (p, r))| c.position == *p && c.rotation == *r);
+        if same_frames {
+            if !newton.mapped {
+                self.map_newton_step();
+            }
+            return self.certify_precomputed(problem);
+        }
         let data = &self.data;
         let q_diag = Vector6::from_column_slice(&problem.q_diag);
         let mut grasp = [nalgebra::Matrix6::zeros(); MAX_CONTACTS];
@@ -120,6 +165,98 @@ impl ActiveSetSolver {
         Some(crate::WrenchSolution {
             status: crate::SolveStatus::Solved,
             wrenches: x,
+            count: k_count,
+            w_div,
+            objective,
+        })
+    }
+
+    /// Builds the step's map K of the last optimum from the factorisation the solve left in
+    /// `data` (column i is the step for the divergence d = e_i).
+    fn map_newton_step(&mut self) {
+        let data = &self.data;
+        let Some(newton) = self.newton.as_mut() else {
+            return;
+        };
+        let (n, nr) = (newton.n, newton.nr);
+        let k_count = n / 6;
+        let q_diag = newton.q_diag;
+        let mut k_x = [[0.0; 6]; super::rows::N_MAX];
+        for i in 0..6 {
+            let mut u = [0.0; super::rows::N_MAX];
+            for (a, ua) in u.iter_mut().enumerate().take(nr) {
+                *ua = -data.p_cols[a][i] * q_diag[i];
+            }
+            solve_lower(&data.reduced, nr, &mut u);
+            solve_upper_t(&data.reduced, nr, &mut u);
+            for k in 0..k_count {
+                for (j, c) in (newton.count[k]..6).enumerate() {
+                    let col = data.basis[k].q_mat.column(c);
+                    for r in 0..6 {
+                        k_x[6 * k + r][i] += col[r] * u[newton.offset[k] + j];
+                    }
+                }
+            }
+        }
+        newton.k_x = k_x;
+        newton.mapped = true;
+    }
+
+    /// [`certify`](ActiveSetSolver::certify) with the step precomputed for the same contact
+    /// frames: d from the resultant of x_S, x = x_S + K d, w_div from the resultant of x.
+    fn certify_precomputed(&self, problem: &WrenchProblem<'_>) -> Option<crate::WrenchSolution> {
+        let newton = self.newton.as_ref()?;
+        let n = newton.n;
+        let k_count = n / 6;
+        let com = problem.com;
+        let w_d = &problem.w_d;
+        let (f_s, t_s) = newton.resultant;
+        let t_c = t_s - com.cross(&f_s);
+        let d = Vector6::new(
+            f_s.x - w_d[0],
+            f_s.y - w_d[1],
+            f_s.z - w_d[2],
+            t_c.x - w_d[3],
+            t_c.y - w_d[4],
+            t_c.z - w_d[5],
+        );
+        let mut stacked = [0.0; super::rows::N_MAX];
+        for (i, (xi, ki)) in stacked.iter_mut().zip(&newton.k_x).enumerate().take(n) {
+            *xi = newton.x[i] + ki.iter().zip(d.iter()).map(|(a, b)| a * b).sum::<f64>();
+        }
+        // w_div = G x − w_d from x itself (K's internal-force directions are ill-conditioned,
+        // so the divergence is not taken from K d).
+        let (f, t) = resultant(&newton.frames[..k_count], &stacked[..n]);
+        let t_c = t - com.cross(&f);
+        let w_div = Vector6::new(
+            f.x - w_d[0],
+            f.y - w_d[1],
+            f.z - w_d[2],
+            t_c.x - w_d[3],
+            t_c.y - w_d[4],
+            t_c.z - w_d[5],
+        );
+        let scale = w_d
+            .iter()
+            .map(|v| v.abs())
+            .fold(self.rows.max_abs_b(), f64::max);
+        let tol = super::FEAS_TOL * (scale / super::FEAS_SCALE).max(1.0);
+        let holds = (0..self.rows.len()).all(|i| {
+            let row = self.rows.row(i);
+            row.residual(&stacked) * row.inv_norm <= tol
+        });
+        let q_diag = Vector6::from_column_slice(&problem.q_diag);
+        let objective = 0.5 * w_div.dot(&q_diag.component_mul(&w_div));
+        if !holds || !objective.is_finite() {
+            return None;
+        }
+        let mut wrenches = [Vector6::zeros(); MAX_CONTACTS];
+        for (k, w) in wrenches.iter_mut().enumerate().take(k_count) {
+            *w = Vector6::from_column_slice(&stacked[6 * k..6 * k + 6]);
+        }
+        Some(crate::WrenchSolution {
+            status: crate::SolveStatus::Solved,
+            wrenches,
             count: k_count,
             w_div,
             objective,
@@ -253,12 +390,21 @@ impl ActiveSetSolver {
         data.is_active = mask;
         // The factorisation of S now in `data` (bases, P, the reduced factor) and this optimum
         // are what [`certify`](ActiveSetSolver::certify) steps from.
+        let mut frames = [(Vector3::zeros(), Matrix3::identity()); MAX_CONTACTS];
+        for (f, c) in frames.iter_mut().zip(problem.contacts) {
+            *f = (c.position, c.rotation);
+        }
         self.newton = Some(Newton {
             x: data.d,
             count,
             offset,
             nr,
             n,
+            k_x: [[0.0; 6]; super::rows::N_MAX],
+            resultant: resultant(&frames[..k_count], &data.d[..n]),
+            frames,
+            mapped: false,
+            q_diag: problem.q_diag,
         });
         true
     }
