@@ -15,6 +15,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use mcdcm_planner::{PlanOptions, PlanOutcome, Scenario, SolverKind};
 use mcdcm_script::{Params, load_any};
 
+mod cosim;
 mod export;
 mod outputs;
 mod progress;
@@ -144,7 +145,53 @@ enum Command {
         /// (the last ones, closest to the final plan).
         #[arg(long, default_value_t = 8)]
         replay: usize,
+        /// Also co-simulate this SSP with `mcdcm cosim` (Gauss-Seidel) after the closed loop:
+        /// its real-time factor and the master's share of a step, in the same run.
+        #[arg(long, value_name = "SYSTEM.ssp")]
+        cosim: Option<PathBuf>,
+        /// A --param COMPONENT.NAME=VALUE for the --cosim system (repeatable).
+        #[arg(long = "cosim-param", value_name = "COMPONENT.NAME=VALUE")]
+        cosim_params: Vec<String>,
     },
+    /// Co-simulate an SSP of FMI 2.0 co-simulation FMUs with a fixed step: initialize until the
+    /// connections settle, step Gauss-Seidel in the order of the FMUs' output dependencies (or
+    /// Jacobi), write DIR/results.csv (time and every connected signal).
+    Cosim {
+        /// The system: an .ssp archive or the directory it unpacks to.
+        system: PathBuf,
+        /// Stop time in s (default: the SSD's DefaultExperiment, else the FMUs').
+        #[arg(long, allow_negative_numbers = true)]
+        stop: Option<f64>,
+        /// Communication step in s (default: the FMUs' DefaultExperiment stepSize, else 0.001).
+        #[arg(long, allow_negative_numbers = true)]
+        step: Option<f64>,
+        /// Output folder (default: out/cosim).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Gauss-Seidel: each input at t_k from its source at t_k, in dependency order; Jacobi:
+        /// every FMU steps on the values of the previous communication point.
+        #[arg(long, value_enum, default_value_t = CosimOrder::GaussSeidel)]
+        order: CosimOrder,
+        /// Set a parameter or input of a component, COMPONENT.NAME=VALUE (repeatable; over the
+        /// SSD's value).
+        #[arg(long = "param", value_name = "COMPONENT.NAME=VALUE")]
+        params: Vec<String>,
+        /// End the run (exit 3, results written) once this output is true / non-zero,
+        /// COMPONENT.VARIABLE (repeatable).
+        #[arg(long = "stop-on", value_name = "COMPONENT.VARIABLE")]
+        stop_on: Vec<String>,
+        /// No progress messages.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CosimOrder {
+    /// Inputs at t_k from their sources at t_k, components in dependency order.
+    GaussSeidel,
+    /// Every FMU steps on the values of the previous communication point.
+    Jacobi,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -278,13 +325,51 @@ fn main() -> ExitCode {
             repeats,
             closed_loop_only,
             replay,
-        } => match run_bench(&scenarios, repeats, closed_loop_only, replay) {
+            cosim,
+            cosim_params,
+        } => match run_bench(&scenarios, repeats, closed_loop_only, replay).and_then(|()| {
+            cosim
+                .as_deref()
+                .map_or(Ok(()), |p| cosim::bench_cosim(p, &cosim_params))
+        }) {
             Ok(()) => ExitCode::SUCCESS,
             Err(msg) => {
                 eprintln!("error: {msg}");
                 ExitCode::from(1)
             }
         },
+        Command::Cosim {
+            system,
+            stop,
+            step,
+            out,
+            order,
+            params,
+            stop_on,
+            quiet,
+        } => {
+            let request = cosim::CosimRequest {
+                system,
+                stop,
+                step,
+                out,
+                scheme: match order {
+                    CosimOrder::GaussSeidel => mcdcm_cosim::Scheme::GaussSeidel,
+                    CosimOrder::Jacobi => mcdcm_cosim::Scheme::Jacobi,
+                },
+                params,
+                stop_on,
+                quiet,
+            };
+            match cosim::run_cosim(&request) {
+                Ok(cosim::CosimStatus::Completed) => ExitCode::SUCCESS,
+                Ok(cosim::CosimStatus::Ended) => ExitCode::from(3),
+                Err(msg) => {
+                    eprintln!("error: {msg}");
+                    ExitCode::from(1)
+                }
+            }
+        }
     }
 }
 
