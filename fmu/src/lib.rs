@@ -42,4 +42,5 @@ pub mod package;
 pub mod plan_data;
 pub mod resource;
 pub mod snapshot;
+pub mod ssp;
 pub mod variables;

@@ -1,15 +1,14 @@
-//! The `.fmu` archive: modelDescription.xml at the root, the shared library under
-//! binaries/linux64/, and the scenario, robot and script files under resources/.
+//! The archives the packager writes: `MultiContactDcm.fmu` (modelDescription.xml, the shared
+//! library under binaries/linux64/, the scenario, robot and script files under resources/),
+//! `ToroPlant.fmu` (the same layout, [`mcdcm_toro_plant::package`]) and the closed loop of the
+//! two as an SSP ([`crate::ssp`]). The zips are written by [`mcdcm_fmi2::archive`].
 
-use std::fs::File;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use zip::write::SimpleFileOptions;
-
-use crate::model_description::{DefaultExperiment, MODEL_IDENTIFIER, model_description};
+use mcdcm_fmi2::archive::{Entry, collect, fmu_entries, write_zip, zip_bytes};
 use mcdcm_sim::SimOptions;
 
+use crate::model_description::{DefaultExperiment, MODEL_IDENTIFIER, model_description};
 use crate::plan_data::PlanData;
 use crate::variables::{DEFAULT_CONTROL_PERIOD, DEFAULT_MARGIN, DEFAULT_SCENARIO, DEFAULT_SEED};
 
@@ -37,77 +36,79 @@ pub struct PackageReport {
     pub files: Vec<String>,
 }
 
-fn collect(dir: &Path, prefix: &str, out: &mut Vec<(String, PathBuf)>) -> std::io::Result<()> {
-    if !dir.is_dir() {
-        return Ok(());
+/// The default experiment of `scenario` (relative to the workspace): from 0 to its plan's
+/// duration plus `mcdcm run`'s settling time, in steps of the default control period; and the
+/// planner's log line.
+pub fn experiment_of(
+    workspace: &Path,
+    scenario: &str,
+) -> Result<(DefaultExperiment, String), String> {
+    let (plan, plan_line) =
+        PlanData::plan(scenario, Some(workspace), DEFAULT_SEED, "", DEFAULT_MARGIN)?;
+    Ok((
+        DefaultExperiment {
+            start_time: 0.0,
+            stop_time: plan.total + SimOptions::default().settle_time,
+            step_size: DEFAULT_CONTROL_PERIOD,
+        },
+        plan_line,
+    ))
+}
+
+/// The entries of `MultiContactDcm.fmu` with the default experiment `experiment`.
+pub fn entries(
+    library: &Path,
+    workspace: &Path,
+    experiment: &DefaultExperiment,
+) -> Result<Vec<Entry>, String> {
+    let mut resources = Vec::new();
+    for dir in ["scenarios", "scripts"] {
+        collect(
+            &workspace.join(dir),
+            &format!("resources/{dir}"),
+            &mut resources,
+        )
+        .map_err(|e| format!("{}: {e}", workspace.join(dir).display()))?;
     }
-    let mut entries: Vec<_> = std::fs::read_dir(dir)?.collect::<Result<_, _>>()?;
-    entries.sort_by_key(|e| e.file_name());
-    for e in entries {
-        let name = format!("{prefix}/{}", e.file_name().to_string_lossy());
-        if e.file_type()?.is_dir() {
-            collect(&e.path(), &name, out)?;
-        } else {
-            out.push((name, e.path()));
-        }
-    }
-    Ok(())
+    Ok(fmu_entries(
+        &model_description(experiment),
+        MODEL_IDENTIFIER,
+        library,
+        resources,
+    ))
 }
 
 /// Plans the default scenario (for DefaultExperiment's stop time) and writes the archive.
 pub fn package(spec: &PackageSpec) -> Result<PackageReport, String> {
-    let scenarios = spec.workspace.join("scenarios");
-    let (plan, plan_line) = PlanData::plan(
-        DEFAULT_SCENARIO,
-        Some(&spec.workspace),
-        DEFAULT_SEED,
-        "",
-        DEFAULT_MARGIN,
+    let (experiment, plan_line) = experiment_of(&spec.workspace, DEFAULT_SCENARIO)?;
+    let files = write_zip(
+        &spec.output,
+        &entries(&spec.library, &spec.workspace, &experiment)?,
     )?;
-    let experiment = DefaultExperiment {
-        start_time: 0.0,
-        stop_time: plan.total + SimOptions::default().settle_time,
-        step_size: DEFAULT_CONTROL_PERIOD,
-    };
-    let xml = model_description(&experiment);
-    let mut files: Vec<(String, PathBuf)> = Vec::new();
-    collect(&scenarios, "resources/scenarios", &mut files).map_err(|e| e.to_string())?;
-    collect(
-        &spec.workspace.join("scripts"),
-        "resources/scripts",
-        &mut files,
-    )
-    .map_err(|e| e.to_string())?;
-    if let Some(dir) = spec.output.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
-    let file = File::create(&spec.output).map_err(|e| format!("{}: {e}", spec.output.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644);
-    let err = |e: zip::result::ZipError| e.to_string();
-    let mut names = Vec::new();
-    zip.start_file("modelDescription.xml", opts).map_err(err)?;
-    zip.write_all(xml.as_bytes()).map_err(|e| e.to_string())?;
-    names.push("modelDescription.xml".to_string());
-    let lib =
-        std::fs::read(&spec.library).map_err(|e| format!("{}: {e}", spec.library.display()))?;
-    let so = format!("binaries/linux64/{MODEL_IDENTIFIER}.so");
-    zip.start_file(so.as_str(), opts.unix_permissions(0o755))
-        .map_err(err)?;
-    zip.write_all(&lib).map_err(|e| e.to_string())?;
-    names.push(so);
-    for (name, path) in files {
-        let data = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        zip.start_file(name.as_str(), opts).map_err(err)?;
-        zip.write_all(&data).map_err(|e| e.to_string())?;
-        names.push(name);
-    }
-    zip.finish().map_err(err)?;
     Ok(PackageReport {
         experiment,
         plan_line,
-        files: names,
+        files,
     })
+}
+
+/// The closed-loop system: both FMUs' entries (as built from `controller` and `plant`) and
+/// the SSD of `scenario`, whose default experiment is `experiment`'s.
+pub fn system_entries(
+    controller: &[Entry],
+    plant: &[Entry],
+    scenario: &str,
+    experiment: &DefaultExperiment,
+) -> Result<Vec<Entry>, String> {
+    Ok(vec![
+        Entry::Bytes(
+            "SystemStructure.ssd".into(),
+            crate::ssp::system_structure(scenario, experiment.stop_time).into_bytes(),
+        ),
+        Entry::Bytes(
+            "resources/MultiContactDcm.fmu".into(),
+            zip_bytes(controller)?,
+        ),
+        Entry::Bytes("resources/ToroPlant.fmu".into(), zip_bytes(plant)?),
+    ])
 }

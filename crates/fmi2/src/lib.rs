@@ -1,0 +1,41 @@
+//! # mcdcm-fmi2: the FMI 2.0 co-simulation plumbing of the project's FMUs
+//!
+//! `MultiContactDcm` (the planner and whole-body controller, `fmu/`) and `ToroPlant` (the
+//! rapier plant, `fmu/plant/`) share everything that is FMI rather than model:
+//!
+//! - [`types`]: the C types of the standard headers;
+//! - [`model::Model`]: one safe method per FMI function, which a model implements, and
+//!   [`ffi`]: the 34 functions as generic functions over it — C arguments to slices and
+//!   strings, `catch_unwind` around every call (a panic is fmi2Fatal with a log line, never an
+//!   unwind into the importer), FMU-state pointers checked for the model's magic number;
+//!   [`export_fmi2!`] exports them under their C names for one model type;
+//! - [`state`]: the co-simulation state machine as bit masks and its illegal-sequence message;
+//! - [`logger`]: the importer's logger with the model's log categories;
+//! - [`resource`]: the resource location URI of fmi2Instantiate;
+//! - [`xml`]: modelDescription.xml pieces (escaping, the GUID as a hash of the interface, unit
+//!   and log-category elements, the default experiment);
+//! - [`archive`]: the `.fmu` zip (modelDescription.xml, binaries/linux64/, resources/).
+//!
+//! The GUID of a model is a 128-bit FNV-1a hash
+//!
+//! ```text
+//! h_0 = 0x6c62272e07bb014262b821756295c58d,   h_{i+1} = (h_i XOR b_i) · 0x0000000001000000000000000000013B  (mod 2^128)
+//! ```
+//!
+//! over the bytes b_i of its modelDescription written with an empty GUID and without the
+//! DefaultExperiment, so it changes exactly when the interface does.
+#![allow(non_snake_case)] // the exported functions carry the standard's names
+
+pub mod archive;
+pub mod ffi;
+pub mod logger;
+pub mod model;
+pub mod resource;
+pub mod state;
+pub mod types;
+pub mod xml;
+
+pub use logger::{LogCategory, Logger};
+pub use model::{Model, ModelSnapshot};
+pub use state::State;
+pub use types::Status;

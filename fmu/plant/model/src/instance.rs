@@ -1,0 +1,554 @@
+//! One ToroPlant instance: the checked state machine of [`mcdcm_fmi2::state`] around a
+//! [`Simulation`].
+//!
+//! **When the plant is built.** At fmi2ExitInitializationMode, or at the first getter of an
+//! output in initialization mode (so a master that propagates values during initialization
+//! reads the initial state: the robot at rest in the initial posture); setting `scenario` to
+//! another value in initialization mode builds it again at the next need.
+//!
+//! **Steps.** fmi2DoStep(t, h) runs n = round(h / `step`) ≥ 1 plant steps of `step` under the
+//! torques set before it (held over the whole step); h must equal n `step` within 1e-9
+//! relative, t the current communication point. The outputs after it are the state at t + h.
+//! The torques are checked when set: a NaN or infinite `tau.*` is fmi2Error naming the
+//! variable and changes nothing.
+//!
+//! **Errors** put the instance in the Error state (Reset or SetFMUstate lead on); a failing
+//! call changes nothing before it fails, except a plant step that fails inside fmi2DoStep (a
+//! non-finite state), which leaves the plant where it failed.
+
+use std::ffi::{CString, c_char};
+use std::path::PathBuf;
+use std::time::Instant;
+
+use mcdcm_fmi2::state::{
+    ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM, illegal_sequence,
+};
+use mcdcm_fmi2::types::status_kind;
+use mcdcm_fmi2::{Model, State, Status};
+use mcdcm_plant::NUM_JOINTS;
+
+use crate::logger::{Category, Logger};
+use crate::model_description::{MODEL_IDENTIFIER, guid};
+use crate::simulation::Simulation;
+use crate::snapshot::Snapshot;
+use crate::variables::{DEFAULT_SCENARIO, DEFAULT_STEP, Slot, Var, VarType, by_vr, out};
+
+/// The parameter values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Params {
+    /// `scenario` (a C string, so fmi2GetString can hand out a pointer into it).
+    pub scenario: CString,
+    /// `step` (s).
+    pub step: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            scenario: CString::new(DEFAULT_SCENARIO).expect("no NUL"),
+            step: DEFAULT_STEP,
+        }
+    }
+}
+
+/// The time and stop time of the experiment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clock {
+    /// startTime (s).
+    pub start_time: f64,
+    /// stopTime, when defined (s).
+    pub stop_time: Option<f64>,
+    /// The current communication point (s).
+    pub time: f64,
+}
+
+impl Default for Clock {
+    fn default() -> Self {
+        Clock {
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+        }
+    }
+}
+
+/// Relative tolerance of time comparisons (communication points, stop time, step multiples).
+const TIME_EPS: f64 = 1e-9;
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TIME_EPS * a.abs().max(b.abs()).max(1.0)
+}
+
+type Res = Result<Status, String>;
+
+/// One FMU instance.
+pub struct Instance {
+    pub(crate) log: Logger,
+    resources: Option<PathBuf>,
+    pub(crate) state: State,
+    pub(crate) params: Params,
+    pub(crate) tau: [f64; NUM_JOINTS],
+    pub(crate) clock: Clock,
+    /// The plant, once built, and the scenario parameter it was built from.
+    pub(crate) sim: Option<(CString, Simulation)>,
+    /// The torques of every plant step so far (what a serialized state replays).
+    pub(crate) history: Vec<[f64; NUM_JOINTS]>,
+    outputs: [f64; out::COUNT],
+    outputs_valid: bool,
+}
+
+impl Instance {
+    /// A new instance in the Instantiated state.
+    pub fn new(log: Logger, resources: Option<PathBuf>) -> Instance {
+        Instance {
+            log,
+            resources,
+            state: State::Instantiated,
+            params: Params::default(),
+            tau: [0.0; NUM_JOINTS],
+            clock: Clock::default(),
+            sim: None,
+            history: Vec::new(),
+            outputs: [0.0; out::COUNT],
+            outputs_valid: false,
+        }
+    }
+
+    /// The state.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// The simulation, once built.
+    pub fn simulation(&self) -> Option<&Simulation> {
+        self.sim.as_ref().map(|(_, s)| s)
+    }
+
+    fn fail(&mut self, function: &str, message: &str) -> Status {
+        self.log.log(
+            Status::Error,
+            Category::Error,
+            &format!("{function}: {message}"),
+        );
+        if self.state != State::Fatal {
+            self.state = State::Error;
+        }
+        Status::Error
+    }
+
+    /// Runs `body` when the state is in `mask`; an `Err` is fmi2Error with its message.
+    fn call(&mut self, function: &str, mask: u8, body: impl FnOnce(&mut Self) -> Res) -> Status {
+        if !self.state.is_in(mask) {
+            let msg = illegal_sequence(mask, self.state);
+            return self.fail(function, &msg);
+        }
+        match body(self) {
+            Ok(s) => s,
+            Err(m) => self.fail(function, &m),
+        }
+    }
+
+    /// The plant of the current `scenario`, built when missing or made from another value.
+    fn ensure_sim(&mut self) -> Result<&mut Simulation, String> {
+        let fits = matches!(&self.sim, Some((s, _)) if *s == self.params.scenario);
+        if !fits {
+            self.sim = Some((self.params.scenario.clone(), self.build()?));
+            self.history.clear();
+            self.outputs_valid = false;
+        }
+        Ok(&mut self.sim.as_mut().expect("built above").1)
+    }
+
+    /// A fresh plant of the current `scenario`.
+    pub(crate) fn build(&self) -> Result<Simulation, String> {
+        let text = self.params.scenario.to_string_lossy().into_owned();
+        let path =
+            mcdcm_fmi2::resource::resource_path("scenario", &text, self.resources.as_deref())?;
+        let start = Instant::now();
+        let sim = Simulation::build(&path)?;
+        if self.log.enabled(Status::Ok, Category::Plant) {
+            let msg = format!(
+                "built the plant of '{}' in {:.3} s (the scenario planned for its initial posture)",
+                path.display(),
+                start.elapsed().as_secs_f64()
+            );
+            self.log.log(Status::Ok, Category::Plant, &msg);
+        }
+        Ok(sim)
+    }
+
+    /// Marks the outputs as to be computed again.
+    pub(crate) fn invalidate_outputs(&mut self) {
+        self.outputs_valid = false;
+    }
+
+    fn ensure_outputs(&mut self) -> Result<(), String> {
+        if self.outputs_valid {
+            return Ok(());
+        }
+        let sim = if self.state == State::InitializationMode {
+            self.ensure_sim()?
+        } else {
+            match &self.sim {
+                Some((_, s)) => s,
+                None => return Err("the plant is not built yet (no communication point)".into()),
+            }
+        };
+        let mut o = [0.0; out::COUNT];
+        sim.outputs(&mut o);
+        self.outputs = o;
+        self.outputs_valid = true;
+        Ok(())
+    }
+
+    fn var(vr: u32, ty: VarType) -> Result<&'static Var, String> {
+        let v = by_vr(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+        if v.ty != ty {
+            return Err(format!(
+                "'{}' (value reference {vr}) is a {}, not a {}",
+                v.name,
+                v.ty.name(),
+                ty.name()
+            ));
+        }
+        Ok(v)
+    }
+
+    fn settable(&self, v: &Var) -> Result<(), String> {
+        match v.slot {
+            Slot::Scenario | Slot::Step if self.state == State::StepComplete => Err(format!(
+                "parameter '{}' is fixed after initialization; set it before \
+                 fmi2ExitInitializationMode",
+                v.name
+            )),
+            Slot::Scenario | Slot::Step | Slot::Tau(_) => Ok(()),
+            _ => Err(format!("'{}' is an output; outputs cannot be set", v.name)),
+        }
+    }
+
+    fn experiment_step(&mut self, t: f64, h: f64) -> Res {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!(
+                "communication step size h = {h} s must be positive"
+            ));
+        }
+        if !close(t, self.clock.time) {
+            return Err(format!(
+                "currentCommunicationPoint = {t} s, but the FMU is at {} s",
+                self.clock.time
+            ));
+        }
+        let end = t + h;
+        if let Some(stop) = self.clock.stop_time {
+            if end > stop && !close(end, stop) {
+                return Err(format!(
+                    "a step from {t} s by {h} s ends past stopTime = {stop} s"
+                ));
+            }
+        }
+        let dt = self.params.step;
+        let n = (h / dt).round();
+        if n < 1.0 || (n * dt - h).abs() > TIME_EPS * h {
+            return Err(format!(
+                "communication step size h = {h} s is not a whole multiple of step = {dt} s \
+                 (h / step = {})",
+                h / dt
+            ));
+        }
+        let tau = self.tau;
+        let (_, sim) = self.sim.as_mut().expect("built at initialization");
+        let was_fallen = sim.fallen();
+        for _ in 0..n as u64 {
+            sim.step(&tau, dt)?;
+            self.history.push(tau);
+        }
+        if !was_fallen && sim.fallen() && self.log.enabled(Status::Ok, Category::Events) {
+            let msg = format!("the torso tilted past the fall threshold in ({t} s, {end} s]");
+            self.log.log(Status::Ok, Category::Events, &msg);
+        }
+        self.clock.time = end;
+        self.outputs_valid = false;
+        Ok(Status::Ok)
+    }
+}
+
+impl Model for Instance {
+    type Category = Category;
+    type Snapshot = Snapshot;
+    const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
+
+    fn guid() -> &'static str {
+        guid()
+    }
+
+    fn new(log: Logger, resources: Option<PathBuf>) -> Self {
+        Instance::new(log, resources)
+    }
+
+    fn on_panic(&mut self, function: &str, message: &str) {
+        self.state = State::Fatal;
+        self.log.log(
+            Status::Fatal,
+            Category::Fatal,
+            &format!("{function}: internal error (panic caught at the FMI boundary): {message}"),
+        );
+    }
+
+    fn unsupported(&mut self, function: &str, mask: u8, why: &str) -> Status {
+        let why = why.to_string();
+        self.call(function, mask, move |_| Err(why))
+    }
+
+    fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
+        self.call("fmi2SetDebugLogging", ANY_BUT_FATAL, |s| {
+            s.log.set_debug_logging(on, categories).map(|_| Status::Ok)
+        })
+    }
+
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
+        self.call("fmi2SetupExperiment", INST, |s| {
+            if !start_time.is_finite() {
+                return Err(format!("startTime {start_time} s is not finite"));
+            }
+            if let Some(stop) = stop_time {
+                if stop.is_nan() || stop < start_time {
+                    return Err(format!(
+                        "stopTime {stop} s is before startTime {start_time} s"
+                    ));
+                }
+            }
+            s.clock = Clock {
+                start_time,
+                stop_time,
+                time: start_time,
+            };
+            Ok(Status::Ok)
+        })
+    }
+
+    fn enter_initialization_mode(&mut self) -> Status {
+        self.call("fmi2EnterInitializationMode", INST, |s| {
+            s.state = State::InitializationMode;
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn exit_initialization_mode(&mut self) -> Status {
+        self.call("fmi2ExitInitializationMode", INIT, |s| {
+            s.ensure_sim()?;
+            // A known stop time sizes the torque history once: no allocation per step then.
+            if let Some(stop) = s.clock.stop_time {
+                let n = ((stop - s.clock.start_time) / s.params.step).ceil() as usize + 1;
+                s.history.reserve(n.min(1 << 24));
+            }
+            s.state = State::StepComplete;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn terminate(&mut self) -> Status {
+        self.call("fmi2Terminate", STEP, |s| {
+            s.state = State::Terminated;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn reset(&mut self) -> Status {
+        self.call("fmi2Reset", ANY_BUT_FATAL, |s| {
+            s.state = State::Instantiated;
+            s.params = Params::default();
+            s.tau = [0.0; NUM_JOINTS];
+            s.clock = Clock::default();
+            s.sim = None;
+            s.history = Vec::new();
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        self.call("fmi2GetReal", GETTERS, |s| {
+            for &vr in vrs {
+                if let Slot::Real(_) = Self::var(vr, VarType::Real)?.slot {
+                    s.ensure_outputs()?;
+                    break;
+                }
+            }
+            for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
+                *o = match Self::var(vr, VarType::Real)?.slot {
+                    Slot::Step => s.params.step,
+                    Slot::Tau(i) => s.tau[i],
+                    Slot::Real(i) => s.outputs[i],
+                    _ => unreachable!("the table gives Real variables only these slots"),
+                };
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_integer(&mut self, vrs: &[u32], _values: &mut [i32]) -> Status {
+        self.call("fmi2GetInteger", GETTERS, |_| match vrs.first() {
+            Some(&vr) => Err(format!(
+                "value reference {vr}: ToroPlant has no Integer variables"
+            )),
+            None => Ok(Status::Ok),
+        })
+    }
+
+    fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Status {
+        self.call("fmi2GetBoolean", GETTERS, |s| {
+            for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
+                Self::var(vr, VarType::Boolean)?;
+                s.ensure_outputs()?;
+                *o = s.simulation().is_some_and(Simulation::fallen);
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_string(&mut self, vrs: &[u32], values: &mut [*const c_char]) -> Status {
+        self.call("fmi2GetString", GETTERS, |s| {
+            for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
+                Self::var(vr, VarType::String)?;
+                *o = s.params.scenario.as_ptr();
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        self.call("fmi2SetReal", SETTERS, |s| {
+            // Every value is checked before any is set: a rejected call changes nothing.
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = Self::var(vr, VarType::Real)?;
+                s.settable(v)?;
+                if !x.is_finite() {
+                    return Err(format!("'{}' = {x} is not finite", v.name));
+                }
+                if v.slot == Slot::Step && x <= 0.0 {
+                    return Err(format!("step = {x} s must be positive"));
+                }
+            }
+            for (&vr, &x) in vrs.iter().zip(values) {
+                match Self::var(vr, VarType::Real)?.slot {
+                    Slot::Step => s.params.step = x,
+                    Slot::Tau(i) => s.tau[i] = x,
+                    _ => unreachable!("settable() admits only these slots"),
+                }
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], _values: &[i32]) -> Status {
+        self.call("fmi2SetInteger", SETTERS, |_| match vrs.first() {
+            Some(&vr) => Err(format!(
+                "value reference {vr}: ToroPlant has no Integer variables"
+            )),
+            None => Ok(Status::Ok),
+        })
+    }
+
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
+        self.call("fmi2SetBoolean", SETTERS, |s| {
+            for &vr in vrs.iter().take(values.len()) {
+                let v = Self::var(vr, VarType::Boolean)?;
+                s.settable(v)?;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_string(&mut self, vrs: &[u32], values: &[Option<&[u8]>]) -> Status {
+        self.call("fmi2SetString", SETTERS, |s| {
+            let mut new = None;
+            for (&vr, x) in vrs.iter().zip(values) {
+                let v = Self::var(vr, VarType::String)?;
+                s.settable(v)?;
+                let bytes = x.ok_or_else(|| format!("'{}' set to a NULL string", v.name))?;
+                std::str::from_utf8(bytes).map_err(|_| format!("'{}' is not UTF-8", v.name))?;
+                if bytes.is_empty() {
+                    return Err(format!("'{}' set to an empty string", v.name));
+                }
+                new = Some(CString::new(bytes).expect("a C string has no NUL"));
+            }
+            if let Some(value) = new {
+                s.params.scenario = value;
+                s.outputs_valid = false;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Status {
+        self.call("fmi2DoStep", STEP, |s| s.experiment_step(t, h))
+    }
+
+    fn cancel_step(&mut self) -> Status {
+        self.call("fmi2CancelStep", 0, |_| Ok(Status::Ok))
+    }
+
+    fn get_status_discard(&mut self, function: &str, kind: i32) -> Status {
+        self.call(function, STEP | TERM, |s| {
+            s.log.log(
+                Status::Discard,
+                Category::Warning,
+                &format!("{function}: status kind {kind} is not available (no asynchronous steps)"),
+            );
+            Ok(Status::Discard)
+        })
+    }
+
+    fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status {
+        self.call("fmi2GetRealStatus", STEP | TERM, |s| {
+            if kind != status_kind::LAST_SUCCESSFUL_TIME {
+                return Ok(Status::Discard);
+            }
+            *value = s.clock.time;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_boolean_status(&mut self, kind: i32, value: &mut bool) -> Status {
+        self.call("fmi2GetBooleanStatus", STEP | TERM, |_| {
+            if kind != status_kind::TERMINATED {
+                return Ok(Status::Discard);
+            }
+            *value = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_fmu_state(&mut self, reuse: Option<&mut Snapshot>) -> Result<Option<Snapshot>, Status> {
+        let mut made = None;
+        let status = self.call("fmi2GetFMUstate", ANY_BUT_FATAL, |s| {
+            let snap = Snapshot::of(s);
+            match reuse {
+                Some(r) => *r = snap,
+                None => made = Some(snap),
+            }
+            Ok(Status::Ok)
+        });
+        if status == Status::Ok {
+            Ok(made)
+        } else {
+            Err(status)
+        }
+    }
+
+    fn set_fmu_state(&mut self, snap: &mut Snapshot) -> Status {
+        self.call("fmi2SetFMUstate", ANY_BUT_FATAL, |s| {
+            snap.restore_into(s)?;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn state_function(
+        &mut self,
+        function: &str,
+        body: impl FnOnce() -> Result<(), String>,
+    ) -> Status {
+        self.call(function, ANY_BUT_FATAL, |_| body().map(|_| Status::Ok))
+    }
+}
