@@ -31,6 +31,8 @@ pub struct CosimRequest {
     pub params: Vec<String>,
     /// `--stop-on COMPONENT.VARIABLE`.
     pub stop_on: Vec<String>,
+    /// `--record COMPONENT.VARIABLE` or `COMPONENT.PREFIX*`.
+    pub record: Vec<String>,
     /// No progress messages.
     pub quiet: bool,
 }
@@ -56,15 +58,27 @@ pub fn cost_line(r: &Report) -> String {
     let n = r.steps.max(1) as f64;
     let total = r.total.as_secs_f64();
     let inside = r.do_step.as_secs_f64();
+    let get_set = r.get_set.as_secs_f64();
+    let by: Vec<String> = r
+        .get_set_by_component
+        .iter()
+        .map(|(c, d)| format!("{c} {:.1}", d.as_secs_f64() / n * 1e6))
+        .collect();
     format!(
         "{} steps of {} s in {:.3} s wall: {:.1} µs per step inside fmi2DoStep, {:.1} µs master \
-         (gets, sets, results row) = {:.1} % of a step; {:.2}x real time",
+         (gets, sets, results row) = {:.1} % of a step, of which {:.1} µs inside the FMUs' \
+         get/set calls ({}) and {:.1} µs ({:.1} %) the master's own bookkeeping and row; {:.2}x \
+         real time",
         r.steps,
         r.h,
         total,
         inside / n * 1e6,
         (total - inside).max(0.0) / n * 1e6,
         100.0 * r.master_share(),
+        get_set / n * 1e6,
+        by.join(", "),
+        (total - inside - get_set).max(0.0) / n * 1e6,
+        100.0 * r.bookkeeping_share(),
         r.real_time_factor()
     )
 }
@@ -77,6 +91,7 @@ pub fn run_cosim(req: &CosimRequest) -> Result<CosimStatus, String> {
         step: req.step,
         scheme: req.scheme,
         stop_on: req.stop_on.clone(),
+        record: req.record.clone(),
         ..Settings::default()
     };
     let out = req
@@ -98,7 +113,7 @@ pub fn run_cosim(req: &CosimRequest) -> Result<CosimStatus, String> {
     let report = report.map_err(|e| e.to_string())?;
     if !req.quiet {
         eprintln!(
-            "cosim: {} ({}, order {}), t = {} .. {} s, {} initialization passes{}",
+            "cosim: {} ({}, order {}), t = {} .. {:.6} s, {} initialization passes{}",
             system.name,
             scheme_name(req.scheme),
             report.order,

@@ -180,6 +180,10 @@ enum Command {
         /// COMPONENT.VARIABLE (repeatable).
         #[arg(long = "stop-on", value_name = "COMPONENT.VARIABLE")]
         stop_on: Vec<String>,
+        /// Also record this output in results.csv, COMPONENT.VARIABLE, or COMPONENT.PREFIX* for
+        /// every output whose name starts with PREFIX (repeatable).
+        #[arg(long = "record", value_name = "COMPONENT.VARIABLE")]
+        record: Vec<String>,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -346,6 +350,7 @@ fn main() -> ExitCode {
             order,
             params,
             stop_on,
+            record,
             quiet,
         } => {
             let request = cosim::CosimRequest {
@@ -359,6 +364,7 @@ fn main() -> ExitCode {
                 },
                 params,
                 stop_on,
+                record,
                 quiet,
             };
             match cosim::run_cosim(&request) {

@@ -41,6 +41,9 @@ pub struct Settings {
     pub scheme: Scheme,
     /// Signals `component.variable` that end the run, as an outcome, once non-zero (true).
     pub stop_on: Vec<String>,
+    /// More signals to record besides the connected ones: `component.variable`, or
+    /// `component.prefix*` for every output whose name starts with the prefix.
+    pub record: Vec<String>,
     /// Passes over the connections in initialization mode before giving up.
     pub max_init_passes: usize,
 }
@@ -52,6 +55,7 @@ impl Default for Settings {
             step: None,
             scheme: Scheme::GaussSeidel,
             stop_on: Vec::new(),
+            record: Vec::new(),
             max_init_passes: 100,
         }
     }
@@ -103,6 +107,12 @@ pub struct Report {
     pub init_passes: usize,
     /// Wall time inside the FMUs' fmi2DoStep (s).
     pub do_step: Duration,
+    /// Wall time inside the FMUs' fmi2Get/Set calls of the exchanges (s): part of the
+    /// master's cost as counted here, although an FMU may compute there (a direct-feedthrough
+    /// output evaluated when it is read).
+    pub get_set: Duration,
+    /// [`Report::get_set`] by component, in document order.
+    pub get_set_by_component: Vec<(String, Duration)>,
     /// Wall time of the whole stepping loop (s): doStep, gets, sets, results rows, progress.
     pub total: Duration,
 }
@@ -113,6 +123,17 @@ impl Report {
         let t = self.total.as_secs_f64();
         if t > 0.0 {
             (t - self.do_step.as_secs_f64()).max(0.0) / t
+        } else {
+            0.0
+        }
+    }
+
+    /// The master's share without the FMUs' get/set calls: its own bookkeeping and the
+    /// results rows, 0..1.
+    pub fn bookkeeping_share(&self) -> f64 {
+        let t = self.total.as_secs_f64();
+        if t > 0.0 {
+            (t - self.do_step.as_secs_f64() - self.get_set.as_secs_f64()).max(0.0) / t
         } else {
             0.0
         }
@@ -195,6 +216,8 @@ struct Runtime {
     through: Batches,
     /// Connected inputs: value references and the store index of their source.
     inputs: Batches,
+    /// Wall time inside this FMU's get/set calls of the exchanges.
+    calls: Duration,
 }
 
 /// A system instantiated and initialized, at its start time.
@@ -212,6 +235,15 @@ pub struct Master {
     h: f64,
     steps: usize,
     init_passes: usize,
+}
+
+/// Runs `f`, adding its wall time to `acc`.
+#[inline]
+fn timed<T>(acc: &mut Duration, f: impl FnOnce() -> T) -> T {
+    let t0 = Instant::now();
+    let r = f();
+    *acc += t0.elapsed();
+    r
 }
 
 fn status(e: &Fmi2Error) -> &'static str {
@@ -233,34 +265,38 @@ fn fmu_error(name: &str, call: impl Into<String>, time: f64, e: &Fmi2Error) -> C
 }
 
 impl Runtime {
-    fn get(&mut self, which: Which, store: &mut Store, t: f64) -> Result<()> {
+    /// Reads the `which` outputs into `store`; `timing` adds the call's time to `calls`.
+    fn get(&mut self, which: Which, store: &mut Store, t: f64, timing: bool) -> Result<()> {
         let Runtime {
             inst,
             name,
             free,
             through,
+            calls,
             ..
         } = self;
+        let mut untimed = Duration::ZERO;
+        let fmu = if timing { calls } else { &mut untimed };
         let b = match which {
             Which::Free => free,
             Which::Through => through,
         };
         if !b.real.vrs.is_empty() {
-            inst.get_real(&b.real.vrs, &mut b.real.buf)
+            timed(fmu, || inst.get_real(&b.real.vrs, &mut b.real.buf))
                 .map_err(|e| fmu_error(name, "fmi2GetReal", t, &e))?;
             for (v, &s) in b.real.buf.iter().zip(&b.real.slots) {
                 store.real[s] = *v;
             }
         }
         if !b.int.vrs.is_empty() {
-            inst.get_integer(&b.int.vrs, &mut b.int.buf)
+            timed(fmu, || inst.get_integer(&b.int.vrs, &mut b.int.buf))
                 .map_err(|e| fmu_error(name, "fmi2GetInteger", t, &e))?;
             for (v, &s) in b.int.buf.iter().zip(&b.int.slots) {
                 store.int[s] = *v;
             }
         }
         if !b.boolean.vrs.is_empty() {
-            inst.get_boolean(&b.boolean.vrs, &mut b.boolean.buf)
+            timed(fmu, || inst.get_boolean(&b.boolean.vrs, &mut b.boolean.buf))
                 .map_err(|e| fmu_error(name, "fmi2GetBoolean", t, &e))?;
             for (v, &s) in b.boolean.buf.iter().zip(&b.boolean.slots) {
                 store.boolean[s] = i32::from(*v != 0);
@@ -269,29 +305,35 @@ impl Runtime {
         Ok(())
     }
 
+    /// Sets the connected inputs from `store`, timed into `calls`.
     fn set_inputs(&mut self, store: &Store, t: f64) -> Result<()> {
         let Runtime {
-            inst, name, inputs, ..
+            inst,
+            name,
+            inputs,
+            calls,
+            ..
         } = self;
+        let fmu = calls;
         if !inputs.real.vrs.is_empty() {
             for (v, &s) in inputs.real.buf.iter_mut().zip(&inputs.real.slots) {
                 *v = store.real[s];
             }
-            inst.set_real(&inputs.real.vrs, &inputs.real.buf)
+            timed(fmu, || inst.set_real(&inputs.real.vrs, &inputs.real.buf))
                 .map_err(|e| fmu_error(name, "fmi2SetReal of the connected inputs", t, &e))?;
         }
         if !inputs.int.vrs.is_empty() {
             for (v, &s) in inputs.int.buf.iter_mut().zip(&inputs.int.slots) {
                 *v = store.int[s];
             }
-            inst.set_integer(&inputs.int.vrs, &inputs.int.buf)
+            timed(fmu, || inst.set_integer(&inputs.int.vrs, &inputs.int.buf))
                 .map_err(|e| fmu_error(name, "fmi2SetInteger of the connected inputs", t, &e))?;
         }
         if !inputs.boolean.vrs.is_empty() {
             for (v, &s) in inputs.boolean.buf.iter_mut().zip(&inputs.boolean.slots) {
                 *v = store.boolean[s];
             }
-            inst.set_boolean(&inputs.boolean.vrs, &inputs.boolean.buf)
+            timed(fmu, || inst.set_boolean(&inputs.boolean.vrs, &inputs.boolean.buf))
                 .map_err(|e| fmu_error(name, "fmi2SetBoolean of the connected inputs", t, &e))?;
         }
         Ok(())
@@ -413,25 +455,22 @@ impl Master {
         for (l, &ft) in system.links.iter().zip(&order.feedthrough) {
             slot_of(l.from, l.from_var, ft, &mut signals)?;
         }
-        let mut stop_on = Vec::new();
-        for name in &settings.stop_on {
-            let bad = |m: String| CosimError::BadOption(format!("--stop-on {name}: {m}"));
-            let (c, v) = name
-                .split_once('.')
-                .ok_or_else(|| bad("expected COMPONENT.VARIABLE".to_string()))?;
-            let unit = system
-                .unit(c)
-                .ok_or_else(|| bad(format!("no component `{c}`")))?;
-            let (var, _) = system.units[unit]
-                .md
-                .variable(v)
-                .ok_or_else(|| bad(format!("`{c}` has no variable `{v}`")))?;
-            let ft = system
+        let feedthrough_of = |unit: usize, var: usize| {
+            system
                 .links
                 .iter()
                 .filter(|l| l.to == unit)
-                .any(|l| system.units[unit].md.depends_on(var, l.to_var));
-            stop_on.push(slot_of(unit, var, ft, &mut signals)?);
+                .any(|l| system.units[unit].md.depends_on(var, l.to_var))
+        };
+        let mut stop_on = Vec::new();
+        for name in &settings.stop_on {
+            let (unit, var) = resolve(system, name, "--stop-on")?;
+            stop_on.push(slot_of(unit, var, feedthrough_of(unit, var), &mut signals)?);
+        }
+        for pattern in &settings.record {
+            for (unit, var) in resolve_pattern(system, pattern)? {
+                slot_of(unit, var, feedthrough_of(unit, var), &mut signals)?;
+            }
         }
 
         let mut runtimes = Vec::with_capacity(system.units.len());
@@ -483,6 +522,7 @@ impl Master {
                 free: Batches::default(),
                 through: Batches::default(),
                 inputs: Batches::default(),
+                calls: Duration::ZERO,
             };
             for s in signals.iter().filter(|s| s.unit == ui) {
                 let vr = unit.md.variables[s.var].vr;
@@ -552,13 +592,13 @@ impl Master {
         let mut previous: Option<Store> = None;
         for pass in 1..=max_passes.max(1) {
             for rt in &mut self.runtimes {
-                rt.get(Which::Free, &mut self.store, t)?;
+                rt.get(Which::Free, &mut self.store, t, false)?;
                 rt.mark(Which::Free, &mut known);
             }
             for &c in &self.order {
                 let rt = &mut self.runtimes[c];
                 rt.set_known_inputs(&self.store, &known, t)?;
-                rt.get(Which::Through, &mut self.store, t)?;
+                rt.get(Which::Through, &mut self.store, t, false)?;
                 rt.mark(Which::Through, &mut known);
             }
             let same = previous.as_ref().is_some_and(|p| same_bits(p, &self.store));
@@ -615,18 +655,18 @@ impl Master {
         match self.scheme {
             Scheme::GaussSeidel => {
                 for rt in &mut self.runtimes {
-                    rt.get(Which::Free, &mut self.store, t)?;
+                    rt.get(Which::Free, &mut self.store, t, true)?;
                 }
                 for &c in &self.order {
                     let rt = &mut self.runtimes[c];
                     rt.set_inputs(&self.store, t)?;
-                    rt.get(Which::Through, &mut self.store, t)?;
+                    rt.get(Which::Through, &mut self.store, t, true)?;
                 }
             }
             Scheme::Jacobi => {
                 for rt in &mut self.runtimes {
-                    rt.get(Which::Free, &mut self.store, t)?;
-                    rt.get(Which::Through, &mut self.store, t)?;
+                    rt.get(Which::Free, &mut self.store, t, true)?;
+                    rt.get(Which::Through, &mut self.store, t, true)?;
                 }
                 for &c in &self.order {
                     self.runtimes[c].set_inputs(&self.store, t)?;
@@ -750,9 +790,62 @@ impl Master {
             delayed: self.delayed.clone(),
             init_passes: self.init_passes,
             do_step,
+            get_set: self.runtimes.iter().map(|r| r.calls).sum(),
+            get_set_by_component: self
+                .runtimes
+                .iter()
+                .map(|r| (r.name.clone(), r.calls))
+                .collect(),
             total,
         })
     }
+}
+
+/// `component.variable` as (unit, variable) indices; `flag` names the option in errors.
+fn resolve(system: &System, name: &str, flag: &str) -> Result<(usize, usize)> {
+    let bad = |m: String| CosimError::BadOption(format!("{flag} {name}: {m}"));
+    let (c, v) = name
+        .split_once('.')
+        .ok_or_else(|| bad("expected COMPONENT.VARIABLE".to_string()))?;
+    let unit = system
+        .unit(c)
+        .ok_or_else(|| bad(format!("no component `{c}`")))?;
+    let (var, _) = system.units[unit]
+        .md
+        .variable(v)
+        .ok_or_else(|| bad(format!("`{c}` has no variable `{v}`")))?;
+    Ok((unit, var))
+}
+
+/// A `--record` pattern: one variable, or with a trailing `*` every output of the component
+/// whose name starts with what precedes it (at least one).
+fn resolve_pattern(system: &System, pattern: &str) -> Result<Vec<(usize, usize)>> {
+    let Some(prefix) = pattern.strip_suffix('*') else {
+        return Ok(vec![resolve(system, pattern, "--record")?]);
+    };
+    let bad = |m: String| CosimError::BadOption(format!("--record {pattern}: {m}"));
+    let (c, v) = prefix
+        .split_once('.')
+        .ok_or_else(|| bad("expected COMPONENT.PREFIX*".to_string()))?;
+    let unit = system
+        .unit(c)
+        .ok_or_else(|| bad(format!("no component `{c}`")))?;
+    let found: Vec<(usize, usize)> = system.units[unit]
+        .md
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, x)| {
+            x.name.starts_with(v)
+                && x.causality == crate::model_description::Causality::Output
+                && x.ty != ScalarType::String
+        })
+        .map(|(i, _)| (unit, i))
+        .collect();
+    if found.is_empty() {
+        return Err(bad(format!("`{c}` has no output starting with `{v}`")));
+    }
+    Ok(found)
 }
 
 fn same_bits(a: &Store, b: &Store) -> bool {

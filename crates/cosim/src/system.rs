@@ -70,9 +70,10 @@ fn causality_of(kind: Kind) -> Option<Causality> {
     }
 }
 
-/// Whether a connector declared as `declared` may stand for a variable of type `var`.
+/// Whether a connector declared as `declared` may stand for a variable of type `var`: the
+/// same type, or `ssc:Integer` for an Enumeration (set by its value, an fmi2Integer).
 fn types_agree(declared: ScalarType, var: ScalarType) -> bool {
-    declared == var
+    declared == var || (declared == ScalarType::Integer && var == ScalarType::Enumeration)
 }
 
 impl System {
