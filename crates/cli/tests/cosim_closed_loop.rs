@@ -66,7 +66,12 @@ struct Table {
 fn read(path: &Path) -> Table {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
-    let header: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
     let mut cols: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
     let mut rows = 0;
     for l in lines {
@@ -128,8 +133,20 @@ fn cosim(ssp: &Path, out: &Path, args: &[&str]) -> (Table, String) {
 
 /// `mcdcm run` of `scenario` into `out`; its trajectory.
 fn run(scenario: &str, out: &Path) -> Table {
-    let o = mcdcm(&["run", scenario, "--out", out.to_str().unwrap(), "--no-mcap", "-q"]);
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = mcdcm(&[
+        "run",
+        scenario,
+        "--out",
+        out.to_str().unwrap(),
+        "--no-mcap",
+        "-q",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     read(&out.join("trajectory.csv"))
 }
 
@@ -141,8 +158,14 @@ fn compare(run: &Table, cosim: &Table) -> f64 {
     assert_eq!(cosim.rows, run.rows + 1, "rows t_0 .. t_N");
     let mut worst: (f64, String, usize) = (0.0, String::new(), 0);
     for (a, b) in mapping() {
-        let x = run.cols.get(&a).unwrap_or_else(|| panic!("trajectory.csv has no {a}"));
-        let y = cosim.cols.get(&b).unwrap_or_else(|| panic!("results.csv has no {b}"));
+        let x = run
+            .cols
+            .get(&a)
+            .unwrap_or_else(|| panic!("trajectory.csv has no {a}"));
+        let y = cosim
+            .cols
+            .get(&b)
+            .unwrap_or_else(|| panic!("results.csv has no {b}"));
         for k in 0..run.rows {
             let d = (x[k] - y[k]).abs();
             assert!(!d.is_nan(), "{a} vs {b} at row {k}: {} vs {}", x[k], y[k]);
@@ -169,7 +192,11 @@ fn gauss_seidel_reproduces_mcdcm_run_on_step_over_and_wall_lean() {
     let (c, err) = cosim(&ssp, &dir.join("cosim_step_over"), &[]);
     assert!(err.contains("order controller -> plant"), "{err}");
     let d = compare(&r, &c);
-    eprintln!("step_over: {} rows, largest difference {d:e} over {} columns", r.rows, mapping().len());
+    eprintln!(
+        "step_over: {} rows, largest difference {d:e} over {} columns",
+        r.rows,
+        mapping().len()
+    );
 
     let r = run("scenarios/wall_lean.yaml", &dir.join("run_wall_lean"));
     // N = rows steps: t_N = rows · 1 ms (half a step more, against rounding).
@@ -198,19 +225,29 @@ fn jacobi_still_executes_step_over() {
     let (c, _) = cosim(&ssp, &dir.join("jacobi"), &["--order", "jacobi", "-q"]);
     assert!(c.rows > 8000, "the whole plan: {} rows", c.rows);
     let fallen = &c.cols["plant.fallen"];
-    assert!(fallen.iter().all(|&f| f == 0.0), "the torso never tilts past the limit");
+    assert!(
+        fallen.iter().all(|&f| f == 0.0),
+        "the torso never tilts past the limit"
+    );
     let mut sum = 0.0;
     let mut max: f64 = 0.0;
     for k in 0..c.rows {
         let e2: f64 = ["x", "y", "z"]
             .iter()
-            .map(|a| (c.cols[&format!("plant.com.{a}")][k] - c.cols[&format!("controller.x_d.{a}")][k]).powi(2))
+            .map(|a| {
+                (c.cols[&format!("plant.com.{a}")][k] - c.cols[&format!("controller.x_d.{a}")][k])
+                    .powi(2)
+            })
             .sum();
         sum += e2;
         max = max.max(e2.sqrt());
     }
     let rms = (sum / c.rows as f64).sqrt();
-    eprintln!("Jacobi step_over: CoM RMS {:.2} mm, max {:.2} mm, not fallen", rms * 1e3, max * 1e3);
+    eprintln!(
+        "Jacobi step_over: CoM RMS {:.2} mm, max {:.2} mm, not fallen",
+        rms * 1e3,
+        max * 1e3
+    );
     // mcdcm run's fall criterion: CoM farther than 0.3 m from x_d.
     assert!(max < 0.3, "CoM error {max} m");
     assert!(rms < 0.01, "CoM RMS {rms} m");

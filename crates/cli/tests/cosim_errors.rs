@@ -26,7 +26,10 @@ fn md(name: &str, vars: &[(&str, &str, &str)]) -> String {
     x.push_str("  </ModelVariables>\n  <ModelStructure><Outputs>\n");
     for (i, (_, c, _)) in vars.iter().enumerate() {
         if *c == "output" {
-            x.push_str(&format!("    <Unknown index=\"{}\" dependencies=\"\"/>\n", i + 1));
+            x.push_str(&format!(
+                "    <Unknown index=\"{}\" dependencies=\"\"/>\n",
+                i + 1
+            ));
         }
     }
     x.push_str("  </Outputs></ModelStructure>\n</fmiModelDescription>\n");
@@ -36,8 +39,11 @@ fn md(name: &str, vars: &[(&str, &str, &str)]) -> String {
 fn fmu(path: &Path, md: &str) {
     std::fs::create_dir_all(path.parent().unwrap()).unwrap();
     let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
-    z.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default())
-        .unwrap();
+    z.start_file(
+        "modelDescription.xml",
+        zip::write::SimpleFileOptions::default(),
+    )
+    .unwrap();
     z.write_all(md.as_bytes()).unwrap();
     z.finish().unwrap();
 }
@@ -69,10 +75,16 @@ const GOOD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 fn system(name: &str, ssd: &str) -> std::path::PathBuf {
     let dir = scratch(name);
     std::fs::write(dir.join("SystemStructure.ssd"), ssd).unwrap();
-    fmu(&dir.join("resources/A.fmu"), &md("A", &[("y", "output", "Real")]));
+    fmu(
+        &dir.join("resources/A.fmu"),
+        &md("A", &[("y", "output", "Real")]),
+    );
     fmu(
         &dir.join("resources/B.fmu"),
-        &md("B", &[("u", "input", "Real"), ("k", "parameter", "Integer")]),
+        &md(
+            "B",
+            &[("u", "input", "Real"), ("k", "parameter", "Integer")],
+        ),
     );
     dir
 }
@@ -92,7 +104,10 @@ fn fails(name: &str, ssd: &str, extra: &[&str]) -> String {
     let o = mcdcm(&args);
     let err = String::from_utf8_lossy(&o.stderr).to_string();
     assert_eq!(o.status.code(), Some(1), "{name}: {err}");
-    assert!(!out.exists(), "{name}: nothing is written, not even the folder");
+    assert!(
+        !out.exists(),
+        "{name}: nothing is written, not even the folder"
+    );
     assert!(err.starts_with("error: "), "{err}");
     let _ = std::fs::remove_dir_all(dir);
     err
@@ -114,7 +129,10 @@ fn a_wrong_type_is_an_error_naming_the_connector() {
     );
     let err = fails("type", &ssd, &[]);
     assert!(err.contains("SystemStructure.ssd:12:"), "{err}");
-    assert!(err.contains("`b.u` is declared Boolean but the FMU's variable is Real"), "{err}");
+    assert!(
+        err.contains("`b.u` is declared Boolean but the FMU's variable is Real"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -135,7 +153,13 @@ fn an_fmu_without_a_binary_is_an_error_naming_the_component() {
 #[test]
 fn a_bad_param_is_an_error_naming_it() {
     let err = fails("param", GOOD, &["--param", "b.k=2.5"]);
-    assert!(err.contains("--param b.k=2.5") && err.contains("not an Integer"), "{err}");
+    assert!(
+        err.contains("--param b.k=2.5") && err.contains("not an Integer"),
+        "{err}"
+    );
     let err = fails("stopon", GOOD, &["--stop-on", "a.nothing", "--stop", "1"]);
-    assert!(err.contains("--stop-on a.nothing") && err.contains("no variable `nothing`"), "{err}");
+    assert!(
+        err.contains("--stop-on a.nothing") && err.contains("no variable `nothing`"),
+        "{err}"
+    );
 }

@@ -333,8 +333,10 @@ impl Runtime {
             for (v, &s) in inputs.boolean.buf.iter_mut().zip(&inputs.boolean.slots) {
                 *v = store.boolean[s];
             }
-            timed(fmu, || inst.set_boolean(&inputs.boolean.vrs, &inputs.boolean.buf))
-                .map_err(|e| fmu_error(name, "fmi2SetBoolean of the connected inputs", t, &e))?;
+            timed(fmu, || {
+                inst.set_boolean(&inputs.boolean.vrs, &inputs.boolean.buf)
+            })
+            .map_err(|e| fmu_error(name, "fmi2SetBoolean of the connected inputs", t, &e))?;
         }
         Ok(())
     }

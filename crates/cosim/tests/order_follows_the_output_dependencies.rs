@@ -6,18 +6,17 @@
 
 mod common;
 
-use common::{model_description, scratch, ssd, var, write_ssp};
+use common::{ComponentSpec, Connectors, model_description, scratch, ssd, var, write_ssp};
 use mcdcm_cosim::{Order, System};
 
 /// Loads a system of components (name, source, md, connectors) and connections.
 fn system(
     name: &str,
-    comps: &[(&str, &str, String, &[(&str, &str, &str)])],
+    comps: &[(&str, &str, String, Connectors)],
     conns: &[(&str, &str, &str, &str)],
 ) -> System {
     let dir = scratch(name);
-    let listed: Vec<(&str, &str, &[(&str, &str, &str)])> =
-        comps.iter().map(|(n, s, _, c)| (*n, *s, *c)).collect();
+    let listed: Vec<ComponentSpec> = comps.iter().map(|(n, s, _, c)| (*n, *s, *c)).collect();
     let fmus: Vec<(&str, String)> = comps.iter().map(|(_, s, md, _)| (*s, md.clone())).collect();
     write_ssp(&dir, &ssd(&listed, conns), &fmus);
     let s = System::load(&dir).expect("loads");

@@ -69,6 +69,12 @@ pub fn model_description(name: &str, vars: &[Var]) -> String {
     x
 }
 
+/// Connectors of a component: (name, kind, type element).
+pub type Connectors<'a> = &'a [(&'a str, &'a str, &'a str)];
+
+/// A component of a test SSD: (name, source, connectors).
+pub type ComponentSpec<'a> = (&'a str, &'a str, Connectors<'a>);
+
 /// A fresh directory for one test.
 pub fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("mcdcm-cosim-{name}-{}", std::process::id()));
@@ -97,10 +103,7 @@ pub fn write_ssp(dir: &Path, ssd: &str, fmus: &[(&str, String)]) {
 
 /// An SSD: components (name, source, connectors as (name, kind, type)), connections
 /// (startElement, startConnector, endElement, endConnector), extra XML inside the system.
-pub fn ssd(
-    components: &[(&str, &str, &[(&str, &str, &str)])],
-    connections: &[(&str, &str, &str, &str)],
-) -> String {
+pub fn ssd(components: &[ComponentSpec], connections: &[(&str, &str, &str, &str)]) -> String {
     let mut x = String::from(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"test\">\n  <ssd:System name=\"test\">\n    <ssd:Elements>\n",
     );
