@@ -253,3 +253,59 @@ fn jacobi_still_executes_step_over() {
     assert!(rms < 0.01, "CoM RMS {rms} m");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_stop_on_signal_ends_the_run_as_an_outcome_and_an_fmu_error_carries_its_log() {
+    let dir = scratch("cosim-outcomes");
+    let ssp = ssp(&dir);
+    // The first stance change ends the run: exit 3, the rows up to it written.
+    let out = dir.join("stop_on");
+    let o = mcdcm(&[
+        "cosim",
+        ssp.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--record",
+        "controller.stance",
+        "--stop-on",
+        "controller.stance",
+        "-q",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("`controller.stance` became true at t = "),
+        "{err}"
+    );
+    let t = read(&out.join("results.csv"));
+    let stance = &t.cols["controller.stance"];
+    assert_eq!(*stance.last().unwrap(), 1.0, "the last row is the change");
+    assert!(stance[..t.rows - 1].iter().all(|&s| s == 0.0));
+    assert!(t.rows > 10 && t.rows < 8000, "{} rows", t.rows);
+
+    // An FMU's fmi2Error: the message names the component and quotes the FMU's log;
+    // nothing is written.
+    let out = dir.join("error");
+    let o = mcdcm(&[
+        "cosim",
+        ssp.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--param",
+        "controller.K_xi=-1",
+        "-q",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("component `controller`: fmi2SetReal of parameter `K_xi`")
+            && err.contains("fmi2Error"),
+        "{err}"
+    );
+    assert!(
+        err.contains("the FMU logged:") && err.contains("K_xi"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written");
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -515,7 +515,14 @@ impl Master {
                         inst.set_string(&[v.vr], &[c])
                     }
                 };
-                r.map_err(|e| fmu_error(&unit.name, call(value.type_name()), start, &e))?;
+                r.map_err(|e| {
+                    fmu_error(
+                        &unit.name,
+                        call(&format!("fmi2Set{}", value.type_name())),
+                        start,
+                        &e,
+                    )
+                })?;
             }
             let mut rt = Runtime {
                 inst,
