@@ -63,70 +63,9 @@ use crate::variables::{
     variables,
 };
 
-/// States of the FMI 2.0 co-simulation state machine, as bits so a function lists its allowed
-/// states as a mask.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum State {
-    /// After fmi2Instantiate or fmi2Reset.
-    Instantiated = 1,
-    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
-    InitializationMode = 2,
-    /// Initialized, between steps.
-    StepComplete = 4,
-    /// After fmi2Terminate.
-    Terminated = 8,
-    /// After an fmi2Error.
-    Error = 16,
-    /// After a caught panic.
-    Fatal = 32,
-}
-
-impl State {
-    fn name(self) -> &'static str {
-        match self {
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
-            State::StepComplete => "StepComplete",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-        }
-    }
-
-    /// From its bit.
-    pub fn from_bits(b: u8) -> Option<State> {
-        [
-            State::Instantiated,
-            State::InitializationMode,
-            State::StepComplete,
-            State::Terminated,
-            State::Error,
-            State::Fatal,
-        ]
-        .into_iter()
-        .find(|s| *s as u8 == b)
-    }
-}
-
-const INST: u8 = State::Instantiated as u8;
-const INIT: u8 = State::InitializationMode as u8;
-const STEP: u8 = State::StepComplete as u8;
-const TERM: u8 = State::Terminated as u8;
-const ERR: u8 = State::Error as u8;
-const FATAL: u8 = State::Fatal as u8;
-const ANY_BUT_FATAL: u8 = INST | INIT | STEP | TERM | ERR;
-const GETTERS: u8 = INIT | STEP | TERM | ERR;
-const SETTERS: u8 = INST | INIT | STEP;
-
-fn mask_names(mask: u8) -> String {
-    [INST, INIT, STEP, TERM, ERR, FATAL]
-        .into_iter()
-        .filter(|b| mask & b != 0)
-        .filter_map(State::from_bits)
-        .map(State::name)
-        .collect::<Vec<_>>()
-        .join(" or ")
-}
+/// The co-simulation state machine's states and masks, shared with ToroPlant.
+pub use mcdcm_fmi2::state::State;
+use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM, illegal_sequence};
 
 /// The parameter values.
 #[derive(Debug, Clone, PartialEq)]
@@ -287,12 +226,8 @@ impl Instance {
 
     /// Runs `body` when the state is in `mask`; maps an `Err` to fmi2Error in the log.
     fn call(&mut self, function: &str, mask: u8, body: impl FnOnce(&mut Self) -> Res) -> Status {
-        if self.state as u8 & mask == 0 {
-            let msg = format!(
-                "illegal call sequence: expected {}, got {}",
-                mask_names(mask),
-                self.state.name()
-            );
+        if !self.state.is_in(mask) {
+            let msg = illegal_sequence(mask, self.state);
             return self.fail(function, &msg);
         }
         let before = self.state;
@@ -1153,5 +1088,99 @@ impl Instance {
     /// Mask of the setters.
     pub const SETTER_MASK: u8 = SETTERS;
     /// Mask for fmi2GetRealOutputDerivatives.
-    pub const OUTPUT_DERIVATIVE_MASK: u8 = STEP | TERM | ERR;
+    pub const OUTPUT_DERIVATIVE_MASK: u8 = mcdcm_fmi2::state::OUTPUT_DERIVATIVES;
+}
+
+/// The FMI functions of [`mcdcm_fmi2::ffi`] on this instance: each the method of the same
+/// name above.
+impl mcdcm_fmi2::Model for Instance {
+    type Category = Category;
+    type Snapshot = Snapshot;
+    const MODEL_IDENTIFIER: &'static str = crate::model_description::MODEL_IDENTIFIER;
+
+    fn guid() -> &'static str {
+        crate::model_description::guid()
+    }
+    fn new(log: Logger, resources: Option<PathBuf>) -> Self {
+        Instance::new(log, resources)
+    }
+    fn on_panic(&mut self, function: &str, message: &str) {
+        Instance::on_panic(self, function, message)
+    }
+    fn unsupported(&mut self, function: &str, mask: u8, why: &str) -> Status {
+        Instance::unsupported(self, function, mask, why)
+    }
+    fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
+        Instance::set_debug_logging(self, on, categories)
+    }
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
+        Instance::setup_experiment(self, start_time, stop_time)
+    }
+    fn enter_initialization_mode(&mut self) -> Status {
+        Instance::enter_initialization_mode(self)
+    }
+    fn exit_initialization_mode(&mut self) -> Status {
+        Instance::exit_initialization_mode(self)
+    }
+    fn terminate(&mut self) -> Status {
+        Instance::terminate(self)
+    }
+    fn reset(&mut self) -> Status {
+        Instance::reset(self)
+    }
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        Instance::get_real(self, vrs, values)
+    }
+    fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Status {
+        Instance::get_integer(self, vrs, values)
+    }
+    fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Status {
+        Instance::get_boolean(self, vrs, values)
+    }
+    fn get_string(&mut self, vrs: &[u32], values: &mut [*const std::ffi::c_char]) -> Status {
+        Instance::get_string(self, vrs, values)
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        Instance::set_real(self, vrs, values)
+    }
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        Instance::set_integer(self, vrs, values)
+    }
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
+        Instance::set_boolean(self, vrs, values)
+    }
+    fn set_string(&mut self, vrs: &[u32], values: &[Option<&[u8]>]) -> Status {
+        Instance::set_string(self, vrs, values)
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Status {
+        Instance::do_step(self, t, h)
+    }
+    fn cancel_step(&mut self) -> Status {
+        Instance::cancel_step(self)
+    }
+    fn get_status_discard(&mut self, function: &str, kind: i32) -> Status {
+        Instance::get_status_discard(self, function, kind)
+    }
+    fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status {
+        Instance::get_real_status(self, kind, value)
+    }
+    fn get_boolean_status(&mut self, kind: i32, value: &mut bool) -> Status {
+        Instance::get_boolean_status(self, kind, value)
+    }
+    fn get_fmu_state(
+        &mut self,
+        reuse: Option<&mut Snapshot>,
+    ) -> Result<Option<Snapshot>, Status> {
+        Instance::get_fmu_state(self, reuse)
+    }
+    fn set_fmu_state(&mut self, snapshot: &mut Snapshot) -> Status {
+        Instance::set_fmu_state(self, snapshot)
+    }
+    fn state_function(
+        &mut self,
+        function: &str,
+        body: impl FnOnce() -> Result<(), String>,
+    ) -> Status {
+        Instance::state_function(self, function, body)
+    }
 }

@@ -23,7 +23,8 @@
 //! Per limb it also outputs the end-effector reference p_d (22) and whether the limb is in
 //! contact; further the active stance, the plan's duration and a status.
 //!
-//! Layers: [`ffi`] (the 34 `extern "C"` functions, panics caught) over [`instance::Instance`]
+//! Layers: [`ffi`] (the 34 `extern "C"` functions of the shared crate `mcdcm-fmi2`, panics
+//! caught, exported for [`instance::Instance`]) over [`instance::Instance`]
 //! (state machine, getters and setters through [`variables`]), [`plan_data`] (the plan),
 //! [`controller`] (the CoM-level plant's tick), [`internal_plant`] (the closed loop on the
 //! built-in plant), [`joints_plant`] (the joint-level plant's controller), [`snapshot`] (FMU states), [`model_description`] (the XML and
@@ -40,7 +41,8 @@ pub mod logger;
 pub mod model_description;
 pub mod package;
 pub mod plan_data;
-pub mod resource;
+/// The resource location of fmi2Instantiate ([`mcdcm_fmi2::resource`]).
+pub use mcdcm_fmi2::resource;
 pub mod snapshot;
 pub mod ssp;
 pub mod variables;

@@ -1,12 +1,16 @@
 //! modelDescription.xml, written from the variable table ([`crate::variables`]).
 //!
-//! The GUID is a 128-bit FNV-1a hash of the document written with an empty GUID and without
+//! The GUID is a 128-bit FNV-1a hash ([`mcdcm_fmi2::xml::guid_of`]) of the document written with an empty GUID and without
 //! its DefaultExperiment: it identifies the interface (variables, units, capabilities, log
 //! categories, structure), which the library knows at compile time, while the default stop
 //! time (the default scenario's plan duration + 1 s) is measured when the FMU is packaged.
 
 use std::fmt::Write as _;
 use std::sync::OnceLock;
+
+use mcdcm_fmi2::xml::{
+    default_experiment, esc, guid_of, join_indices, log_categories, unit_definitions,
+};
 
 use crate::logger::LOG_CATEGORIES;
 use crate::variables::{
@@ -17,52 +21,19 @@ use crate::variables::{
 /// The model identifier (and the shared library's name).
 pub const MODEL_IDENTIFIER: &str = "MultiContactDcm";
 
-/// The suggested experiment of the DefaultExperiment element.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DefaultExperiment {
-    /// Start time (s).
-    pub start_time: f64,
-    /// Stop time (s): the default scenario's plan duration plus `mcdcm run`'s settling time.
-    pub stop_time: f64,
-    /// Communication step (s).
-    pub step_size: f64,
-}
+/// The suggested experiment of the DefaultExperiment element: the stop time is the default
+/// scenario's plan duration plus `mcdcm run`'s settling time.
+pub use mcdcm_fmi2::xml::DefaultExperiment;
 
 /// The GUID the library accepts in fmi2Instantiate.
 pub fn guid() -> &'static str {
     static GUID: OnceLock<String> = OnceLock::new();
-    GUID.get_or_init(|| {
-        let h = fnv1a_128(write("", None).as_bytes());
-        let hex = format!("{h:032x}");
-        format!(
-            "{{{}-{}-{}-{}-{}}}",
-            &hex[0..8],
-            &hex[8..12],
-            &hex[12..16],
-            &hex[16..20],
-            &hex[20..32]
-        )
-    })
+    GUID.get_or_init(|| guid_of(&write("", None)))
 }
 
 /// The whole modelDescription.xml.
 pub fn model_description(experiment: &DefaultExperiment) -> String {
     write(guid(), Some(experiment))
-}
-
-fn fnv1a_128(bytes: &[u8]) -> u128 {
-    const OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
-    const PRIME: u128 = 0x0000000001000000000000000000013B;
-    bytes
-        .iter()
-        .fold(OFFSET, |h, &b| (h ^ b as u128).wrapping_mul(PRIME))
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 /// 1-based ModelStructure index of a variable.
@@ -96,13 +67,6 @@ fn input_indices(ft: Feedthrough) -> Vec<usize> {
         .collect()
 }
 
-fn join(ix: &[usize]) -> String {
-    ix.iter()
-        .map(|i| i.to_string())
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
 fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
     let mut x = String::with_capacity(64 * 1024);
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
@@ -115,17 +79,8 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
         x,
         r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
     );
-    x.push_str("  <UnitDefinitions>\n");
-    for (name, [kg, m, s, rad]) in UNITS {
-        let mut attrs = String::new();
-        for (sym, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
-            if e != 0 {
-                let _ = write!(attrs, r#" {sym}="{e}""#);
-            }
-        }
-        let _ = writeln!(x, r#"    <Unit name="{name}"><BaseUnit{attrs}/></Unit>"#);
-    }
-    x.push_str("  </UnitDefinitions>\n  <TypeDefinitions>\n");
+    unit_definitions(&mut x, &UNITS);
+    x.push_str("  <TypeDefinitions>\n");
     let _ = writeln!(
         x,
         r#"    <SimpleType name="{PLANT_INTERFACE_TYPE}" description="The plant the FMU closes the loop with">"#
@@ -139,24 +94,9 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
             esc(d)
         );
     }
-    x.push_str(
-        "      </Enumeration>\n    </SimpleType>\n  </TypeDefinitions>\n  <LogCategories>\n",
-    );
-    for (name, d) in LOG_CATEGORIES {
-        let _ = writeln!(
-            x,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            esc(d)
-        );
-    }
-    x.push_str("  </LogCategories>\n");
-    if let Some(e) = experiment {
-        let _ = writeln!(
-            x,
-            r#"  <DefaultExperiment startTime="{:?}" stopTime="{:?}" stepSize="{:?}"/>"#,
-            e.start_time, e.stop_time, e.step_size
-        );
-    }
+    x.push_str("      </Enumeration>\n    </SimpleType>\n  </TypeDefinitions>\n");
+    log_categories(&mut x, &LOG_CATEGORIES);
+    default_experiment(&mut x, experiment);
     x.push_str("  <ModelVariables>\n");
     for v in variables() {
         let _ = writeln!(
@@ -195,7 +135,7 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
             x,
             r#"      <Unknown index="{}" dependencies="{}"/>"#,
             index(v),
-            join(&input_indices(v.feedthrough))
+            join_indices(&input_indices(v.feedthrough))
         );
     }
     x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
@@ -222,7 +162,7 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
             x,
             r#"      <Unknown index="{}" dependencies="{}"/>"#,
             index(v),
-            join(&deps)
+            join_indices(&deps)
         );
     }
     x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
@@ -247,8 +187,5 @@ mod tests {
         });
         assert_ne!(a, b);
         assert!(a.contains(guid()) && b.contains(guid()));
-        assert_ne!(fnv1a_128(b"a"), fnv1a_128(b"b"));
-        // FNV-1a 128 of the empty input is its offset basis.
-        assert_eq!(fnv1a_128(b""), 0x6c62272e07bb014262b821756295c58d);
     }
 }

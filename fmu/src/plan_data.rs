@@ -85,17 +85,7 @@ impl std::ops::Deref for PlanData {
 
 /// The scenario file the `scenario` parameter names.
 pub fn scenario_path(param: &str, resources: Option<&Path>) -> Result<PathBuf, String> {
-    let p = Path::new(param);
-    if p.is_absolute() {
-        return Ok(p.to_path_buf());
-    }
-    match resources {
-        Some(r) => Ok(r.join(p)),
-        None => Err(format!(
-            "scenario '{param}' is a relative path but the importer gave no resource location; \
-             give an absolute path"
-        )),
-    }
+    mcdcm_fmi2::resource::resource_path("scenario", param, resources)
 }
 
 /// A scenario YAML, a YAML naming a `script:`, or a Rhai script (`.rhai`), as the CLI reads

@@ -371,3 +371,18 @@ impl<'a> Reader<'a> {
         (0..n).map(|_| self.f64()).collect()
     }
 }
+
+impl mcdcm_fmi2::ModelSnapshot for Snapshot {
+    fn is_ours(&self) -> bool {
+        self.magic == SNAPSHOT_MAGIC
+    }
+    fn check_serializable(&self) -> Result<(), String> {
+        Snapshot::check_serializable(self)
+    }
+    fn serialize(&self) -> Vec<u8> {
+        Snapshot::serialize(self)
+    }
+    fn deserialize(bytes: &[u8]) -> Result<Self, String> {
+        Snapshot::deserialize(bytes)
+    }
+}
