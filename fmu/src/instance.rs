@@ -65,7 +65,9 @@ use crate::variables::{
 
 /// The co-simulation state machine's states and masks, shared with ToroPlant.
 pub use mcdcm_fmi2::state::State;
-use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM, illegal_sequence};
+use mcdcm_fmi2::state::{
+    ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM, illegal_sequence,
+};
 
 /// The parameter values.
 #[derive(Debug, Clone, PartialEq)]
@@ -1167,10 +1169,7 @@ impl mcdcm_fmi2::Model for Instance {
     fn get_boolean_status(&mut self, kind: i32, value: &mut bool) -> Status {
         Instance::get_boolean_status(self, kind, value)
     }
-    fn get_fmu_state(
-        &mut self,
-        reuse: Option<&mut Snapshot>,
-    ) -> Result<Option<Snapshot>, Status> {
+    fn get_fmu_state(&mut self, reuse: Option<&mut Snapshot>) -> Result<Option<Snapshot>, Status> {
         Instance::get_fmu_state(self, reuse)
     }
     fn set_fmu_state(&mut self, snapshot: &mut Snapshot) -> Status {

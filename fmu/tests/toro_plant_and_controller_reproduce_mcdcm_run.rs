@@ -56,10 +56,10 @@ fn names(import: &Fmi2Import, prefix: &str, causality: &str) -> Vec<String> {
 }
 
 fn start(inst: &mut InstanceCS, set: impl FnOnce(&mut InstanceCS)) {
-    inst.setup_experiment(None, 0.0, None).ok().expect("setup");
-    inst.enter_initialization_mode().ok().expect("enter init");
+    inst.setup_experiment(None, 0.0, None).expect("setup");
+    inst.enter_initialization_mode().expect("enter init");
     set(inst);
-    inst.exit_initialization_mode().ok().expect("exit init");
+    inst.exit_initialization_mode().expect("exit init");
 }
 
 #[test]
@@ -113,18 +113,16 @@ fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit() {
         .expect("instantiate");
     let plant_vr = vr_of(&cimp, "plant");
     start(&mut ctrl, |i| {
-        i.set_integer(&[plant_vr], &[3])
-            .ok()
-            .expect("plant = joints");
+        i.set_integer(&[plant_vr], &[3]).expect("plant = joints");
     });
     start(&mut plant, |_| {});
 
     // init.* of the controller is the plant's starting state.
     let init: Vec<String> = names(&cimp, "init.", "output");
     let mut init_v = vec![0.0; init.len()];
-    ctrl.get_real(&vrs(&cimp, &init), &mut init_v).ok().unwrap();
+    ctrl.get_real(&vrs(&cimp, &init), &mut init_v).unwrap();
     let mut s = vec![0.0; sensors.len()];
-    plant.get_real(&sensor_out, &mut s).ok().unwrap();
+    plant.get_real(&sensor_out, &mut s).unwrap();
     assert_eq!(init_v[..7], s[..7], "init.base.* = sensor.base.p, q");
     assert_eq!(init_v[7..31], s[13..37], "init.q.* = sensor.q.*");
 
@@ -136,14 +134,8 @@ fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit() {
     while !sim.finished() {
         let k = sim.ticks();
         let t = k as f64 * H;
-        plant
-            .get_real(&sensor_out, &mut s)
-            .ok()
-            .expect("plant outputs");
-        plant
-            .get_real(&extra_out, &mut e)
-            .ok()
-            .expect("plant outputs");
+        plant.get_real(&sensor_out, &mut s).expect("plant outputs");
+        plant.get_real(&extra_out, &mut e).expect("plant outputs");
         let m = MeasuredState::from_plant(sim.plant());
         let want = common::sensor_values(&m);
         for (i, n) in sensors.iter().enumerate() {
@@ -171,11 +163,9 @@ fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit() {
                 want_e[i]
             );
         }
-        ctrl.set_real(&sensor_in, &s)
-            .ok()
-            .expect("controller inputs");
-        ctrl.get_real(&tau_out, &mut tau).ok().expect("tau");
-        plant.set_real(&tau_in, &tau).ok().expect("plant inputs");
+        ctrl.set_real(&sensor_in, &s).expect("controller inputs");
+        ctrl.get_real(&tau_out, &mut tau).expect("tau");
+        plant.set_real(&tau_in, &tau).expect("plant inputs");
         let sample = sim.step().unwrap();
         assert_eq!(
             sample.com, com,
@@ -189,12 +179,12 @@ fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit() {
                 sample.tau[i]
             );
         }
-        ctrl.do_step(t, H, true).ok().expect("controller doStep");
-        plant.do_step(t, H, true).ok().expect("plant doStep");
+        ctrl.do_step(t, H, true).expect("controller doStep");
+        plant.do_step(t, H, true).expect("plant doStep");
         ticks += 1;
     }
     let mut f = [1];
-    plant.get_boolean(&[fallen], &mut f).ok().unwrap();
+    plant.get_boolean(&[fallen], &mut f).unwrap();
     eprintln!(
         "{ticks} ticks identical (sensor.*, CoM, wrenches, tilt, tau.*); fallen {}",
         f[0] != 0

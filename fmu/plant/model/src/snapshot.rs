@@ -223,7 +223,7 @@ impl ModelSnapshot for Snapshot {
             _ => {
                 let from = r.string("the scenario the plant was built from")?;
                 let n = r.u64("the step count")? as usize;
-                let need = n.checked_mul(NUM_JOINTS * 8).unwrap_or(usize::MAX);
+                let need = n.saturating_mul(NUM_JOINTS * 8);
                 if need > bytes.len() - r.at {
                     return Err(format!(
                         "FMU state claims {n} plant steps but holds {} bytes after the count",
