@@ -3,7 +3,7 @@
 //! Gauss–Seidel at h = 1 ms in the order of the data flow — at t_k read the plant's `sensor.*`
 //! (the state at t_k; no output of ToroPlant depends directly on an input), set them on the
 //! controller, read its `tau.*` (the tick at t_k), set them on the plant, then doStep both over
-//! [t_k, t_k + h] — over step_over (the plan and 1 s of settling), against `mcdcm_sim`'s
+//! [t_k, t_k + h] — over step_over and wall_lean (each plan and 1 s of settling), against `mcdcm_sim`'s
 //! `ClosedLoop` (the loop of `mcdcm run` and of `plant = internal`): every `sensor.*`, the CoM
 //! and its velocity, the measured contact wrenches and the torso tilt of ToroPlant and every
 //! `tau.*` of the controller equal the loop's with ==, tick by tick. The co-simulation
@@ -62,9 +62,26 @@ fn start(inst: &mut InstanceCS, set: impl FnOnce(&mut InstanceCS)) {
     inst.exit_initialization_mode().expect("exit init");
 }
 
+/// The scenario planned as both FMUs plan it (the scenario's seed and margin), ready for the loop.
+fn executed_plan(scenario: &str) -> mcdcm_sim::ExecutionPlan {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let s = mcdcm_script::load_any(&root.join(scenario), &mcdcm_script::Params::new()).unwrap();
+    let outcome = mcdcm_planner::plan(&s, &mcdcm_planner::PlanOptions::default(), &mut |_| {});
+    mcdcm_sim::ExecutionPlan::from_outcome(s, &outcome).unwrap()
+}
+
 #[test]
-fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit() {
-    let dir = std::env::temp_dir().join(format!("mcdcm-two-fmus-{}", std::process::id()));
+fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit_step_over() {
+    reproduces("scenarios/step_over.yaml", "step_over");
+}
+
+#[test]
+fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit_wall_lean() {
+    reproduces("scenarios/wall_lean.yaml", "wall_lean");
+}
+
+fn reproduces(scenario: &str, tag: &str) {
+    let dir = std::env::temp_dir().join(format!("mcdcm-two-fmus-{tag}-{}", std::process::id()));
     let (cpath, ppath) = package(&dir);
     let cimp: Fmi2Import = fmi::import::from_path(&cpath).expect("import MultiContactDcm");
     let pimp: Fmi2Import = fmi::import::from_path(&ppath).expect("import ToroPlant");
@@ -112,10 +129,17 @@ fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit() {
         .instantiate_cs("plant", false, true)
         .expect("instantiate");
     let plant_vr = vr_of(&cimp, "plant");
+    let (cs, ps) = (vr_of(&cimp, "scenario"), vr_of(&pimp, "scenario"));
+    let name = std::ffi::CString::new(scenario).unwrap();
     start(&mut ctrl, |i| {
+        i.set_string(&[cs], std::slice::from_ref(&name))
+            .expect("scenario");
         i.set_integer(&[plant_vr], &[3]).expect("plant = joints");
     });
-    start(&mut plant, |_| {});
+    start(&mut plant, |i| {
+        i.set_string(&[ps], std::slice::from_ref(&name))
+            .expect("scenario");
+    });
 
     // init.* of the controller is the plant's starting state.
     let init: Vec<String> = names(&cimp, "init.", "output");
@@ -123,10 +147,21 @@ fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit() {
     ctrl.get_real(&vrs(&cimp, &init), &mut init_v).unwrap();
     let mut s = vec![0.0; sensors.len()];
     plant.get_real(&sensor_out, &mut s).unwrap();
-    assert_eq!(init_v[..7], s[..7], "init.base.* = sensor.base.p, q");
-    assert_eq!(init_v[7..31], s[13..37], "init.q.* = sensor.q.*");
+    // The posture is set on rapier's multibody and read back from it, which rounds: equal to
+    // 1e-15 (0 for step_over; wall_lean's joints differ by ≈ 2e-18 and in the sign of zeros).
+    let read_back = s[..7].iter().chain(&s[13..37]);
+    let worst = init_v
+        .iter()
+        .zip(read_back)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    eprintln!("{tag}: |init.* - initial sensor.*| <= {worst:e}");
+    assert!(
+        worst <= 1e-15,
+        "init.* vs the plant's initial sensor.*: {worst}"
+    );
 
-    let mut sim = ClosedLoop::new(common::executed_plan(), SimOptions::default()).unwrap();
+    let mut sim = ClosedLoop::new(executed_plan(scenario), SimOptions::default()).unwrap();
     let com_model = WholeBodyCom::new(sim.controller().config());
     let mut tau = vec![0.0; 24];
     let mut e = vec![0.0; extra.len()];
@@ -186,12 +221,14 @@ fn controller_and_plant_fmus_are_mcdcm_run_bit_for_bit() {
     let mut f = [1];
     plant.get_boolean(&[fallen], &mut f).unwrap();
     eprintln!(
-        "{ticks} ticks identical (sensor.*, CoM, wrenches, tilt, tau.*); fallen {}",
+        "{tag}: {ticks} ticks identical (sensor.*, CoM, wrenches, tilt, tau.*); fallen {}",
         f[0] != 0
     );
-    assert!(
-        ticks > 8000 && !sim.fallen() && f[0] == 0,
-        "the whole run, standing"
+    assert_eq!(
+        ticks,
+        sim.total_ticks(),
+        "the whole run: the plan and 1 s of settling"
     );
+    assert!(ticks > 3000 && !sim.fallen() && f[0] == 0, "standing");
     let _ = std::fs::remove_dir_all(&dir);
 }
