@@ -1,7 +1,23 @@
 //! The resource location of fmi2Instantiate: a `file:` URI of the unpacked FMU's resources/
-//! folder, in any of the forms importers pass.
+//! folder, in any of the forms importers pass; and file parameters relative to it.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+/// The file a path parameter `name` = `param` names: an absolute path as it is, a relative one
+/// inside the resources folder (an error when the importer gave none).
+pub fn resource_path(name: &str, param: &str, resources: Option<&Path>) -> Result<PathBuf, String> {
+    let p = Path::new(param);
+    if p.is_absolute() {
+        return Ok(p.to_path_buf());
+    }
+    match resources {
+        Some(r) => Ok(r.join(p)),
+        None => Err(format!(
+            "{name} '{param}' is a relative path but the importer gave no resource location; \
+             give an absolute path"
+        )),
+    }
+}
 
 /// The folder a resource URI names, or why it names none.
 ///
