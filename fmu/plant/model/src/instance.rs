@@ -81,6 +81,10 @@ fn close(a: f64, b: f64) -> bool {
 
 type Res = Result<Status, String>;
 
+/// Plant steps of torque history reserved at most at initialization (24 × 8 bytes each, so
+/// 25 MB): 131 s at 1 kHz.
+pub const MAX_RESERVED_STEPS: usize = 1 << 17;
+
 /// One FMU instance.
 pub struct Instance {
     pub(crate) log: Logger,
@@ -337,10 +341,11 @@ impl Model for Instance {
     fn exit_initialization_mode(&mut self) -> Status {
         self.call("fmi2ExitInitializationMode", INIT, |s| {
             s.ensure_sim()?;
-            // A known stop time sizes the torque history once: no allocation per step then.
+            // A known stop time sizes the torque history once (up to MAX_RESERVED_STEPS):
+            // no allocation per step then; beyond it the history grows by doubling.
             if let Some(stop) = s.clock.stop_time {
                 let n = ((stop - s.clock.start_time) / s.params.step).ceil() as usize + 1;
-                s.history.reserve(n.min(1 << 24));
+                s.history.reserve(n.min(MAX_RESERVED_STEPS));
             }
             s.state = State::StepComplete;
             Ok(Status::Ok)
