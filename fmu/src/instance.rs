@@ -63,11 +63,10 @@ use crate::variables::{
     variables,
 };
 
+use mcdcm_fmi2::Guarded as _;
 /// The co-simulation state machine's states and masks, shared with ToroPlant.
 pub use mcdcm_fmi2::state::State;
-use mcdcm_fmi2::state::{
-    ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM, illegal_sequence,
-};
+use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM};
 
 /// The parameter values.
 #[derive(Debug, Clone, PartialEq)]
@@ -136,8 +135,6 @@ impl Default for Clock {
         }
     }
 }
-
-type Res = Result<Status, String>;
 
 /// One FMU instance.
 pub struct Instance {
@@ -211,50 +208,6 @@ impl Instance {
     /// The resources folder, if the importer gave one.
     pub fn resources(&self) -> Option<&PathBuf> {
         self.resources.as_ref()
-    }
-
-    /// Logs an error of `function` and enters the Error state.
-    fn fail(&mut self, function: &str, message: &str) -> Status {
-        self.log.log(
-            Status::Error,
-            Category::Error,
-            &format!("{function}: {message}"),
-        );
-        if self.state != State::Fatal {
-            self.state = State::Error;
-        }
-        Status::Error
-    }
-
-    /// Runs `body` when the state is in `mask`; maps an `Err` to fmi2Error in the log.
-    fn call(&mut self, function: &str, mask: u8, body: impl FnOnce(&mut Self) -> Res) -> Status {
-        if !self.state.is_in(mask) {
-            let msg = illegal_sequence(mask, self.state);
-            return self.fail(function, &msg);
-        }
-        let before = self.state;
-        match body(self) {
-            Ok(s) => s,
-            Err(m) => {
-                // A failing call changes nothing it has not already made the outputs for (see
-                // `keep_outputs`), so the outputs computed now are those of the last successful
-                // communication point, which the getters return in the Error state.
-                if before == State::StepComplete {
-                    let _ = self.ensure_outputs();
-                }
-                self.fail(function, &m)
-            }
-        }
-    }
-
-    /// After a caught panic.
-    pub fn on_panic(&mut self, function: &str, message: &str) {
-        self.state = State::Fatal;
-        self.log.log(
-            Status::Fatal,
-            Category::Fatal,
-            &format!("{function}: internal error (panic caught at the FMI boundary): {message}"),
-        );
     }
 
     /// fmi2SetDebugLogging.
@@ -952,29 +905,6 @@ impl Instance {
         })
     }
 
-    /// fmi2CancelStep: steps are synchronous, so there is never one to cancel.
-    pub fn cancel_step(&mut self) -> Status {
-        self.call("fmi2CancelStep", 0, |_| Ok(Status::Ok))
-    }
-
-    /// An optional function this FMU does not provide (its capability flag says so).
-    pub fn unsupported(&mut self, function: &str, mask: u8, why: &str) -> Status {
-        let why = why.to_string();
-        self.call(function, mask, move |_| Err(why))
-    }
-
-    /// fmi2GetStatus / fmi2GetIntegerStatus / fmi2GetStringStatus: nothing is ever pending.
-    pub fn get_status_discard(&mut self, function: &str, kind: i32) -> Status {
-        self.call(function, STEP | TERM, |s| {
-            s.log.log(
-                Status::Discard,
-                Category::Warning,
-                &format!("{function}: status kind {kind} is not available (no asynchronous steps)"),
-            );
-            Ok(Status::Discard)
-        })
-    }
-
     /// fmi2GetRealStatus.
     pub fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status {
         self.call("fmi2GetRealStatus", STEP | TERM, |s| {
@@ -982,18 +912,6 @@ impl Instance {
                 return Ok(Status::Discard);
             }
             *value = s.clock.time;
-            Ok(Status::Ok)
-        })
-    }
-
-    /// fmi2GetBooleanStatus: fmi2Terminated is always false (the FMU never asks to stop).
-    pub fn get_boolean_status(&mut self, kind: i32, value: &mut bool) -> Status {
-        self.call("fmi2GetBooleanStatus", STEP | TERM, |s| {
-            let _ = s;
-            if kind != status_kind::TERMINATED {
-                return Ok(Status::Discard);
-            }
-            *value = false;
             Ok(Status::Ok)
         })
     }
@@ -1075,16 +993,6 @@ impl Instance {
         })
     }
 
-    /// The checks of fmi2FreeFMUstate, fmi2SerializedFMUstateSize, fmi2SerializeFMUstate and
-    /// fmi2DeSerializeFMUstate, whose work needs no instance.
-    pub fn state_function(
-        &mut self,
-        function: &str,
-        body: impl FnOnce() -> Result<(), String>,
-    ) -> Status {
-        self.call(function, ANY_BUT_FATAL, |_| body().map(|_| Status::Ok))
-    }
-
     /// Mask of the functions that need an initialized instance for the getters.
     pub const GETTER_MASK: u8 = GETTERS;
     /// Mask of the setters.
@@ -1095,8 +1003,28 @@ impl Instance {
 
 /// The FMI functions of [`mcdcm_fmi2::ffi`] on this instance: each the method of the same
 /// name above.
-impl mcdcm_fmi2::Model for Instance {
+impl mcdcm_fmi2::Guarded for Instance {
     type Category = Category;
+
+    fn state_mut(&mut self) -> &mut State {
+        &mut self.state
+    }
+
+    fn logger(&self) -> &Logger {
+        &self.log
+    }
+
+    /// A failing call changes nothing it has not already made the outputs for (see
+    /// `keep_outputs`), so the outputs computed now are those of the last successful
+    /// communication point, which the getters return in the Error state.
+    fn before_error(&mut self, before: State) {
+        if before == State::StepComplete {
+            let _ = self.ensure_outputs();
+        }
+    }
+}
+
+impl mcdcm_fmi2::Model for Instance {
     type Snapshot = Snapshot;
     const MODEL_IDENTIFIER: &'static str = crate::model_description::MODEL_IDENTIFIER;
 
@@ -1105,12 +1033,6 @@ impl mcdcm_fmi2::Model for Instance {
     }
     fn new(log: Logger, resources: Option<PathBuf>) -> Self {
         Instance::new(log, resources)
-    }
-    fn on_panic(&mut self, function: &str, message: &str) {
-        Instance::on_panic(self, function, message)
-    }
-    fn unsupported(&mut self, function: &str, mask: u8, why: &str) -> Status {
-        Instance::unsupported(self, function, mask, why)
     }
     fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
         Instance::set_debug_logging(self, on, categories)
@@ -1157,29 +1079,13 @@ impl mcdcm_fmi2::Model for Instance {
     fn do_step(&mut self, t: f64, h: f64) -> Status {
         Instance::do_step(self, t, h)
     }
-    fn cancel_step(&mut self) -> Status {
-        Instance::cancel_step(self)
-    }
-    fn get_status_discard(&mut self, function: &str, kind: i32) -> Status {
-        Instance::get_status_discard(self, function, kind)
-    }
     fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status {
         Instance::get_real_status(self, kind, value)
-    }
-    fn get_boolean_status(&mut self, kind: i32, value: &mut bool) -> Status {
-        Instance::get_boolean_status(self, kind, value)
     }
     fn get_fmu_state(&mut self, reuse: Option<&mut Snapshot>) -> Result<Option<Snapshot>, Status> {
         Instance::get_fmu_state(self, reuse)
     }
     fn set_fmu_state(&mut self, snapshot: &mut Snapshot) -> Status {
         Instance::set_fmu_state(self, snapshot)
-    }
-    fn state_function(
-        &mut self,
-        function: &str,
-        body: impl FnOnce() -> Result<(), String>,
-    ) -> Status {
-        Instance::state_function(self, function, body)
     }
 }

@@ -10,6 +10,9 @@
 //!   unwind into the importer), FMU-state pointers checked for the model's magic number;
 //!   [`export_fmi2!`] exports them under their C names for one model type;
 //! - [`state`]: the co-simulation state machine as bit masks and its illegal-sequence message;
+//! - [`guard`]: the check of that state machine around every call ([`Guarded::call`]: the
+//!   mask, the body, an `Err` to fmi2Error and the Error state), which [`Model`]'s shared
+//!   functions build on;
 //! - [`logger`]: the importer's logger with the model's log categories;
 //! - [`resource`]: the resource location URI of fmi2Instantiate;
 //! - [`xml`]: modelDescription.xml pieces (escaping, the GUID as a hash of the interface, unit
@@ -28,6 +31,7 @@
 
 pub mod archive;
 pub mod ffi;
+pub mod guard;
 pub mod logger;
 pub mod model;
 pub mod resource;
@@ -35,6 +39,7 @@ pub mod state;
 pub mod types;
 pub mod xml;
 
+pub use guard::Guarded;
 pub use logger::{LogCategory, Logger};
 pub use model::{Model, ModelSnapshot};
 pub use state::State;

@@ -5,8 +5,10 @@
 use std::ffi::c_char;
 use std::path::PathBuf;
 
+use crate::guard::Guarded;
 use crate::logger::{LogCategory, Logger};
-use crate::types::Status;
+use crate::state::{ANY_BUT_FATAL, STEP, TERM};
+use crate::types::{Status, status_kind};
 
 /// A saved FMU state of a model (behind an fmi2FMUstate pointer).
 pub trait ModelSnapshot: Sized {
@@ -22,10 +24,11 @@ pub trait ModelSnapshot: Sized {
     fn deserialize(bytes: &[u8]) -> Result<Self, String>;
 }
 
-/// A co-simulation model behind the 34 exported functions.
-pub trait Model: Sized {
-    /// The log categories of the model.
-    type Category: LogCategory;
+/// A co-simulation model behind the 34 exported functions; its log categories are
+/// [`Guarded::Category`], and the functions whose work is the same in every model (the panic,
+/// unsupported functions, fmi2CancelStep, the status functions but fmi2GetRealStatus, the
+/// FMU-state checks) are provided on the guard.
+pub trait Model: Guarded {
     /// Its saved FMU state.
     type Snapshot: ModelSnapshot;
     /// The modelIdentifier (the shared library's name), named in fmi2Instantiate's errors.
@@ -37,10 +40,15 @@ pub trait Model: Sized {
     /// when the importer gave one.
     fn new(log: Logger<Self::Category>, resources: Option<PathBuf>) -> Self;
     /// After a caught panic: log it and enter the Fatal state.
-    fn on_panic(&mut self, function: &str, message: &str);
+    fn on_panic(&mut self, function: &str, message: &str) {
+        self.panicked(function, message);
+    }
     /// An optional function the model does not provide: fmi2Error naming `why` when the state
     /// is in `mask` (an illegal call sequence otherwise).
-    fn unsupported(&mut self, function: &str, mask: u8, why: &str) -> Status;
+    fn unsupported(&mut self, function: &str, mask: u8, why: &str) -> Status {
+        let why = why.to_string();
+        self.call(function, mask, move |_| Err(why))
+    }
 
     /// fmi2SetDebugLogging.
     fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status;
@@ -75,14 +83,34 @@ pub trait Model: Sized {
 
     /// fmi2DoStep.
     fn do_step(&mut self, t: f64, h: f64) -> Status;
-    /// fmi2CancelStep.
-    fn cancel_step(&mut self) -> Status;
-    /// fmi2GetStatus, fmi2GetIntegerStatus, fmi2GetStringStatus.
-    fn get_status_discard(&mut self, function: &str, kind: i32) -> Status;
+    /// fmi2CancelStep: steps are synchronous, so there is never one to cancel (no state
+    /// allows it).
+    fn cancel_step(&mut self) -> Status {
+        self.call("fmi2CancelStep", 0, |_| Ok(Status::Ok))
+    }
+    /// fmi2GetStatus, fmi2GetIntegerStatus, fmi2GetStringStatus: nothing is ever pending.
+    fn get_status_discard(&mut self, function: &str, kind: i32) -> Status {
+        self.call(function, STEP | TERM, |s| {
+            s.logger().log(
+                Status::Discard,
+                <Self::Category as LogCategory>::WARNING,
+                &format!("{function}: status kind {kind} is not available (no asynchronous steps)"),
+            );
+            Ok(Status::Discard)
+        })
+    }
     /// fmi2GetRealStatus.
     fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status;
     /// fmi2GetBooleanStatus.
-    fn get_boolean_status(&mut self, kind: i32, value: &mut bool) -> Status;
+    fn get_boolean_status(&mut self, kind: i32, value: &mut bool) -> Status {
+        self.call("fmi2GetBooleanStatus", STEP | TERM, |_| {
+            if kind != status_kind::TERMINATED {
+                return Ok(Status::Discard);
+            }
+            *value = false;
+            Ok(Status::Ok)
+        })
+    }
 
     /// fmi2GetFMUstate: a new snapshot, or `reuse` overwritten (then `Ok(None)`).
     fn get_fmu_state(
@@ -97,5 +125,7 @@ pub trait Model: Sized {
         &mut self,
         function: &str,
         body: impl FnOnce() -> Result<(), String>,
-    ) -> Status;
+    ) -> Status {
+        self.call(function, ANY_BUT_FATAL, |_| body().map(|_| Status::Ok))
+    }
 }

@@ -20,11 +20,9 @@ use std::ffi::{CString, c_char};
 use std::path::PathBuf;
 use std::time::Instant;
 
-use mcdcm_fmi2::state::{
-    ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM, illegal_sequence,
-};
+use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM};
 use mcdcm_fmi2::types::status_kind;
-use mcdcm_fmi2::{Model, State, Status};
+use mcdcm_fmi2::{Guarded, Model, State, Status};
 use mcdcm_plant::NUM_JOINTS;
 
 use crate::logger::{Category, Logger};
@@ -126,30 +124,6 @@ impl Instance {
     /// The simulation, once built.
     pub fn simulation(&self) -> Option<&Simulation> {
         self.sim.as_ref().map(|(_, s)| s)
-    }
-
-    fn fail(&mut self, function: &str, message: &str) -> Status {
-        self.log.log(
-            Status::Error,
-            Category::Error,
-            &format!("{function}: {message}"),
-        );
-        if self.state != State::Fatal {
-            self.state = State::Error;
-        }
-        Status::Error
-    }
-
-    /// Runs `body` when the state is in `mask`; an `Err` is fmi2Error with its message.
-    fn call(&mut self, function: &str, mask: u8, body: impl FnOnce(&mut Self) -> Res) -> Status {
-        if !self.state.is_in(mask) {
-            let msg = illegal_sequence(mask, self.state);
-            return self.fail(function, &msg);
-        }
-        match body(self) {
-            Ok(s) => s,
-            Err(m) => self.fail(function, &m),
-        }
     }
 
     /// The plant of the current `scenario`, built when missing or made from another value.
@@ -276,8 +250,19 @@ impl Instance {
     }
 }
 
-impl Model for Instance {
+impl Guarded for Instance {
     type Category = Category;
+
+    fn state_mut(&mut self) -> &mut State {
+        &mut self.state
+    }
+
+    fn logger(&self) -> &Logger {
+        &self.log
+    }
+}
+
+impl Model for Instance {
     type Snapshot = Snapshot;
     const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
 
@@ -287,20 +272,6 @@ impl Model for Instance {
 
     fn new(log: Logger, resources: Option<PathBuf>) -> Self {
         Instance::new(log, resources)
-    }
-
-    fn on_panic(&mut self, function: &str, message: &str) {
-        self.state = State::Fatal;
-        self.log.log(
-            Status::Fatal,
-            Category::Fatal,
-            &format!("{function}: internal error (panic caught at the FMI boundary): {message}"),
-        );
-    }
-
-    fn unsupported(&mut self, function: &str, mask: u8, why: &str) -> Status {
-        let why = why.to_string();
-        self.call(function, mask, move |_| Err(why))
     }
 
     fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
@@ -490,37 +461,12 @@ impl Model for Instance {
         self.call("fmi2DoStep", STEP, |s| s.experiment_step(t, h))
     }
 
-    fn cancel_step(&mut self) -> Status {
-        self.call("fmi2CancelStep", 0, |_| Ok(Status::Ok))
-    }
-
-    fn get_status_discard(&mut self, function: &str, kind: i32) -> Status {
-        self.call(function, STEP | TERM, |s| {
-            s.log.log(
-                Status::Discard,
-                Category::Warning,
-                &format!("{function}: status kind {kind} is not available (no asynchronous steps)"),
-            );
-            Ok(Status::Discard)
-        })
-    }
-
     fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status {
         self.call("fmi2GetRealStatus", STEP | TERM, |s| {
             if kind != status_kind::LAST_SUCCESSFUL_TIME {
                 return Ok(Status::Discard);
             }
             *value = s.clock.time;
-            Ok(Status::Ok)
-        })
-    }
-
-    fn get_boolean_status(&mut self, kind: i32, value: &mut bool) -> Status {
-        self.call("fmi2GetBooleanStatus", STEP | TERM, |_| {
-            if kind != status_kind::TERMINATED {
-                return Ok(Status::Discard);
-            }
-            *value = false;
             Ok(Status::Ok)
         })
     }
@@ -547,13 +493,5 @@ impl Model for Instance {
             snap.restore_into(s)?;
             Ok(Status::Ok)
         })
-    }
-
-    fn state_function(
-        &mut self,
-        function: &str,
-        body: impl FnOnce() -> Result<(), String>,
-    ) -> Status {
-        self.call(function, ANY_BUT_FATAL, |_| body().map(|_| Status::Ok))
     }
 }
