@@ -9,7 +9,8 @@ use std::fmt::Write as _;
 use std::sync::OnceLock;
 
 use mcdcm_fmi2::xml::{
-    default_experiment, esc, guid_of, join_indices, log_categories, unit_definitions,
+    default_experiment, esc, guid_of, header, join_indices, log_categories, model_structure,
+    model_variables, unit_definitions,
 };
 
 use crate::logger::LOG_CATEGORIES;
@@ -36,16 +37,11 @@ pub fn model_description(experiment: &DefaultExperiment) -> String {
     write(guid(), Some(experiment))
 }
 
-/// 1-based ModelStructure index of a variable.
-fn index(v: &Var) -> usize {
-    v.vr as usize + 1
-}
-
 fn param_index(p: Param) -> usize {
     variables()
         .iter()
         .find(|v| v.slot == Slot::Param(p))
-        .map(index)
+        .map(Var::index)
         .expect("every parameter is in the table")
 }
 
@@ -53,32 +49,27 @@ fn input_indices(ft: Feedthrough) -> Vec<usize> {
     variables()
         .iter()
         .filter_map(|v| match (v.slot, ft) {
-            (Slot::Input(_), Feedthrough::All) => Some(index(v)),
+            (Slot::Input(_), Feedthrough::All) => Some(v.index()),
             (Slot::Input(i), Feedthrough::Axis(a)) if i < input::COM_COUNT && i % 3 == a => {
-                Some(index(v))
+                Some(v.index())
             }
             (Slot::Input(i), Feedthrough::Axis(_) | Feedthrough::Sensors)
                 if input::SENSORS.contains(&i) =>
             {
-                Some(index(v))
+                Some(v.index())
             }
             _ => None,
         })
         .collect()
 }
 
+/// The modelDescription's description attribute.
+const DESCRIPTION: &str = "Multi-contact DCM planner (Mesesan et al., ICRA 2017) and DCM tracking controller, eqs. (7), (13), (14), with the desired contact wrenches, closed loop on a built-in rapier TORO (plant = internal), on an external plant's CoM (com) or as the whole-body controller of an external plant's joints (joints)";
+
 fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
     let mut x = String::with_capacity(64 * 1024);
-    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Multi-contact DCM planner (Mesesan et al., ICRA 2017) and DCM tracking controller, eqs. (7), (13), (14), with the desired contact wrenches, closed loop on a built-in rapier TORO (plant = internal), on an external plant's CoM (com) or as the whole-body controller of an external plant's joints (joints)" generationTool="mcdcm-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        env!("CARGO_PKG_VERSION")
-    );
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
-    );
+    let tool = format!("mcdcm-fmu {}", env!("CARGO_PKG_VERSION"));
+    header(&mut x, MODEL_IDENTIFIER, guid, DESCRIPTION, &tool);
     unit_definitions(&mut x, &UNITS);
     x.push_str("  <TypeDefinitions>\n");
     let _ = writeln!(
@@ -97,75 +88,42 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
     x.push_str("      </Enumeration>\n    </SimpleType>\n  </TypeDefinitions>\n");
     log_categories(&mut x, &LOG_CATEGORIES);
     default_experiment(&mut x, experiment);
-    x.push_str("  <ModelVariables>\n");
-    for v in variables() {
-        let _ = writeln!(
-            x,
-            r#"    <!-- index {} -->
-    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}"{}>"#,
-            index(v),
-            esc(&v.name),
-            v.vr,
-            esc(&v.description),
-            v.causality,
-            v.variability,
-            v.initial
-                .map(|i| format!(r#" initial="{i}""#))
-                .unwrap_or_default()
-        );
-        let mut attrs = String::new();
-        if v.ty == VarType::Enumeration {
-            let _ = write!(attrs, r#" declaredType="{PLANT_INTERFACE_TYPE}""#);
-        }
-        if let Some(u) = v.unit {
-            let _ = write!(attrs, r#" unit="{u}""#);
-        }
-        if let Some(s) = &v.start {
-            let _ = write!(attrs, r#" start="{}""#, esc(s));
-        }
-        let _ = writeln!(x, "      <{}{attrs}/>\n    </ScalarVariable>", v.ty.name());
-    }
-    x.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
+    model_variables(&mut x, variables(), |v| {
+        (v.ty == VarType::Enumeration).then_some(PLANT_INTERFACE_TYPE)
+    });
     let outputs: Vec<&Var> = variables()
         .iter()
         .filter(|v| v.causality == "output")
         .collect();
-    for v in &outputs {
-        let _ = writeln!(
-            x,
-            r#"      <Unknown index="{}" dependencies="{}"/>"#,
-            index(v),
-            join_indices(&input_indices(v.feedthrough))
-        );
-    }
-    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
-    for v in &outputs {
-        let mut deps: Vec<usize> = match v.param_deps {
-            ParamDeps::Plan => vec![
-                param_index(Param::Scenario),
-                param_index(Param::Seed),
-                param_index(Param::ScriptParams),
-                param_index(Param::Margin),
-            ],
-            ParamDeps::Measured => vec![
-                param_index(Param::Scenario),
-                param_index(Param::Seed),
-                param_index(Param::ScriptParams),
-                param_index(Param::Margin),
-                param_index(Param::KXi),
-                param_index(Param::Plant),
-            ],
-        };
-        deps.extend(input_indices(v.feedthrough));
-        deps.sort_unstable();
-        let _ = writeln!(
-            x,
-            r#"      <Unknown index="{}" dependencies="{}"/>"#,
-            index(v),
-            join_indices(&deps)
-        );
-    }
-    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    let direct: Vec<(usize, String)> = outputs
+        .iter()
+        .map(|v| (v.index(), join_indices(&input_indices(v.deps.feedthrough))))
+        .collect();
+    let initial: Vec<(usize, String)> = outputs
+        .iter()
+        .map(|v| {
+            let mut deps: Vec<usize> = match v.deps.param_deps {
+                ParamDeps::Plan => vec![
+                    param_index(Param::Scenario),
+                    param_index(Param::Seed),
+                    param_index(Param::ScriptParams),
+                    param_index(Param::Margin),
+                ],
+                ParamDeps::Measured => vec![
+                    param_index(Param::Scenario),
+                    param_index(Param::Seed),
+                    param_index(Param::ScriptParams),
+                    param_index(Param::Margin),
+                    param_index(Param::KXi),
+                    param_index(Param::Plant),
+                ],
+            };
+            deps.extend(input_indices(v.deps.feedthrough));
+            deps.sort_unstable();
+            (v.index(), join_indices(&deps))
+        })
+        .collect();
+    model_structure(&mut x, &direct, &initial);
     x
 }
 

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use mcdcm_fmi2::archive::{Entry, collect, fmu_entries, write_zip, zip_bytes};
+use mcdcm_fmi2::archive::{Entry, model_fmu_entries, write_zip, zip_bytes};
 use mcdcm_sim::SimOptions;
 
 use crate::model_description::{DefaultExperiment, MODEL_IDENTIFIER, model_description};
@@ -61,21 +61,13 @@ pub fn entries(
     workspace: &Path,
     experiment: &DefaultExperiment,
 ) -> Result<Vec<Entry>, String> {
-    let mut resources = Vec::new();
-    for dir in ["scenarios", "scripts"] {
-        collect(
-            &workspace.join(dir),
-            &format!("resources/{dir}"),
-            &mut resources,
-        )
-        .map_err(|e| format!("{}: {e}", workspace.join(dir).display()))?;
-    }
-    Ok(fmu_entries(
+    model_fmu_entries(
         &model_description(experiment),
         MODEL_IDENTIFIER,
         library,
-        resources,
-    ))
+        workspace,
+        &["scenarios", "scripts"],
+    )
 }
 
 /// Plans the default scenario (for DefaultExperiment's stop time) and writes the archive.

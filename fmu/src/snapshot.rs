@@ -197,7 +197,7 @@ impl Snapshot {
 
     /// Parses [`Snapshot::serialize`]'s bytes.
     pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
-        let mut r = Reader { b: bytes, at: 0 };
+        let mut r = Reader(mcdcm_fmi2::bytes::Reader::new(bytes));
         if r.take(8)? != b"MCDCMST1" {
             return Err("not a serialized MultiContactDcm state (bad header)".into());
         }
@@ -275,10 +275,10 @@ impl Snapshot {
             *x = r.f64()?;
         }
         let start_state = has_start.then_some(start);
-        if r.at != bytes.len() {
+        if r.0.remaining() != 0 {
             return Err(format!(
                 "{} trailing bytes after the state",
-                bytes.len() - r.at
+                r.0.remaining()
             ));
         }
         Ok(Snapshot {
@@ -319,27 +319,14 @@ impl Writer {
     }
 }
 
-struct Reader<'a> {
-    b: &'a [u8],
-    at: usize,
-}
+/// The shared state reader, with this model's truncation message.
+struct Reader<'a>(mcdcm_fmi2::bytes::Reader<'a>);
 
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
-        let end = self
-            .at
-            .checked_add(n)
-            .filter(|&e| e <= self.b.len())
-            .ok_or_else(|| {
-                format!(
-                    "serialized state truncated at byte {} of {}",
-                    self.at,
-                    self.b.len()
-                )
-            })?;
-        let s = &self.b[self.at..end];
-        self.at = end;
-        Ok(s)
+        self.0
+            .take(n)
+            .map_err(|t| format!("serialized state truncated at byte {} of {}", t.at, t.len))
     }
     fn u8(&mut self) -> Result<u8, String> {
         Ok(self.take(1)?[0])

@@ -37,8 +37,9 @@ struct Connector {
     ty: &'static str,
 }
 
-fn controller_connectors() -> Vec<Connector> {
-    variables()
+/// The connectors of a variable table (an Enumeration connects as an Integer).
+fn connectors<S, D>(table: &[mcdcm_fmi2::variable::Var<S, D>]) -> Vec<Connector> {
+    table
         .iter()
         .map(|v| Connector {
             name: v.name.clone(),
@@ -53,20 +54,12 @@ fn controller_connectors() -> Vec<Connector> {
         .collect()
 }
 
+fn controller_connectors() -> Vec<Connector> {
+    connectors(variables())
+}
+
 fn plant_connectors() -> Vec<Connector> {
-    use mcdcm_toro_plant::variables::{VarType as P, variables as plant_variables};
-    plant_variables()
-        .iter()
-        .map(|v| Connector {
-            name: v.name.clone(),
-            kind: v.causality,
-            ty: match v.ty {
-                P::Real => "Real",
-                P::Boolean => "Boolean",
-                P::String => "String",
-            },
-        })
-        .collect()
+    connectors(mcdcm_toro_plant::variables::variables())
 }
 
 /// A parameter value of a binding.

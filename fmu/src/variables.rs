@@ -6,33 +6,8 @@ use std::sync::OnceLock;
 
 use mcdcm_robot::{LIMB_COUNT, Limb};
 
-/// The scalar type of a variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VarType {
-    /// fmi2Real.
-    Real,
-    /// fmi2Integer.
-    Integer,
-    /// fmi2Boolean.
-    Boolean,
-    /// fmi2String.
-    String,
-    /// An Enumeration (set and got as fmi2Integer), of the type [`PLANT_INTERFACE`].
-    Enumeration,
-}
-
-impl VarType {
-    /// The XML element name.
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-            VarType::Enumeration => "Enumeration",
-        }
-    }
-}
+use mcdcm_fmi2::variable::Table;
+pub use mcdcm_fmi2::variable::VarType;
 
 /// The parameters of the FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -145,35 +120,18 @@ pub enum ParamDeps {
     Measured,
 }
 
-/// One model variable.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Var {
-    /// Structured name.
-    pub name: String,
-    /// Value reference (= index in [`variables`]).
-    pub vr: u32,
-    /// Type.
-    pub ty: VarType,
-    /// `parameter`, `input` or `output`.
-    pub causality: &'static str,
-    /// `fixed`, `continuous` or `discrete`.
-    pub variability: &'static str,
-    /// `exact` (parameters), `calculated` (outputs), none for inputs (FMI 2.0 forbids the
-    /// attribute there: an input has a start value and its initial is implied).
-    pub initial: Option<&'static str>,
-    /// The start value as written in the XML (parameters and inputs).
-    pub start: Option<String>,
-    /// Unit, one of [`UNITS`].
-    pub unit: Option<&'static str>,
-    /// Description.
-    pub description: String,
-    /// Where the value lives.
-    pub slot: Slot,
+/// What the table records of a variable besides the shared fields: its ModelStructure
+/// dependencies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Deps {
     /// Direct input dependencies (outputs).
     pub feedthrough: Feedthrough,
     /// Parameter dependencies of the initial value (outputs).
     pub param_deps: ParamDeps,
 }
+
+/// One model variable: the shared variable type with this model's slots and dependencies.
+pub type Var = mcdcm_fmi2::variable::Var<Slot, Deps>;
 
 /// Units with their SI base-unit exponents (kg, m, s, rad).
 pub const UNITS: [(&str, [i32; 4]); 9] = [
@@ -341,15 +299,15 @@ pub fn variables() -> &'static [Var] {
 
 /// The variable with value reference `vr`, if any.
 pub fn by_vr(vr: u32) -> Option<&'static Var> {
-    variables().get(vr as usize)
+    mcdcm_fmi2::variable::by_vr(variables(), vr)
 }
 
 /// The variable named `name`, if any.
 pub fn by_name(name: &str) -> Option<&'static Var> {
-    variables().iter().find(|v| v.name == name)
+    mcdcm_fmi2::variable::by_name(variables(), name)
 }
 
-struct Builder(Vec<Var>);
+struct Builder(Table<Slot, Deps>);
 
 impl Builder {
     #[allow(clippy::too_many_arguments)]
@@ -371,10 +329,9 @@ impl Builder {
             "input" => None,
             _ => Some("exact"),
         };
-        let vr = self.0.len() as u32;
         self.0.push(Var {
             name,
-            vr,
+            vr: 0,
             ty,
             causality,
             variability,
@@ -383,8 +340,10 @@ impl Builder {
             unit,
             description,
             slot,
-            feedthrough,
-            param_deps,
+            deps: Deps {
+                feedthrough,
+                param_deps,
+            },
         });
     }
 
@@ -464,7 +423,7 @@ impl Builder {
 fn build() -> Vec<Var> {
     use Feedthrough as Ft;
     use ParamDeps as Pd;
-    let mut b = Builder(Vec::new());
+    let mut b = Builder(Table::new());
     b.param(
         "scenario",
         VarType::String,
@@ -701,7 +660,7 @@ fn build() -> Vec<Var> {
     sensor_inputs(&mut b);
     init_outputs(&mut b);
     debug_assert_eq!(LIMB_COUNT, 4);
-    b.0
+    b.0.0
 }
 
 /// The joint-level plant's inputs (`plant = joints`; ignored otherwise), start values the

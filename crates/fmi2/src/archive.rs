@@ -130,3 +130,28 @@ fn write_entries<W: Write + std::io::Seek>(
     zip.finish().map_err(err)?;
     Ok(names)
 }
+/// The entries of a model's `.fmu` whose resources are the files of the folders `dirs` of
+/// `workspace`, each under `resources/<dir>` (a missing folder adds nothing).
+pub fn model_fmu_entries(
+    model_description: &str,
+    model_identifier: &str,
+    library: &Path,
+    workspace: &Path,
+    dirs: &[&str],
+) -> Result<Vec<Entry>, String> {
+    let mut resources = Vec::new();
+    for dir in dirs {
+        collect(
+            &workspace.join(dir),
+            &format!("resources/{dir}"),
+            &mut resources,
+        )
+        .map_err(|e| format!("{}: {e}", workspace.join(dir).display()))?;
+    }
+    Ok(fmu_entries(
+        model_description,
+        model_identifier,
+        library,
+        resources,
+    ))
+}

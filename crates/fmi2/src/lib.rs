@@ -15,8 +15,12 @@
 //!   functions build on;
 //! - [`logger`]: the importer's logger with the model's log categories;
 //! - [`resource`]: the resource location URI of fmi2Instantiate;
-//! - [`xml`]: modelDescription.xml pieces (escaping, the GUID as a hash of the interface, unit
-//!   and log-category elements, the default experiment);
+//! - [`variable`]: a model's variable table, `Var<Slot, Deps>` generic over the model's slot
+//!   type, and its lookups by value reference and name;
+//! - [`xml`]: modelDescription.xml pieces (escaping, the GUID as a hash of the interface, the
+//!   header, unit and log-category elements, the default experiment, ModelVariables of a
+//!   variable table, ModelStructure);
+//! - [`bytes`]: the reader of serialized FMU states;
 //! - [`archive`]: the `.fmu` zip (modelDescription.xml, binaries/linux64/, resources/).
 //!
 //! The GUID of a model is a 128-bit FNV-1a hash
@@ -30,6 +34,7 @@
 #![allow(non_snake_case)] // the exported functions carry the standard's names
 
 pub mod archive;
+pub mod bytes;
 pub mod ffi;
 pub mod guard;
 pub mod logger;
@@ -37,6 +42,7 @@ pub mod model;
 pub mod resource;
 pub mod state;
 pub mod types;
+pub mod variable;
 pub mod xml;
 
 pub use guard::Guarded;

@@ -1,7 +1,11 @@
 //! Pieces of modelDescription.xml every model writes the same way: escaping, the GUID of an
-//! interface, the UnitDefinitions and LogCategories elements, the DefaultExperiment.
+//! interface, the header and CoSimulation element, the UnitDefinitions and LogCategories
+//! elements, the DefaultExperiment, the ModelVariables of a variable table and the
+//! ModelStructure.
 
 use std::fmt::Write as _;
+
+use crate::variable::Var;
 
 /// The suggested experiment of the DefaultExperiment element.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,6 +95,87 @@ pub fn join_indices(ix: &[usize]) -> String {
         .map(|i| i.to_string())
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// The opening of a co-simulation modelDescription.xml: the XML declaration, the
+/// `fmiModelDescription` element (structured names, no event indicators) and the
+/// `CoSimulation` element of the capabilities every model of the project has (variable step
+/// size, FMU states got, set and serialized, no interpolation, no directional derivatives).
+/// `generation_tool` is the tool's name and version.
+pub fn header(
+    x: &mut String,
+    model_identifier: &str,
+    guid: &str,
+    description: &str,
+    generation_tool: &str,
+) {
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{model_identifier}" guid="{guid}" description="{}" generationTool="{generation_tool}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        esc(description)
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{model_identifier}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
+    );
+}
+
+/// The ModelVariables element of a variable table, each variable after a comment with its
+/// ModelStructure index; `declared_type` names the declaredType of a variable that has one.
+pub fn model_variables<S, D>(
+    x: &mut String,
+    table: &[Var<S, D>],
+    declared_type: impl Fn(&Var<S, D>) -> Option<&'static str>,
+) {
+    x.push_str("  <ModelVariables>\n");
+    for v in table {
+        let _ = writeln!(
+            x,
+            r#"    <!-- index {} -->
+    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}"{}>"#,
+            v.index(),
+            esc(&v.name),
+            v.vr,
+            esc(&v.description),
+            v.causality,
+            v.variability,
+            v.initial
+                .map(|i| format!(r#" initial="{i}""#))
+                .unwrap_or_default()
+        );
+        let mut attrs = String::new();
+        if let Some(t) = declared_type(v) {
+            let _ = write!(attrs, r#" declaredType="{t}""#);
+        }
+        if let Some(u) = v.unit {
+            let _ = write!(attrs, r#" unit="{u}""#);
+        }
+        if let Some(s) = &v.start {
+            let _ = write!(attrs, r#" start="{}""#, esc(s));
+        }
+        let _ = writeln!(x, "      <{}{attrs}/>\n    </ScalarVariable>", v.ty.name());
+    }
+    x.push_str("  </ModelVariables>\n");
+}
+
+/// The ModelStructure element and the document's end: `outputs` and `initial_unknowns` as
+/// (index, dependencies) pairs, the dependencies written as they are (space-separated
+/// indices, empty for none).
+pub fn model_structure(
+    x: &mut String,
+    outputs: &[(usize, String)],
+    initial_unknowns: &[(usize, String)],
+) {
+    x.push_str("  <ModelStructure>\n    <Outputs>\n");
+    for (i, deps) in outputs {
+        let _ = writeln!(x, r#"      <Unknown index="{i}" dependencies="{deps}"/>"#);
+    }
+    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
+    for (i, deps) in initial_unknowns {
+        let _ = writeln!(x, r#"      <Unknown index="{i}" dependencies="{deps}"/>"#);
+    }
+    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
 }
 
 #[cfg(test)]

@@ -5,11 +5,11 @@
 //! the torques before t), so every output's `dependencies` is empty — a master steps this FMU
 //! before the controller that reads it; the initial outputs depend on `scenario`.
 
-use std::fmt::Write as _;
 use std::sync::OnceLock;
 
 use mcdcm_fmi2::xml::{
-    DefaultExperiment, default_experiment, esc, guid_of, log_categories, unit_definitions,
+    DefaultExperiment, default_experiment, guid_of, header, log_categories, model_structure,
+    model_variables, unit_definitions,
 };
 
 use crate::logger::LOG_CATEGORIES;
@@ -29,67 +29,31 @@ pub fn model_description(experiment: &DefaultExperiment) -> String {
     write(guid(), Some(experiment))
 }
 
+/// The modelDescription's description attribute.
+const DESCRIPTION: &str = "The rapier TORO plant of mcdcm alone: joint torques tau.* in; torso pose and twist, joint state sensor.*, whole-body CoM, measured contact wrenches and fallen out (the plant half of mcdcm run's closed loop)";
+
 fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
     let mut x = String::with_capacity(48 * 1024);
-    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="The rapier TORO plant of mcdcm alone: joint torques tau.* in; torso pose and twist, joint state sensor.*, whole-body CoM, measured contact wrenches and fallen out (the plant half of mcdcm run's closed loop)" generationTool="mcdcm-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        env!("CARGO_PKG_VERSION")
-    );
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
-    );
+    let tool = format!("mcdcm-fmu {}", env!("CARGO_PKG_VERSION"));
+    header(&mut x, MODEL_IDENTIFIER, guid, DESCRIPTION, &tool);
     unit_definitions(&mut x, &UNITS);
     log_categories(&mut x, &LOG_CATEGORIES);
     default_experiment(&mut x, experiment);
-    x.push_str("  <ModelVariables>\n");
-    for v in variables() {
-        let _ = writeln!(
-            x,
-            r#"    <!-- index {} -->
-    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}"{}>"#,
-            v.vr + 1,
-            esc(&v.name),
-            v.vr,
-            esc(&v.description),
-            v.causality,
-            v.variability,
-            v.initial
-                .map(|i| format!(r#" initial="{i}""#))
-                .unwrap_or_default()
-        );
-        let mut attrs = String::new();
-        if let Some(u) = v.unit {
-            let _ = write!(attrs, r#" unit="{u}""#);
-        }
-        if let Some(s) = &v.start {
-            let _ = write!(attrs, r#" start="{}""#, esc(s));
-        }
-        let _ = writeln!(x, "      <{}{attrs}/>\n    </ScalarVariable>", v.ty.name());
-    }
-    x.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
+    model_variables(&mut x, variables(), |_| None);
     let scenario = variables()
         .iter()
         .find(|v| v.slot == Slot::Scenario)
-        .map(|v| v.vr + 1)
+        .map(|v| v.index().to_string())
         .expect("scenario is in the table");
-    let outputs: Vec<u32> = variables()
+    let outputs: Vec<(usize, String)> = variables()
         .iter()
         .filter(|v| v.causality == "output")
-        .map(|v| v.vr + 1)
+        .map(|v| (v.index(), String::new()))
         .collect();
-    for i in &outputs {
-        let _ = writeln!(x, r#"      <Unknown index="{i}" dependencies=""/>"#);
-    }
-    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
-    for i in &outputs {
-        let _ = writeln!(
-            x,
-            r#"      <Unknown index="{i}" dependencies="{scenario}"/>"#
-        );
-    }
-    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    let initial: Vec<(usize, String)> = outputs
+        .iter()
+        .map(|(i, _)| (*i, scenario.clone()))
+        .collect();
+    model_structure(&mut x, &outputs, &initial);
     x
 }

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use mcdcm_fmi2::archive::{Entry, collect, fmu_entries};
+use mcdcm_fmi2::archive::{Entry, model_fmu_entries};
 use mcdcm_fmi2::xml::DefaultExperiment;
 
 use crate::model_description::{MODEL_IDENTIFIER, model_description};
@@ -17,19 +17,11 @@ pub fn entries(library: &Path, workspace: &Path, stop_time: f64) -> Result<Vec<E
         stop_time,
         step_size: DEFAULT_STEP,
     };
-    let mut resources = Vec::new();
-    for dir in ["scenarios", "scripts"] {
-        collect(
-            &workspace.join(dir),
-            &format!("resources/{dir}"),
-            &mut resources,
-        )
-        .map_err(|e| format!("{}: {e}", workspace.join(dir).display()))?;
-    }
-    Ok(fmu_entries(
+    model_fmu_entries(
         &model_description(&experiment),
         MODEL_IDENTIFIER,
         library,
-        resources,
-    ))
+        workspace,
+        &["scenarios", "scripts"],
+    )
 }

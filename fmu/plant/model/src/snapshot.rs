@@ -106,27 +106,17 @@ fn put_str(b: &mut Vec<u8>, s: &CString) {
     b.extend_from_slice(s);
 }
 
-struct Reader<'a> {
-    b: &'a [u8],
-    at: usize,
-}
+/// The shared state reader, with the field being read named in a truncation's message.
+struct Reader<'a>(mcdcm_fmi2::bytes::Reader<'a>);
 
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
-        let end = self
-            .at
-            .checked_add(n)
-            .filter(|&e| e <= self.b.len())
-            .ok_or_else(|| {
-                format!(
-                    "FMU state of {} bytes ends inside {what} (at byte {})",
-                    self.b.len(),
-                    self.at
-                )
-            })?;
-        let s = &self.b[self.at..end];
-        self.at = end;
-        Ok(s)
+        self.0.take(n).map_err(|t| {
+            format!(
+                "FMU state of {} bytes ends inside {what} (at byte {})",
+                t.len, t.at
+            )
+        })
     }
     fn u8(&mut self, what: &str) -> Result<u8, String> {
         Ok(self.take(1, what)?[0])
@@ -192,7 +182,7 @@ impl ModelSnapshot for Snapshot {
     }
 
     fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
-        let mut r = Reader { b: bytes, at: 0 };
+        let mut r = Reader(mcdcm_fmi2::bytes::Reader::new(bytes));
         let magic = r.u64("the magic number")?;
         if magic != SNAPSHOT_MAGIC {
             return Err(format!(
@@ -224,10 +214,10 @@ impl ModelSnapshot for Snapshot {
                 let from = r.string("the scenario the plant was built from")?;
                 let n = r.u64("the step count")? as usize;
                 let need = n.saturating_mul(NUM_JOINTS * 8);
-                if need > bytes.len() - r.at {
+                if need > r.0.remaining() {
                     return Err(format!(
                         "FMU state claims {n} plant steps but holds {} bytes after the count",
-                        bytes.len() - r.at
+                        r.0.remaining()
                     ));
                 }
                 let mut h = Vec::with_capacity(n);
@@ -241,10 +231,10 @@ impl ModelSnapshot for Snapshot {
                 (Some(from), h)
             }
         };
-        if r.at != bytes.len() {
+        if r.0.remaining() != 0 {
             return Err(format!(
                 "FMU state has {} bytes after its end",
-                bytes.len() - r.at
+                r.0.remaining()
             ));
         }
         Ok(Snapshot {

@@ -10,27 +10,8 @@ use std::sync::OnceLock;
 use mcdcm_plant::NUM_JOINTS;
 use mcdcm_robot::Limb;
 
-/// The scalar type of a variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VarType {
-    /// fmi2Real.
-    Real,
-    /// fmi2Boolean.
-    Boolean,
-    /// fmi2String.
-    String,
-}
-
-impl VarType {
-    /// The XML element name.
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-        }
-    }
-}
+use mcdcm_fmi2::variable::Table;
+pub use mcdcm_fmi2::variable::VarType;
 
 /// Where a variable's value lives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,30 +28,8 @@ pub enum Slot {
     Fallen,
 }
 
-/// One model variable.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Var {
-    /// Structured name.
-    pub name: String,
-    /// Value reference (= index in [`variables`]).
-    pub vr: u32,
-    /// Type.
-    pub ty: VarType,
-    /// `parameter`, `input` or `output`.
-    pub causality: &'static str,
-    /// `fixed`, `continuous` or `discrete`.
-    pub variability: &'static str,
-    /// `exact` (parameters), `calculated` (outputs), none (inputs).
-    pub initial: Option<&'static str>,
-    /// Start value as written in the XML (parameters and inputs).
-    pub start: Option<String>,
-    /// Unit, one of [`UNITS`].
-    pub unit: Option<&'static str>,
-    /// Description.
-    pub description: String,
-    /// Where the value lives.
-    pub slot: Slot,
-}
+/// One model variable: the shared variable type with ToroPlant's slots.
+pub type Var = mcdcm_fmi2::variable::Var<Slot>;
 
 /// Units with their SI base-unit exponents (kg, m, s, rad).
 pub const UNITS: [(&str, [i32; 4]); 7] = [
@@ -131,12 +90,12 @@ pub fn variables() -> &'static [Var] {
 
 /// The variable of a value reference.
 pub fn by_vr(vr: u32) -> Option<&'static Var> {
-    variables().get(vr as usize)
+    mcdcm_fmi2::variable::by_vr(variables(), vr)
 }
 
 /// The variable of a name.
 pub fn by_name(name: &str) -> Option<&'static Var> {
-    variables().iter().find(|v| v.name == name)
+    mcdcm_fmi2::variable::by_name(variables(), name)
 }
 
 /// The value reference of the Real output `i`.
@@ -156,7 +115,7 @@ fn joint_units(j: &str) -> (&'static str, &'static str, &'static str) {
     }
 }
 
-struct Builder(Vec<Var>);
+struct Builder(Table<Slot>);
 
 impl Builder {
     #[allow(clippy::too_many_arguments)]
@@ -172,10 +131,9 @@ impl Builder {
         description: String,
         slot: Slot,
     ) {
-        let vr = self.0.len() as u32;
         self.0.push(Var {
             name,
-            vr,
+            vr: 0,
             ty,
             causality,
             variability,
@@ -184,6 +142,7 @@ impl Builder {
             unit,
             description,
             slot,
+            deps: (),
         });
     }
 
@@ -203,7 +162,7 @@ impl Builder {
 }
 
 fn build() -> Vec<Var> {
-    let mut b = Builder(Vec::new());
+    let mut b = Builder(Table::new());
     b.push(
         "scenario".into(),
         VarType::String,
@@ -347,7 +306,7 @@ fn build() -> Vec<Var> {
         Slot::Fallen,
     );
     debug_assert_eq!(NUM_JOINTS, 24);
-    b.0
+    b.0.0
 }
 
 #[cfg(test)]
