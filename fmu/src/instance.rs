@@ -115,26 +115,9 @@ pub fn input_start() -> [f64; INPUT_COUNT] {
     u
 }
 
-/// The time and stop time of the experiment.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Clock {
-    /// startTime of fmi2SetupExperiment (s).
-    pub start_time: f64,
-    /// stopTime, when defined (s).
-    pub stop_time: Option<f64>,
-    /// The current communication point (s).
-    pub time: f64,
-}
-
-impl Default for Clock {
-    fn default() -> Self {
-        Clock {
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
-        }
-    }
-}
+/// The clock of the experiment (shared with the other model).
+pub use mcdcm_fmi2::clock::Clock;
+use mcdcm_fmi2::clock::close;
 
 /// One FMU instance.
 pub struct Instance {
@@ -169,13 +152,6 @@ pub struct Instance {
 /// Largest magnitude of a measured-CoM input accepted (m, m/s): beyond it the DCM force (13)
 /// and the QP's divergence overflow, so the call is rejected like a NaN.
 pub const MAX_INPUT: f64 = 1e6;
-
-/// Relative tolerance of time comparisons (communication points, stop time, tick grid).
-const TIME_EPS: f64 = 1e-9;
-
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_EPS * a.abs().max(b.abs()).max(1.0)
-}
 
 impl Instance {
     /// A new instance in the Instantiated state.
@@ -220,21 +196,7 @@ impl Instance {
     /// fmi2SetupExperiment.
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
         self.call("fmi2SetupExperiment", INST, |s| {
-            if !start_time.is_finite() {
-                return Err(format!("startTime {start_time} s is not finite"));
-            }
-            if let Some(stop) = stop_time {
-                if stop.is_nan() || stop < start_time {
-                    return Err(format!(
-                        "stopTime {stop} s is before startTime {start_time} s"
-                    ));
-                }
-            }
-            s.clock = Clock {
-                start_time,
-                stop_time,
-                time: start_time,
-            };
+            s.clock = Clock::setup(start_time, stop_time)?;
             Ok(Status::Ok)
         })
     }
@@ -848,25 +810,7 @@ impl Instance {
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         self.call("fmi2DoStep", STEP, |s| {
             s.keep_outputs()?;
-            if !(h > 0.0 && h.is_finite()) {
-                return Err(format!(
-                    "communication step size h = {h} s must be positive"
-                ));
-            }
-            if !close(t, s.clock.time) {
-                return Err(format!(
-                    "currentCommunicationPoint = {t} s, but the FMU is at {} s",
-                    s.clock.time
-                ));
-            }
-            let end = t + h;
-            if let Some(stop) = s.clock.stop_time {
-                if end > stop && !close(end, stop) {
-                    return Err(format!(
-                        "a step from {t} s by {h} s ends past stopTime = {stop} s"
-                    ));
-                }
-            }
+            let end = s.clock.check_step(t, h)?;
             match s.params.plant {
                 PlantInterface::Internal => s.sync_plant(s.tick_index(end))?,
                 PlantInterface::Joints => {

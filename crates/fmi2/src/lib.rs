@@ -21,6 +21,7 @@
 //!   header, unit and log-category elements, the default experiment, ModelVariables of a
 //!   variable table, ModelStructure);
 //! - [`bytes`]: the reader of serialized FMU states;
+//! - [`clock`]: the experiment's clock and the checks of fmi2SetupExperiment and fmi2DoStep;
 //! - [`archive`]: the `.fmu` zip (modelDescription.xml, binaries/linux64/, resources/).
 //!
 //! The GUID of a model is a 128-bit FNV-1a hash
@@ -35,6 +36,7 @@
 
 pub mod archive;
 pub mod bytes;
+pub mod clock;
 pub mod ffi;
 pub mod guard;
 pub mod logger;

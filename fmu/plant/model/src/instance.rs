@@ -49,33 +49,9 @@ impl Default for Params {
     }
 }
 
-/// The time and stop time of the experiment.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Clock {
-    /// startTime (s).
-    pub start_time: f64,
-    /// stopTime, when defined (s).
-    pub stop_time: Option<f64>,
-    /// The current communication point (s).
-    pub time: f64,
-}
-
-impl Default for Clock {
-    fn default() -> Self {
-        Clock {
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
-        }
-    }
-}
-
-/// Relative tolerance of time comparisons (communication points, stop time, step multiples).
-const TIME_EPS: f64 = 1e-9;
-
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_EPS * a.abs().max(b.abs()).max(1.0)
-}
+/// The clock of the experiment (shared with the other model).
+pub use mcdcm_fmi2::clock::Clock;
+use mcdcm_fmi2::clock::TIME_EPS;
 
 type Res = Result<Status, String>;
 
@@ -205,25 +181,7 @@ impl Instance {
     }
 
     fn experiment_step(&mut self, t: f64, h: f64) -> Res {
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(format!(
-                "communication step size h = {h} s must be positive"
-            ));
-        }
-        if !close(t, self.clock.time) {
-            return Err(format!(
-                "currentCommunicationPoint = {t} s, but the FMU is at {} s",
-                self.clock.time
-            ));
-        }
-        let end = t + h;
-        if let Some(stop) = self.clock.stop_time {
-            if end > stop && !close(end, stop) {
-                return Err(format!(
-                    "a step from {t} s by {h} s ends past stopTime = {stop} s"
-                ));
-            }
-        }
+        let end = self.clock.check_step(t, h)?;
         let dt = self.params.step;
         let n = (h / dt).round();
         if n < 1.0 || (n * dt - h).abs() > TIME_EPS * h {
@@ -282,21 +240,7 @@ impl Model for Instance {
 
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
         self.call("fmi2SetupExperiment", INST, |s| {
-            if !start_time.is_finite() {
-                return Err(format!("startTime {start_time} s is not finite"));
-            }
-            if let Some(stop) = stop_time {
-                if stop.is_nan() || stop < start_time {
-                    return Err(format!(
-                        "stopTime {stop} s is before startTime {start_time} s"
-                    ));
-                }
-            }
-            s.clock = Clock {
-                start_time,
-                stop_time,
-                time: start_time,
-            };
+            s.clock = Clock::setup(start_time, stop_time)?;
             Ok(Status::Ok)
         })
     }
