@@ -22,6 +22,24 @@ use super::null_space::ContactBasis;
 use super::{ActiveSetSolver, DEP_TOL, equality_minimum, remove_active};
 use crate::problem::{CONSTRAINTS_PER_CONTACT, MAX_CONTACTS, WrenchProblem};
 
+/// G x − w_d at the CoM `com` from the resultant (F, T) of x about the origin:
+/// (F − w_d,f, T − com × F − w_d,τ).
+fn divergence(
+    (f, t): (Vector3<f64>, Vector3<f64>),
+    com: &Vector3<f64>,
+    w_d: &Vector6<f64>,
+) -> Vector6<f64> {
+    let t_c = t - com.cross(&f);
+    Vector6::new(
+        f.x - w_d[0],
+        f.y - w_d[1],
+        f.z - w_d[2],
+        t_c.x - w_d[3],
+        t_c.y - w_d[4],
+        t_c.z - w_d[5],
+    )
+}
+
 /// The key of one contact's ordered active rows `rows` (indices into the stance's rows, at
 /// most 6, each < 64): 7 bits per row (a marker bit and the index) after a leading 1, so
 /// different lists give different keys, and never 0.
@@ -210,31 +228,17 @@ impl ActiveSetSolver {
         let k_count = n / 6;
         let com = problem.com;
         let w_d = &problem.w_d;
-        let (f_s, t_s) = newton.resultant;
-        let t_c = t_s - com.cross(&f_s);
-        let d = Vector6::new(
-            f_s.x - w_d[0],
-            f_s.y - w_d[1],
-            f_s.z - w_d[2],
-            t_c.x - w_d[3],
-            t_c.y - w_d[4],
-            t_c.z - w_d[5],
-        );
+        let d = divergence(newton.resultant, &com, w_d);
         let mut stacked = [0.0; super::rows::N_MAX];
         for (i, (xi, ki)) in stacked.iter_mut().zip(&newton.k_x).enumerate().take(n) {
             *xi = newton.x[i] + ki.iter().zip(d.iter()).map(|(a, b)| a * b).sum::<f64>();
         }
         // w_div = G x − w_d from x itself (K's internal-force directions are ill-conditioned,
         // so the divergence is not taken from K d).
-        let (f, t) = resultant(&newton.frames[..k_count], &stacked[..n]);
-        let t_c = t - com.cross(&f);
-        let w_div = Vector6::new(
-            f.x - w_d[0],
-            f.y - w_d[1],
-            f.z - w_d[2],
-            t_c.x - w_d[3],
-            t_c.y - w_d[4],
-            t_c.z - w_d[5],
+        let w_div = divergence(
+            resultant(&newton.frames[..k_count], &stacked[..n]),
+            &com,
+            w_d,
         );
         let scale = w_d
             .iter()
