@@ -1,0 +1,344 @@
+"""One case on an fmpy ``FMU2Slave`` of ``MultiContactDcm.fmu`` (``plant = internal``).
+
+Each process keeps one instance per unpacked FMU, created on its first case and reused with
+fmi2Reset between cases (the FMU keeps its plan across Reset, so a worker plans once). A case:
+
+1. fmi2SetupExperiment(0, n h), fmi2EnterInitializationMode, the case's parameters
+   (``scenario``, ``seed``, ``controlPeriod``, ``plant.friction``, ``plant.massScale``,
+   ``plant.comOffset.*``; only those the case sets), fmi2ExitInitializationMode;
+2. n = ⌊t_stop / h⌋ steps of h = controlPeriod, step k from t_k = k h. The push of impulse J
+   (N·s), direction θ (rad) and duration T (s) is the force F = J / T (cos θ, sin θ, 0) (N) on
+   ``push.fx``, ``push.fy``, ``push.fz``, set on the ticks with t_k in [onset, onset + T) and 0
+   otherwise; the run stops after the first step at which ``fallen`` is true;
+3. the ``metrics.*`` outputs are read (the same numbers as `mcdcm run`'s summary.json), then
+   fmi2Terminate and, before the next case, fmi2Reset.
+
+Any failure (an fmi2 call returning fmi2Error/fmi2Fatal, which fmpy raises, or any other
+exception) gives a row whose ``error`` is the message followed by the FMU's log lines of that
+case; the instance is then freed and a new one is made for the next case.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import shutil
+import tempfile
+import time
+import zipfile
+from ctypes import byref
+from pathlib import Path
+from typing import Dict, List, Optional
+
+from .cases import Case
+
+# Outputs read at the end of a case → result columns (SI units).
+METRICS = {
+    "metrics.comRms": "com_rms_m",
+    "metrics.comMax": "com_max_m",
+    "metrics.finalComError": "final_com_error_m",
+    "metrics.maxTilt": "max_tilt_rad",
+    "metrics.footSlip": "foot_slip_m",
+    "metrics.handSlip": "hand_slip_m",
+    "metrics.fallTime": "fall_time_s",
+}
+PUSH = ("push.fx", "push.fy", "push.fz")
+MODEL = {
+    "friction": "plant.friction",
+    "mass_scale": "plant.massScale",
+    "com_offset_x_m": "plant.comOffset.x",
+    "com_offset_y_m": "plant.comOffset.y",
+    "com_offset_z_m": "plant.comOffset.z",
+}
+RESULT_FIELDS = [
+    "fallen",
+    "fall_time_s",
+    "com_rms_m",
+    "com_max_m",
+    "final_com_error_m",
+    "max_tilt_rad",
+    "foot_slip_m",
+    "hand_slip_m",
+    "sim_time_s",
+    "run_time_s",
+    "worker",
+    "error",
+]
+MAX_LOG_LINES = 40
+
+
+def required_variables(cases: List[Case]) -> List[str]:
+    """The FMU variables the cases need: the metrics always, the push inputs and the model
+    parameters when some case sets them."""
+    need = ["fallen", "controlPeriod", "scenario", "seed"] + list(METRICS)
+    if any(c.has_push() for c in cases):
+        need += list(PUSH)
+    for field, var in MODEL.items():
+        if any(math.isfinite(getattr(c, field)) for c in cases):
+            need.append(var)
+    return need
+
+
+class MissingVariables(Exception):
+    """The FMU lacks variables the sweep needs."""
+
+    def __init__(self, fmu: str, missing: List[str]):
+        self.fmu = fmu
+        self.missing = missing
+        super().__init__(
+            f"{fmu} lacks the variable(s) {', '.join(missing)} that this sweep needs: it is an "
+            "FMU from before the perturbation inputs and metrics outputs (issue 15); build the "
+            "current one with `cargo run --release -p mcdcm-fmu --bin mcdcm-fmu-package` "
+            "(target/fmu/MultiContactDcm.fmu)"
+        )
+
+
+def check_variables(fmu: str, cases: List[Case]) -> None:
+    """Raises MissingVariables when the FMU (a .fmu file or an unpacked folder) lacks a
+    variable the cases need."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(fmu))
+    names = {v.name for v in md.modelVariables}
+    missing = [v for v in required_variables(cases) if v not in names]
+    if missing:
+        raise MissingVariables(str(fmu), missing)
+
+
+def sha256_bytes(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def unpack_dir(sha: str) -> Path:
+    """Where a process unpacks the FMU with this SHA-256 (one folder per FMU content)."""
+    return Path(tempfile.gettempdir()) / f"mcdcm-sweep-fmu-{sha[:24]}"
+
+
+def unpack(data: bytes, sha: Optional[str] = None) -> Path:
+    """Unpacks the FMU bytes into unpack_dir(sha) once per machine (atomic: a temporary folder
+    renamed into place) and returns the folder."""
+    sha = sha or sha256_bytes(data)
+    target = unpack_dir(sha)
+    if (target / "modelDescription.xml").is_file():
+        return target
+    if sha256_bytes(data) != sha:
+        raise ValueError("the FMU's bytes do not match its SHA-256")
+    tmp = Path(tempfile.mkdtemp(prefix=target.name + ".", dir=target.parent))
+    try:
+        fmu_file = tmp / "model.fmu"
+        fmu_file.write_bytes(data)
+        with zipfile.ZipFile(fmu_file) as z:
+            z.extractall(tmp / "x")
+        os.rename(tmp / "x", target)
+    except OSError:
+        if not (target / "modelDescription.xml").is_file():
+            raise
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return target
+
+
+class _Log:
+    def __init__(self):
+        self.lines: List[str] = []
+
+    def __call__(self, env, name, status, category, message):
+        label = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+        s = label[status] if 0 <= status < len(label) else str(status)
+        cat = (category or b"").decode("utf-8", "replace")
+        self.lines.append(f"[{s}] {cat}: {(message or b'').decode('utf-8', 'replace')}")
+
+
+# fmpy's native logger proxy formats the FMU's variadic message and calls one Python function
+# per callbacks struct; the instance's log is found through componentEnvironment.
+_LOGS: Dict[int, _Log] = {}
+_DISPATCH = None
+
+
+def _callbacks(log: _Log):
+    global _DISPATCH
+    from fmpy import calloc, free
+    from fmpy.fmi2 import (
+        fmi2CallbackAllocateMemoryTYPE,
+        fmi2CallbackFreeMemoryTYPE,
+        fmi2CallbackFunctions,
+        fmi2CallbackLoggerTYPE,
+    )
+    from fmpy.logging import addLoggerProxy
+
+    if _DISPATCH is None:
+
+        def dispatch(env, name, status, category, message):
+            target = _LOGS.get(env or 0)
+            if target is not None:
+                target(env, name, status, category, message)
+
+        _DISPATCH = fmi2CallbackLoggerTYPE(dispatch)
+    key = max(_LOGS, default=0) + 1
+    _LOGS[key] = log
+    cb = fmi2CallbackFunctions()
+    cb.logger = _DISPATCH
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    cb.componentEnvironment = key
+    addLoggerProxy(byref(cb))
+    return key, cb
+
+
+class FmuInstance:
+    """One FMU2Slave of an unpacked MultiContactDcm.fmu and the value references it needs."""
+
+    def __init__(self, unzipped: Path):
+        from fmpy import read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        self.unzipped = Path(unzipped)
+        md = read_model_description(str(self.unzipped))
+        self.vars = {v.name: v for v in md.modelVariables}
+        self.vr = {n: v.valueReference for n, v in self.vars.items()}
+        self.default_stop = float(md.defaultExperiment.stopTime)
+        self.default_h = float(self.vars["controlPeriod"].start)
+        self.log = _Log()
+        self._key, self._cb = _callbacks(self.log)
+        self.fmu = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=str(self.unzipped),
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName="mcdcm-sweep",
+        )
+        self.fmu.instantiate(callbacks=self._cb, loggingOn=True)
+        self.needs_reset = False
+
+    def _missing(self, names) -> None:
+        missing = [n for n in names if n not in self.vr]
+        if missing:
+            raise MissingVariables(str(self.unzipped), missing)
+
+    def run(self, case: Case) -> dict:
+        """Runs the case; returns the result fields but run_time_s, worker and error."""
+        f = self.fmu
+        self._missing(required_variables([case]))
+        if self.needs_reset:
+            f.reset()
+        self.needs_reset = True
+        self.log.lines.clear()
+        h = case.control_period_s if math.isfinite(case.control_period_s) else self.default_h
+        stop = case.stop_time_s if math.isfinite(case.stop_time_s) else self.default_stop
+        n = int(math.floor(stop / h + 1e-9))
+        f.setupExperiment(startTime=0.0, stopTime=n * h)
+        f.enterInitializationMode()
+        f.setString([self.vr["scenario"]], [case.scenario])
+        f.setInteger([self.vr["seed"]], [int(case.planner_seed)])
+        if math.isfinite(case.control_period_s):
+            f.setReal([self.vr["controlPeriod"]], [h])
+        for field, var in MODEL.items():
+            v = getattr(case, field)
+            if math.isfinite(v):
+                f.setReal([self.vr[var]], [v])
+        f.exitInitializationMode()
+
+        k_on = k_off = -1
+        force = (0.0, 0.0, 0.0)
+        if case.has_push():
+            k_on = int(math.ceil(case.push_onset_s / h - 1e-9))
+            k_off = int(math.ceil((case.push_onset_s + case.push_duration_s) / h - 1e-9))
+            mag = case.push_impulse_Ns / case.push_duration_s
+            force = (mag * math.cos(case.push_direction_rad), mag * math.sin(case.push_direction_rad), 0.0)
+        push_vr = [self.vr[v] for v in PUSH] if case.has_push() else []
+        fallen_vr = [self.vr["fallen"]]
+        fallen = False
+        k = 0
+        while k < n:
+            if k == k_on and k_off > k_on:
+                f.setReal(push_vr, list(force))
+            elif k == k_off:
+                f.setReal(push_vr, [0.0, 0.0, 0.0])
+            f.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+            k += 1
+            if f.getBoolean(fallen_vr)[0]:
+                fallen = True
+                break
+        values = f.getReal([self.vr[v] for v in METRICS])
+        f.terminate()
+        row = {col: float(v) for col, v in zip(METRICS.values(), values)}
+        row["fallen"] = fallen
+        if row["fall_time_s"] < 0:
+            row["fall_time_s"] = float("nan")
+        row["sim_time_s"] = k * h
+        return row
+
+    def free(self) -> None:
+        try:
+            self.fmu.freeInstance()
+        except Exception:
+            pass
+        _LOGS.pop(self._key, None)
+
+
+# One instance per unpacked FMU in this process (a Dask worker runs one task at a time).
+_INSTANCES: Dict[str, FmuInstance] = {}
+
+
+def _worker_name() -> str:
+    try:
+        from distributed import get_worker
+
+        return get_worker().address
+    except Exception:
+        return f"local:{os.getpid()}"
+
+
+def empty_result() -> dict:
+    nan = float("nan")
+    row = {k: nan for k in RESULT_FIELDS}
+    row["fallen"] = False
+    row["worker"] = ""
+    row["error"] = ""
+    return row
+
+
+def error_row(case: Case, message: str, worker: str = "", run_time_s: float = float("nan")) -> dict:
+    """The row of a case that could not be run: its parameters, NaN metrics and the error."""
+    row = case.params()
+    row.update(empty_result())
+    row["error"] = message or "unknown error"
+    row["worker"] = worker
+    row["run_time_s"] = run_time_s
+    return row
+
+
+def run_case(case: Case, unzipped) -> dict:
+    """Runs one case on this process's cached instance of the unpacked FMU; never raises."""
+    t0 = time.perf_counter()
+    key = str(unzipped)
+    inst = _INSTANCES.get(key)
+    try:
+        if inst is None:
+            inst = FmuInstance(Path(unzipped))
+            _INSTANCES[key] = inst
+        result = inst.run(case)
+    except BaseException as e:
+        if isinstance(e, KeyboardInterrupt):
+            raise
+        log = inst.log.lines[-MAX_LOG_LINES:] if inst is not None else []
+        message = f"{type(e).__name__}: {e}"
+        if log:
+            message += "\n" + "\n".join(log)
+        if inst is not None:
+            inst.free()
+            _INSTANCES.pop(key, None)
+        return error_row(case, message, _worker_name(), time.perf_counter() - t0)
+    row = case.params()
+    row.update(empty_result())
+    row.update(result)
+    row["run_time_s"] = time.perf_counter() - t0
+    row["worker"] = _worker_name()
+    return row
+
+
+def free_instances() -> None:
+    """Frees this process's cached instances."""
+    for inst in list(_INSTANCES.values()):
+        inst.free()
+    _INSTANCES.clear()

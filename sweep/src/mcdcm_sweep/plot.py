@@ -1,0 +1,105 @@
+"""The figures of a sweep's results (PNG, matplotlib's Agg backend):
+
+- ``push_recovery_map.png``: per onset time a polar panel, angle the push direction θ, radius
+  the impulse (N·s); a green dot recovered, a red cross fell, a grey square an error;
+- ``montecarlo_histograms.png``: over the cases without a push (the Monte-Carlo over model
+  errors), histograms of com_rms_m, com_max_m, final_com_error_m (mm), max_tilt_rad (deg on
+  the axis, for reading), foot_slip_m and hand_slip_m (mm), titled with the fall rate.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import List
+
+from .recovery import push_rows
+
+PUSH_MAP = "push_recovery_map.png"
+HISTOGRAMS = "montecarlo_histograms.png"
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_push_map(rows: List[dict], path: Path) -> bool:
+    rows = push_rows(rows)
+    if not rows:
+        return False
+    plt = _plt()
+    onsets = sorted({r["push_onset_s"] for r in rows})
+    n = len(onsets)
+    cols = min(n, 4)
+    nrows = math.ceil(n / cols)
+    fig = plt.figure(figsize=(4.2 * cols, 4.4 * nrows))
+    rmax = max(r["push_impulse_Ns"] for r in rows) * 1.1 or 1.0
+    for i, t in enumerate(onsets):
+        ax = fig.add_subplot(nrows, cols, i + 1, projection="polar")
+        sel = [r for r in rows if r["push_onset_s"] == t]
+        for label, pick, style in (
+            ("recovered", lambda r: not r["error"] and not r["fallen"], dict(marker="o", color="tab:green", s=18)),
+            ("fell", lambda r: not r["error"] and r["fallen"], dict(marker="x", color="tab:red", s=24)),
+            ("error", lambda r: bool(r["error"]), dict(marker="s", color="grey", s=18)),
+        ):
+            pts = [r for r in sel if pick(r)]
+            if pts:
+                ax.scatter([r["push_direction_rad"] for r in pts], [r["push_impulse_Ns"] for r in pts], label=label, **style)
+        ax.set_ylim(0, rmax)
+        ax.set_title(f"onset {t:g} s", pad=12)
+        if i == 0:
+            ax.legend(loc="lower left", bbox_to_anchor=(-0.25, -0.2), fontsize=8)
+    fig.suptitle("Push recovery: direction (from +x) x impulse (N s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def plot_histograms(rows: List[dict], path: Path) -> bool:
+    mc = [r for r in rows if not math.isfinite(r["push_impulse_Ns"])]
+    if not mc:
+        return False
+    plt = _plt()
+    ok = [r for r in mc if not r["error"]]
+    falls = sum(bool(r["fallen"]) for r in ok)
+    panels = [
+        ("com_rms_m", "CoM RMS |x - x_d| (mm)", 1e3),
+        ("com_max_m", "CoM max |x - x_d| (mm)", 1e3),
+        ("final_com_error_m", "final |x - x_d| (mm)", 1e3),
+        ("max_tilt_rad", "max torso tilt (deg)", 180 / math.pi),
+        ("foot_slip_m", "max foot slip (mm)", 1e3),
+        ("hand_slip_m", "max hand slip (mm)", 1e3),
+    ]
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6.5))
+    for ax, (col, label, scale) in zip(axes.flat, panels):
+        vals = [r[col] * scale for r in ok if math.isfinite(r[col])]
+        ax.hist(vals, bins=30, color="tab:blue")
+        ax.set_xlabel(label)
+        ax.set_ylabel("cases")
+    errors = len(mc) - len(ok)
+    rate = f"{falls}/{len(ok)} = {100 * falls / len(ok):.1f} %" if ok else "n/a"
+    fig.suptitle(f"Monte-Carlo over model errors: {len(mc)} cases, fell {rate}, {errors} errors")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def plot_dir(out_dir) -> List[Path]:
+    """Draws the figures of DIR/results.parquet into DIR; returns the files written."""
+    from .table import read_table
+
+    out = Path(out_dir)
+    rows, _ = read_table(out)
+    written = []
+    if plot_push_map(rows, out / PUSH_MAP):
+        written.append(out / PUSH_MAP)
+    if plot_histograms(rows, out / HISTOGRAMS):
+        written.append(out / HISTOGRAMS)
+    return written

@@ -1,0 +1,18 @@
+# Push-recovery map of step_over: a horizontal push on the torso, 4 onset times x 16 directions
+# x 6 impulses = 384 cases, each the whole run (stop time: the FMU's default experiment, the
+# plan + 1 s).
+#
+# The onsets come from the plan (`mcdcm plan scenarios/step_over.yaml`, seed 1): stances
+# sigma1 [0, 0.309) s feet only, sigma2 [0.309, 0.804) s feet + left hand, sigma3
+# [0.804, 3.471) s left foot + left hand (the right foot swings), sigma4 [3.471, 4.040) s both
+# feet (the right one in front) + left hand. Each push (0.1 s) lies inside one stance:
+#   0.15 s  double support (sigma1)
+#   0.55 s  hand support, both feet and the left hand (sigma2)
+#   2.00 s  single support with the hand, mid-swing (sigma3)
+#   3.70 s  after the swing: the right foot landed, hand still on (sigma4)
+scenario: scenarios/step_over.yaml
+push:
+  impulse_Ns: {from: 10, to: 60, count: 6}         # N·s: 10, 20, ..., 60
+  direction_deg: {from: 0, to: 337.5, count: 16}   # degrees from +x (forward) towards +y (left)
+  onset_s: [0.15, 0.55, 2.0, 3.7]                  # s
+  duration_s: 0.1                                  # s: force = impulse / 0.1 s, 100..600 N
