@@ -5,6 +5,7 @@ Monte-Carlo histograms; `table` prints the largest recovered push per direction 
 import hashlib
 import json
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -32,8 +33,8 @@ sample_seed: 1
 """
 
 
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "mcdcm_sweep", *args], capture_output=True, text=True, timeout=600)
+def cli(*args, env=None):
+    return subprocess.run([sys.executable, "-m", "mcdcm_sweep", *args], capture_output=True, text=True, timeout=600, env=env)
 
 
 def test_run_plot_and_table(fmu, tmp_path):
@@ -42,8 +43,14 @@ def test_run_plot_and_table(fmu, tmp_path):
     mc_file = tmp_path / "mc.yaml"
     mc_file.write_text(MC)
     out_push, out_mc = tmp_path / "push", tmp_path / "mc"
-    p = cli("run", str(push_file), "--out", str(out_push), "--workers", "2", "--fmu", fmu)
+    # A temporary folder of its own: the workers unpack the FMU from the bytes the worker
+    # plugin carries, into a folder named by its SHA-256 (no shared copy to find).
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    sha = hashlib.sha256(Path(fmu).read_bytes()).hexdigest()
+    p = cli("run", str(push_file), "--out", str(out_push), "--workers", "2", "--fmu", fmu, env={**os.environ, "TMPDIR": str(tmp)})
     assert p.returncode == 0, p.stderr
+    assert (tmp / f"mcdcm-sweep-fmu-{sha[:24]}" / "modelDescription.xml").is_file()
     assert "100% Completed" in p.stdout + p.stderr  # Dask's progress bar
     p = cli("run", str(mc_file), "--out", str(out_mc), "--workers", "0", "--fmu", fmu, "--limit", "2")
     assert p.returncode == 0, p.stderr

@@ -118,6 +118,15 @@ def cmd_bench(a) -> int:
     if a.cases < 1:
         raise CliError(f"--cases {a.cases}: expected >= 1")
     cases = cases[: a.cases]
+    if a.stop_time is not None:
+        from .cases import make_case
+
+        if not a.stop_time > 0:
+            raise CliError(f"--stop-time {a.stop_time}: expected > 0 s")
+        cases = [
+            make_case(c.index, **{k: v for k, v in c.params().items() if k not in ("index", "case_id", "stop_time_s")}, stop_time_s=a.stop_time)
+            for c in cases
+        ]
     fmu = _fmu(a.fmu)
     check_variables(fmu, cases)
     out = bench(cases, fmu)
@@ -145,7 +154,8 @@ def parser() -> argparse.ArgumentParser:
     t.set_defaults(fn=cmd_table)
     b = sub.add_parser("bench", help="the same cases on 1 then 2 workers: wall times and speedup")
     b.add_argument("sweep", metavar="SWEEP.yaml")
-    b.add_argument("--cases", type=int, default=100)
+    b.add_argument("--cases", type=int, default=100, help="the first N cases of the file (default 100)")
+    b.add_argument("--stop-time", type=float, metavar="S", help="stop every case at S seconds (default: the file's)")
     b.add_argument("--fmu", metavar="PATH")
     b.set_defaults(fn=cmd_bench)
     return p
