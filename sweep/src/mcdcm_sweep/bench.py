@@ -1,7 +1,8 @@
 """Scaling benchmark: the same cases on a LocalCluster of 1 and then of 2 workers, in one run.
 
 Reports the wall time of each (s; cluster start and the FMU's distribution included, each
-worker plans once), the speedup T_1 / T_2, ``os.getloadavg()`` before and after, and whether
+worker plans once), the sum of the cases' own wall times and its ratio to the run's wall time
+(the cases running at once on average), the speedup T_1 / T_2, ``os.getloadavg()`` before and after, and whether
 both runs gave the same rows (every column but run_time_s and worker).
 """
 
@@ -21,7 +22,19 @@ def bench(cases: List[Case], fmu: str, worker_counts=(1, 2)) -> dict:
     for n in worker_counts:
         res = run_dask(cases, fmu, workers=n, progress=False)
         errors = sum(1 for r in res.rows if r["error"])
-        out["runs"].append({"workers": n, "wall_time_s": res.wall_time_s, "errors": errors})
+        busy = sum(r["run_time_s"] for r in res.rows)
+        out["runs"].append(
+            {
+                "workers": n,
+                "wall_time_s": res.wall_time_s,
+                # Sum of the cases' wall times on their workers: divided by the run's wall time,
+                # how many cases ran at once on average.
+                "case_time_sum_s": busy,
+                "concurrency": busy / res.wall_time_s,
+                "errors": errors,
+                "loadavg_after": list(os.getloadavg()),
+            }
+        )
         if first is None:
             first = res.rows
         else:
