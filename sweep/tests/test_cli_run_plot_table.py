@@ -3,7 +3,6 @@ metadata (sweep file, FMU SHA-256, versions); `plot` draws the push-recovery map
 Monte-Carlo histograms; `table` prints the largest recovered push per direction and onset."""
 
 import hashlib
-import json
 import math
 import os
 import subprocess
