@@ -52,18 +52,19 @@ use nalgebra::Vector3;
 
 use crate::controller::{ControllerData, Outputs};
 use crate::fmi2_types::{Status, status_kind};
-use crate::internal_plant::InternalPlant;
+use crate::internal_plant::{InternalPlant, PushLog};
 use crate::joints_plant::JointsPlant;
 use crate::logger::{Category, Logger};
 use crate::plan_data::{PlanData, parse_script_params};
 use crate::snapshot::{PlanRef, Snapshot};
 use crate::variables::{
     DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_MARGIN, DEFAULT_PLANT, DEFAULT_SCENARIO,
-    DEFAULT_SEED, INPUT_COUNT, PLANT_INTERFACE, Param, PlantInterface, Slot, VarType, by_vr, input,
+    DEFAULT_SEED, INPUT_COUNT, MAX_PUSH, PLANT_INTERFACE, Param, PlantInterface, Slot, VarType, by_vr, input,
     variables,
 };
 
 use mcdcm_fmi2::Guarded as _;
+use mcdcm_plant::ModelError;
 /// The co-simulation state machine's states and masks, shared with ToroPlant.
 pub use mcdcm_fmi2::state::State;
 use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM};
@@ -87,6 +88,9 @@ pub struct Params {
     pub script_params: CString,
     /// `margin` (m; −1: the scenario's `planner.margin`).
     pub margin: f64,
+    /// `plant.friction`, `plant.massScale`, `plant.comOffset.*`: the internal plant's model
+    /// error.
+    pub model_error: ModelError,
 }
 
 impl Default for Params {
@@ -100,6 +104,7 @@ impl Default for Params {
             record_path: CString::default(),
             script_params: CString::default(),
             margin: DEFAULT_MARGIN,
+            model_error: ModelError::default(),
         }
     }
 }
@@ -113,6 +118,16 @@ pub fn input_start() -> [f64; INPUT_COUNT] {
         }
     }
     u
+}
+
+/// Sets the field of `e` that the `plant.*` parameter `slot` holds to `x`.
+fn set_model_error(e: &mut ModelError, slot: Slot, x: f64) {
+    match slot {
+        Slot::Param(Param::Friction) => e.friction = x,
+        Slot::Param(Param::MassScale) => e.mass_scale = x,
+        Slot::Param(Param::ComOffset(i)) => e.com_offset[i] = x,
+        _ => {}
+    }
 }
 
 /// The clock of the experiment (shared with the other model).
@@ -147,6 +162,10 @@ pub struct Instance {
     pub(crate) start_state: Option<[f64; input::COM_COUNT]>,
     /// The reference built from `start_state` (built again when missing, e.g. after a restore).
     start_reference: Option<Trajectory>,
+    /// The push history of a restored state and its tick, for the next [`Self::sync_plant`].
+    pub(crate) restored_pushes: Option<(PushLog, u64)>,
+    /// Whether the plan in use was logged (made or reused) since instantiation or Reset.
+    plan_logged: bool,
 }
 
 /// Largest magnitude of a measured-CoM input accepted (m, m/s): beyond it the DCM force (13)
@@ -173,6 +192,8 @@ impl Instance {
             inputs_set_before_start: false,
             start_state: None,
             start_reference: None,
+            restored_pushes: None,
+            plan_logged: false,
         }
     }
 
@@ -270,6 +291,17 @@ impl Instance {
                 &script_params,
                 self.params.margin,
             ) {
+                if !self.plan_logged {
+                    self.plan_logged = true;
+                    self.log.log(
+                        Status::Ok,
+                        Category::Planner,
+                        &format!(
+                            "reused the plan made before for {scenario} (seed {}): no planning",
+                            p.key.seed
+                        ),
+                    );
+                }
                 return Ok(());
             }
         }
@@ -291,6 +323,7 @@ impl Instance {
             ),
         );
         self.plan = Some(Arc::new(data));
+        self.plan_logged = true;
         self.outputs_valid = false;
         Ok(())
     }
@@ -339,20 +372,24 @@ impl Instance {
         })
     }
 
-    /// fmi2Reset: back to Instantiated with the start values, the start time and no plan.
+    /// fmi2Reset: back to Instantiated with the start values and the start time. The plan made
+    /// before is kept as a cache: the next initialization reuses it when it asks for the same
+    /// scenario, seed, scriptParams and margin (and plans otherwise), so the outputs are those
+    /// of a fresh instance.
     pub fn reset(&mut self) -> Status {
         self.call("fmi2Reset", ANY_BUT_FATAL, |s| {
             s.state = State::Instantiated;
             s.params = Params::default();
             s.inputs = input_start();
             s.clock = Clock::default();
-            s.plan = None;
             s.plant = None;
+            s.restored_pushes = None;
             s.joints = None;
             s.recording_started = false;
             s.inputs_set_before_start = false;
             s.start_state = None;
             s.start_reference = None;
+            s.plan_logged = false;
             s.outputs = Outputs::default();
             s.outputs_valid = false;
             Ok(Status::Ok)
@@ -413,7 +450,11 @@ impl Instance {
             return Err("no plan: initialization has not completed".into());
         };
         let (k_xi, dt) = (self.params.k_xi, self.params.control_period);
-        let fits = self.plant.as_ref().is_some_and(|p| p.fits(&plan, k_xi, dt));
+        let model_error = self.params.model_error;
+        let fits = self
+            .plant
+            .as_ref()
+            .is_some_and(|p| p.fits(&plan, k_xi, dt, &model_error));
         let mut reusable = fits && self.plant.as_ref().is_some_and(|p| p.last_tick() <= k);
         if fits && !reusable {
             let recording = self.plant.as_ref().is_some_and(InternalPlant::recording);
@@ -436,12 +477,24 @@ impl Instance {
                 self.log.log(Status::Ok, Category::Plant, msg);
             }
             self.plant = None; // release the old world (and finish its recording) first
-            self.plant = Some(InternalPlant::new(plan, k_xi, dt)?);
+            let restored = self.restored_pushes.take();
+            self.plant = Some(InternalPlant::new(
+                plan,
+                k_xi,
+                dt,
+                model_error,
+                self.push(),
+                restored,
+            )?);
             built = true;
         }
+        let push = self.push();
         let p = self.plant.as_mut().expect("present");
+        if let Some((log, until)) = self.restored_pushes.take() {
+            p.set_pushes(log, until);
+        }
         let (from, was_fallen) = (p.last_tick(), p.fallen());
-        let fell_at = p.advance_to(k)?;
+        let fell_at = p.advance_to(k, push)?;
         if built && self.log.enabled(Status::Ok, Category::Plant) {
             let msg = format!(
                 "built the closed loop on the internal plant (K_xi = {k_xi} 1/s, controlPeriod \
@@ -459,6 +512,13 @@ impl Instance {
             self.log.log(Status::Ok, Category::Events, &msg);
         }
         Ok(())
+    }
+
+    /// The `push.*` inputs (N).
+    fn push(&self) -> [f64; 3] {
+        let mut f = [0.0; 3];
+        f.copy_from_slice(&self.inputs[input::PUSH..input::PUSH + 3]);
+        f
     }
 
     /// With `plant = joints`: builds the controller unless the instance has one of the current
@@ -595,6 +655,9 @@ impl Instance {
                     Slot::Param(Param::KXi) => s.params.k_xi,
                     Slot::Param(Param::ControlPeriod) => s.params.control_period,
                     Slot::Param(Param::Margin) => s.params.margin,
+                    Slot::Param(Param::Friction) => s.params.model_error.friction,
+                    Slot::Param(Param::MassScale) => s.params.model_error.mass_scale,
+                    Slot::Param(Param::ComOffset(i)) => s.params.model_error.com_offset[i],
                     Slot::Input(i) => s.inputs[i],
                     Slot::RealOut(i) => s.outputs.reals[i],
                     _ => unreachable!("the table gives Real variables only these slots"),
@@ -694,6 +757,28 @@ impl Instance {
                             mcdcm_planner::scenario::MARGIN_RANGE
                         ));
                     }
+                    Slot::Input(i) if i >= input::PUSH && x.abs() > MAX_PUSH => {
+                        return Err(format!(
+                            "'{}' = {x} N is beyond ±{MAX_PUSH:e} N",
+                            v.name
+                        ));
+                    }
+                    Slot::Param(Param::Friction) | Slot::Param(Param::MassScale)
+                    | Slot::Param(Param::ComOffset(_)) => {
+                        let mut e = s.params.model_error;
+                        set_model_error(&mut e, v.slot, x);
+                        if e.validate().is_err() {
+                            let allowed = match v.slot {
+                                Slot::Param(Param::Friction) => "(0, 2]",
+                                Slot::Param(Param::MassScale) => "[0.5, 2]",
+                                _ => "[-0.1, 0.1] m",
+                            };
+                            return Err(format!(
+                                "'{}' = {x} is outside its allowed range {allowed}",
+                                v.name
+                            ));
+                        }
+                    }
                     Slot::Input(_) if x.abs() > MAX_INPUT => {
                         return Err(format!(
                             "'{}' = {x} is beyond ±{MAX_INPUT:e} (m, m/s): a measured CoM state \
@@ -710,6 +795,9 @@ impl Instance {
                     Slot::Param(Param::KXi) => s.params.k_xi = x,
                     Slot::Param(Param::ControlPeriod) => s.params.control_period = x,
                     Slot::Param(Param::Margin) => s.params.margin = x,
+                    Slot::Param(Param::Friction | Param::MassScale | Param::ComOffset(_)) => {
+                        set_model_error(&mut s.params.model_error, v.slot, x);
+                    }
                     Slot::Input(i) => {
                         s.inputs[i] = x;
                         if i < input::COM_COUNT
@@ -913,6 +1001,15 @@ impl Instance {
             }
             match snap.plant_tick() {
                 Some(k) => {
+                    // The loop continues only on the same push history.
+                    if s
+                        .plant
+                        .as_ref()
+                        .is_some_and(|p| !p.same_pushes_up_to(snap.pushes(), k.min(p.last_tick())))
+                    {
+                        s.plant = None;
+                    }
+                    s.restored_pushes = Some((snap.pushes().clone(), k));
                     let start = Instant::now();
                     let from = s.plant.as_ref().map(|p| p.last_tick());
                     s.sync_plant(k)?;

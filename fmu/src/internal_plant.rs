@@ -19,7 +19,7 @@ use std::sync::Arc;
 use mcdcm_control::BalanceGains;
 use mcdcm_dcm::DcmController;
 use mcdcm_planner::PlanOutcome;
-use mcdcm_plant::Posture;
+use mcdcm_plant::{ModelError, Posture};
 use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordStats};
 use mcdcm_robot::Limb;
 use mcdcm_sim::{Checkpoints, ClosedLoop, Sample, SimOptions};
@@ -29,12 +29,22 @@ use crate::controller::Outputs;
 use crate::plan_data::PlanData;
 use crate::variables::{STATUS_PLAN_ENDED, STATUS_WRENCH_DIVERGENT, bool_out, int_out, real_out};
 
+/// The `push.*` history of a run: (tick k, force (N)) for each tick at which the force
+/// changed; the force before the first entry is zero.
+pub type PushLog = Vec<(u64, [f64; 3])>;
+
 /// The closed loop of one instance and what it was built from.
 pub struct InternalPlant {
     plan: Arc<PlanData>,
     k_xi: f64,
     dt: f64,
+    model_error: ModelError,
     sim: ClosedLoop,
+    /// The force each tick run so far applied.
+    pushes: PushLog,
+    /// Ticks up to this one replay `pushes` (a state went back or was restored); later ones
+    /// apply the `push.*` inputs.
+    replay_until: Option<u64>,
     /// Copies of `sim` to go back to.
     checkpoints: Checkpoints,
     /// The MCAP recording (`recordPath`), on its own thread.
@@ -48,28 +58,82 @@ fn put(out: &mut [f64], at: usize, v: &Vector3<f64>) {
 }
 
 impl InternalPlant {
-    /// Builds the loop of `plan` with control period `dt` (s) and DCM gain `k_xi` (1/s) and
-    /// runs tick 0. A plant, controller or option error is the message for the log.
-    pub fn new(plan: Arc<PlanData>, k_xi: f64, dt: f64) -> Result<InternalPlant, String> {
+    /// Builds the loop of `plan` with control period `dt` (s), DCM gain `k_xi` (1/s) and the
+    /// plant's `model_error`, and runs tick 0 under the force `push` (N), or, for a restored
+    /// state, with `restored` = (its push history, its tick) the history's forces up to that
+    /// tick. A plant, controller or option error is the message for the log.
+    pub fn new(
+        plan: Arc<PlanData>,
+        k_xi: f64,
+        dt: f64,
+        model_error: ModelError,
+        push: [f64; 3],
+        restored: Option<(PushLog, u64)>,
+    ) -> Result<InternalPlant, String> {
         let err = |e: mcdcm_sim::SimError| format!("internal plant: {e}");
         let exec = plan.exec.clone();
         let options = SimOptions {
             dt,
             gains: BalanceGains::with_k_xi(k_xi),
+            model_error,
             ..SimOptions::default()
         };
-        let mut sim = ClosedLoop::new(exec, options).map_err(err)?;
-        sim.step().map_err(err)?;
-        let mut checkpoints = Checkpoints::default();
-        checkpoints.save(&sim);
-        Ok(InternalPlant {
+        let sim = ClosedLoop::new(exec, options).map_err(err)?;
+        let mut plant = InternalPlant {
             plan,
             k_xi,
             dt,
+            model_error,
             sim,
-            checkpoints,
+            pushes: Vec::new(),
+            replay_until: None,
+            checkpoints: Checkpoints::default(),
             recorder: None,
-        })
+        };
+        if let Some((log, until)) = restored {
+            plant.set_pushes(log, until);
+        }
+        plant.tick(push).map_err(|e| format!("internal plant: {e}"))?;
+        plant.checkpoints.save(&plant.sim);
+        Ok(plant)
+    }
+
+    /// The force tick `k` applies: the logged one when it replays, else `push`, which is then
+    /// logged.
+    fn push_for(&mut self, k: u64, push: [f64; 3]) -> [f64; 3] {
+        if self.replay_until.is_some_and(|u| k <= u) {
+            return logged_push(&self.pushes, k);
+        }
+        self.replay_until = None;
+        self.pushes.retain(|(j, _)| *j < k);
+        if logged_push(&self.pushes, k) != push {
+            self.pushes.push((k, push));
+        }
+        push
+    }
+
+    /// Runs the next tick under the force `push` (unless it replays).
+    fn tick(&mut self, push: [f64; 3]) -> Result<(), mcdcm_sim::SimError> {
+        let f = self.push_for(self.sim.ticks(), push);
+        self.sim.set_external_force(Some(Vector3::from(f)));
+        self.sim.step().map(|_| ())
+    }
+
+    /// The forces of the ticks run so far.
+    pub fn pushes(&self) -> &PushLog {
+        &self.pushes
+    }
+
+    /// Takes the push history of a restored state: ticks up to `until` replay `log`.
+    pub fn set_pushes(&mut self, log: PushLog, until: u64) {
+        self.pushes = log;
+        self.replay_until = Some(until);
+    }
+
+    /// Whether the ticks up to `k` applied the forces of `log`.
+    pub fn same_pushes_up_to(&self, log: &PushLog, k: u64) -> bool {
+        let upto = |l: &PushLog| -> PushLog { l.iter().filter(|(j, _)| *j <= k).copied().collect() };
+        upto(&self.pushes) == upto(log)
     }
 
     /// Starts recording to the MCAP file `path` (created or truncated), beginning with the
@@ -124,13 +188,21 @@ impl InternalPlant {
 
     /// Whether this loop belongs to `plan` (the same one, or one with the same scenario, seed,
     /// durations and transitions, as a deserialized state rebuilds) with these parameters.
-    pub fn fits(&self, plan: &Arc<PlanData>, k_xi: f64, dt: f64) -> bool {
+    pub fn fits(&self, plan: &Arc<PlanData>, k_xi: f64, dt: f64, model_error: &ModelError) -> bool {
+        let same_error = self.model_error.friction.to_bits() == model_error.friction.to_bits()
+            && self.model_error.mass_scale.to_bits() == model_error.mass_scale.to_bits()
+            && (0..3).all(|i| {
+                self.model_error.com_offset[i].to_bits() == model_error.com_offset[i].to_bits()
+            });
         let same_plan = Arc::ptr_eq(&self.plan, plan)
             || (self.plan.key == plan.key
                 && self.plan.durations == plan.durations
                 && self.plan.transitions == plan.transitions
                 && self.plan.total.to_bits() == plan.total.to_bits());
-        same_plan && self.k_xi.to_bits() == k_xi.to_bits() && self.dt.to_bits() == dt.to_bits()
+        same_plan
+            && same_error
+            && self.k_xi.to_bits() == k_xi.to_bits()
+            && self.dt.to_bits() == dt.to_bits()
     }
 
     /// Index k of the last tick run (whose sample the outputs show).
@@ -139,18 +211,17 @@ impl InternalPlant {
     }
 
     /// Runs the ticks up to and including tick `k`; nothing when it is already there or past.
-    /// Returns the plan time (s) of the tick at which the robot was first found fallen, if
-    /// that happened in these ticks.
-    pub fn advance_to(&mut self, k: u64) -> Result<Option<f64>, String> {
+    /// Each new tick applies the force `push` (N, world frame) to the torso; a tick that
+    /// replays (after going back) applies the force it had. Returns the plan time (s) of the
+    /// tick at which the robot was first found fallen, if that happened in these ticks.
+    pub fn advance_to(&mut self, k: u64, push: [f64; 3]) -> Result<Option<f64>, String> {
         let mut fell_at = None;
         while self.sim.ticks() <= k {
             let (was_fallen, t) = (self.sim.fallen(), self.sim.time());
-            let sample = self
-                .sim
-                .step()
+            self.tick(push)
                 .map_err(|e| format!("internal plant at plan time {t} s: {e}"))?;
             if let Some(r) = self.recorder.as_mut() {
-                r.write(sample).map_err(|e| format!("recordPath: {e}"))?;
+                r.write(self.sim.last_sample()).map_err(|e| format!("recordPath: {e}"))?;
             }
             self.checkpoints.offer(&self.sim);
             if !was_fallen && self.sim.fallen() {
@@ -177,6 +248,7 @@ impl InternalPlant {
             r.finish().map_err(|e| format!("recordPath: {e}"))?;
         }
         self.sim = copy;
+        self.replay_until = Some(k);
         Ok(Some(self.last_tick()))
     }
 
@@ -201,7 +273,26 @@ impl InternalPlant {
             out,
         );
         fill_initial_posture(self.sim.controller().initial_posture(), out);
+        let m = self.sim.metrics();
+        let r = &mut out.reals[real_out::METRICS..real_out::METRICS + real_out::METRICS_COUNT];
+        r.copy_from_slice(&[
+            m.com_rms(),
+            m.com_max(),
+            m.final_com_error(),
+            m.max_tilt(),
+            m.foot_slip(),
+            m.hand_slip(),
+            m.fall_time().unwrap_or(-1.0),
+        ]);
     }
+}
+
+/// The force `log` holds for tick `k` (N): its last entry at or before `k`, else zero.
+fn logged_push(log: &PushLog, k: u64) -> [f64; 3] {
+    log.iter()
+        .rev()
+        .find(|(j, _)| *j <= k)
+        .map_or([0.0; 3], |(_, f)| *f)
 }
 
 /// `init.*`: the posture the controller starts from.

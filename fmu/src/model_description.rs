@@ -49,7 +49,8 @@ fn input_indices(ft: Feedthrough) -> Vec<usize> {
     variables()
         .iter()
         .filter_map(|v| match (v.slot, ft) {
-            (Slot::Input(_), Feedthrough::All) => Some(v.index()),
+            // The push acts on the plant's next ticks: no output depends on it directly.
+            (Slot::Input(i), Feedthrough::All) if i < input::PUSH => Some(v.index()),
             (Slot::Input(i), Feedthrough::Axis(a)) if i < input::COM_COUNT && i % 3 == a => {
                 Some(v.index())
             }
@@ -116,6 +117,11 @@ fn write(guid: &str, experiment: Option<&DefaultExperiment>) -> String {
                     param_index(Param::Margin),
                     param_index(Param::KXi),
                     param_index(Param::Plant),
+                    param_index(Param::Friction),
+                    param_index(Param::MassScale),
+                    param_index(Param::ComOffset(0)),
+                    param_index(Param::ComOffset(1)),
+                    param_index(Param::ComOffset(2)),
                 ],
             };
             deps.extend(input_indices(v.deps.feedthrough));

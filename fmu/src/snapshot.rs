@@ -22,6 +22,7 @@ use std::sync::Arc;
 
 use crate::controller::Outputs;
 use crate::instance::{Clock, Instance, Params, State};
+use crate::internal_plant::PushLog;
 use crate::joints_plant::JointsState;
 use crate::model_description::guid;
 use crate::plan_data::{PlanData, PlanKey};
@@ -75,12 +76,19 @@ pub struct Snapshot {
     start_state: Option<[f64; input::COM_COUNT]>,
     /// With `plant = joints`: the controller's committed state and tick count (in memory only).
     joints: Option<JointsState>,
+    /// The internal plant's `push.*` history up to its tick.
+    pushes: PushLog,
 }
 
 impl Snapshot {
     /// The tick the internal plant was at, if the instance had one.
     pub fn plant_tick(&self) -> Option<u64> {
         self.plant_tick
+    }
+
+    /// The internal plant's push history.
+    pub fn pushes(&self) -> &PushLog {
+        &self.pushes
     }
 
     /// The joint-level controller's state, if the instance had one.
@@ -117,6 +125,14 @@ impl Snapshot {
             inputs_set_before_start: inst.inputs_set_before_start,
             start_state: inst.start_state,
             joints: inst.joints.as_ref().map(|j| j.save()),
+            pushes: inst
+                .plant
+                .as_ref()
+                .map(|p| {
+                    let k = p.last_tick();
+                    p.pushes().iter().filter(|(j, _)| *j <= k).copied().collect()
+                })
+                .unwrap_or_default(),
         }
     }
 
@@ -147,6 +163,10 @@ impl Snapshot {
         w.str(self.params.record_path.to_str().unwrap_or(""));
         w.str(self.params.script_params.to_str().unwrap_or(""));
         w.f64(self.params.margin);
+        let e = &self.params.model_error;
+        for x in [e.friction, e.mass_scale, e.com_offset.x, e.com_offset.y, e.com_offset.z] {
+            w.f64(x);
+        }
         for x in self.inputs {
             w.f64(x);
         }
@@ -192,6 +212,13 @@ impl Snapshot {
         for x in self.start_state.unwrap_or([0.0; input::COM_COUNT]) {
             w.f64(x);
         }
+        w.0.extend_from_slice(&(self.pushes.len() as u64).to_le_bytes());
+        for (k, f) in &self.pushes {
+            w.0.extend_from_slice(&k.to_le_bytes());
+            for x in f {
+                w.f64(*x);
+            }
+        }
         w.0
     }
 
@@ -219,6 +246,11 @@ impl Snapshot {
             record_path: CString::new(r.str()?).map_err(|_| "NUL in recordPath")?,
             script_params: CString::new(r.str()?).map_err(|_| "NUL in scriptParams")?,
             margin: r.f64()?,
+            model_error: mcdcm_plant::ModelError {
+                friction: r.f64()?,
+                mass_scale: r.f64()?,
+                com_offset: nalgebra::Vector3::new(r.f64()?, r.f64()?, r.f64()?),
+            },
         };
         let mut inputs = [0.0; INPUT_COUNT];
         for x in &mut inputs {
@@ -275,6 +307,15 @@ impl Snapshot {
             *x = r.f64()?;
         }
         let start_state = has_start.then_some(start);
+        let n = u64::from_le_bytes(r.take(8)?.try_into().expect("8 bytes"));
+        if n > (r.0.remaining() / 32) as u64 {
+            return Err(format!("{n} push entries do not fit the state's bytes"));
+        }
+        let mut pushes = Vec::with_capacity(n as usize);
+        for _ in 0..n {
+            let k = u64::from_le_bytes(r.take(8)?.try_into().expect("8 bytes"));
+            pushes.push((k, [r.f64()?, r.f64()?, r.f64()?]));
+        }
         if r.0.remaining() != 0 {
             return Err(format!(
                 "{} trailing bytes after the state",
@@ -294,6 +335,7 @@ impl Snapshot {
             inputs_set_before_start,
             start_state,
             joints: None,
+            pushes,
         })
     }
 }

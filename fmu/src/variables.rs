@@ -28,6 +28,12 @@ pub enum Param {
     ScriptParams,
     /// `margin` (m): the planner's robustness margin (−1: the scenario's `planner.margin`).
     Margin,
+    /// `plant.friction` (−): Coulomb μ of every contact of the internal plant.
+    Friction,
+    /// `plant.massScale` (−): factor on every body's mass and inertia of the internal plant.
+    MassScale,
+    /// `plant.comOffset.{x,y,z}` (m): shift of the internal plant's torso CoM, torso frame.
+    ComOffset(usize),
 }
 
 /// The values of the `plant` parameter (Enumeration type `PlantInterface`).
@@ -180,11 +186,15 @@ pub mod input {
     pub const Q: usize = 19;
     /// `sensor.qd.<limb>.<joint>`, 24 (rad/s; m/s for `d`).
     pub const QD: usize = 43;
+    /// `push.{fx,fy,fz}`: force on the internal plant's torso (N, world frame).
+    pub const PUSH: usize = 67;
     /// Number of inputs.
-    pub const COUNT: usize = 67;
+    pub const COUNT: usize = 70;
     /// The `sensor.*` inputs.
-    pub const SENSORS: std::ops::Range<usize> = BASE_P..COUNT;
+    pub const SENSORS: std::ops::Range<usize> = BASE_P..PUSH;
 }
+/// Largest magnitude of a `push.*` component (N).
+pub const MAX_PUSH: f64 = 1e4;
 /// Number of inputs.
 pub const INPUT_COUNT: usize = input::COUNT;
 
@@ -245,8 +255,13 @@ pub mod real_out {
     pub const INIT: usize = MEASURED + 4 * MEASURED_STRIDE;
     /// Number of `init.*` outputs.
     pub const INIT_COUNT: usize = 31;
+    /// `metrics.*`, in the order of [`METRICS_NAMES`](super::METRICS_NAMES): the internal
+    /// plant's run so far, as `summary.json`.
+    pub const METRICS: usize = INIT + INIT_COUNT;
+    /// Number of `metrics.*` outputs.
+    pub const METRICS_COUNT: usize = 7;
     /// Number of Real outputs.
-    pub const COUNT: usize = INIT + INIT_COUNT;
+    pub const COUNT: usize = METRICS + METRICS_COUNT;
     /// The internal plant's block: `PLANT_COM..COUNT`.
     pub const PLANT_BLOCK: std::ops::Range<usize> = PLANT_COM..COUNT;
 }
@@ -290,6 +305,17 @@ const WRENCH: [&str; 6] = ["fx", "fy", "fz", "tx", "ty", "tz"];
 /// The joints of a limb in `mcdcm_plant`'s order (the RRP limb of the paper with a 3-DoF wrist):
 /// two revolute joints, the prismatic `d`, three wrist joints.
 pub const JOINT_NAMES: [&str; 6] = ["alpha", "beta", "d", "gamma1", "gamma2", "gamma3"];
+
+/// The `metrics.*` outputs in slot order: name, unit, description.
+pub const METRICS_NAMES: [(&str, &str, &str); 7] = [
+    ("comRms", "m", "RMS of |x - x_d| over the internal plant's ticks from the first through the last completed one (summary.json com_rms_m)"),
+    ("comMax", "m", "Largest |x - x_d| over those ticks (summary.json com_max_m)"),
+    ("finalComError", "m", "|x - x_d| at the last completed tick (summary.json final_com_error_m)"),
+    ("maxTilt", "rad", "Largest torso tilt over those ticks (summary.json max_torso_tilt_deg, in rad)"),
+    ("footSlip", "m", "Largest tangential slip of a foot in a held contact over those ticks (summary.json max_foot_slip_m)"),
+    ("handSlip", "m", "Largest tangential slip of a hand in a held contact over those ticks (summary.json max_hand_slip_m)"),
+    ("fallTime", "s", "Plan time at which the robot was found fallen (summary.json fall_time_s); -1 while it has not fallen"),
+];
 
 /// The variable table, built once.
 pub fn variables() -> &'static [Var] {
@@ -659,8 +685,65 @@ fn build() -> Vec<Var> {
     );
     sensor_inputs(&mut b);
     init_outputs(&mut b);
+    perturbations(&mut b);
     debug_assert_eq!(LIMB_COUNT, 4);
     b.0.0
+}
+
+/// The internal plant's perturbations (`push.*` inputs, `plant.*` model errors) and the
+/// metrics of its run, added last so that the value references before them stay.
+fn perturbations(b: &mut Builder) {
+    for (i, c) in ["fx", "fy", "fz"].iter().enumerate() {
+        b.push(
+            format!("push.{c}"),
+            VarType::Real,
+            "input",
+            "continuous",
+            Some("0.0".into()),
+            Some("N"),
+            format!("Force on the internal plant's torso at its CoM, {}, world frame: the value at the start of each fmi2DoStep is applied constant over every tick of that step (the ticks t_k in (t, t + h]); |value| <= 1e4 N (plant = internal; ignored otherwise)", &c[1..]),
+            Slot::Input(input::PUSH + i),
+            Feedthrough::None,
+            ParamDeps::Plan,
+        );
+    }
+    let d = mcdcm_plant::ModelError::default();
+    b.param(
+        "plant.friction",
+        VarType::Real,
+        format!("{:?}", d.friction),
+        None,
+        "Coulomb friction coefficient mu of every contact of the internal plant (end-effector boxes and every environment object), in (0, 2]; a plant-only model error: the planner and controller keep their nominal model",
+        Param::Friction,
+    );
+    b.param(
+        "plant.massScale",
+        VarType::Real,
+        format!("{:?}", d.mass_scale),
+        None,
+        "Factor on the mass and inertia of every body of the internal plant (torso and every link), in [0.5, 2]; a plant-only model error: the planner and controller keep their nominal model",
+        Param::MassScale,
+    );
+    for (i, ax) in AXES.iter().enumerate() {
+        b.param(
+            &format!("plant.comOffset.{ax}"),
+            VarType::Real,
+            format!("{:?}", d.com_offset[i]),
+            Some("m"),
+            &format!("Shift of the internal plant's torso centre of mass in the torso frame, {ax}, in [-0.1, 0.1] m; a plant-only model error: the planner and controller keep their nominal model"),
+            Param::ComOffset(i),
+        );
+    }
+    for (k, (name, unit, d)) in METRICS_NAMES.iter().enumerate() {
+        b.out_real(
+            format!("metrics.{name}"),
+            unit,
+            format!("{d} (internal plant; 0 with the external plant)"),
+            real_out::METRICS + k,
+            Feedthrough::None,
+            ParamDeps::Measured,
+        );
+    }
 }
 
 /// The joint-level plant's inputs (`plant = joints`; ignored otherwise), start values the

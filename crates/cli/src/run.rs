@@ -14,21 +14,27 @@ use mcdcm_sim::{ClosedLoop, ExecutionPlan, Push, RunOutput, SimOptions, Summary,
 /// Time a run goes on after a `--push` ends (s), so that the recovery can be seen.
 const AFTER_PUSH: f64 = 5.0;
 
-/// Parses `--push T,FX,FY,DURATION` (s, N, N, s).
+/// Parses `--push T,FX,FY,DURATION` or `T,FX,FY,FZ,DURATION` (s, N, N, [N,] s).
 pub fn parse_push(text: &str) -> Result<Push, String> {
     let values: Vec<f64> = text
         .split(',')
         .map(|v| v.trim().parse::<f64>())
         .collect::<Result<_, _>>()
-        .map_err(|e| format!("{text:?}: {e} (expected T,FX,FY,DURATION in s, N, N, s)"))?;
-    let [start, fx, fy, duration] = values[..] else {
-        return Err(format!(
-            "{text:?}: expected four numbers T,FX,FY,DURATION (s, N, N, s)"
-        ));
+        .map_err(|e| {
+            format!("{text:?}: {e} (expected T,FX,FY[,FZ],DURATION in s, N, N, [N,] s)")
+        })?;
+    let (start, force, duration) = match values[..] {
+        [start, fx, fy, duration] => (start, [fx, fy, 0.0], duration),
+        [start, fx, fy, fz, duration] => (start, [fx, fy, fz], duration),
+        _ => {
+            return Err(format!(
+                "{text:?}: expected four or five numbers T,FX,FY[,FZ],DURATION (s, N, N, [N,] s)"
+            ));
+        }
     };
     let push = Push {
         start,
-        force: [fx, fy],
+        force,
         duration,
     };
     push.validate().map_err(|e| e.to_string())?;

@@ -87,6 +87,10 @@ pub struct PlantConfig {
     pub solver_iterations: usize,
     /// Coulomb friction μ of the end-effector boxes and of every environment object.
     pub friction: f64,
+    /// Shift of the torso's CoM from [`Self::torso_com`]'s balancing point, in the torso frame
+    /// (m): a model error of the simulated robot ([`crate::ModelError`]); zero in the nominal
+    /// model.
+    pub torso_com_offset: Vector3<f64>,
 }
 
 /// A whole-body configuration: base pose and joint positions.
@@ -160,6 +164,7 @@ impl PlantConfig {
             damping_prismatic: 5.0,
             solver_iterations: 1,
             friction: 0.4,
+            torso_com_offset: Vector3::zeros(),
         }
     }
 
@@ -206,8 +211,19 @@ impl PlantConfig {
     }
 
     /// Torso CoM in the base frame (m), chosen so that the whole-body CoM is the base origin (the
-    /// planning CoM) in the nominal posture.
+    /// planning CoM) in the nominal posture, plus [`Self::torso_com_offset`] (added only when
+    /// it is not zero).
     pub fn torso_com(&self) -> Vector3<f64> {
+        let balanced = self.balanced_torso_com();
+        if self.torso_com_offset == Vector3::zeros() {
+            balanced
+        } else {
+            balanced + self.torso_com_offset
+        }
+    }
+
+    /// The torso CoM that puts the whole-body CoM at the base origin in the nominal posture.
+    fn balanced_torso_com(&self) -> Vector3<f64> {
         let nominal = self.nominal_posture();
         let mut moment = Vector3::zeros();
         for (l, limb) in self.limbs.iter().enumerate() {
@@ -269,6 +285,15 @@ impl PlantConfig {
         non_negative("damping_revolute", self.damping_revolute)?;
         non_negative("damping_prismatic", self.damping_prismatic)?;
         non_negative("friction", self.friction)?;
+        for (i, v) in self.torso_com_offset.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(PlantError::InvalidConfig {
+                    field: format!("torso_com_offset[{i}]"),
+                    value: *v,
+                    reason: "must be finite",
+                });
+            }
+        }
         if self.solver_iterations == 0 {
             return Err(PlantError::InvalidConfig {
                 field: "solver_iterations".into(),

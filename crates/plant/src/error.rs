@@ -16,6 +16,16 @@ pub enum PlantError {
         /// What the value must satisfy.
         reason: &'static str,
     },
+    /// A model error of the simulated robot is outside its range.
+    #[error("invalid plant model error: {field} = {value} (allowed {allowed})")]
+    InvalidModelError {
+        /// `friction`, `mass_scale` or `com_offset.x`/`.y`/`.z`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The allowed range.
+        allowed: &'static str,
+    },
     /// The link masses leave no (or a non-positive) torso mass.
     #[error("limb masses sum to {limbs} kg, leaving no torso mass out of {total} kg")]
     NoTorsoMass {

@@ -24,6 +24,7 @@ mod environment;
 mod error;
 pub mod export;
 mod kinematics;
+mod model_error;
 mod plant;
 mod wrench;
 
@@ -33,5 +34,6 @@ pub use config::{
 pub use environment::{EnvBox, EnvSphere, Environment};
 pub use error::PlantError;
 pub use kinematics::{limb_inverse_kinematics, limb_link_frames};
+pub use model_error::{COM_OFFSET_MAX, FRICTION_RANGE, MASS_SCALE_RANGE, ModelError};
 pub use plant::{JointSpaceDynamics, Plant};
 pub use wrench::ContactWrench;

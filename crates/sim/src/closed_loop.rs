@@ -3,7 +3,7 @@
 //! and the plant advances by Δt under them.
 
 use mcdcm_control::{BalanceGains, MeasuredState};
-use mcdcm_plant::{NUM_LIMBS, Plant, PlantConfig};
+use mcdcm_plant::{ModelError, NUM_LIMBS, Plant, PlantConfig};
 use mcdcm_robot::{Limb, RobotModel};
 use nalgebra::{Vector3, Vector6};
 
@@ -52,6 +52,10 @@ pub struct SimOptions {
     pub contact_threshold: f64,
     /// A push on the torso during the run; none by default.
     pub push: Option<Push>,
+    /// How the simulated robot differs from the model the planner and the controller use
+    /// (friction, mass scale, torso CoM offset); only the plant is built with it. None by
+    /// default.
+    pub model_error: ModelError,
 }
 
 impl Default for SimOptions {
@@ -67,6 +71,7 @@ impl Default for SimOptions {
             fall_com_error: 0.3,
             contact_threshold: 10.0,
             push: None,
+            model_error: ModelError::default(),
         }
     }
 }
@@ -76,6 +81,7 @@ impl SimOptions {
         if let Some(push) = &self.push {
             push.validate()?;
         }
+        self.model_error.validate()?;
         let check = |name, value: f64, ok: bool, reason| {
             if ok && value.is_finite() {
                 Ok(())
@@ -166,16 +172,20 @@ pub struct ClosedLoop {
     metrics: Metrics,
     fz_max: [f64; NUM_LIMBS],
     plant_seconds: f64,
+    /// A force on the torso set from outside for the next ticks (N, world frame).
+    extra_force: Option<Vector3<f64>>,
 }
 
 impl ClosedLoop {
     /// Builds the plant with the scenario's environment, puts the robot at its starting posture
-    /// (CoM at x₀, at rest), and sets up the controller.
+    /// (CoM at x₀, at rest), and sets up the controller. The controller gets the nominal model
+    /// ([`plant_config`]); the plant is that with [`SimOptions::model_error`].
     pub fn new(plan: ExecutionPlan, options: SimOptions) -> Result<Self, SimError> {
         options.validate()?;
         let env = plant_environment(&plan.scenario.environment)?;
+        let model_error = options.model_error;
         let control = PlanController::new(plan, options)?;
-        let mut plant = Plant::new(control.config(), &env)?;
+        let mut plant = Plant::new(&model_error.apply(control.config())?, &env)?;
         let posture = control.initial_posture();
         plant.set_configuration(&posture.base, &posture.q)?;
         let plan = control.plan();
@@ -200,6 +210,7 @@ impl ClosedLoop {
             metrics: Metrics::new(initial),
             fz_max,
             plant_seconds: 0.0,
+            extra_force: None,
         })
     }
 
@@ -269,6 +280,25 @@ impl ClosedLoop {
         &self.sample
     }
 
+    /// The metrics of the ticks run so far.
+    pub fn metrics(&self) -> &Metrics {
+        &self.metrics
+    }
+
+    /// Sets a force on the torso's CoM (N, world frame) that every following tick applies over
+    /// its step, added to [`SimOptions::push`] (`None`: none; the FMU's `push.*` inputs).
+    pub fn set_external_force(&mut self, force: Option<Vector3<f64>>) {
+        if force.is_none() && self.extra_force.is_some() {
+            self.plant.set_base_external_force(Vector3::zeros());
+        }
+        self.extra_force = force;
+    }
+
+    /// The force set by [`Self::set_external_force`].
+    pub fn external_force(&self) -> Option<Vector3<f64>> {
+        self.extra_force
+    }
+
     /// One tick at t_k: read the plant, run the controller half ([`PlanController::tick`]:
     /// the limbs' tasks, the balance controller, fall detection), record the plant's contact
     /// wrenches and the metrics, step the plant by Δt. Returns the record of t_k. Ticks past
@@ -318,8 +348,11 @@ impl ClosedLoop {
         if !was_fallen && let Some(at) = self.control.fell_at() {
             self.metrics.fell(at);
         }
-        if let Some(push) = &self.control.options().push {
-            self.plant.set_base_external_force(push.force_at(t));
+        match (&self.control.options().push, self.extra_force) {
+            (Some(push), None) => self.plant.set_base_external_force(push.force_at(t)),
+            (Some(push), Some(f)) => self.plant.set_base_external_force(push.force_at(t) + f),
+            (None, Some(f)) => self.plant.set_base_external_force(f),
+            (None, None) => {}
         }
         let start = std::time::Instant::now();
         self.plant.step(&tau, self.control.options().dt)?;

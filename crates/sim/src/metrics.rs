@@ -166,6 +166,45 @@ impl Metrics {
         self.fall_time.is_some()
     }
 
+    /// When the fall was recorded (s), if one was.
+    pub fn fall_time(&self) -> Option<f64> {
+        self.fall_time
+    }
+
+    /// RMS of |x − x_d| over the ticks so far (m); 0 before the first.
+    pub fn com_rms(&self) -> f64 {
+        if self.ticks > 0 {
+            (self.sum_sq / self.ticks as f64).sqrt()
+        } else {
+            0.0
+        }
+    }
+
+    /// Largest |x − x_d| so far (m).
+    pub fn com_max(&self) -> f64 {
+        self.com_max
+    }
+
+    /// |x − x_d| at the last tick (m).
+    pub fn final_com_error(&self) -> f64 {
+        self.last_error
+    }
+
+    /// Largest torso tilt so far (rad).
+    pub fn max_tilt(&self) -> f64 {
+        self.tilt_max
+    }
+
+    /// Largest foot slip so far (m), as `max_foot_slip_m`.
+    pub fn foot_slip(&self) -> f64 {
+        self.foot_slip
+    }
+
+    /// Largest hand slip so far (m), as `max_hand_slip_m`.
+    pub fn hand_slip(&self) -> f64 {
+        self.hand_slip
+    }
+
     /// Largest timing error over the planned events, and how many found no measured match.
     fn timing(&self, planned: &[PlannedEvent]) -> (Option<f64>, usize) {
         let mut worst: Option<f64> = None;
@@ -204,16 +243,12 @@ impl Metrics {
             seed,
             fallen: self.fallen(),
             fall_time_s: self.fall_time,
-            com_rms_m: if self.ticks > 0 {
-                (self.sum_sq / self.ticks as f64).sqrt()
-            } else {
-                0.0
-            },
-            com_max_m: self.com_max,
-            final_com_error_m: self.last_error,
-            max_torso_tilt_deg: self.tilt_max.to_degrees(),
-            max_foot_slip_m: self.foot_slip,
-            max_hand_slip_m: self.hand_slip,
+            com_rms_m: self.com_rms(),
+            com_max_m: self.com_max(),
+            final_com_error_m: self.final_com_error(),
+            max_torso_tilt_deg: self.max_tilt().to_degrees(),
+            max_foot_slip_m: self.foot_slip(),
+            max_hand_slip_m: self.hand_slip(),
             min_swing_clearance_m: self.clearance,
             contact_timing_error_s: timing,
             contact_events_planned: schedule.events.len(),

@@ -1,14 +1,15 @@
-//! A push on the torso: a constant horizontal force on the base for a while, applied in the
-//! rapier plant (`mcdcm_plant::Plant::set_base_external_force`), the perturbation of the
-//! push-recovery runs (`mcdcm run --push T,FX,FY,DURATION`).
+//! A push on the torso: a constant force on the base for a while, applied in the rapier plant
+//! (`mcdcm_plant::Plant::set_base_external_force`), the perturbation of the push-recovery runs
+//! (`mcdcm run --push T,FX,FY[,FZ],DURATION`).
 
 use nalgebra::Vector3;
 
 use crate::error::SimError;
 
-/// A force F = (f_x, f_y, 0) (N, world axes) on the torso's CoM over the ticks t_k ∈
-/// [`start`, `start` + `duration`) (s). Its impulse is |F| · `duration` (N·s): 150 N for 0.1 s
-/// is the 15 N·s push of issue 12. Deterministic: applied on whole ticks only.
+/// A force F = (f_x, f_y, f_z) (N, world axes) on the torso's CoM over the ticks t_k ∈
+/// [`start`, `start` + `duration`) (s): tick k applies it over its step [t_k, t_k + Δt). Its
+/// impulse is |F| · `duration` (N·s): 150 N for 0.1 s is the 15 N·s push of issue 12.
+/// Deterministic: applied on whole ticks only.
 ///
 /// [`start`]: Push::start
 /// [`duration`]: Push::duration
@@ -16,8 +17,8 @@ use crate::error::SimError;
 pub struct Push {
     /// When the force starts (s, plan time).
     pub start: f64,
-    /// Its x and y components (N, world frame); horizontal.
-    pub force: [f64; 2],
+    /// Its x, y and z components (N, world frame).
+    pub force: [f64; 3],
     /// How long it lasts (s).
     pub duration: f64,
 }
@@ -26,7 +27,7 @@ impl Push {
     /// The force on the torso at t (s): F during the push, zero otherwise.
     pub fn force_at(&self, t: f64) -> Vector3<f64> {
         if t >= self.start && t < self.start + self.duration {
-            Vector3::new(self.force[0], self.force[1], 0.0)
+            Vector3::from(self.force)
         } else {
             Vector3::zeros()
         }
@@ -39,7 +40,7 @@ impl Push {
 
     /// Its impulse |F| · duration (N·s).
     pub fn impulse(&self) -> f64 {
-        self.force[0].hypot(self.force[1]) * self.duration
+        Vector3::from(self.force).norm() * self.duration
     }
 
     /// Rejects a non-finite value, a negative start, a duration ≤ 0 and a force above 10⁴ N.

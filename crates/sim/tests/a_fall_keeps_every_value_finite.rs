@@ -46,7 +46,7 @@ fn options(k_xi: f64) -> SimOptions {
         gains: BalanceGains::with_k_xi(k_xi),
         push: Some(Push {
             start: 1.5,
-            force: [0.0, -1000.0],
+            force: [0.0, -1000.0, 0.0],
             duration: 0.2,
         }),
         ..SimOptions::default()

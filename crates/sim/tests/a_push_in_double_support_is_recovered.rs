@@ -12,7 +12,7 @@ use mcdcm_sim::{Push, RunOutput, SimOptions, run};
 
 /// Runs step_over pushed by `force` (N) from 7.2 s for 0.1 s; returns (largest CoM error after
 /// the push starts (m), time from the push's start to the last tick out of 2 cm (s)).
-fn pushed(force: [f64; 2]) -> (f64, f64) {
+fn pushed(force: [f64; 3]) -> (f64, f64) {
     let plan = common::planned("step_over");
     let push = Push {
         start: 7.2,
@@ -65,14 +65,14 @@ fn pushed(force: [f64; 2]) -> (f64, f64) {
 
 #[test]
 fn a_forward_push_in_double_support_is_recovered_within_five_seconds() {
-    let (max_err, recovery) = pushed([150.0, 0.0]);
+    let (max_err, recovery) = pushed([150.0, 0.0, 0.0]);
     assert!(max_err > 0.02, "the push moved the CoM by only {max_err} m");
     assert!(recovery <= 5.0, "recovery took {recovery} s");
 }
 
 #[test]
 fn a_sideways_push_in_double_support_is_recovered_within_five_seconds() {
-    let (max_err, recovery) = pushed([0.0, 150.0]);
+    let (max_err, recovery) = pushed([0.0, 150.0, 0.0]);
     assert!(max_err > 0.02, "the push moved the CoM by only {max_err} m");
     assert!(recovery <= 5.0, "recovery took {recovery} s");
 }
