@@ -72,11 +72,23 @@ enum Command {
         /// DCM gain K_ξ of (7), (13), (14), in 1/s, > 0 (default: the paper's 0.3 1/s).
         #[arg(long, default_value_t = mcdcm_sim::DEFAULT_K_XI, allow_negative_numbers = true)]
         k_xi: f64,
-        /// Push the torso: a horizontal force (FX, FY) in N, world axes, from plan time T for
-        /// DURATION s (e.g. 7.2,150,0,0.1 is a 15 N·s push); the run then lasts at least until
-        /// 5 s after the push.
-        #[arg(long, value_name = "T,FX,FY,DURATION", value_parser = run::parse_push, allow_negative_numbers = true)]
+        /// Push the torso: a force (FX, FY[, FZ]) in N, world axes, from plan time T for
+        /// DURATION s (e.g. 7.2,150,0,0.1 is a 15 N·s push; FZ is 0 when left out), each
+        /// component within ±10⁴ N; the run then lasts at least until 5 s after the push.
+        #[arg(long, value_name = "T,FX,FY[,FZ],DURATION", value_parser = run::parse_push, allow_negative_numbers = true)]
         push: Option<mcdcm_sim::Push>,
+        /// Coulomb friction μ of every contact of the simulated robot (feet, hands and every
+        /// environment object), in (0, 2]; the planner and controller keep their model.
+        #[arg(long, value_name = "MU", default_value_t = mcdcm_plant::ModelError::default().friction, value_parser = run::parse_friction, allow_negative_numbers = true)]
+        friction: f64,
+        /// Factor on every body's mass and inertia of the simulated robot, in [0.5, 2]; the
+        /// planner and controller keep their model.
+        #[arg(long, value_name = "S", default_value_t = 1.0, value_parser = run::parse_mass_scale, allow_negative_numbers = true)]
+        mass_scale: f64,
+        /// Shift of the simulated robot's torso centre of mass in the torso frame (m), each
+        /// component within ±0.1 m; the planner and controller keep their model.
+        #[arg(long, value_name = "X,Y,Z", value_parser = run::parse_com_offset, allow_negative_numbers = true)]
+        com_offset: Option<[f64; 3]>,
         /// Do not write DIR/run.mcap (the Foxglove recording).
         #[arg(long)]
         no_mcap: bool,
@@ -260,11 +272,19 @@ fn main() -> ExitCode {
             out,
             k_xi,
             push,
+            friction,
+            mass_scale,
+            com_offset,
             no_mcap,
             scene_rate,
             quiet,
         } => {
             let params: Params = params.into_iter().collect();
+            let model_error = mcdcm_plant::ModelError {
+                friction,
+                mass_scale,
+                com_offset: nalgebra::Vector3::from(com_offset.unwrap_or([0.0; 3])),
+            };
             match run::run_scenario(
                 &scenario,
                 &params,
@@ -272,6 +292,7 @@ fn main() -> ExitCode {
                 out,
                 k_xi,
                 push,
+                model_error,
                 (!no_mcap).then_some(scene_rate),
                 quiet,
             ) {

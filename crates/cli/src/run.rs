@@ -9,6 +9,8 @@ use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
 use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordOptions};
 use mcdcm_script::Params;
+use mcdcm_plant::ModelError;
+use nalgebra::Vector3;
 use mcdcm_sim::{ClosedLoop, ExecutionPlan, Push, RunOutput, SimOptions, Summary, plant_config};
 
 /// Time a run goes on after a `--push` ends (s), so that the recovery can be seen.
@@ -41,6 +43,52 @@ pub fn parse_push(text: &str) -> Result<Push, String> {
     Ok(push)
 }
 
+/// Parses `--friction MU` (−): Coulomb μ of every contact of the plant, in (0, 2].
+pub fn parse_friction(text: &str) -> Result<f64, String> {
+    let mu = parse_number(text, "MU")?;
+    let e = ModelError {
+        friction: mu,
+        ..ModelError::default()
+    };
+    e.validate().map_err(|e| e.to_string())?;
+    Ok(mu)
+}
+
+/// Parses `--mass-scale S` (−): factor on every body's mass and inertia, in [0.5, 2].
+pub fn parse_mass_scale(text: &str) -> Result<f64, String> {
+    let s = parse_number(text, "S")?;
+    let e = ModelError {
+        mass_scale: s,
+        ..ModelError::default()
+    };
+    e.validate().map_err(|e| e.to_string())?;
+    Ok(s)
+}
+
+/// Parses `--com-offset X,Y,Z` (m): the plant's torso CoM shift, each within ±0.1 m.
+pub fn parse_com_offset(text: &str) -> Result<[f64; 3], String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("{text:?}: {e} (expected X,Y,Z in m)"))?;
+    let [x, y, z] = values[..] else {
+        return Err(format!("{text:?}: expected three numbers X,Y,Z (m)"));
+    };
+    let e = ModelError {
+        com_offset: Vector3::new(x, y, z),
+        ..ModelError::default()
+    };
+    e.validate().map_err(|e| e.to_string())?;
+    Ok([x, y, z])
+}
+
+fn parse_number(text: &str, what: &str) -> Result<f64, String> {
+    text.trim()
+        .parse::<f64>()
+        .map_err(|e| format!("{text:?}: {e} (expected a number {what})"))
+}
+
 /// How a run ended.
 pub enum RunStatus {
     /// Executed to the end without a fall.
@@ -71,12 +119,14 @@ pub fn run_scenario(
     out: Option<PathBuf>,
     k_xi: f64,
     push: Option<Push>,
+    model_error: ModelError,
     mcap: Option<f64>,
     quiet: bool,
 ) -> Result<RunStatus, String> {
     if !(k_xi.is_finite() && k_xi > 0.0) {
         return Err(format!("--k-xi {k_xi}: must be a positive number (1/s)"));
     }
+    model_error.validate().map_err(|e| e.to_string())?;
     if let Some(rate) = mcap.filter(|r| !(r.is_finite() && *r > 0.0)) {
         return Err(format!(
             "--scene-rate {rate}: must be a positive number (Hz)"
@@ -125,6 +175,7 @@ pub fn run_scenario(
         gains: BalanceGains::with_k_xi(k_xi),
         settle_time,
         push,
+        model_error,
         ..defaults
     };
     let tty = reporter.is_terminal();

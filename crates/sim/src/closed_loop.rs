@@ -9,7 +9,7 @@ use nalgebra::{Vector3, Vector6};
 
 use crate::environment::plant_environment;
 use crate::error::SimError;
-use crate::metrics::{Metrics, Summary};
+use crate::metrics::{Metrics, PushRecord, Summary};
 use crate::plan::ExecutionPlan;
 use crate::plan_controller::PlanController;
 use crate::push::Push;
@@ -364,7 +364,9 @@ impl ClosedLoop {
     /// The metrics of the run so far; `wall_s` is the wall-clock time it took (s).
     pub fn summary(&self, wall_s: f64) -> Summary {
         let plan = self.control.plan();
-        self.metrics.summary(
+        let options = self.control.options();
+        let e = options.model_error;
+        let summary = self.metrics.summary(
             &plan.scenario.name,
             plan.seed,
             self.control.schedule(),
@@ -372,6 +374,17 @@ impl ClosedLoop {
             plan.total,
             wall_s,
             self.control.options().contact_threshold,
-        )
+        );
+        Summary {
+            push: options.push.map(|p| PushRecord {
+                start_s: p.start,
+                force_n: p.force,
+                duration_s: p.duration,
+            }),
+            friction: e.friction,
+            mass_scale: e.mass_scale,
+            com_offset_m: [e.com_offset.x, e.com_offset.y, e.com_offset.z],
+            ..summary
+        }
     }
 }

@@ -41,7 +41,7 @@ pub use closed_loop::{ClosedLoop, DEFAULT_K_XI, SimOptions, plant_config};
 pub use environment::plant_environment;
 pub use error::SimError;
 pub use initial::{initial_posture, place_robot};
-pub use metrics::{EVENT_MATCH_WINDOW, Metrics, Summary};
+pub use metrics::{EVENT_MATCH_WINDOW, Metrics, PushRecord, Summary};
 pub use plan::ExecutionPlan;
 pub use plan_controller::{ControllerMemory, PlanController};
 pub use push::Push;

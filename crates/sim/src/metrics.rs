@@ -1,6 +1,6 @@
 //! How well a run went: the numbers of `summary.json`, accumulated tick by tick.
 
-use mcdcm_plant::NUM_LIMBS;
+use mcdcm_plant::{ModelError, NUM_LIMBS};
 use mcdcm_robot::Limb;
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -66,6 +66,25 @@ pub struct Summary {
     pub ticks: u64,
     /// Normal force above which an end effector counts as in contact (N).
     pub contact_threshold_n: f64,
+    /// The push on the torso (`mcdcm run --push`), if any.
+    pub push: Option<PushRecord>,
+    /// Coulomb μ of every contact of the plant (−): a plant-only model error.
+    pub friction: f64,
+    /// Factor on every body's mass and inertia of the plant (−): a plant-only model error.
+    pub mass_scale: f64,
+    /// Shift of the plant's torso CoM in the torso frame (m): a plant-only model error.
+    pub com_offset_m: [f64; 3],
+}
+
+/// A push as `summary.json` records it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PushRecord {
+    /// When it starts (s, plan time).
+    pub start_s: f64,
+    /// Its force (N, world frame).
+    pub force_n: [f64; 3],
+    /// How long it lasts (s).
+    pub duration_s: f64,
 }
 
 /// Running sums and extremes.
@@ -265,6 +284,10 @@ impl Metrics {
             plan_total_s: plan_total,
             ticks: self.ticks,
             contact_threshold_n: contact_threshold,
+            push: None,
+            friction: ModelError::default().friction,
+            mass_scale: ModelError::default().mass_scale,
+            com_offset_m: [0.0; 3],
         }
     }
 }
