@@ -59,15 +59,15 @@ use crate::plan_data::{PlanData, parse_script_params};
 use crate::snapshot::{PlanRef, Snapshot};
 use crate::variables::{
     DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_MARGIN, DEFAULT_PLANT, DEFAULT_SCENARIO,
-    DEFAULT_SEED, INPUT_COUNT, MAX_PUSH, PLANT_INTERFACE, Param, PlantInterface, Slot, VarType, by_vr, input,
-    variables,
+    DEFAULT_SEED, INPUT_COUNT, MAX_PUSH, PLANT_INTERFACE, Param, PlantInterface, Slot, VarType,
+    by_vr, input, variables,
 };
 
 use mcdcm_fmi2::Guarded as _;
-use mcdcm_plant::ModelError;
 /// The co-simulation state machine's states and masks, shared with ToroPlant.
 pub use mcdcm_fmi2::state::State;
 use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM};
+use mcdcm_plant::ModelError;
 
 /// The parameter values.
 #[derive(Debug, Clone, PartialEq)]
@@ -758,12 +758,10 @@ impl Instance {
                         ));
                     }
                     Slot::Input(i) if i >= input::PUSH && x.abs() > MAX_PUSH => {
-                        return Err(format!(
-                            "'{}' = {x} N is beyond ±{MAX_PUSH:e} N",
-                            v.name
-                        ));
+                        return Err(format!("'{}' = {x} N is beyond ±{MAX_PUSH:e} N", v.name));
                     }
-                    Slot::Param(Param::Friction) | Slot::Param(Param::MassScale)
+                    Slot::Param(Param::Friction)
+                    | Slot::Param(Param::MassScale)
                     | Slot::Param(Param::ComOffset(_)) => {
                         let mut e = s.params.model_error;
                         set_model_error(&mut e, v.slot, x);
@@ -1002,8 +1000,7 @@ impl Instance {
             match snap.plant_tick() {
                 Some(k) => {
                     // The loop continues only on the same push history.
-                    if s
-                        .plant
+                    if s.plant
                         .as_ref()
                         .is_some_and(|p| !p.same_pushes_up_to(snap.pushes(), k.min(p.last_tick())))
                     {

@@ -93,7 +93,9 @@ impl InternalPlant {
         if let Some((log, until)) = restored {
             plant.set_pushes(log, until);
         }
-        plant.tick(push).map_err(|e| format!("internal plant: {e}"))?;
+        plant
+            .tick(push)
+            .map_err(|e| format!("internal plant: {e}"))?;
         plant.checkpoints.save(&plant.sim);
         Ok(plant)
     }
@@ -132,7 +134,8 @@ impl InternalPlant {
 
     /// Whether the ticks up to `k` applied the forces of `log`.
     pub fn same_pushes_up_to(&self, log: &PushLog, k: u64) -> bool {
-        let upto = |l: &PushLog| -> PushLog { l.iter().filter(|(j, _)| *j <= k).copied().collect() };
+        let upto =
+            |l: &PushLog| -> PushLog { l.iter().filter(|(j, _)| *j <= k).copied().collect() };
         upto(&self.pushes) == upto(log)
     }
 
@@ -221,7 +224,8 @@ impl InternalPlant {
             self.tick(push)
                 .map_err(|e| format!("internal plant at plan time {t} s: {e}"))?;
             if let Some(r) = self.recorder.as_mut() {
-                r.write(self.sim.last_sample()).map_err(|e| format!("recordPath: {e}"))?;
+                r.write(self.sim.last_sample())
+                    .map_err(|e| format!("recordPath: {e}"))?;
             }
             self.checkpoints.offer(&self.sim);
             if !was_fallen && self.sim.fallen() {

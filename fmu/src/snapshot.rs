@@ -130,7 +130,11 @@ impl Snapshot {
                 .as_ref()
                 .map(|p| {
                     let k = p.last_tick();
-                    p.pushes().iter().filter(|(j, _)| *j <= k).copied().collect()
+                    p.pushes()
+                        .iter()
+                        .filter(|(j, _)| *j <= k)
+                        .copied()
+                        .collect()
                 })
                 .unwrap_or_default(),
         }
@@ -164,7 +168,13 @@ impl Snapshot {
         w.str(self.params.script_params.to_str().unwrap_or(""));
         w.f64(self.params.margin);
         let e = &self.params.model_error;
-        for x in [e.friction, e.mass_scale, e.com_offset.x, e.com_offset.y, e.com_offset.z] {
+        for x in [
+            e.friction,
+            e.mass_scale,
+            e.com_offset.x,
+            e.com_offset.y,
+            e.com_offset.z,
+        ] {
             w.f64(x);
         }
         for x in self.inputs {

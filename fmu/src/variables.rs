@@ -308,13 +308,41 @@ pub const JOINT_NAMES: [&str; 6] = ["alpha", "beta", "d", "gamma1", "gamma2", "g
 
 /// The `metrics.*` outputs in slot order: name, unit, description.
 pub const METRICS_NAMES: [(&str, &str, &str); 7] = [
-    ("comRms", "m", "RMS of |x - x_d| over the internal plant's ticks from the first through the last completed one (summary.json com_rms_m)"),
-    ("comMax", "m", "Largest |x - x_d| over those ticks (summary.json com_max_m)"),
-    ("finalComError", "m", "|x - x_d| at the last completed tick (summary.json final_com_error_m)"),
-    ("maxTilt", "rad", "Largest torso tilt over those ticks (summary.json max_torso_tilt_deg, in rad)"),
-    ("footSlip", "m", "Largest tangential slip of a foot in a held contact over those ticks (summary.json max_foot_slip_m)"),
-    ("handSlip", "m", "Largest tangential slip of a hand in a held contact over those ticks (summary.json max_hand_slip_m)"),
-    ("fallTime", "s", "Plan time at which the robot was found fallen (summary.json fall_time_s); -1 while it has not fallen"),
+    (
+        "comRms",
+        "m",
+        "RMS of |x - x_d| over the internal plant's ticks from the first through the last completed one (summary.json com_rms_m)",
+    ),
+    (
+        "comMax",
+        "m",
+        "Largest |x - x_d| over those ticks (summary.json com_max_m)",
+    ),
+    (
+        "finalComError",
+        "m",
+        "|x - x_d| at the last completed tick (summary.json final_com_error_m)",
+    ),
+    (
+        "maxTilt",
+        "rad",
+        "Largest torso tilt over those ticks (summary.json max_torso_tilt_deg, in rad)",
+    ),
+    (
+        "footSlip",
+        "m",
+        "Largest tangential slip of a foot in a held contact over those ticks (summary.json max_foot_slip_m)",
+    ),
+    (
+        "handSlip",
+        "m",
+        "Largest tangential slip of a hand in a held contact over those ticks (summary.json max_hand_slip_m)",
+    ),
+    (
+        "fallTime",
+        "s",
+        "Plan time at which the robot was found fallen (summary.json fall_time_s); -1 while it has not fallen",
+    ),
 ];
 
 /// The variable table, built once.

@@ -22,9 +22,10 @@ fn outputs(ty: VarType) -> Vec<u32> {
         .collect()
 }
 
-/// The outputs a joint-level plant cannot have: the simulator's contact measurements.
+/// The outputs a joint-level plant cannot have: the simulator's contact measurements and the
+/// metrics of the internal plant's run (0 there).
 fn measured_only(name: &str) -> bool {
-    name.contains(".measured") || name.starts_with("plant.nu.")
+    name.contains(".measured") || name.starts_with("plant.nu.") || name.starts_with("metrics.")
 }
 
 #[test]

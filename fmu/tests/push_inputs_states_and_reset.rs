@@ -33,7 +33,11 @@ fn outputs() -> Vec<u32> {
 fn init(inst: &mut Instance) {
     assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-    let params = [vr("plant.massScale"), vr("plant.friction"), vr("plant.comOffset.x")];
+    let params = [
+        vr("plant.massScale"),
+        vr("plant.friction"),
+        vr("plant.comOffset.x"),
+    ];
     assert_eq!(inst.set_real(&params, &[1.05, 0.7, 0.01]), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
 }
@@ -83,7 +87,11 @@ fn push_history_is_part_of_the_state() {
     // The later state of the other history: its own pushes, not this loop's.
     let mut s = other_end.clone();
     assert_eq!(inst.set_fmu_state(&mut s), Status::Ok);
-    assert_eq!(trace(&mut inst, 600, 700, |_| 0.0), other_more, "the other history");
+    assert_eq!(
+        trace(&mut inst, 600, 700, |_| 0.0),
+        other_more,
+        "the other history"
+    );
 
     // Serialized into a fresh instance: rebuilt and replayed from tick 0 with the saved pushes.
     let mut fresh = instance();
@@ -114,14 +122,26 @@ fn model_structure_has_no_push_feedthrough() {
     });
     let index = |name: &str| (by_name(name).unwrap().vr + 1).to_string();
     let pushes: Vec<String> = ["push.fx", "push.fy", "push.fz"].map(index).to_vec();
-    let outputs = xml.split("<Outputs>").nth(1).unwrap().split("</Outputs>").next().unwrap();
+    let outputs = xml
+        .split("<Outputs>")
+        .nth(1)
+        .unwrap()
+        .split("</Outputs>")
+        .next()
+        .unwrap();
     for line in outputs.lines().filter(|l| l.contains("<Unknown")) {
-        let deps = line.split("dependencies=\"").nth(1).map_or("", |d| d.split('"').next().unwrap());
+        let deps = line
+            .split("dependencies=\"")
+            .nth(1)
+            .map_or("", |d| d.split('"').next().unwrap());
         for d in deps.split_whitespace() {
             assert!(!pushes.iter().any(|p| p == d), "{line}");
         }
     }
-    for v in variables().iter().filter(|v| v.name.starts_with("metrics.")) {
+    for v in variables()
+        .iter()
+        .filter(|v| v.name.starts_with("metrics."))
+    {
         let i = (v.vr + 1).to_string();
         let line = outputs
             .lines()

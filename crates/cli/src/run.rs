@@ -7,11 +7,11 @@ use crate::progress::{Reporter, plan_line, simulate_line};
 use mcdcm_control::BalanceGains;
 use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
+use mcdcm_plant::ModelError;
 use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordOptions};
 use mcdcm_script::Params;
-use mcdcm_plant::ModelError;
-use nalgebra::Vector3;
 use mcdcm_sim::{ClosedLoop, ExecutionPlan, Push, RunOutput, SimOptions, Summary, plant_config};
+use nalgebra::Vector3;
 
 /// Time a run goes on after a `--push` ends (s), so that the recovery can be seen.
 const AFTER_PUSH: f64 = 5.0;

@@ -33,7 +33,12 @@ fn perturbations_are_run_and_recorded() {
         "0.01,-0.005,0.02",
         "-q",
     ]);
-    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let s = summary(&dir);
     assert_eq!(s["push"]["start_s"], 1.0);
     assert_eq!(s["push"]["force_n"], serde_json::json!([350.0, 0.0, -60.0]));
@@ -56,14 +61,22 @@ fn perturbations_are_run_and_recorded() {
         "1.0,350,0,0.1",
         "-q",
     ]);
-    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let d = summary(&dir);
     assert_eq!(d["push"]["force_n"], serde_json::json!([350.0, 0.0, 0.0]));
     assert_eq!(d["friction"], 0.4);
     assert_eq!(d["mass_scale"], 1.0);
     assert_eq!(d["com_offset_m"], serde_json::json!([0.0, 0.0, 0.0]));
     // The model errors changed the run: another fall time or trajectory.
-    assert_ne!(std::fs::read(dir.join("trajectory.csv")).unwrap(), perturbed);
+    assert_ne!(
+        std::fs::read(dir.join("trajectory.csv")).unwrap(),
+        perturbed
+    );
 }
 
 #[test]
@@ -92,7 +105,10 @@ fn bad_perturbations_are_errors_and_write_nothing() {
         ]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{option} {value}");
-        assert!(err.contains(option) && err.contains(says), "{option} {value}: {err}");
+        assert!(
+            err.contains(option) && err.contains(says),
+            "{option} {value}: {err}"
+        );
         assert!(!dir.exists(), "{option} {value}: nothing is written");
     }
 }

@@ -94,39 +94,87 @@ fn friction_decides_whether_the_feet_slide() {
     let slides = feet_drift(0.005);
     let holds = feet_drift(0.1);
     eprintln!("10 N push: feet drift {slides:.4} m at mu 0.005, {holds:.6} m at mu 0.1");
-    assert!(slides > 0.05, "μ N = 3.7 N < 10 N: the feet slide ({slides} m)");
-    assert!(holds.abs() < 5e-4, "μ N = 75 N > 10 N: the feet hold ({holds} m)");
+    assert!(
+        slides > 0.05,
+        "μ N = 3.7 N < 10 N: the feet slide ({slides} m)"
+    );
+    assert!(
+        holds.abs() < 5e-4,
+        "μ N = 75 N > 10 N: the feet hold ({holds} m)"
+    );
 }
 
 #[test]
 fn bad_values_are_errors_with_field_and_value() {
     let cases: [(ModelError, &str, f64); 6] = [
-        (ModelError { friction: 0.0, ..ModelError::default() }, "friction", 0.0),
-        (ModelError { friction: 2.5, ..ModelError::default() }, "friction", 2.5),
-        (ModelError { mass_scale: 3.0, ..ModelError::default() }, "mass_scale", 3.0),
-        (ModelError { mass_scale: 0.4, ..ModelError::default() }, "mass_scale", 0.4),
         (
-            ModelError { com_offset: Vector3::new(0.0, 0.2, 0.0), ..ModelError::default() },
+            ModelError {
+                friction: 0.0,
+                ..ModelError::default()
+            },
+            "friction",
+            0.0,
+        ),
+        (
+            ModelError {
+                friction: 2.5,
+                ..ModelError::default()
+            },
+            "friction",
+            2.5,
+        ),
+        (
+            ModelError {
+                mass_scale: 3.0,
+                ..ModelError::default()
+            },
+            "mass_scale",
+            3.0,
+        ),
+        (
+            ModelError {
+                mass_scale: 0.4,
+                ..ModelError::default()
+            },
+            "mass_scale",
+            0.4,
+        ),
+        (
+            ModelError {
+                com_offset: Vector3::new(0.0, 0.2, 0.0),
+                ..ModelError::default()
+            },
             "com_offset.y",
             0.2,
         ),
         (
-            ModelError { com_offset: Vector3::new(0.0, 0.0, -0.11), ..ModelError::default() },
+            ModelError {
+                com_offset: Vector3::new(0.0, 0.0, -0.11),
+                ..ModelError::default()
+            },
             "com_offset.z",
             -0.11,
         ),
     ];
     for (e, field, value) in cases {
         match e.apply(&PlantConfig::toro()) {
-            Err(PlantError::InvalidModelError { field: f, value: v, .. }) => {
+            Err(PlantError::InvalidModelError {
+                field: f, value: v, ..
+            }) => {
                 assert_eq!((f, v), (field, value));
             }
             other => panic!("{field} = {value}: {other:?}"),
         }
     }
-    let nan = ModelError { mass_scale: f64::NAN, ..ModelError::default() };
+    let nan = ModelError {
+        mass_scale: f64::NAN,
+        ..ModelError::default()
+    };
     assert!(matches!(
         nan.validate(),
-        Err(PlantError::InvalidModelError { field: "mass_scale", .. })
+        Err(PlantError::InvalidModelError {
+            field: "mass_scale",
+            ..
+        })
     ));
 }

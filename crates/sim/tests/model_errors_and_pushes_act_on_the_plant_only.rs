@@ -36,7 +36,11 @@ fn mass_error_changes_the_run_but_not_the_controllers_model() {
     let (a, nominal) = run(SimOptions::default(), 1500);
     let (b, perturbed) = run(heavy, 1500);
     let robot = &b.plan().scenario.robot;
-    assert_eq!(b.controller().config(), &plant_config(robot), "the controller's model");
+    assert_eq!(
+        b.controller().config(),
+        &plant_config(robot),
+        "the controller's model"
+    );
     assert_eq!(a.controller().config(), b.controller().config());
     assert_eq!(a.plan().durations, b.plan().durations, "the same plan");
     assert!((b.plant().total_mass() - 1.1 * 76.4).abs() < 1e-9);
@@ -48,8 +52,14 @@ fn mass_error_changes_the_run_but_not_the_controllers_model() {
         .zip(&perturbed)
         .map(|(n, p)| (n.0 - p.0).norm())
         .fold(0.0, f64::max);
-    eprintln!("mass scale 1.1: largest CoM difference over 1.5 s {:.2} mm", diff * 1e3);
-    assert!(diff > 1e-4, "a 10 % heavier robot moves differently ({diff} m)");
+    eprintln!(
+        "mass scale 1.1: largest CoM difference over 1.5 s {:.2} mm",
+        diff * 1e3
+    );
+    assert!(
+        diff > 1e-4,
+        "a 10 % heavier robot moves differently ({diff} m)"
+    );
 }
 
 #[test]
@@ -75,5 +85,8 @@ fn a_vertical_push_reaches_the_feet() {
     eprintln!("300 N down: the contacts carry {extra:.1} N more; CoM moved by {d:?} m at 1 s");
     assert!(extra > 300.0 && extra < 900.0, "{extra} N");
     assert!(d.z < -1e-3, "the CoM is pressed down: {d:?}");
-    assert!(d.x.hypot(d.y) < 0.2 * d.z.abs(), "the push is vertical: {d:?}");
+    assert!(
+        d.x.hypot(d.y) < 0.2 * d.z.abs(),
+        "the push is vertical: {d:?}"
+    );
 }

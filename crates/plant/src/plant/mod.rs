@@ -299,13 +299,12 @@ impl Plant {
     /// The torso body's centre of mass in the world (m) and its principal inertia (kg·m²), as
     /// rapier's body carries them.
     pub fn torso_mass_properties(&self) -> (Vector3<f64>, Vector3<f64>) {
-        self.bodies.get(self.torso).map_or(
-            (Vector3::zeros(), Vector3::zeros()),
-            |rb| {
+        self.bodies
+            .get(self.torso)
+            .map_or((Vector3::zeros(), Vector3::zeros()), |rb| {
                 let inertia = rb.mass_properties().local_mprops.principal_inertia();
                 (to_na(rb.center_of_mass()), to_na(inertia))
-            },
-        )
+            })
     }
 
     /// Whole-body centre of mass in the world (m), from the link poses and the configured masses.
