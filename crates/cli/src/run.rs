@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 /// Time a run goes on after a `--push` ends (s), so that the recovery can be seen.
 const AFTER_PUSH: f64 = 5.0;
 
-/// Parses `--push T,FX,FY,DURATION` or `T,FX,FY,FZ,DURATION` (s, N, N, [N,] s).
+/// Parses `--push T,FX,FY,DURATION` (s, N, N, s) or `T,FX,FY,FZ,DURATION` (s, N, N, N, s).
 pub fn parse_push(text: &str) -> Result<Push, String> {
     let values: Vec<f64> = text
         .split(',')

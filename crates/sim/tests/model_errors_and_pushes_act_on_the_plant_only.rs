@@ -12,7 +12,10 @@ use mcdcm_plant::ModelError;
 use mcdcm_sim::{ClosedLoop, Push, SimOptions, plant_config};
 use nalgebra::Vector3;
 
-fn run(options: SimOptions, ticks: usize) -> (ClosedLoop, Vec<(Vector3<f64>, Vector3<f64>, f64)>) {
+/// Per tick: measured CoM, reference CoM (m), sum of the measured vertical contact forces (N).
+type Trace = Vec<(Vector3<f64>, Vector3<f64>, f64)>;
+
+fn run(options: SimOptions, ticks: usize) -> (ClosedLoop, Trace) {
     let plan = common::planned("step_over");
     let mut sim = ClosedLoop::new(plan, options).expect("closed loop");
     let mut trace = Vec::with_capacity(ticks);
@@ -77,9 +80,7 @@ fn a_vertical_push_reaches_the_feet() {
     let (_, nominal) = run(SimOptions::default(), 1000);
     let (_, perturbed) = run(pushed, 1000);
     // Mean over 0.8–1.0 s, once the contact forces settled under the push.
-    let mean = |t: &[(Vector3<f64>, Vector3<f64>, f64)]| {
-        t[800..1000].iter().map(|x| x.2).sum::<f64>() / 200.0
-    };
+    let mean = |t: &Trace| t[800..1000].iter().map(|x| x.2).sum::<f64>() / 200.0;
     let extra = mean(&perturbed) - mean(&nominal);
     let d = perturbed[999].0 - nominal[999].0;
     eprintln!("300 N down: the contacts carry {extra:.1} N more; CoM moved by {d:?} m at 1 s");
