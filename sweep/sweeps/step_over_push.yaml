@@ -1,5 +1,5 @@
 # Push-recovery map of step_over: a horizontal push on the torso, 4 onset times x 16 directions
-# x 6 impulses = 384 cases, each the whole run (stop time: the FMU's default experiment, the
+# x 8 impulses = 512 cases, each the whole run (stop time: the FMU's default experiment, the
 # plan + 1 s).
 #
 # The onsets come from the plan (`mcdcm plan scenarios/step_over.yaml`, seed 1): stances
@@ -12,7 +12,7 @@
 #   3.70 s  after the swing: the right foot landed, hand still on (sigma4)
 scenario: scenarios/step_over.yaml
 push:
-  impulse_Ns: {from: 10, to: 60, count: 6}         # N·s: 10, 20, ..., 60
+  impulse_Ns: [2.5, 5, 10, 20, 30, 40, 50, 60]      # N·s: finer below 10, where the weak directions fall
   direction_deg: {from: 0, to: 337.5, count: 16}   # degrees from +x (forward) towards +y (left)
   onset_s: [0.15, 0.55, 2.0, 3.7]                  # s
-  duration_s: 0.1                                  # s: force = impulse / 0.1 s, 100..600 N
+  duration_s: 0.1                                  # s: force = impulse / 0.1 s, 25..600 N

@@ -103,7 +103,7 @@ def test_same_seed_same_cases_other_seed_other_draws():
 def test_shipped_sweeps_are_valid():
     root = Path(__file__).resolve().parents[1] / "sweeps"
     push = expand(load_sweep(root / "step_over_push.yaml"))
-    assert len(push) == 4 * 16 * 6
+    assert len(push) == 4 * 16 * 8
     assert sorted({c.push_onset_s for c in push}) == [0.15, 0.55, 2.0, 3.7]
     assert max(c.push_impulse_Ns for c in push) == 60.0
     assert all(math.isnan(c.stop_time_s) for c in push)  # the FMU's default experiment

@@ -51,11 +51,15 @@ def plot_push_map(rows: List[dict], path: Path) -> bool:
             if pts:
                 ax.scatter([r["push_direction_rad"] for r in pts], [r["push_impulse_Ns"] for r in pts], label=label, **style)
         ax.set_ylim(0, rmax)
-        ax.set_title(f"onset {t:g} s", pad=12)
-        if i == 0:
-            ax.legend(loc="lower left", bbox_to_anchor=(-0.25, -0.2), fontsize=8)
-    fig.suptitle("Push recovery: direction (from +x) x impulse (N s)")
-    fig.tight_layout()
+        ax.set_title(f"onset {t:g} s", pad=14)
+    # One legend for every panel: the kinds of point any panel shows.
+    handles = {}
+    for ax in fig.axes:
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(label, h)
+    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=len(handles), fontsize=9)
+    fig.suptitle("Push recovery: direction (degrees from +x towards +y) x impulse (N s)")
+    fig.tight_layout(rect=(0, 0.06, 1, 0.94))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return True
