@@ -38,7 +38,11 @@ def plot_push_map(rows: List[dict], path: Path) -> bool:
     cols = min(n, 4)
     nrows = math.ceil(n / cols)
     fig = plt.figure(figsize=(4.2 * cols, 4.4 * nrows))
-    rmax = max(r["push_impulse_Ns"] for r in rows) * 1.1 or 1.0
+    # Rings at the sweep's impulses, evenly spaced (a ring per value, so small impulses stay
+    # readable beside large ones), labelled in N s.
+    impulses = sorted({r["push_impulse_Ns"] for r in rows})
+    ring = {v: k + 1 for k, v in enumerate(impulses)}
+    rmax = len(impulses) + 0.6
     for i, t in enumerate(onsets):
         ax = fig.add_subplot(nrows, cols, i + 1, projection="polar")
         sel = [r for r in rows if r["push_onset_s"] == t]
@@ -49,8 +53,10 @@ def plot_push_map(rows: List[dict], path: Path) -> bool:
         ):
             pts = [r for r in sel if pick(r)]
             if pts:
-                ax.scatter([r["push_direction_rad"] for r in pts], [r["push_impulse_Ns"] for r in pts], label=label, **style)
+                ax.scatter([r["push_direction_rad"] for r in pts], [ring[r["push_impulse_Ns"]] for r in pts], label=label, **style)
         ax.set_ylim(0, rmax)
+        ax.set_yticks([ring[v] for v in impulses])
+        ax.set_yticklabels([f"{v:g}" for v in impulses], fontsize=7)
         ax.set_title(f"onset {t:g} s", pad=14)
     # One legend for every panel: the kinds of point any panel shows.
     handles = {}
@@ -58,7 +64,7 @@ def plot_push_map(rows: List[dict], path: Path) -> bool:
         for h, label in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(label, h)
     fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=len(handles), fontsize=9)
-    fig.suptitle("Push recovery: direction (degrees from +x towards +y) x impulse (N s)")
+    fig.suptitle("Push recovery: direction (degrees from +x towards +y) x impulse (N s, one ring per impulse)")
     fig.tight_layout(rect=(0, 0.06, 1, 0.94))
     fig.savefig(path, dpi=110)
     plt.close(fig)
