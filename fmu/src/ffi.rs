@@ -57,13 +57,7 @@ mod tests {
         // SAFETY: see `record`.
         let logger: Fmi2CallbackLogger =
             Some(unsafe { std::mem::transmute::<Fixed, Variadic>(record) });
-        let cb = Fmi2CallbackFunctions {
-            logger,
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: std::ptr::null_mut(),
-        };
+        let cb = Fmi2CallbackFunctions::with_logger(logger);
         let log = Logger::new(cb, std::ffi::CString::new("p").unwrap(), true);
         let c = Box::into_raw(Box::new(Instance::new(log, None))) as Fmi2Component;
         let s = guard::<Instance>(c, "fmi2Test", |_| panic!("boom {}", 42));

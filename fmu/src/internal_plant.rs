@@ -107,7 +107,11 @@ impl InternalPlant {
             return logged_push(&self.pushes, k);
         }
         self.replay_until = None;
-        self.pushes.retain(|(j, _)| *j < k);
+        // Entries from tick k on belong to a future that was left (a state went back): the
+        // log is ordered by tick, so they are at its end.
+        while self.pushes.last().is_some_and(|(j, _)| *j >= k) {
+            self.pushes.pop();
+        }
         if logged_push(&self.pushes, k) != push {
             self.pushes.push((k, push));
         }

@@ -324,6 +324,10 @@ impl Snapshot {
         let mut pushes = Vec::with_capacity(n as usize);
         for _ in 0..n {
             let k = u64::from_le_bytes(r.take(8)?.try_into().expect("8 bytes"));
+            // The history is ordered by tick, as the plant logs it (it relies on that).
+            if pushes.last().is_some_and(|(j, _)| *j >= k) {
+                return Err(format!("push entry at tick {k} is out of tick order"));
+            }
             pushes.push((k, [r.f64()?, r.f64()?, r.f64()?]));
         }
         if r.0.remaining() != 0 {

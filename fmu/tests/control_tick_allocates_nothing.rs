@@ -23,13 +23,7 @@ static GLOBAL: mcdcm_testkit::CountingAllocator = mcdcm_testkit::CountingAllocat
 
 #[test]
 fn control_tick_allocates_nothing_and_costs_microseconds() {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let callbacks = Fmi2CallbackFunctions::with_logger(None);
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let log = Logger::new(callbacks, CString::new("alloc").unwrap(), false);
     let mut inst = Instance::new(log, Some(root));

@@ -28,13 +28,7 @@ fn root() -> PathBuf {
 }
 
 fn instance(name: &str) -> Instance {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let callbacks = Fmi2CallbackFunctions::with_logger(None);
     let log = Logger::new(callbacks, CString::new(name).unwrap(), false);
     Instance::new(log, Some(root()))
 }

@@ -112,13 +112,7 @@ mod tests {
     }
 
     fn probe(state: State) -> Probe {
-        let callbacks = Fmi2CallbackFunctions {
-            logger: None,
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: std::ptr::null_mut(),
-        };
+        let callbacks = Fmi2CallbackFunctions::with_logger(None);
         Probe {
             state,
             log: Logger::new(callbacks, c"probe".into(), false),

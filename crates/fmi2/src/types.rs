@@ -87,3 +87,17 @@ pub struct Fmi2CallbackFunctions {
     /// Passed back to the logger.
     pub component_environment: Fmi2ComponentEnvironment,
 }
+
+impl Fmi2CallbackFunctions {
+    /// Callbacks with only `logger` set (`None`: no logging) and a null component
+    /// environment: what an in-process host (tests, a probe) hands an instance.
+    pub fn with_logger(logger: Fmi2CallbackLogger) -> Self {
+        Self {
+            logger,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        }
+    }
+}

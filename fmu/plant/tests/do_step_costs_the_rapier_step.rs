@@ -27,13 +27,7 @@ fn tau(k: usize) -> [f64; 24] {
 #[test]
 fn do_step_allocates_what_rapier_allocates_and_costs_about_a_rapier_step() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let callbacks = Fmi2CallbackFunctions::with_logger(None);
     let mut inst = Instance::new(
         Logger::new(callbacks, CString::new("cost").unwrap(), false),
         Some(root.clone()),

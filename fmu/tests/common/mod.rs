@@ -17,13 +17,7 @@ use mcdcm_sim::ExecutionPlan;
 
 /// A fresh instance named "t" with the repository as its resources.
 pub fn instance() -> Instance {
-    let callbacks = Fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let callbacks = Fmi2CallbackFunctions::with_logger(None);
     let log = Logger::new(callbacks, CString::new("t").unwrap(), false);
     Instance::new(
         log,
