@@ -157,8 +157,9 @@ enum Command {
         /// (the last ones, closest to the final plan).
         #[arg(long, default_value_t = 8)]
         replay: usize,
-        /// Also co-simulate this SSP with `mcdcm cosim` (Gauss-Seidel) after the closed loop:
-        /// its real-time factor and the master's share of a step, in the same run.
+        /// Also co-simulate this SSP with `mcdcm cosim` (Gauss-Seidel) after the closed loop,
+        /// three times: the real-time factors and the master's own share of a step, in the
+        /// same run.
         #[arg(long, value_name = "SYSTEM.ssp")]
         cosim: Option<PathBuf>,
         /// A --param COMPONENT.NAME=VALUE for the --cosim system (repeatable).

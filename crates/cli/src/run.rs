@@ -499,6 +499,79 @@ pub fn bench_closed_loop(scenarios: &[Scenario]) -> Result<(), String> {
         println!("load average (1 min): {before} before, {after} after");
     }
     bench_rollback(scenarios)?;
+    bench_mass_matrix(scenarios)?;
+    Ok(())
+}
+
+/// `mcdcm bench`'s check of the patched rapier (`third_party/rapier3d-f64/PATCHED.md`): the
+/// first 3 s of each scenario's closed loop with rapier's released dense mass-matrix assembly
+/// and with the patched one (each link's ancestor joints only), runs alternating, best of 3
+/// each; the plant's time per step, their ratio, and whether the two runs' states (plant and
+/// metrics, every tick) are bitwise the same.
+#[allow(clippy::print_stdout)]
+fn bench_mass_matrix(scenarios: &[Scenario]) -> Result<(), String> {
+    const ROUNDS: usize = 3;
+    const TICKS: u64 = 3000;
+    println!(
+        "\nrapier's multibody mass matrix, released dense assembly vs patched (ancestor joints \
+         only), first {} s of the closed loop, runs alternating, best of {ROUNDS}:",
+        TICKS as f64 * SimOptions::default().dt
+    );
+    println!(
+        "{:<11} {:>14} {:>14} {:>9}  same motion",
+        "scenario", "dense µs/step", "patched µs/step", "speed-up"
+    );
+    let err = |e: mcdcm_sim::SimError| e.to_string();
+    for scenario in scenarios {
+        let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
+        let exec =
+            ExecutionPlan::from_outcome(scenario.clone(), &outcome).map_err(|e| e.to_string())?;
+        let mut best = [f64::INFINITY; 2];
+        let mut traces: [Vec<u64>; 2] = [Vec::new(), Vec::new()];
+        let mut ticks = 0;
+        for round in 0..ROUNDS {
+            for i in 0..2 {
+                let dense = (i + round) % 2 == 0;
+                let mut sim = ClosedLoop::new(exec.clone(), SimOptions::default()).map_err(err)?;
+                sim.plant_mut().set_dense_mass_matrix(dense);
+                let mut trace = Vec::new();
+                while sim.ticks() < TICKS && !sim.finished() {
+                    sim.step().map_err(err)?;
+                    let p = sim.plant();
+                    let pose = p.base_pose();
+                    trace.extend(
+                        pose.translation
+                            .vector
+                            .iter()
+                            .chain(pose.rotation.coords.iter())
+                            .chain(p.joint_positions().iter())
+                            .chain(p.joint_velocities().iter())
+                            .map(|x| x.to_bits()),
+                    );
+                }
+                ticks = sim.ticks();
+                let m = usize::from(!dense);
+                best[m] = best[m].min(sim.plant_seconds());
+                traces[m] = trace;
+            }
+        }
+        let per = |s: f64| s / ticks.max(1) as f64 * 1e6;
+        println!(
+            "{:<11} {:>14.1} {:>15.1} {:>8.2}x  {}",
+            scenario.name,
+            per(best[0]),
+            per(best[1]),
+            best[0] / best[1],
+            if traces[0] == traces[1] {
+                format!("bitwise ({ticks} ticks)")
+            } else {
+                "DIFFERENT".to_string()
+            }
+        );
+    }
+    if let Some(load) = load_average() {
+        println!("load average (1 min): {load}");
+    }
     Ok(())
 }
 

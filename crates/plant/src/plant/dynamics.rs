@@ -66,4 +66,23 @@ impl Plant {
             gravity_torques,
         })
     }
+
+    /// Makes rapier assemble the multibody's mass matrix over every column of each body Jacobian
+    /// (`true`, rapier 0.36.1's code as released) instead of the columns of each link's ancestor
+    /// joints only (`false`, the default; `third_party/rapier3d-f64/PATCHED.md`). Both give
+    /// bitwise the same matrices and so the same motion; the dense path is the reference the
+    /// default is tested against, and about 2.3 times slower a step.
+    pub fn set_dense_mass_matrix(&mut self, dense: bool) {
+        if let Some(mb) = self.multibody_joints.get_multibody_mut(self.multibody) {
+            mb.set_dense_mass_matrix(dense);
+        }
+    }
+
+    /// The multibody's mass matrix (6 base + 24 joint coordinates, rapier's order; armature and
+    /// Δt·damping on the diagonal, no gyroscopic or Coriolis terms) as the last step assembled it.
+    pub fn assembled_mass_matrix(&self) -> Option<&DMatrix<f64>> {
+        self.multibody_joints
+            .get_multibody(self.multibody)
+            .map(|mb| mb.augmented_mass())
+    }
 }
