@@ -392,6 +392,8 @@ impl Builder {
             initial,
             start,
             unit,
+            min: None,
+            max: None,
             description,
             slot,
             deps: Deps {
@@ -714,8 +716,47 @@ fn build() -> Vec<Var> {
     sensor_inputs(&mut b);
     init_outputs(&mut b);
     perturbations(&mut b);
+    declare_ranges(&mut b);
     debug_assert_eq!(LIMB_COUNT, 4);
     b.0.0
+}
+
+/// The `min`/`max` attributes of the Real variables whose checks are closed intervals (or a
+/// closed side of one): what an importer may show and check before it sets a value. Each bound
+/// is accepted by `fmi2SetReal` and the next value beyond it refused
+/// (`fmu/tests/declared_ranges_are_the_checks.rs`). `K_xi` and `controlPeriod` (> 0) and the
+/// lower end of `plant.friction` (> 0) are open, so they get no attribute; `margin` is -1 or in
+/// [0, 0.2] m, declared as [-1, 0.2].
+fn declare_ranges(b: &mut Builder) {
+    use mcdcm_plant::{COM_OFFSET_MAX, FRICTION_RANGE, MASS_SCALE_RANGE};
+    let margin = mcdcm_planner::scenario::MARGIN_RANGE;
+    let mut ranges: Vec<(String, Option<f64>, Option<f64>)> = vec![
+        ("margin".into(), Some(-1.0), Some(margin.hi)),
+        ("plant.friction".into(), None, Some(FRICTION_RANGE.1)),
+        (
+            "plant.massScale".into(),
+            Some(MASS_SCALE_RANGE.0),
+            Some(MASS_SCALE_RANGE.1),
+        ),
+    ];
+    for ax in AXES {
+        ranges.push((
+            format!("plant.comOffset.{ax}"),
+            Some(-COM_OFFSET_MAX),
+            Some(COM_OFFSET_MAX),
+        ));
+    }
+    for c in ["fx", "fy", "fz"] {
+        ranges.push((format!("push.{c}"), Some(-MAX_PUSH), Some(MAX_PUSH)));
+    }
+    for (name, min, max) in ranges {
+        let v =
+            b.0.0
+                .iter_mut()
+                .find(|v| v.name == name)
+                .unwrap_or_else(|| panic!("no variable {name} to give a range"));
+        (v.min, v.max) = (min, max);
+    }
 }
 
 /// The internal plant's perturbations (`push.*` inputs, `plant.*` model errors) and the

@@ -55,6 +55,11 @@ pub struct Var<S, D = ()> {
     pub start: Option<String>,
     /// Unit, one of the model's unit table.
     pub unit: Option<&'static str>,
+    /// Smallest value the model accepts, written as the `min` attribute (Real variables); the
+    /// model may still reject values inside `[min, max]` that its own checks exclude.
+    pub min: Option<f64>,
+    /// Largest value the model accepts, written as the `max` attribute (Real variables).
+    pub max: Option<f64>,
     /// Description.
     pub description: String,
     /// Where the value lives.
@@ -111,6 +116,8 @@ mod tests {
             initial: Some("calculated"),
             start: None,
             unit: None,
+            min: None,
+            max: None,
             description: String::new(),
             slot,
             deps: (),

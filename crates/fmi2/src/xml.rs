@@ -151,6 +151,12 @@ pub fn model_variables<S, D>(
         if let Some(u) = v.unit {
             let _ = write!(attrs, r#" unit="{u}""#);
         }
+        if let Some(m) = v.min {
+            let _ = write!(attrs, r#" min="{m:?}""#);
+        }
+        if let Some(m) = v.max {
+            let _ = write!(attrs, r#" max="{m:?}""#);
+        }
         if let Some(s) = &v.start {
             let _ = write!(attrs, r#" start="{}""#, esc(s));
         }

@@ -140,6 +140,8 @@ impl Builder {
             initial,
             start,
             unit,
+            min: None,
+            max: None,
             description,
             slot,
             deps: (),
