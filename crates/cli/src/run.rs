@@ -43,26 +43,28 @@ pub fn parse_push(text: &str) -> Result<Push, String> {
     Ok(push)
 }
 
+/// Parses one model-error number named `what`, checked by [`ModelError::validate`] with it
+/// set by `set` on the defaults.
+fn parse_model_error(
+    text: &str,
+    what: &str,
+    set: impl FnOnce(&mut ModelError, f64),
+) -> Result<f64, String> {
+    let x = parse_number(text, what)?;
+    let mut e = ModelError::default();
+    set(&mut e, x);
+    e.validate().map_err(|e| e.to_string())?;
+    Ok(x)
+}
+
 /// Parses `--friction MU` (−): Coulomb μ of every contact of the plant, in (0, 2].
 pub fn parse_friction(text: &str) -> Result<f64, String> {
-    let mu = parse_number(text, "MU")?;
-    let e = ModelError {
-        friction: mu,
-        ..ModelError::default()
-    };
-    e.validate().map_err(|e| e.to_string())?;
-    Ok(mu)
+    parse_model_error(text, "MU", |e, x| e.friction = x)
 }
 
 /// Parses `--mass-scale S` (−): factor on every body's mass and inertia, in [0.5, 2].
 pub fn parse_mass_scale(text: &str) -> Result<f64, String> {
-    let s = parse_number(text, "S")?;
-    let e = ModelError {
-        mass_scale: s,
-        ..ModelError::default()
-    };
-    e.validate().map_err(|e| e.to_string())?;
-    Ok(s)
+    parse_model_error(text, "S", |e, x| e.mass_scale = x)
 }
 
 /// Parses `--com-offset X,Y,Z` (m): the plant's torso CoM shift, each within ±0.1 m.
@@ -523,9 +525,7 @@ fn bench_mass_matrix(scenarios: &[Scenario]) -> Result<(), String> {
     );
     let err = |e: mcdcm_sim::SimError| e.to_string();
     for scenario in scenarios {
-        let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
-        let exec =
-            ExecutionPlan::from_outcome(scenario.clone(), &outcome).map_err(|e| e.to_string())?;
+        let exec = planned(scenario)?;
         let mut best = [f64::INFINITY; 2];
         let mut traces: [Vec<u64>; 2] = [Vec::new(), Vec::new()];
         let mut ticks = 0;
@@ -575,6 +575,12 @@ fn bench_mass_matrix(scenarios: &[Scenario]) -> Result<(), String> {
     Ok(())
 }
 
+/// The scenario planned with the default options, as the closed loop executes it.
+fn planned(scenario: &Scenario) -> Result<ExecutionPlan, String> {
+    let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
+    ExecutionPlan::from_outcome(scenario.clone(), &outcome).map_err(|e| e.to_string())
+}
+
 /// `mcdcm bench`'s rollback cost: the closed loop of each scenario that runs past 7.2 s, with
 /// the FMU's [`mcdcm_sim::Checkpoints`] (a copy every 200 ticks, one at each FMU state), run to
 /// t = 7 s; there a state is taken (a checkpoint), one 1 ms step is run, and the loop goes back
@@ -590,9 +596,7 @@ fn bench_rollback(scenarios: &[Scenario]) -> Result<(), String> {
     );
     let err = |e: mcdcm_sim::SimError| e.to_string();
     for scenario in scenarios {
-        let outcome = plan(scenario, &PlanOptions::default(), &mut |_| {});
-        let exec =
-            ExecutionPlan::from_outcome(scenario.clone(), &outcome).map_err(|e| e.to_string())?;
+        let exec = planned(scenario)?;
         let mut sim = ClosedLoop::new(exec, SimOptions::default()).map_err(err)?;
         let at = (7.0 / sim.options().dt).round() as u64;
         if sim.total_ticks() <= at + 200 {

@@ -7,6 +7,18 @@ mod common;
 
 use common::{mcdcm, scratch};
 
+/// `mcdcm run scenarios/step_over.yaml --out DIR ARGS…`.
+fn run_step_over(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    let mut all = vec![
+        "run",
+        "scenarios/step_over.yaml",
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    all.extend_from_slice(args);
+    mcdcm(&all)
+}
+
 fn summary(dir: &std::path::Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(dir.join("summary.json")).expect("summary.json"))
         .expect("JSON")
@@ -17,22 +29,21 @@ fn perturbations_are_run_and_recorded() {
     // A 35 N·s push with a downward part in σ2 throws the heavier robot over: the run stops at
     // the fall, so it is short.
     let dir = scratch("perturbed").join("out");
-    let out = mcdcm(&[
-        "run",
-        "scenarios/step_over.yaml",
-        "--out",
-        dir.to_str().unwrap(),
-        "--no-mcap",
-        "--push",
-        "1.0,350,0,-60,0.1",
-        "--friction",
-        "0.6",
-        "--mass-scale",
-        "1.05",
-        "--com-offset",
-        "0.01,-0.005,0.02",
-        "-q",
-    ]);
+    let out = run_step_over(
+        &dir,
+        &[
+            "--no-mcap",
+            "--push",
+            "1.0,350,0,-60,0.1",
+            "--friction",
+            "0.6",
+            "--mass-scale",
+            "1.05",
+            "--com-offset",
+            "0.01,-0.005,0.02",
+            "-q",
+        ],
+    );
     assert_eq!(
         out.status.code(),
         Some(3),
@@ -51,16 +62,7 @@ fn perturbations_are_run_and_recorded() {
 
     // The four-number push is horizontal; the defaults are recorded as such.
     let dir = scratch("perturbed-defaults").join("out");
-    let out = mcdcm(&[
-        "run",
-        "scenarios/step_over.yaml",
-        "--out",
-        dir.to_str().unwrap(),
-        "--no-mcap",
-        "--push",
-        "1.0,350,0,0.1",
-        "-q",
-    ]);
+    let out = run_step_over(&dir, &["--no-mcap", "--push", "1.0,350,0,0.1", "-q"]);
     assert_eq!(
         out.status.code(),
         Some(3),
@@ -94,15 +96,7 @@ fn bad_perturbations_are_errors_and_write_nothing() {
     ];
     for (option, value, says) in cases {
         let dir = scratch("bad-perturbation").join("out");
-        let out = mcdcm(&[
-            "run",
-            "scenarios/step_over.yaml",
-            "--out",
-            dir.to_str().unwrap(),
-            option,
-            value,
-            "-q",
-        ]);
+        let out = run_step_over(&dir, &[option, value, "-q"]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "{option} {value}");
         assert!(
