@@ -71,7 +71,7 @@ impl Plant {
     /// (`true`, rapier 0.36.1's code as released) instead of the columns of each link's ancestor
     /// joints only (`false`, the default; `third_party/rapier3d-f64/PATCHED.md`). Both give
     /// bitwise the same matrices and so the same motion; the dense path is the reference the
-    /// default is tested against, and about 2.3 times slower a step.
+    /// default is tested against, and about twice as slow a step (`mcdcm bench` compares them).
     pub fn set_dense_mass_matrix(&mut self, dense: bool) {
         if let Some(mb) = self.multibody_joints.get_multibody_mut(self.multibody) {
             mb.set_dense_mass_matrix(dense);
