@@ -12,10 +12,15 @@ torso's own axes: the latter is rotated into world axes before it is set. The me
 computed from MuJoCo's own data with the definitions of `summary.json` (docs/run-format.md).
 
     python fmu/examples/mujoco_closed_loop.py [--fmu PATH] [--scenario scenarios/wall_lean.yaml]
-        [--csv out.csv] [--plot out.png] [--summary out.json] [--bench] [--stop T]
+        [--csv out.csv] [--plot out.png | --no-plot] [--summary out.json] [--bench] [--stop T]
 
 The FMU path is `--fmu`, else $MCDCM_FMU, else target/fmu/MultiContactDcm.fmu; the `mcdcm`
 binary (for the export) is $MCDCM_CLI, else target/release/mcdcm, else `mcdcm` on PATH.
+
+The CSV, then the summary (with the `--bench` figures) are written before the plot is drawn;
+without matplotlib the run says how to install it and ends as it would have (exit 0, or 3 if
+the robot fell), everything but the plot written. Progress goes to stderr: on a terminal a bar,
+otherwise a line at each tenth of the steps.
 """
 
 import argparse
@@ -45,6 +50,7 @@ CONTACT_THRESHOLD = 10.0  # N, as summary.json
 FALL_TILT = math.radians(30.0)
 FALL_COM_ERROR = 0.3  # m
 EVENT_WINDOW = 0.5  # s: a measured event matches a planned one within this
+MATPLOTLIB_TESTED = "3.11.2"  # the version tests/run installs
 
 
 def cli_binary():
@@ -213,28 +219,66 @@ class Metrics:
         }
 
 
+def _isatty(stream):
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):
+        return False
+
+
 class Progress:
-    def __init__(self, total, enabled):
-        self.total, self.enabled, self.last = total, enabled and total > 0, -1
+    """The loop's progress on stderr, in the style of `mcdcm run`: on a terminal (stdout and
+    stderr both) a bar redrawn in place at each whole percent; otherwise a line of its own at
+    each tenth of the steps, and a last one where an early stop (a fall) ended the run."""
+
+    def __init__(self, total, enabled, tty=None, stream=None):
+        self.total, self.enabled = total, enabled and total > 0
+        self.stream = sys.stderr if stream is None else stream
+        self.tty = (_isatty(sys.stdout) and _isatty(self.stream)) if tty is None else tty
+        self.t0 = time.perf_counter()
+        self.shown = -1  # the last percent (terminal) or tenth (log) shown
+        self.k = 0  # the last step shown
+
+    def line(self, k, width):
+        f = min(k / self.total, 1.0)
+        filled = min(round(f * width), width)
+        elapsed = time.perf_counter() - self.t0
+        rate = f"{k / elapsed:.0f} steps/s" if elapsed > 0 else "- steps/s"
+        return (f"simulate: [{'#' * filled}{' ' * (width - filled)}] {100 * f:5.1f}% "
+                f"{k}/{self.total} steps (t = {k * DT:.2f} s), {elapsed:.1f} s, {rate}")
 
     def update(self, k):
         if not self.enabled:
             return
-        pct = int(100 * k / self.total)
-        if pct != self.last:
-            self.last = pct
-            bar = "#" * int(pct / 2.5)
-            sys.stderr.write(f"\r[{bar:<40}] {pct:3d} % ({k * DT:6.2f} s)")
-            sys.stderr.flush()
+        if self.tty:
+            pct = 100 * k // self.total
+            if pct != self.shown:
+                self.shown, self.k = pct, k
+                self.stream.write("\r\x1b[2K" + self.line(k, 40))
+                self.stream.flush()
+        else:
+            tenth = 10 * k // self.total
+            if tenth > max(self.shown, 0):
+                self.shown, self.k = tenth, k
+                self.stream.write(self.line(k, 20) + "\n")
+                self.stream.flush()
 
-    def done(self):
-        if self.enabled:
-            sys.stderr.write("\n")
+    def done(self, k):
+        """After the last step `k`: ends the bar's line, or logs the step the run stopped at."""
+        if not self.enabled:
+            return
+        if self.tty:
+            if self.k != k:
+                self.stream.write("\r\x1b[2K" + self.line(k, 40))
+            self.stream.write("\n")
+        elif self.k != k:
+            self.stream.write(self.line(k, 20) + "\n")
+        self.stream.flush()
 
 
-def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, plot_path=None,
-        show_progress=True, bench=False):
-    """Runs the loop; returns (summary dict, bench dict or None, init agreement)."""
+def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, show_progress=True, bench=False):
+    """Runs the loop and writes `csv_path` (if given) as soon as it ends; returns (summary dict,
+    bench dict or None). Plotting is :func:`plot`'s, on that CSV."""
     scenario = Path(scenario)
     work = Path(tempfile.mkdtemp(prefix="mcdcm_mujoco_"))
     if mjcf is None:
@@ -287,7 +331,13 @@ def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, plot_path=None,
             bar.update(k + 1)
             if metrics.fallen:
                 break
-        bar.done()
+        bar.done(len(metrics.errors))
+        if csv_path is not None:
+            header = (["t"] + [f"com_ref_{a}" for a in AXES] + [f"com_{a}" for a in AXES]
+                      + ["torso_tilt"] + [f"{l}_fn" for l in LIMBS]
+                      + [f"tau_{l}_{j}" for l in LIMBS for j in JOINTS])
+            np.savetxt(csv_path, np.array(rows), delimiter=",", header=",".join(header),
+                       comments="", fmt="%.17g")
         summary = metrics.summary(scenario)
         summary["simulated_s"] = len(metrics.errors) * DT
         summary["init_max_difference"] = init_diff
@@ -302,14 +352,6 @@ def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, plot_path=None,
             bench_result["rapier_step_us_estimate"] = (
                 bench_result["fmu_internal_doStep_us"] - bench_result["fmu_joints_doStep_us"])
             bench_result["rapier_step_us"] = rapier_step_us(scenario)
-        if csv_path is not None:
-            header = (["t"] + [f"com_ref_{a}" for a in AXES] + [f"com_{a}" for a in AXES]
-                      + ["torso_tilt"] + [f"{l}_fn" for l in LIMBS]
-                      + [f"tau_{l}_{j}" for l in LIMBS for j in JOINTS])
-            np.savetxt(csv_path, np.array(rows), delimiter=",", header=",".join(header),
-                       comments="", fmt="%.17g")
-            if plot_path is not None:
-                plot(csv_path, plot_path, summary)
         return summary, bench_result
     finally:
         fmu.free()
@@ -348,6 +390,8 @@ def rapier_step_us(scenario):
 
 
 def plot(csv_path, png_path, summary):
+    """Draws the CoM against its reference and the normal forces from the CSV into `png_path`;
+    ImportError without matplotlib."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -380,17 +424,25 @@ def main():
     p.add_argument("--mjcf", help="use this MJCF instead of exporting one")
     p.add_argument("--stop", type=float, help="stop time (s); default the plan + 1 s")
     p.add_argument("--csv", default="mujoco_closed_loop.csv")
-    p.add_argument("--plot", default="mujoco_closed_loop.png")
+    p.add_argument("--plot", default="mujoco_closed_loop.png", help="the plot (PNG, needs matplotlib)")
+    p.add_argument("--no-plot", action="store_true", help="no plot")
     p.add_argument("--summary", default="mujoco_closed_loop.json")
     p.add_argument("--bench", action="store_true",
                    help="report µs per mj_step, per FMU joint-mode doStep, per internal-plant doStep and per rapier step (mcdcm bench --closed-loop-only)")
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args()
-    summary, bench = run(a.fmu, a.scenario, a.mjcf, a.stop, a.csv, a.plot, not a.quiet, a.bench)
+    summary, bench = run(a.fmu, a.scenario, a.mjcf, a.stop, a.csv, not a.quiet, a.bench)
     if bench:
         summary["bench"] = bench
     Path(a.summary).write_text(json.dumps(summary, indent=2))
     print(json.dumps(summary, indent=2))
+    if not a.no_plot:
+        try:
+            plot(a.csv, a.plot, summary)
+        except ImportError as e:  # matplotlib (or a package it needs) is missing
+            print(f"mujoco_closed_loop.py: no plot ({e}): install matplotlib with "
+                  f"`pip install matplotlib=={MATPLOTLIB_TESTED}` (the tested version), or pass "
+                  f"--no-plot; {a.csv} and {a.summary} are written", file=sys.stderr)
     return 3 if summary["fallen"] else 0
 
 

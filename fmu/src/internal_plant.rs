@@ -144,8 +144,8 @@ impl InternalPlant {
     }
 
     /// Starts recording to the MCAP file `path` (created or truncated), beginning with the
-    /// current tick: the file `mcdcm run` writes as run.mcap. Encoding and compression run on a
-    /// worker thread; a tick only queues its sample.
+    /// current tick: the file `mcdcm run` writes as run.mcap. Encoding (and compression,
+    /// if chosen) runs on a worker thread; a tick only queues its sample.
     pub fn start_recording(&mut self, path: &str) -> Result<(), String> {
         let plan = &self.plan;
         let outcome = PlanOutcome {

@@ -2,17 +2,20 @@
 //! and both FMUs under resources/.
 //!
 //! The SSD has one `ssd:System` with two components, `controller`
-//! (`resources/MultiContactDcm.fmu`) and `plant` (`resources/ToroPlant.fmu`), each listing every
-//! parameter, input and output of its modelDescription as an `ssd:Connector` (`kind` its
-//! causality, an `ssc:Real`/`ssc:Integer`/`ssc:Boolean`/`ssc:String` child; the Enumeration
-//! `plant` is an `ssc:Integer`, set by its value). The connections: every `sensor.*` output of
-//! `plant` to the controller's input of the same name, every `tau.*` output of `controller` to
-//! the plant's input of the same name. Parameter values inline (`ssv:ParameterSet`): the
-//! controller `plant` = 3 (joints), `scenario`, `K_xi` = `mcdcm run`'s default; the plant the
-//! same `scenario` and `step` = 0.001 s. `ssd:DefaultExperiment`: startTime 0, stopTime the
-//! scenario's plan duration plus `mcdcm run`'s 1 s of settling (the packager plans the
-//! scenario), the communication step being the controller's `controlPeriod` (its
-//! defaultExperiment's stepSize, 1 ms).
+//! (`resources/MultiContactDcm.fmu`) and `plant` (`resources/ToroPlant.fmu`). The connections:
+//! every `sensor.*` output of `plant` to the controller's input of the same name, every `tau.*`
+//! output of `controller` to the plant's input of the same name. Parameter values inline
+//! (`ssv:ParameterSet`): the controller `plant` = 3 (joints), `scenario`, `K_xi` = `mcdcm run`'s
+//! default; the plant the same `scenario` and `step` = 0.001 s. Each component declares as an
+//! `ssd:Connector` exactly the variables the system connects or binds, in its modelDescription's
+//! value-reference order (`kind` its causality, an `ssc:Real`/`ssc:Integer`/`ssc:Boolean`/
+//! `ssc:String` child; the Enumeration `plant` is an `ssc:Integer`, set by its value): an input
+//! connector nobody feeds would be an input a master must invent a value for (fmpy's
+//! `simulate_ssp` stops on one), and the other variables stay reachable through each FMU's
+//! modelDescription. `ssd:DefaultExperiment`: startTime 0, stopTime the scenario's plan
+//! duration plus `mcdcm run`'s 1 s of settling (the packager plans the scenario), the
+//! communication step being the controller's `controlPeriod` (its defaultExperiment's
+//! stepSize, 1 ms).
 
 use std::fmt::Write as _;
 
@@ -37,7 +40,8 @@ struct Connector {
     ty: &'static str,
 }
 
-/// The connectors of a variable table (an Enumeration connects as an Integer).
+/// The variables of a table as connectors, in table (value-reference) order (an Enumeration
+/// connects as an Integer).
 fn connectors<S, D>(table: &[mcdcm_fmi2::variable::Var<S, D>]) -> Vec<Connector> {
     table
         .iter()
@@ -62,6 +66,75 @@ fn plant_connectors() -> Vec<Connector> {
     connectors(mcdcm_toro_plant::variables::variables())
 }
 
+/// The connections `(from, to)` of the closed loop between the variables of `plant` and
+/// `controller`: every `sensor.*` output of the plant to the controller's input of that name,
+/// every `tau.*` output of the controller to the plant's input of that name.
+fn connections<'a>(
+    plant: &'a [Connector],
+    controller: &'a [Connector],
+) -> Vec<(Side, &'a str, Side, &'a str)> {
+    let has = |list: &[Connector], name: &str, kind: &str| {
+        list.iter().any(|c| c.name == name && c.kind == kind)
+    };
+    let mut out = Vec::new();
+    for c in plant.iter().filter(|c| c.kind == "output") {
+        if c.name.starts_with("sensor.") && has(controller, &c.name, "input") {
+            out.push((
+                Side::Plant,
+                c.name.as_str(),
+                Side::Controller,
+                c.name.as_str(),
+            ));
+        }
+    }
+    for c in controller.iter().filter(|c| c.kind == "output") {
+        if c.name.starts_with("tau.") && has(plant, &c.name, "input") {
+            out.push((
+                Side::Controller,
+                c.name.as_str(),
+                Side::Plant,
+                c.name.as_str(),
+            ));
+        }
+    }
+    out
+}
+
+/// A component of the system.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Side {
+    Controller,
+    Plant,
+}
+
+impl Side {
+    fn name(self) -> &'static str {
+        match self {
+            Side::Controller => "controller",
+            Side::Plant => "plant",
+        }
+    }
+}
+
+/// The connectors of `side` the system uses: the variables some connection starts or ends at,
+/// and the parameters `params` binds; the rest of `all` is left out.
+fn used<'a>(
+    all: &'a [Connector],
+    side: Side,
+    links: &[(Side, &str, Side, &str)],
+    params: &[(&str, Value)],
+) -> Vec<&'a Connector> {
+    all.iter()
+        .filter(|c| {
+            let connected = links
+                .iter()
+                .any(|&(a, x, b, y)| (a == side && x == c.name) || (b == side && y == c.name));
+            let bound = c.kind == "parameter" && params.iter().any(|(p, _)| *p == c.name);
+            connected || bound
+        })
+        .collect()
+}
+
 /// A parameter value of a binding.
 enum Value {
     Real(f64),
@@ -73,7 +146,7 @@ fn component(
     x: &mut String,
     name: &str,
     source: &str,
-    connectors: &[Connector],
+    connectors: &[&Connector],
     params: &[(&str, Value)],
 ) {
     let _ = writeln!(
@@ -117,7 +190,20 @@ fn component(
 pub fn system_structure(scenario: &str, stop_time: f64) -> String {
     let controller = controller_connectors();
     let plant = plant_connectors();
-    let mut x = String::with_capacity(128 * 1024);
+    let links = connections(&plant, &controller);
+    let controller_params = [
+        ("plant", Value::Integer(PLANT_JOINTS)),
+        ("scenario", Value::String(scenario.into())),
+        ("K_xi", Value::Real(DEFAULT_K_XI)),
+    ];
+    let plant_params = [
+        ("scenario", Value::String(scenario.into())),
+        (
+            "step",
+            Value::Real(mcdcm_toro_plant::variables::DEFAULT_STEP),
+        ),
+    ];
+    let mut x = String::with_capacity(64 * 1024);
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
@@ -131,49 +217,28 @@ pub fn system_structure(scenario: &str, stop_time: f64) -> String {
     x.push_str("    <ssd:Elements>\n");
     component(
         &mut x,
-        "controller",
+        Side::Controller.name(),
         "resources/MultiContactDcm.fmu",
-        &controller,
-        &[
-            ("plant", Value::Integer(PLANT_JOINTS)),
-            ("scenario", Value::String(scenario.into())),
-            ("K_xi", Value::Real(DEFAULT_K_XI)),
-        ],
+        &used(&controller, Side::Controller, &links, &controller_params),
+        &controller_params,
     );
     component(
         &mut x,
-        "plant",
+        Side::Plant.name(),
         "resources/ToroPlant.fmu",
-        &plant,
-        &[
-            ("scenario", Value::String(scenario.into())),
-            (
-                "step",
-                Value::Real(mcdcm_toro_plant::variables::DEFAULT_STEP),
-            ),
-        ],
+        &used(&plant, Side::Plant, &links, &plant_params),
+        &plant_params,
     );
     x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
-    let has = |list: &[Connector], name: &str, kind: &str| {
-        list.iter().any(|c| c.name == name && c.kind == kind)
-    };
-    for c in plant.iter().filter(|c| c.kind == "output") {
-        if c.name.starts_with("sensor.") && has(&controller, &c.name, "input") {
-            let _ = writeln!(
-                x,
-                r#"      <ssd:Connection startElement="plant" startConnector="{0}" endElement="controller" endConnector="{0}"/>"#,
-                esc(&c.name)
-            );
-        }
-    }
-    for c in controller.iter().filter(|c| c.kind == "output") {
-        if c.name.starts_with("tau.") && has(&plant, &c.name, "input") {
-            let _ = writeln!(
-                x,
-                r#"      <ssd:Connection startElement="controller" startConnector="{0}" endElement="plant" endConnector="{0}"/>"#,
-                esc(&c.name)
-            );
-        }
+    for (a, from, b, to) in &links {
+        let _ = writeln!(
+            x,
+            r#"      <ssd:Connection startElement="{}" startConnector="{}" endElement="{}" endConnector="{}"/>"#,
+            a.name(),
+            esc(from),
+            b.name(),
+            esc(to)
+        );
     }
     x.push_str("    </ssd:Connections>\n  </ssd:System>\n");
     let _ = writeln!(
@@ -188,6 +253,23 @@ pub fn system_structure(scenario: &str, stop_time: f64) -> String {
 mod tests {
     use super::*;
 
+    /// The `(kind, name)` of every connector of component `name` in `ssd`.
+    fn declared(ssd: &str, name: &str) -> Vec<(String, String)> {
+        let start = ssd
+            .find(&format!(r#"<ssd:Component name="{name}""#))
+            .unwrap();
+        let block = &ssd[start..start + ssd[start..].find("</ssd:Connectors>").unwrap()];
+        block
+            .split(r#"<ssd:Connector name=""#)
+            .skip(1)
+            .map(|c| {
+                let (n, rest) = c.split_once('"').unwrap();
+                let kind = rest.split(r#"kind=""#).nth(1).unwrap();
+                (kind[..kind.find('"').unwrap()].to_string(), n.to_string())
+            })
+            .collect()
+    }
+
     #[test]
     fn every_sensor_and_torque_is_connected_once() {
         let ssd = system_structure("scenarios/step_over.yaml", 9.5);
@@ -197,5 +279,63 @@ mod tests {
         assert_eq!(ssd.matches(r#"startConnector="tau."#).count(), 24);
         assert!(ssd.contains(r#"<ssv:Parameter name="plant"><ssv:Integer value="3"/>"#));
         assert!(ssd.contains(r#"stopTime="9.5""#));
+    }
+
+    #[test]
+    fn only_connected_and_bound_variables_are_connectors() {
+        let ssd = system_structure("scenarios/step_over.yaml", 9.5);
+        for (comp, params, inputs, outputs) in [
+            (
+                "controller",
+                vec!["plant", "scenario", "K_xi"],
+                "sensor.",
+                "tau.",
+            ),
+            ("plant", vec!["scenario", "step"], "tau.", "sensor."),
+        ] {
+            let list = declared(&ssd, comp);
+            let kinds = |k: &str| list.iter().filter(|(kind, _)| kind == k).count();
+            assert_eq!(list.len(), params.len() + 61 + 24, "{comp}");
+            let bound: Vec<&str> = list
+                .iter()
+                .filter(|(k, _)| k == "parameter")
+                .map(|(_, n)| n.as_str())
+                .collect();
+            let mut want = params.clone();
+            want.sort_unstable();
+            let mut got = bound.clone();
+            got.sort_unstable();
+            assert_eq!(got, want, "{comp}: the bound parameters");
+            let (n_in, n_out) = if comp == "controller" {
+                (61, 24)
+            } else {
+                (24, 61)
+            };
+            assert_eq!((kinds("input"), kinds("output")), (n_in, n_out), "{comp}");
+            for (kind, name) in &list {
+                match kind.as_str() {
+                    "input" => {
+                        assert!(name.starts_with(inputs), "{comp}.{name}");
+                        let end = format!(r#"endElement="{comp}" endConnector="{name}"/>"#);
+                        assert_eq!(ssd.matches(&end).count(), 1, "{comp}.{name} fed once");
+                    }
+                    "output" => {
+                        assert!(name.starts_with(outputs), "{comp}.{name}");
+                        let start = format!(r#"startElement="{comp}" startConnector="{name}""#);
+                        assert_eq!(ssd.matches(&start).count(), 1, "{comp}.{name} read");
+                    }
+                    _ => assert_eq!(kind, "parameter"),
+                }
+            }
+        }
+        // The controller's other inputs (plant = com, pushes) are not declared.
+        for gone in [
+            "x.x", "xdot.z", "push.fx", "seed", "margin", "com.x", "fallen",
+        ] {
+            assert!(
+                !ssd.contains(&format!(r#"<ssd:Connector name="{gone}""#)),
+                "{gone}"
+            );
+        }
     }
 }

@@ -50,7 +50,9 @@ def test_run_plot_and_table(fmu, tmp_path):
     p = cli("run", str(push_file), "--out", str(out_push), "--workers", "2", "--fmu", fmu, env={**os.environ, "TMPDIR": str(tmp)})
     assert p.returncode == 0, p.stderr
     assert (tmp / f"mcdcm-sweep-fmu-{sha[:24]}" / "modelDescription.xml").is_file()
-    assert "100% Completed" in p.stdout + p.stderr  # Dask's progress bar
+    # Off a terminal: progress lines, no bar (test_progress_off_a_terminal.py counts them).
+    assert "\r" not in p.stdout + p.stderr
+    assert "run: [####################] 100.0% 4/4 cases" in p.stderr
     p = cli("run", str(mc_file), "--out", str(out_mc), "--workers", "0", "--fmu", fmu, "--limit", "2")
     assert p.returncode == 0, p.stderr
 

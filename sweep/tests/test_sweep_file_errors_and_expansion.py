@@ -106,7 +106,7 @@ def test_shipped_sweeps_are_valid():
     assert len(push) == 4 * 16 * 8
     assert sorted({c.push_onset_s for c in push}) == [0.15, 0.55, 2.0, 3.7]
     assert max(c.push_impulse_Ns for c in push) == 60.0
-    assert all(math.isnan(c.stop_time_s) for c in push)  # the FMU's default experiment
+    assert all(math.isnan(c.stop_time_s) for c in push)  # each case's plan + 1 s
     mc = expand(load_sweep(root / "step_over_montecarlo.yaml"))
     assert len(mc) == 500 and not any(c.has_push() for c in mc)
     assert all(0.3 <= c.friction <= 0.8 and 0.9 <= c.mass_scale <= 1.1 for c in mc)

@@ -39,6 +39,14 @@ def model(unzipped):
     return read_model_description(str(unzipped))
 
 
+@pytest.fixture(scope="session")
+def ssp_path() -> Path:
+    """closed_loop.ssp: MCDCM_SSP (tests/run exports it), else $CARGO_TARGET_DIR/fmu/."""
+    p = Path(os.environ.get("MCDCM_SSP", target_dir() / "fmu" / "closed_loop.ssp"))
+    assert p.is_file(), f"{p} is missing: build it with the packaging command (fmu/README.md)"
+    return p
+
+
 def cli_binary() -> Path:
     exe = Path(os.environ.get("MCDCM_CLI", target_dir() / "release" / "mcdcm"))
     if not exe.is_file():

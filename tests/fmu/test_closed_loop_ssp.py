@@ -1,8 +1,9 @@
 """closed_loop.ssp: the SSD validates against fmpy's SSP 1.0 schemas, names both FMUs under
-resources/ (which are the packaged FMUs), lists every variable of each as a connector of its
-causality and type, connects every sensor.* of the plant to the controller and every tau.* back,
-and binds plant = 3 (joints), the scenario and mcdcm run's K_xi; a broken SSD fails the same
-schema check; the packager's --scenario writes the wall_lean system.
+resources/ (which are the packaged FMUs), connects every sensor.* of the plant to the controller
+and every tau.* back, binds plant = 3 (joints), the scenario and mcdcm run's K_xi, and declares as
+connectors (of their causality and type) exactly the variables it connects or binds, so no input
+connector is left unfed; a broken SSD fails the same schema check; the packager's --scenario
+writes the wall_lean system.
 
 The SSP comes from MCDCM_SSP (tests/run exports it) or $CARGO_TARGET_DIR/fmu/."""
 
@@ -14,13 +15,6 @@ from pathlib import Path
 import pytest
 
 from conftest import REPO, target_dir
-
-
-@pytest.fixture(scope="session")
-def ssp_path() -> Path:
-    p = Path(os.environ.get("MCDCM_SSP", target_dir() / "fmu" / "closed_loop.ssp"))
-    assert p.is_file(), f"{p} is missing: build it with the packaging command (fmu/README.md)"
-    return p
 
 
 def read(path):
@@ -48,10 +42,6 @@ def test_the_ssd_validates_and_connects_sensors_and_torques(ssp_path, tmp_path):
                                         "resources/ToroPlant.fmu"]
         z.extractall(tmp_path)
     md = {n: read_model_description(str(tmp_path / comps[n].source)) for n in comps}
-    for n, c in comps.items():
-        # Every variable, as a connector of its causality.
-        assert [(k.name, k.kind) for k in c.connectors] == [
-            (v.name, v.causality) for v in md[n].modelVariables], n
     conns = {(c.startElement, c.startConnector, c.endElement, c.endConnector)
              for c in ssd.system.connections}
     sensors = [v.name for v in md["plant"].modelVariables
@@ -62,6 +52,20 @@ def test_the_ssd_validates_and_connects_sensors_and_torques(ssp_path, tmp_path):
     want = {("plant", s, "controller", s) for s in sensors} | {
         ("controller", t, "plant", t) for t in taus}
     assert conns == want and len(ssd.system.connections) == len(want)
+    ends = {(a, x) for a, x, _, _ in conns} | {(b, y) for _, _, b, y in conns}
+    for n, c in comps.items():
+        # Exactly the connected variables and the bound parameters, in value-reference order,
+        # each of its causality.
+        bound = set(parameters(c))
+        assert [(k.name, k.kind) for k in c.connectors] == [
+            (v.name, v.causality) for v in md[n].modelVariables
+            if (n, v.name) in ends or (v.causality == "parameter" and v.name in bound)], n
+        fed = {y for _, _, b, y in conns if b == n}
+        assert all(k.name in fed for k in c.connectors if k.kind == "input"), n
+    declared = {k.name for k in comps["controller"].connectors}
+    unfed = [v.name for v in md["controller"].modelVariables
+             if v.causality == "input" and not v.name.startswith("sensor.")]
+    assert {"x.x", "xdot.z", "push.fx"} <= set(unfed) and not declared & set(unfed)
     assert parameters(comps["controller"]) == {
         "plant": ("Integer", "3"), "scenario": ("String", "scenarios/step_over.yaml"),
         "K_xi": ("Real", "0.3")}
@@ -73,22 +77,30 @@ def test_the_ssd_validates_and_connects_sensors_and_torques(ssp_path, tmp_path):
     assert f'<ssd:DefaultExperiment startTime="0.0" stopTime="{float(stop)!r}"/>' in text
 
 
-def test_connector_types_are_the_variables_types(ssp_path):
+def test_connector_types_are_the_variables_types(ssp_path, tmp_path):
+    from fmpy import read_model_description
     from lxml import etree
 
     ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
           "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
-    root = etree.fromstring(zipfile.ZipFile(ssp_path).read("SystemStructure.ssd"))
+    with zipfile.ZipFile(ssp_path) as z:
+        root = etree.fromstring(z.read("SystemStructure.ssd"))
+        z.extractall(tmp_path)
     types = {}
     for comp in root.findall(".//ssd:Component", ns):
+        md = read_model_description(str(tmp_path / comp.get("source")))
+        var = {v.name: v.type for v in md.modelVariables}
         for c in comp.findall("ssd:Connectors/ssd:Connector", ns):
             (child,) = list(c)
             types[(comp.get("name"), c.get("name"))] = etree.QName(child).localname
+            # The variable's type; an Enumeration is set by its value, as an Integer.
+            want = {"Enumeration": "Integer"}.get(var[c.get("name")], var[c.get("name")])
+            assert types[(comp.get("name"), c.get("name"))] == want, c.get("name")
     assert types[("controller", "plant")] == "Integer"  # the Enumeration, set by its value
     assert types[("controller", "scenario")] == "String"
-    assert types[("controller", "fallen")] == "Boolean"
+    assert types[("controller", "sensor.base.q.w")] == "Real"
     assert types[("plant", "tau.foot_r.alpha")] == "Real"
-    assert types[("plant", "fallen")] == "Boolean"
+    assert types[("plant", "step")] == "Real"
 
 
 def test_a_broken_ssd_fails_the_schema_check(ssp_path, tmp_path):

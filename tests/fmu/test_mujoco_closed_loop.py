@@ -3,10 +3,18 @@ the exported TORO stepped by MuJoCo at 1 kHz (fmu/examples/mujoco_closed_loop.py
 example, is the loop). The metrics come from MuJoCo's own data with summary.json's definitions;
 the acceptance limits of issue 13: not fallen, CoM RMS ≤ 2 cm, max ≤ 5 cm, final ≤ 2 cm, torso
 tilt ≤ 5°, foot slip ≤ 1 cm, contact timing ≤ 50 ms. The FMU's init.* posture is MuJoCo's
-keyframe `init`."""
+keyframe `init`.
+
+Run as a command with its output piped (a log, not a terminal), the example prints a progress
+line at each tenth of the steps and no carriage return; it writes its CSV and summary before it
+plots, and without matplotlib it says how to install it and exits 0 with those written."""
 
 import importlib.util
+import json
 import os
+import re
+import subprocess
+import sys
 
 import pytest
 
@@ -34,3 +42,61 @@ def test_the_fmu_balances_the_robot_on_mujoco(fmu_path, tmp_path, name):
     assert summary["contact_events_missed"] == 0, summary
     timing = summary["contact_timing_error_s"]
     assert timing is not None and timing <= 0.05, summary
+
+
+EXAMPLE = REPO / "fmu" / "examples" / "mujoco_closed_loop.py"
+STOP_S = 0.3  # s of step_over: 300 steps, a log line every 30
+PROGRESS = re.compile(r"^simulate: \[[# ]{20}\] +(\d+\.\d)% (\d+)/300 steps \(t = [\d.]+ s\), [\d.]+ s, \d+ steps/s$")
+
+
+def run_example(fmu_path, out, env=None):
+    """The example as a command, stdout and stderr piped, writing into `out`."""
+    env = {**os.environ, **(env or {})}
+    env.setdefault("MCDCM_CLI", str(example.cli_binary()))
+    return subprocess.run(
+        [sys.executable, str(EXAMPLE), "--fmu", str(fmu_path), "--scenario", str(REPO / "scenarios" / "step_over.yaml"),
+         "--stop", str(STOP_S), "--csv", str(out / "loop.csv"), "--summary", str(out / "summary.json"),
+         "--plot", str(out / "loop.png")],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=600, cwd=out, env=env,
+    )
+
+
+def check_written(p, out):
+    assert p.returncode == 0, p.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["ticks"] == 300 and not summary["fallen"], summary
+    assert json.loads(p.stdout) == summary
+    lines = (out / "loop.csv").read_text().splitlines()
+    assert lines[0].startswith("t,com_ref_x,") and len(lines) == 1 + 300
+    # A log line at each tenth (steps done, elapsed, rate), no bar.
+    assert "\r" not in p.stderr
+    found = [m for m in map(PROGRESS.match, p.stderr.splitlines()) if m]
+    assert [int(m.group(2)) for m in found] == list(range(30, 301, 30)), p.stderr
+    assert found[-1].group(1) == "100.0"
+
+
+def test_without_matplotlib_everything_but_the_plot_is_written(fmu_path, tmp_path):
+    # A matplotlib package first on the path whose import fails as a missing one does.
+    shim = tmp_path / "no_matplotlib" / "matplotlib"
+    shim.mkdir(parents=True)
+    (shim / "__init__.py").write_text(
+        'raise ModuleNotFoundError("No module named \'matplotlib\'", name="matplotlib")\n')
+    path = os.pathsep.join(filter(None, [str(shim.parent), os.environ.get("PYTHONPATH")]))
+    probe = subprocess.run([sys.executable, "-c", "import matplotlib"], capture_output=True, text=True,
+                           env={**os.environ, "PYTHONPATH": path})
+    assert probe.returncode != 0 and "No module named 'matplotlib'" in probe.stderr
+    out = tmp_path / "out"
+    out.mkdir()
+    p = run_example(fmu_path, out, env={"PYTHONPATH": path})
+    check_written(p, out)
+    assert "pip install matplotlib==3.11.2" in p.stderr, p.stderr
+    assert not (out / "loop.png").exists()
+
+
+def test_plots_by_default_with_matplotlib(fmu_path, tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    p = run_example(fmu_path, out)
+    check_written(p, out)
+    assert "pip install" not in p.stderr, p.stderr
+    assert (out / "loop.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

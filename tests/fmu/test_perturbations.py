@@ -5,9 +5,9 @@ errors `plant.friction`, `plant.massScale`, `plant.comOffset.*` set as `--fricti
 every shared column, and its `metrics.*` are summary.json's (tilt converted from degrees).
 
 Tick k runs at plan time k H: `mcdcm run --push T,FX,FY,FZ,D` applies the force on the ticks
-with T <= k H < T + D; an fmi2DoStep from (k - 1) H to k H runs tick k, so `push.*` is set to
-the force before that doStep exactly when k H is in [T, T + D) and to 0 otherwise (the same
-floating-point comparisons). Also: a NaN push and massScale 3 are fmi2Error with the value
+k_on <= k < k_off, k_on = ceil(T / H - 1e-6), k_off = ceil((T + D) / H - 1e-6) (`Push::ticks`,
+crates/sim/src/push.rs); an fmi2DoStep from (k - 1) H to k H runs tick k, so `push.*` is set to
+the force before that doStep exactly when k_on <= k < k_off and to 0 otherwise. Also: a NaN push and massScale 3 are fmi2Error with the value
 unchanged, and fmi2Reset keeps the plan (the log says it is reused; the outputs after Reset are
 bit-identical to a fresh instance's)."""
 
@@ -56,8 +56,9 @@ def run_fmu(s, ticks, push, friction, mass_scale, com_offset, names):
     push_vrs = [s.vr[f"push.f{a}"] for a in AXES]
     got = np.empty((ticks, len(names)))
     got[0] = s.fmu.getReal(vrs)
+    k_on, k_off = (math.ceil(t / H - 1e-6) for t in (t_push, t_push + d))
     for k in range(1, ticks):
-        on = t_push <= k * H < t_push + d
+        on = k_on <= k < k_off
         s.fmu.setReal(push_vrs, list(force) if on else [0.0, 0.0, 0.0])
         s.fmu.doStep((k - 1) * H, H)
         got[k] = s.fmu.getReal(vrs)

@@ -21,7 +21,7 @@ const BATCHES: usize = QUEUE_SAMPLES / BATCH_SAMPLES;
 
 /// An [`McapRecorder`] moved to a worker thread: [`Self::write`] copies the sample into the
 /// current batch of [`BATCH_SAMPLES`] and queues a full batch (it blocks only when the encoder
-/// is [`QUEUE_SAMPLES`] behind); the worker encodes and compresses in order, so the file is the
+/// is [`QUEUE_SAMPLES`] behind); the worker encodes (and compresses, if chosen) in order, so the file is the
 /// one the recorder would write on the caller's thread. The batches are reused, so once
 /// [`QUEUE_SAMPLES`] have been written nothing more is allocated. The FMU uses it for
 /// `recordPath`, `mcdcm run` for `run.mcap`.

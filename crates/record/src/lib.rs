@@ -9,12 +9,14 @@
 //!
 //! Encoding: the signal channels are protobuf (MCAP schema encoding `protobuf`, a
 //! `FileDescriptorSet` of `mcdcm/signals.proto` built by hand, [`SIGNALS_PROTO`]), one message
-//! per sample, every f64 a `double` bit for bit; the plan and the 3D topics are JSON with JSON
+//! per sample, every f64 a `double` bit for bit (scalars at their proto3 default left out); the
+//! plan and the 3D topics are JSON with JSON
 //! Schemas, the 3D ones under Foxglove's well-known schema names `foxglove.SceneUpdate` and
 //! `foxglove.FrameTransforms`, at a display rate ([`RecordOptions::scene_rate`], 50 Hz by
 //! default). Units are SI (m, s, N, N·m, rad); log times are the simulated time t_k in
 //! nanoseconds, round(t_k · 10⁹). Messages are written into reused buffers (the JSON by hand,
-//! numbers through `ryu`), and chunks are compressed on the caller's thread;
+//! drawing numbers to 10⁻⁶ from a digit table), chunks uncompressed by default (zstd on the
+//! caller's thread if chosen);
 //! [`BackgroundRecorder`] moves all of that to a worker thread, so a real-time loop only copies
 //! each sample into a queue.
 //!

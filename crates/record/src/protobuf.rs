@@ -5,7 +5,9 @@
 //! varint and that many bytes (wire type 2: strings, bytes, nested messages).
 //!
 //! Everything appends to a reused `Vec<u8>`: once it has grown, encoding allocates nothing.
-//! Every field is written, defaults included, in field-number order, which proto3 readers accept.
+//! These functions write every field they are given, in the order given (field-number order);
+//! the signal messages leave out scalars at their proto3 default themselves
+//! (`crate::signals`), the descriptors (proto2, where presence matters) do not.
 
 /// Wire type of varints.
 const VARINT: u64 = 0;
@@ -29,8 +31,15 @@ fn key(out: &mut Vec<u8>, field: u32, wire: u64) {
 
 /// A `double` field.
 pub(crate) fn double(out: &mut Vec<u8>, field: u32, v: f64) {
-    key(out, field, I64);
-    out.extend_from_slice(&v.to_le_bytes());
+    if field < 16 {
+        // A one-byte key: key and value in one 9-byte append.
+        let b = v.to_le_bytes();
+        let k = ((u64::from(field) << 3) | I64) as u8;
+        out.extend_from_slice(&[k, b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]);
+    } else {
+        key(out, field, I64);
+        out.extend_from_slice(&v.to_le_bytes());
+    }
 }
 
 /// A `uint64`, `uint32`, `int32` (non-negative) or enum field.
@@ -49,6 +58,13 @@ pub(crate) fn bytes(out: &mut Vec<u8>, field: u32, data: &[u8]) {
     key(out, field, LEN);
     varint(out, data.len() as u64);
     out.extend_from_slice(data);
+}
+
+/// Starts a nested message in `field` whose length, `len` bytes, is known up front (its fields
+/// then follow; no [`end`]).
+pub(crate) fn sized(out: &mut Vec<u8>, field: u32, len: usize) {
+    key(out, field, LEN);
+    varint(out, len as u64);
 }
 
 /// Starts a nested message in `field`; returns the mark [`end`] needs. The length is not known

@@ -24,8 +24,11 @@ use crate::signals;
 pub enum Compression {
     /// Uncompressed chunks.
     None,
-    /// zstd (no worker threads). LZ4, the other MCAP compression, was measured at the same
-    /// write cost with twice the file size (3.2 MB against 1.5 MB for 1 s), so it is not built.
+    /// zstd (no worker threads): about half the file, but compressing the ~2.2 kB a 1 kHz
+    /// sample takes costs as much CPU as all the rest of recording together (≈ 50 000
+    /// instructions a sample under callgrind, against ≈ 22 000), so it is not the default.
+    /// LZ4, the other MCAP compression, was measured at about the same cost (≈ 40 000) with a
+    /// larger file, so it is not built.
     Zstd,
 }
 
@@ -53,17 +56,17 @@ pub struct RecordOptions {
 }
 
 impl Default for RecordOptions {
-    /// zstd level 1, 256 KiB chunks, `/tf` and `/scene` at 50 Hz, 1 mm/N arrows, trails of
-    /// the last 2 s at 50 Hz.
+    /// Uncompressed chunks (zstd level 1 when [`Compression::Zstd`] is chosen), 256 KiB
+    /// chunks, `/tf` and `/scene` at 50 Hz, 1 mm/N arrows, trails of the last 2 s at 25 Hz.
     fn default() -> Self {
         Self {
-            compression: Compression::Zstd,
+            compression: Compression::None,
             compression_level: 1,
             chunk_size: 256 * 1024,
             scene_rate: DEFAULT_SCENE_RATE,
             force_scale: 1e-3,
-            trail_rate: 50.0,
-            trail_len: 100,
+            trail_rate: 25.0,
+            trail_len: 50,
         }
     }
 }
@@ -264,6 +267,7 @@ impl McapRecorder {
             .compression_threads(0)
             .compression_level(options.compression_level)
             .chunk_size(Some(options.chunk_size))
+            .calculate_chunk_crcs(options.compression != Compression::None)
             .library(format!("mcdcm-record/{}", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::new(file))
             .map_err(|e| RecordError::mcap(&name, e))?;

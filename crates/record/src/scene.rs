@@ -205,22 +205,53 @@ impl Entity {
         thickness: f64,
         c: Color,
     ) {
+        self.line_strip_by(out, points, json::vec3_fixed, thickness, c);
+    }
+
+    /// [`Self::line_strip`] through points already written as JSON (`json::vec3_fixed`).
+    fn line_strip_json<'a>(
+        &mut self,
+        out: &mut String,
+        points: impl Iterator<Item = &'a str>,
+        thickness: f64,
+        c: Color,
+    ) {
+        self.line_strip_by(out, points, |out, p| out.push_str(p), thickness, c);
+    }
+
+    /// A line strip whose points `write` appends, comma-separated.
+    fn line_strip_by<T>(
+        &mut self,
+        out: &mut String,
+        points: impl Iterator<Item = T>,
+        write: impl Fn(&mut String, T),
+        thickness: f64,
+        c: Color,
+    ) {
+        self.line_strip_begin(out, thickness);
+        for (i, p) in points.enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            write(out, p);
+        }
+        line_strip_end(out, c);
+    }
+
+    fn line_strip_begin(&mut self, out: &mut String, thickness: f64) {
         self.item(out, LINES);
         out.push_str("{\"type\":0,\"pose\":");
         json::position(out, &Vector3::zeros());
         out.push_str(",\"thickness\":");
         fixed(out, thickness);
         out.push_str(",\"scale_invariant\":false,\"points\":[");
-        for (i, p) in points.enumerate() {
-            if i > 0 {
-                out.push(',');
-            }
-            json::vec3_fixed(out, p);
-        }
-        out.push_str("],\"color\":");
-        out.push_str(c);
-        out.push_str(",\"colors\":[],\"indices\":[]}");
     }
+}
+
+fn line_strip_end(out: &mut String, c: Color) {
+    out.push_str("],\"color\":");
+    out.push_str(c);
+    out.push_str(",\"colors\":[],\"indices\":[]}");
 }
 
 /// `{"sec":0,"nsec":0}`.
@@ -446,7 +477,10 @@ impl DynamicScene {
 #[derive(Debug)]
 pub(crate) struct Trails {
     len: usize,
-    points: [VecDeque<Vector3<f64>>; 3],
+    /// The points of each trail, each written as JSON once, when it is added: a message
+    /// repeats the last `len` points, so formatting them anew each time would cost `len` times
+    /// as much. The strings are reused once a trail is full, so nothing is allocated then.
+    points: [VecDeque<String>; 3],
 }
 
 impl Trails {
@@ -461,17 +495,57 @@ impl Trails {
     /// each for the measured CoM, DCM and VRP.
     pub(crate) fn write(&mut self, out: &mut String, time: &str, s: &Sample) {
         for (trail, v) in self.points.iter_mut().zip([s.com, s.dcm, s.vrp]) {
-            if trail.len() == self.len {
-                trail.pop_front();
-            }
-            trail.push_back(v);
+            let mut point = if trail.len() == self.len {
+                trail.pop_front().unwrap_or_default()
+            } else {
+                String::with_capacity(48)
+            };
+            point.clear();
+            json::vec3_fixed(&mut point, &v);
+            trail.push_back(point);
         }
         let mut scene = SceneWriter::begin(out);
         let mut e = scene.entity(out, time, WORLD_FRAME, "trails", false);
         for (trail, color) in self.points.iter().zip([COM, DCM, VRP]) {
-            e.line_strip(out, trail.iter(), 0.006, color);
+            e.line_strip_json(out, trail.iter().map(String::as_str), 0.006, color);
         }
         e.end(out);
         scene.end(out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The trail message with each point formatted once equals the one formatted anew from
+    /// the last `len` samples, before and after the trail is full.
+    #[test]
+    fn cached_trail_points_are_the_points() {
+        let len = 5;
+        let mut trails = Trails::new(len);
+        let mut history: Vec<[Vector3<f64>; 3]> = Vec::new();
+        for k in 0..12 {
+            let t = f64::from(k);
+            let s = Sample {
+                com: Vector3::new(0.1 * t, -0.25 * t, 0.9 + 1e-7 * t),
+                dcm: Vector3::new(0.3 * t, 0.0, -1.5),
+                vrp: Vector3::new(-t, 2.0 / (t + 1.0), 0.123_456_789),
+                ..Sample::default()
+            };
+            history.push([s.com, s.dcm, s.vrp]);
+            let mut got = String::new();
+            trails.write(&mut got, "T", &s);
+            let last = &history[history.len().saturating_sub(len)..];
+            let mut want = String::new();
+            let mut scene = SceneWriter::begin(&mut want);
+            let mut e = scene.entity(&mut want, "T", WORLD_FRAME, "trails", false);
+            for (i, color) in [COM, DCM, VRP].into_iter().enumerate() {
+                e.line_strip(&mut want, last.iter().map(|p| &p[i]), 0.006, color);
+            }
+            e.end(&mut want);
+            scene.end(&mut want);
+            assert_eq!(got, want, "sample {k}");
+        }
     }
 }

@@ -92,7 +92,7 @@ fn channels_carry_foxglove_schemas() {
     }
     let trails = &messages["/scene/trails"];
     let chosen = decimated(&rec.samples, options.trail_rate);
-    assert_eq!(chosen.len(), 50, "50 Hz over 1 s");
+    assert_eq!(chosen.len(), 25, "25 Hz over 1 s");
     assert_eq!(trails.len(), chosen.len());
     for (m, &i) in trails.iter().zip(&chosen) {
         assert_eq!(m.log_time, (rec.samples[i].t * 1e9).round() as u64);

@@ -99,6 +99,9 @@ impl SimOptions {
             self.dt > 0.0 && self.dt <= 0.01,
             "must be in (0, 0.01] s",
         )?;
+        if let Some(push) = &self.push {
+            push.validate_ticks(self.dt)?;
+        }
         check(
             "settle_time",
             self.settle_time,
@@ -348,9 +351,14 @@ impl ClosedLoop {
         if !was_fallen && let Some(at) = self.control.fell_at() {
             self.metrics.fell(at);
         }
+        let dt = self.control.options().dt;
         match (&self.control.options().push, self.extra_force) {
-            (Some(push), None) => self.plant.set_base_external_force(push.force_at(t)),
-            (Some(push), Some(f)) => self.plant.set_base_external_force(push.force_at(t) + f),
+            (Some(push), None) => self
+                .plant
+                .set_base_external_force(push.force_on_tick(self.k, dt)),
+            (Some(push), Some(f)) => self
+                .plant
+                .set_base_external_force(push.force_on_tick(self.k, dt) + f),
             (None, Some(f)) => self.plant.set_base_external_force(f),
             (None, None) => {}
         }

@@ -33,7 +33,7 @@ class Case:
     case_id: str
     scenario: str
     planner_seed: int  # -1: the scenario's own
-    stop_time_s: float  # NaN: the FMU's default experiment
+    stop_time_s: float  # NaN: `mcdcm run`'s, the case's plan + 1 s (>= 5 s after a push)
     control_period_s: float  # NaN: the FMU's start value
     sample: int
     push_impulse_Ns: float  # N·s; NaN: no push

@@ -43,6 +43,22 @@ def _cases(sweep_file: str, limit: Optional[int]):
     return sweep, cases
 
 
+def _security(a):
+    """The Security for `--scheduler` (None: tcp:// on this host, or no scheduler); refuses
+    TLS options without a scheduler."""
+    from .cluster import security_for
+
+    tls = [o for o, v in (("--tls-ca-file", a.tls_ca_file), ("--tls-cert", a.tls_cert), ("--tls-key", a.tls_key)) if v is not None]
+    if a.connect_timeout is not None and not a.connect_timeout > 0:
+        raise CliError(f"--connect-timeout {a.connect_timeout}: expected > 0 s")
+    if not a.scheduler:
+        if tls or a.connect_timeout is not None:
+            given = tls + (["--connect-timeout"] if a.connect_timeout is not None else [])
+            raise CliError(f"{', '.join(given)}: only with --scheduler (a LocalCluster runs on this host)")
+        return None
+    return security_for(a.scheduler, a.tls_ca_file, a.tls_cert, a.tls_key)
+
+
 def cmd_run(a) -> int:
     from .fmu_case import check_variables
     from .runner import fall_rate, run_dask, run_serial
@@ -50,15 +66,19 @@ def cmd_run(a) -> int:
 
     sweep, cases = _cases(a.sweep, a.limit)
     fmu = _fmu(a.fmu)
-    check_variables(fmu, cases)
     if a.workers < 0:
         raise CliError(f"--workers {a.workers}: expected >= 0 (0: in this process)")
+    security = _security(a)
+    check_variables(fmu, cases)
     where = a.scheduler or (f"a LocalCluster of {a.workers} workers" if a.workers else "this process")
     print(f"{len(cases)} cases of {sweep.path} on {where}", file=sys.stderr)
     if a.workers == 0 and not a.scheduler:
-        res = run_serial(cases, fmu)
+        res = run_serial(cases, fmu, progress=True)
     else:
-        res = run_dask(cases, fmu, workers=a.workers, scheduler=a.scheduler, retries=a.retries)
+        res = run_dask(
+            cases, fmu, workers=a.workers, scheduler=a.scheduler, retries=a.retries,
+            security=security, connect_timeout=a.connect_timeout,
+        )
     meta = {
         "sweep_file": sweep.path,
         "sweep_text": sweep.text,
@@ -141,7 +161,19 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("sweep", metavar="SWEEP.yaml")
     r.add_argument("--out", required=True, metavar="DIR")
     r.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2; 0: serially in this process)")
-    r.add_argument("--scheduler", metavar="ADDR", help="an existing Dask scheduler, tcp://HOST:PORT (then --workers is ignored)")
+    r.add_argument(
+        "--scheduler", metavar="ADDR",
+        help="an existing Dask scheduler (then --workers is ignored): tls://HOST:PORT with --tls-ca-file, "
+        "--tls-cert, --tls-key (or Dask's distributed.comm.tls configuration); plain tcp://127.0.0.1:PORT "
+        "only for a scheduler on this host",
+    )
+    r.add_argument("--tls-ca-file", metavar="PEM", help="the cluster's CA certificate (a tls:// scheduler)")
+    r.add_argument("--tls-cert", metavar="PEM", help="this client's certificate, signed by that CA")
+    r.add_argument("--tls-key", metavar="PEM", help="its private key (omit if --tls-cert holds it)")
+    r.add_argument(
+        "--connect-timeout", type=float, metavar="S",
+        help="seconds to reach the scheduler (default: Dask's distributed.comm.timeouts.connect, 30 s)",
+    )
     r.add_argument("--fmu", metavar="PATH", help="MultiContactDcm.fmu (default: $MCDCM_FMU)")
     r.add_argument("--limit", type=int, metavar="N", help="only the first N cases")
     r.add_argument("--retries", type=int, default=2, help="retries of a failed task (default 2)")
@@ -162,15 +194,19 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
+    from .cluster import ConnectError, SchedulerError
     from .fmu_case import MissingVariables
     from .sweepfile import SweepError
 
     a = parser().parse_args(argv)
     try:
         return a.fn(a)
-    except (CliError, SweepError, MissingVariables, FileNotFoundError) as e:
+    except (CliError, SweepError, MissingVariables, SchedulerError, FileNotFoundError) as e:
         print(f"mcdcm-sweep: error: {e}", file=sys.stderr)
         return 2
+    except ConnectError as e:
+        print(f"mcdcm-sweep: error: {e}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

@@ -3,13 +3,20 @@
 Each process keeps one instance per unpacked FMU, created on its first case and reused with
 fmi2Reset between cases (the FMU keeps its plan across Reset, so a worker plans once). A case:
 
-1. fmi2SetupExperiment(0, n h), fmi2EnterInitializationMode, the case's parameters
+1. fmi2SetupExperiment(0, no stop time), fmi2EnterInitializationMode, the case's parameters
    (``scenario``, ``seed``, ``controlPeriod``, ``plant.friction``, ``plant.massScale``,
-   ``plant.comOffset.*``; only those the case sets), fmi2ExitInitializationMode;
-2. n = ⌊t_stop / h⌋ steps of h = controlPeriod, step k from t_k = k h. The push of impulse J
-   (N·s), direction θ (rad) and duration T (s) is the force F = J / T (cos θ, sin θ, 0) (N) on
-   ``push.fx``, ``push.fy``, ``push.fz``, set on the ticks with t_k in [onset, onset + T) and 0
-   otherwise; the run stops after the first step at which ``fallen`` is true;
+   ``plant.comOffset.*``; only those the case sets), fmi2ExitInitializationMode, which runs
+   tick 0;
+2. ticks 0 … n − 1 of h = controlPeriod, as `mcdcm run` runs them: n = round(t_stop / h), with
+   t_stop the case's ``stop_time_s`` or, by default, `mcdcm run`'s: the case's own plan
+   duration (the FMU's ``total``, read after initialization) + 1 s, and with a push at least
+   5 s after its end (:func:`default_stop_time`); the doStep from
+   (k − 1) h to k h runs tick k, so n − 1 doSteps. The push of impulse J (N·s), direction θ
+   (rad) and duration T (s) is the force F = J / T (cos θ, sin θ, 0) (N) on ``push.fx``,
+   ``push.fy``, ``push.fz`` on the ticks of :func:`push_ticks` (`mcdcm run --push`'s ticks), set
+   before the doStep that runs the push's first tick (before fmi2ExitInitializationMode for
+   tick 0) and reset to 0 before the one after its last; the run stops after the first tick at
+   which ``fallen`` is true;
 3. the ``metrics.*`` outputs are read (the same numbers as `mcdcm run`'s summary.json), then
    fmi2Terminate and, before the next case, fmi2Reset.
 
@@ -61,17 +68,47 @@ RESULT_FIELDS = [
     "foot_slip_m",
     "hand_slip_m",
     "sim_time_s",
+    "run_stop_time_s",
     "run_time_s",
     "worker",
     "error",
 ]
 MAX_LOG_LINES = 40
+SETTLE_TIME_S = 1.0  # `mcdcm run`'s settle time after the plan (SimOptions::settle_time)
+AFTER_PUSH_S = 5.0  # `mcdcm run --push` runs at least this long after the push (cli/src/run.rs)
+TICK_EPS = 1e-6  # ticks; crates/sim/src/push.rs, TICK_EPS
+
+
+def push_ticks(onset_s: float, duration_s: float, h: float) -> range:
+    """The ticks k (t_k = k h) a push on [onset, onset + duration) acts on: k_on <= k < k_off,
+    k_on = ceil(onset / h - eps), k_off = ceil((onset + duration) / h - eps), eps = 1e-6 — the
+    one definition, `Push::ticks` in crates/sim/src/push.rs, written out again here."""
+    def tick(t: float) -> int:
+        return max(int(math.ceil(t / h - TICK_EPS)), 0)
+
+    return range(tick(onset_s), tick(onset_s + duration_s))
+
+
+def default_stop_time(total_s: float, case: Case) -> float:
+    """`mcdcm run`'s stop time for the case: the plan's duration + the settle time, max(1 s,
+    5 s after the end of the push − the plan's duration) — the same floating-point operations
+    as crates/cli/src/run.rs, so the same tick count."""
+    settle = SETTLE_TIME_S
+    if case.has_push():
+        settle = max(settle, (case.push_onset_s + case.push_duration_s) + AFTER_PUSH_S - total_s)
+    return total_s + settle
+
+
+def run_ticks(stop_time_s: float, h: float) -> int:
+    """The number of ticks of a run to `stop_time_s`: t_stop / h rounded half away from zero
+    (Rust's f64::round), as `mcdcm run` counts the ticks to the plan's end + its settle time."""
+    return int(math.floor(stop_time_s / h + 0.5))
 
 
 def required_variables(cases: List[Case]) -> List[str]:
     """The FMU variables the cases need: the metrics always, the push inputs and the model
     parameters when some case sets them."""
-    need = ["fallen", "controlPeriod", "scenario", "seed"] + list(METRICS)
+    need = ["fallen", "controlPeriod", "scenario", "seed", "total"] + list(METRICS)
     if any(c.has_push() for c in cases):
         need += list(PUSH)
     for field, var in MODEL.items():
@@ -197,7 +234,6 @@ class FmuInstance:
         md = read_model_description(str(self.unzipped))
         self.vars = {v.name: v for v in md.modelVariables}
         self.vr = {n: v.valueReference for n, v in self.vars.items()}
-        self.default_stop = float(md.defaultExperiment.stopTime)
         self.default_h = float(self.vars["controlPeriod"].start)
         self.log = _Log()
         self._key, self._cb = _callbacks(self.log)
@@ -224,9 +260,18 @@ class FmuInstance:
         self.needs_reset = True
         self.log.lines.clear()
         h = case.control_period_s if math.isfinite(case.control_period_s) else self.default_h
-        stop = case.stop_time_s if math.isfinite(case.stop_time_s) else self.default_stop
-        n = int(math.floor(stop / h + 1e-9))
-        f.setupExperiment(startTime=0.0, stopTime=n * h)
+        ticks = None
+        force = (0.0, 0.0, 0.0)
+        push_vr = [self.vr[v] for v in PUSH] if case.has_push() else []
+        if case.has_push():
+            ticks = push_ticks(case.push_onset_s, case.push_duration_s, h)
+            mag = case.push_impulse_Ns / case.push_duration_s
+            force = (mag * math.cos(case.push_direction_rad), mag * math.sin(case.push_direction_rad), 0.0)
+            if len(ticks) == 0:
+                raise ValueError(
+                    f"the push at {case.push_onset_s} s for {case.push_duration_s} s starts and "
+                    f"ends between two ticks of {h} s: it would act on none")
+        f.setupExperiment(startTime=0.0)
         f.enterInitializationMode()
         f.setString([self.vr["scenario"]], [case.scenario])
         f.setInteger([self.vr["seed"]], [int(case.planner_seed)])
@@ -236,36 +281,34 @@ class FmuInstance:
             v = getattr(case, field)
             if math.isfinite(v):
                 f.setReal([self.vr[var]], [v])
+        if ticks is not None and ticks.start == 0:
+            f.setReal(push_vr, list(force))  # tick 0 runs in fmi2ExitInitializationMode
         f.exitInitializationMode()
+        if math.isfinite(case.stop_time_s):
+            stop = case.stop_time_s
+        else:
+            stop = default_stop_time(f.getReal([self.vr["total"]])[0], case)
+        n = max(run_ticks(stop, h), 1)
 
-        k_on = k_off = -1
-        force = (0.0, 0.0, 0.0)
-        if case.has_push():
-            k_on = int(math.ceil(case.push_onset_s / h - 1e-9))
-            k_off = int(math.ceil((case.push_onset_s + case.push_duration_s) / h - 1e-9))
-            mag = case.push_impulse_Ns / case.push_duration_s
-            force = (mag * math.cos(case.push_direction_rad), mag * math.sin(case.push_direction_rad), 0.0)
-        push_vr = [self.vr[v] for v in PUSH] if case.has_push() else []
         fallen_vr = [self.vr["fallen"]]
-        fallen = False
-        k = 0
-        while k < n:
-            if k == k_on and k_off > k_on:
+        fallen = bool(f.getBoolean(fallen_vr)[0])
+        k = 0  # the last tick run
+        while k + 1 < n and not fallen:
+            if ticks is not None and k + 1 == ticks.start:
                 f.setReal(push_vr, list(force))
-            elif k == k_off:
+            elif ticks is not None and k + 1 == ticks.stop:
                 f.setReal(push_vr, [0.0, 0.0, 0.0])
             f.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
             k += 1
-            if f.getBoolean(fallen_vr)[0]:
-                fallen = True
-                break
+            fallen = bool(f.getBoolean(fallen_vr)[0])
         values = f.getReal([self.vr[v] for v in METRICS])
         f.terminate()
         row = {col: float(v) for col, v in zip(METRICS.values(), values)}
         row["fallen"] = fallen
         if row["fall_time_s"] < 0:
             row["fall_time_s"] = float("nan")
-        row["sim_time_s"] = k * h
+        row["sim_time_s"] = (k + 1) * h  # ticks 0..=k, each of h: summary.json's simulated_s
+        row["run_stop_time_s"] = stop
         return row
 
     def free(self) -> None:

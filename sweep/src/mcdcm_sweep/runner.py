@@ -9,6 +9,11 @@ named by their SHA-256. Each task then runs one case on its process's cached ins
 a case whose task still fails is a row with the error. Results are gathered into one list of
 rows sorted by case_id, each case exactly once. On Ctrl-C the finished cases are returned and
 the rest cancelled.
+
+An existing scheduler is reached through :mod:`mcdcm_sweep.cluster` (tls:// with certificates,
+or tcp:// on this host only); a LocalCluster listens on 127.0.0.1. Progress is a
+:class:`mcdcm_sweep.progress.Reporter` on stderr: a bar on a terminal, a line at each tenth of
+the cases otherwise.
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ from typing import Callable, List, Optional
 
 from . import fmu_case
 from .cases import Case
+from .progress import Reporter
 
 
 @dataclass
@@ -65,35 +71,44 @@ def _plugin_class():
     return FmuPlugin
 
 
-def _client(workers: int, scheduler: Optional[str]):
+def _client(workers: int, scheduler: Optional[str], security=None, connect_timeout: Optional[float] = None):
     from distributed import Client, LocalCluster
 
     if scheduler:
-        return Client(scheduler), None
+        from .cluster import connect
+
+        return connect(scheduler, security, connect_timeout), None
     cluster = LocalCluster(
+        host="127.0.0.1",
         n_workers=workers,
         threads_per_worker=1,
         processes=True,
         dashboard_address=None,
-        silence_logs=40,  # logging.ERROR: no INFO lines between the progress bar's
+        silence_logs=40,  # logging.ERROR: no INFO lines between the progress lines
     )
     return Client(cluster), cluster
 
 
-def run_serial(cases: List[Case], fmu: str) -> SweepResult:
+def run_serial(cases: List[Case], fmu: str, progress: bool = False) -> SweepResult:
     """The cases one after another in this process (the reference the distributed runs are
-    compared with)."""
+    compared with); `progress`: report them on stderr."""
     t0 = time.perf_counter()
     data = Path(fmu).read_bytes()
     sha = fmu_case.sha256_bytes(data)
     folder = fmu_case.unpack(data, sha)
     rows = []
+    reporter = Reporter(len(cases)) if progress else None
     try:
         for c in cases:
             rows.append(fmu_case.run_case(c, folder))
+            if reporter is not None:
+                reporter.update(len(rows))
         complete = True
     except KeyboardInterrupt:
         complete = False
+    finally:
+        if reporter is not None:
+            reporter.finish()
     rows.sort(key=lambda r: r["case_id"])
     return SweepResult(rows, complete, sha, time.perf_counter() - t0, workers=0)
 
@@ -106,11 +121,15 @@ def run_dask(
     retries: int = 2,
     progress: bool = True,
     on_result: Optional[Callable[[int, object], None]] = None,
+    security=None,
+    connect_timeout: Optional[float] = None,
 ) -> SweepResult:
-    """Runs the cases on Dask; `on_result(n_done, client)` is called after each finished case
-    (then the progress bar is not shown). Checks first that the FMU has the variables the cases
-    need (MissingVariables)."""
-    from distributed import as_completed, progress as dask_progress
+    """Runs the cases on Dask; `progress`: report them on stderr; `on_result(n_done, client)` is
+    called after each finished case. `scheduler`: an existing scheduler's address, reached with
+    `security` (:func:`mcdcm_sweep.cluster.security_for`'s result for it) within
+    `connect_timeout` seconds. Checks first that the FMU has the variables the cases need
+    (MissingVariables)."""
+    from distributed import as_completed
 
     fmu_case.check_variables(fmu, cases)
     data = Path(fmu).read_bytes()
@@ -118,7 +137,7 @@ def run_dask(
     if len({c.case_id for c in cases}) != len(cases):
         raise ValueError("two cases have the same case_id")
     t0 = time.perf_counter()
-    client, cluster = _client(workers, scheduler)
+    client, cluster = _client(workers, scheduler, security, connect_timeout)
     rows = {}
     complete = True
     try:
@@ -133,18 +152,20 @@ def run_dask(
             pure=False,
         )
         by_key = {f.key: c for f, c in zip(futures, cases)}
+        reporter = Reporter(len(cases)) if progress else None
         try:
-            if on_result is not None:
-                done = 0
-                for f in as_completed(futures):
-                    done += 1
+            done = 0
+            for _ in as_completed(futures):
+                done += 1
+                if reporter is not None:
+                    reporter.update(done)
+                if on_result is not None:
                     on_result(done, client)
-            elif progress:
-                dask_progress(futures)
-            else:
-                client.gather(futures, errors="skip")
         except KeyboardInterrupt:
             complete = False
+        finally:
+            if reporter is not None:
+                reporter.finish()
         for f in futures:
             case = by_key[f.key]
             if f.status == "finished":

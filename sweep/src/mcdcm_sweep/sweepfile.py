@@ -9,7 +9,7 @@ Format (every key optional but ``scenario``)::
 
     scenario: scenarios/step_over.yaml  # relative to the FMU's resources/, or absolute
     planner_seed: -1                    # the FMU's `seed`; -1: the scenario's own
-    stop_time_s: 8.5                    # default: the FMU's default experiment
+    stop_time_s: 8.5                    # default: each case's plan + 1 s, as `mcdcm run`
     control_period_s: 0.001             # default: the FMU's `controlPeriod` start value
     push:                               # a grid: every combination is a case
       impulse_Ns: [10, 20, 30]          # N·s; a number, a list or {from, to, count}

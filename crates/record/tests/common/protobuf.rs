@@ -1,8 +1,9 @@
 //! A protobuf reader written for the tests, independent of the crate's encoder: it parses the
 //! wire format, the `google.protobuf.FileDescriptorSet` in a channel's schema (field numbers of
 //! `google/protobuf/descriptor.proto`), and decodes a message by that descriptor alone into a
-//! JSON value, strictly: every field the descriptor declares exactly once, with the wire type
-//! its type needs, and nothing else. Doubles map to JSON numbers (the same f64), non-finite
+//! JSON value, strictly: every field the descriptor declares at most once, with the wire type
+//! its type needs, and nothing else; an absent scalar takes its proto3 default (0, false), an
+//! absent message field is an error. Doubles map to JSON numbers (the same f64), non-finite
 //! ones to the strings "NaN", "Infinity", "-Infinity" (protobuf's JSON mapping).
 
 #![allow(dead_code)]
@@ -231,7 +232,14 @@ pub fn decode(d: &Descriptors, name: &str, bytes: &[u8]) -> Result<Value, String
     }
     for f in fields {
         if !out.contains_key(&f.name) {
-            return Err(format!("{name}.{}: missing", f.name));
+            // proto3: an absent scalar holds its default; a message field must be there.
+            let default = match f.ty {
+                1 => Value::from(0.0),
+                4 => Value::from(0u64),
+                8 => Value::from(false),
+                _ => return Err(format!("{name}.{}: missing", f.name)),
+            };
+            out.insert(f.name.clone(), default);
         }
     }
     Ok(Value::Object(out))
