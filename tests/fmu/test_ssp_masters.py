@@ -195,11 +195,10 @@ def bound_parameters(ssp):
             for s in b.parameterValues for p in s.parameters]
 
 
-def test_fmpy_simulate_ssp_reads_the_ssp_but_feeds_zeros(ssp_path, monkeypatch, capfd, tmp_path):
+def test_fmpy_simulate_ssp_reads_the_ssp_but_feeds_zeros(ssp_path, monkeypatch, tmp_path, make_slave):
     import tempfile
 
     from fmpy.fmi1 import FMICallException
-    from fmpy.fmi2 import FMU2Slave
     from fmpy.ssp.simulation import simulate_ssp
     from fmpy.ssp.ssd import Parameter, ParameterSet
 
@@ -220,13 +219,14 @@ def test_fmpy_simulate_ssp_reads_the_ssp_but_feeds_zeros(ssp_path, monkeypatch, 
     assert len(result) == 50 and "controller.tau.foot_r.alpha" in result.dtype.names
     assert np.isfinite(result["plant.sensor.base.p.z"]).all()
 
-    # With them (plant = 3) the first doStep sees the connectors' initial 0.0: the FMU's log
-    # (switched on to read it) names the zero quaternion.
-    instantiate = FMU2Slave.instantiate
-    monkeypatch.setattr(FMU2Slave, "instantiate",
-                        lambda self, **kw: instantiate(self, **(kw | {"loggingOn": True})))
-    capfd.readouterr()
+    # With them (plant = 3) the first doStep sees the connectors' initial 0.0 and fails.
     with pytest.raises(FMICallException, match="fmi2DoStep failed"):
         simulate_ssp(str(ssp_path), stop_time=0.05, step_size=H, parameter_set=params)
-    log = capfd.readouterr().out
-    assert "sensor.base.q.{w,x,y,z} = (0, 0, 0, 0) has norm 0" in log, log[-2000:]
+    # Why, shown on the controller alone with a logger of our own (fmpy's log messages of the
+    # run above go through a process-wide proxy that the other FMU tests' loggers take over):
+    # in joint mode, sensor.base.q = (0, 0, 0, 0) as fmpy sets it is refused, naming it.
+    s = make_slave("zeros")
+    s.init(stop=0.05, plant="joints")
+    s.set(**{f"sensor.base.q.{c}": 0.0 for c in "wxyz"})
+    assert s.status("doStep", 0.0, H) != 0
+    assert "sensor.base.q.{w,x,y,z} = (0, 0, 0, 0) has norm 0" in s.log.text(), s.log.text()[-2000:]
