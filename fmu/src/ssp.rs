@@ -66,35 +66,25 @@ fn plant_connectors() -> Vec<Connector> {
     connectors(mcdcm_toro_plant::variables::variables())
 }
 
-/// The connections `(from, to)` of the closed loop between the variables of `plant` and
-/// `controller`: every `sensor.*` output of the plant to the controller's input of that name,
-/// every `tau.*` output of the controller to the plant's input of that name.
+/// The connections `(from, to, name)` of the closed loop between the variables of `plant` and
+/// `controller`, each from an output to the input of the same name: every `sensor.*` output of
+/// the plant to the controller, then every `tau.*` output of the controller to the plant.
 fn connections<'a>(
     plant: &'a [Connector],
     controller: &'a [Connector],
-) -> Vec<(Side, &'a str, Side, &'a str)> {
-    let has = |list: &[Connector], name: &str, kind: &str| {
-        list.iter().any(|c| c.name == name && c.kind == kind)
-    };
+) -> Vec<(Side, Side, &'a str)> {
     let mut out = Vec::new();
-    for c in plant.iter().filter(|c| c.kind == "output") {
-        if c.name.starts_with("sensor.") && has(controller, &c.name, "input") {
-            out.push((
-                Side::Plant,
-                c.name.as_str(),
-                Side::Controller,
-                c.name.as_str(),
-            ));
-        }
-    }
-    for c in controller.iter().filter(|c| c.kind == "output") {
-        if c.name.starts_with("tau.") && has(plant, &c.name, "input") {
-            out.push((
-                Side::Controller,
-                c.name.as_str(),
-                Side::Plant,
-                c.name.as_str(),
-            ));
+    for (from, to, outputs, inputs, prefix) in [
+        (Side::Plant, Side::Controller, plant, controller, "sensor."),
+        (Side::Controller, Side::Plant, controller, plant, "tau."),
+    ] {
+        for c in outputs
+            .iter()
+            .filter(|c| c.kind == "output" && c.name.starts_with(prefix))
+        {
+            if inputs.iter().any(|i| i.name == c.name && i.kind == "input") {
+                out.push((from, to, c.name.as_str()));
+            }
         }
     }
     out
@@ -121,14 +111,14 @@ impl Side {
 fn used<'a>(
     all: &'a [Connector],
     side: Side,
-    links: &[(Side, &str, Side, &str)],
+    links: &[(Side, Side, &str)],
     params: &[(&str, Value)],
 ) -> Vec<&'a Connector> {
     all.iter()
         .filter(|c| {
             let connected = links
                 .iter()
-                .any(|&(a, x, b, y)| (a == side && x == c.name) || (b == side && y == c.name));
+                .any(|&(from, to, name)| (from == side || to == side) && name == c.name);
             let bound = c.kind == "parameter" && params.iter().any(|(p, _)| *p == c.name);
             connected || bound
         })
@@ -230,14 +220,13 @@ pub fn system_structure(scenario: &str, stop_time: f64) -> String {
         &plant_params,
     );
     x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
-    for (a, from, b, to) in &links {
+    for (from, to, name) in &links {
         let _ = writeln!(
             x,
-            r#"      <ssd:Connection startElement="{}" startConnector="{}" endElement="{}" endConnector="{}"/>"#,
-            a.name(),
-            esc(from),
-            b.name(),
-            esc(to)
+            r#"      <ssd:Connection startElement="{from}" startConnector="{name}" endElement="{to}" endConnector="{name}"/>"#,
+            from = from.name(),
+            name = esc(name),
+            to = to.name(),
         );
     }
     x.push_str("    </ssd:Connections>\n  </ssd:System>\n");

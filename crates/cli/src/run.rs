@@ -8,9 +8,11 @@ use mcdcm_control::BalanceGains;
 use mcdcm_planner::Scenario;
 use mcdcm_planner::{PlanOptions, Progress, SolverKind, plan};
 use mcdcm_plant::ModelError;
-use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordOptions};
+use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordError, RecordOptions};
 use mcdcm_script::Params;
-use mcdcm_sim::{ClosedLoop, ExecutionPlan, Push, RunOutput, SimOptions, Summary, plant_config};
+use mcdcm_sim::{
+    ClosedLoop, ExecutionPlan, Push, RunOutput, Sample, SimOptions, Summary, plant_config,
+};
 use nalgebra::Vector3;
 
 /// Time a run goes on after a `--push` ends (s), so that the recovery can be seen.
@@ -338,6 +340,32 @@ struct Timing {
     in_write: f64,
 }
 
+/// What [`ticks_timed`] hands each sample to: a recorder's `write`.
+type SampleSink<'a> = &'a mut dyn FnMut(&Sample) -> Result<(), RecordError>;
+
+/// Runs `sim` to its end, handing each sample to `write` if given; returns the wall time of
+/// the loop, the CPU time of this thread over it, and the wall time inside `write` (each call
+/// between two `Instant::now()`), all in s.
+fn ticks_timed(
+    sim: &mut ClosedLoop,
+    mut write: Option<SampleSink<'_>>,
+) -> Result<(f64, Option<f64>, f64), String> {
+    let cpu0 = thread_cpu_seconds();
+    let start = std::time::Instant::now();
+    let mut in_write = 0.0;
+    while !sim.finished() {
+        let sample = sim.step().map_err(|e| e.to_string())?;
+        if let Some(write) = write.as_mut() {
+            let t0 = std::time::Instant::now();
+            write(sample).map_err(|e| e.to_string())?;
+            in_write += t0.elapsed().as_secs_f64();
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let cpu = cpu0.zip(thread_cpu_seconds()).map(|(a, b)| b - a);
+    Ok((wall, cpu, in_write))
+}
+
 /// One closed-loop run of `exec` to its end, recording as `mode` to `mcap`.
 fn timed_run(
     exec: &ExecutionPlan,
@@ -351,46 +379,19 @@ fn timed_run(
     let create =
         || McapRecorder::create(mcap, exec, plan_value, &config).map_err(|e| e.to_string());
     let cpu_start = process_cpu_seconds();
-    let mut in_write = 0.0;
-    let (wall, cpu_loop) = match mode {
-        Recording::Off => {
-            let cpu0 = thread_cpu_seconds();
-            let start = std::time::Instant::now();
-            while !sim.finished() {
-                sim.step().map_err(|e| e.to_string())?;
-            }
-            let wall = start.elapsed().as_secs_f64();
-            (wall, cpu0.zip(thread_cpu_seconds()).map(|(a, b)| b - a))
-        }
+    let (wall, cpu_loop, in_write) = match mode {
+        Recording::Off => ticks_timed(&mut sim, None)?,
         Recording::Caller => {
             let mut rec = create()?;
-            let cpu0 = thread_cpu_seconds();
-            let start = std::time::Instant::now();
-            while !sim.finished() {
-                let sample = sim.step().map_err(|e| e.to_string())?;
-                let t0 = std::time::Instant::now();
-                rec.write(sample).map_err(|e| e.to_string())?;
-                in_write += t0.elapsed().as_secs_f64();
-            }
-            let wall = start.elapsed().as_secs_f64();
-            let cpu = cpu0.zip(thread_cpu_seconds()).map(|(a, b)| b - a);
+            let timed = ticks_timed(&mut sim, Some(&mut |s| rec.write(s)))?;
             rec.finish().map_err(|e| e.to_string())?;
-            (wall, cpu)
+            timed
         }
         Recording::Worker => {
             let mut rec = BackgroundRecorder::start(create()?).map_err(|e| e.to_string())?;
-            let cpu0 = thread_cpu_seconds();
-            let start = std::time::Instant::now();
-            while !sim.finished() {
-                let sample = sim.step().map_err(|e| e.to_string())?;
-                let t0 = std::time::Instant::now();
-                rec.write(sample).map_err(|e| e.to_string())?;
-                in_write += t0.elapsed().as_secs_f64();
-            }
-            let wall = start.elapsed().as_secs_f64();
-            let cpu = cpu0.zip(thread_cpu_seconds()).map(|(a, b)| b - a);
+            let timed = ticks_timed(&mut sim, Some(&mut |s| rec.write(s)))?;
             rec.finish().map_err(|e| e.to_string())?;
-            (wall, cpu)
+            timed
         }
     };
     let cpu_all = cpu_start.zip(process_cpu_seconds()).map(|(a, b)| b - a);

@@ -24,9 +24,9 @@ use crate::signals;
 pub enum Compression {
     /// Uncompressed chunks.
     None,
-    /// zstd (no worker threads): about half the file, but compressing the ~2.2 kB a 1 kHz
-    /// sample takes costs as much CPU as all the rest of recording together (≈ 50 000
-    /// instructions a sample under callgrind, against ≈ 22 000), so it is not the default.
+    /// zstd (no worker threads): about half the file, but compressing the ~2 kB a 1 kHz
+    /// sample takes costs several times all the rest of recording together (≈ 50 000
+    /// instructions a sample under callgrind, against ≈ 12 000), so it is not the default.
     /// LZ4, the other MCAP compression, was measured at about the same cost (≈ 40 000) with a
     /// larger file, so it is not built.
     Zstd,

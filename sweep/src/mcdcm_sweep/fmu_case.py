@@ -262,8 +262,9 @@ class FmuInstance:
         h = case.control_period_s if math.isfinite(case.control_period_s) else self.default_h
         ticks = None
         force = (0.0, 0.0, 0.0)
-        push_vr = [self.vr[v] for v in PUSH] if case.has_push() else []
+        push_vr = []
         if case.has_push():
+            push_vr = [self.vr[v] for v in PUSH]
             ticks = push_ticks(case.push_onset_s, case.push_duration_s, h)
             mag = case.push_impulse_Ns / case.push_duration_s
             force = (mag * math.cos(case.push_direction_rad), mag * math.sin(case.push_direction_rad), 0.0)
