@@ -5,12 +5,14 @@
 //   mcdcm plan scripts/stairs_handrail.rhai [--param stairs=3] [--param rise=0.10] [--param run=0.30]
 //
 // Executed by `mcdcm run` (defaults) it meets the tracking limits of the paper scenarios (CoM RMS
-// 0.7 mm, max 1.7 mm, tilt 0.8°, foot slip 0.9 mm, hand slip 3.7 mm, swing clearance 16 mm, timing
-// 21 ms), but each hand touch-down on the rail is a 1-2 ms impact of up to 1.9 × the hand's
-// f_z,max = 50 N: the planner shares a swing's duration among its pieces in proportion to their
-// least durations, so the hand's last piece, the 5 cm descent onto the rail, takes only 0.125 s
-// (peak 0.75 m/s) and the hand, lagging its reference by about 1.5 mm, meets the rail still
-// moving. A 10 cm lift makes it worse (3.1 ×). The forces settle within the 0.1 s force ramp.
+// 0.7 mm, max 1.4 mm, tilt 0.75°, foot slip 0.7 mm, hand slip 2.9 mm, swing clearance 16 mm,
+// timing 21 ms), but each hand touch-down on the rail is a 1-2 ms impact of up to 2.2 × the
+// hand's f_z,max = 50 N (1.9 × with the longer plans of the paper's single pass of Algorithm 2):
+// the planner shares a swing's duration among its pieces in proportion to their least
+// durations, so the hand's last piece, the 5 cm descent onto the rail, takes only 0.125 s (peak
+// 0.75 m/s) and the hand, lagging its reference by about 1.5 mm, meets the rail still moving.
+// A slower hand (v_max 0.5 m/s) does not help (2.3 ×), nor does a 10 cm lift (3.1 × before).
+// The forces settle within the 0.1 s force ramp.
 
 let stairs = param("stairs", 3);      // number of stairs
 let rise = param("rise", 0.10);       // m, height of each stair

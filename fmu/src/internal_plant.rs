@@ -148,24 +148,12 @@ impl InternalPlant {
     /// if chosen) runs on a worker thread; a tick only queues its sample.
     pub fn start_recording(&mut self, path: &str) -> Result<(), String> {
         let plan = &self.plan;
-        let outcome = PlanOutcome {
-            feasible: true,
-            failure: None,
-            initial_durations: plan.durations.clone(),
-            durations: plan.durations.clone(),
-            transitions: plan.transitions.clone(),
-            total: plan.total,
-            initial_s: 0.0,
-            improve_s: 0.0,
-            qp_count: 0,
-            certified: 0,
-            iterations: 0,
-            evaluations: 0,
-            improve_checks: 0,
-            seed: plan.key.seed,
-            solver: "active-set",
-            margins: None,
-        };
+        let outcome = PlanOutcome::known(
+            plan.durations.clone(),
+            plan.transitions.clone(),
+            plan.total,
+            plan.key.seed,
+        );
         let plan_json = serde_json::to_value(outcome.to_json(&plan.scenario))
             .map_err(|e| format!("recordPath {path}: {e}"))?;
         let config = self.sim.plant().config().clone();

@@ -37,18 +37,22 @@ pub struct PackageReport {
 }
 
 /// The default experiment of `scenario` (relative to the workspace): from 0 to its plan's
-/// duration plus `mcdcm run`'s settling time, in steps of the default control period; and the
-/// planner's log line.
+/// duration plus `mcdcm run`'s settling time, rounded to whole default control periods as
+/// `mcdcm run` counts its ticks, in steps of that period; and the planner's log line.
 pub fn experiment_of(
     workspace: &Path,
     scenario: &str,
 ) -> Result<(DefaultExperiment, String), String> {
     let (plan, plan_line) =
         PlanData::plan(scenario, Some(workspace), DEFAULT_SEED, "", DEFAULT_MARGIN)?;
+    // `mcdcm run`'s tick count (the plan + the settle time, rounded to whole ticks, as the
+    // closed loop counts them), as a time: a master that takes whole steps to stopTime then
+    // steps exactly as many ticks as `mcdcm run` runs, whatever the plan's duration.
+    let ticks = ((plan.total + SimOptions::default().settle_time) / DEFAULT_CONTROL_PERIOD).round();
     Ok((
         DefaultExperiment {
             start_time: 0.0,
-            stop_time: plan.total + SimOptions::default().settle_time,
+            stop_time: ticks * DEFAULT_CONTROL_PERIOD,
             step_size: DEFAULT_CONTROL_PERIOD,
         },
         plan_line,

@@ -7,7 +7,7 @@ then the outputs are transferred (Jacobi), each component stepped at the 1 ms gi
 It skips FMI 2.0 Enumeration variables ("FMI 2.0 Enumeration variable type not supported"), so
 the binding `plant = 3` of MultiContactDcm's Enumeration `plant` is dropped with a warning.
 
-- The shipped SSP, over the SSD's DefaultExperiment (8511 steps of 1 ms for step_over): the
+- The shipped SSP, over the SSD's DefaultExperiment (8504 steps of 1 ms for step_over): the
   controller has no `plant` for libcosim and runs on its default, the internal rapier plant —
   `mcdcm run`'s loop, ignoring its `sensor.*` inputs — and ToroPlant, fed its `tau.*`, follows
   it: ToroPlant's base position `sensor.base.p.*` and CoM `com.*` equal trajectory.csv's `base_*`

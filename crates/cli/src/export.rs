@@ -71,6 +71,7 @@ pub fn run_export(
         PlanOptions {
             seed,
             solver: SolverKind::ActiveSet,
+            ..PlanOptions::default()
         },
         quiet,
     );

@@ -50,6 +50,18 @@ enum Command {
         /// Wrench QP solver.
         #[arg(long, value_enum, default_value_t = Solver::ActiveSet)]
         solver: Solver,
+        /// Starts of the search, each from its own seed; the shortest feasible plan is kept
+        /// (default: the scenario's `planner.starts`, 2 unless set).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1000))]
+        starts: Option<u64>,
+        /// Threads the starts run on (default: the machine's cores); the plan does not depend
+        /// on it.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=256))]
+        threads: Option<u64>,
+        /// How far Algorithm 2 goes (default: the scenario's `planner.improve_mode`,
+        /// fixed-point unless set).
+        #[arg(long, value_enum)]
+        improve_mode: Option<Improve>,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -212,6 +224,14 @@ enum CosimOrder {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum Improve {
+    /// One pass of Algorithm 2, as in the paper.
+    Paper,
+    /// Passes and transfers between neighbouring segments until nothing shortens.
+    FixedPoint,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum Solver {
     /// The clarabel interior-point reference.
     Clarabel,
@@ -250,14 +270,27 @@ fn main() -> ExitCode {
             seed,
             json,
             solver,
+            starts,
+            threads,
+            improve_mode,
             quiet,
         } => {
+            let improve_mode = improve_mode.map(|m| match m {
+                Improve::Paper => mcdcm_planner::ImproveMode::Paper,
+                Improve::FixedPoint => mcdcm_planner::ImproveMode::FixedPoint,
+            });
             let solver = match solver {
                 Solver::Clarabel => SolverKind::Clarabel,
                 Solver::ActiveSet => SolverKind::ActiveSet,
             };
             let params: Params = params.into_iter().collect();
-            match run_plan(&scenario, &params, seed, json, solver, quiet) {
+            let options = PlanOptions {
+                seed,
+                solver,
+                starts: starts.map(|n| n as usize),
+                threads: threads.map(|n| n as usize),
+            };
+            match run_plan(&scenario, &params, options, improve_mode, json, quiet) {
                 Ok(true) => ExitCode::SUCCESS,
                 Ok(false) => ExitCode::from(2),
                 Err(msg) => {
@@ -429,22 +462,25 @@ fn run_bench(
         return run::bench_closed_loop(&scenarios);
     }
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     println!(
-        "mcdcm bench: one thread, wall clock, planning times best of {PLAN_REPEATS} runs (load average {}); the paper planned step_over in \
-         0.345 s + 2.764 s to 7.92 s\n",
+        "mcdcm bench: wall clock, planning times best of {PLAN_REPEATS} runs on {cores} cores \
+         (load average {}); the paper planned step_over in 0.345 s + 2.764 s to 7.92 s\n",
         load.split_whitespace()
             .take(3)
             .collect::<Vec<_>>()
             .join(" ")
     );
     println!(
-        "{:<11} {:<11} {:>7} {:>10} {:>10} {:>10} {:>9} {:>10} {:>9} {:>9} {:>7}",
+        "{:<11} {:<11} {:>7} {:>7} {:>7} {:>10} {:>10} {:>10} {:>9} {:>10} {:>9} {:>9} {:>7}",
         "scenario",
         "solver",
         "margin",
+        "starts",
+        "threads",
         "initial s",
         "improve s",
-        "total s",
+        "wall s",
         "QPs",
         "certified",
         "µs/QP",
@@ -455,57 +491,82 @@ fn run_bench(
     for s in &scenarios {
         let mut zero_scenario = s.clone();
         zero_scenario.params.margin = 0.0;
-        // Best of PLAN_REPEATS runs each, alternating, so both see the same load; every run
-        // must give the same plan (determinism).
-        let (mut fast, mut zero) = (
-            None::<mcdcm_planner::bench::PlanRun>,
-            None::<mcdcm_planner::bench::PlanRun>,
-        );
+        // Best of PLAN_REPEATS runs each, alternating, so all see the same load; every run
+        // must give the same plan (determinism, whatever the thread count).
+        let mut best: [Option<mcdcm_planner::bench::PlanRun>; 3] = [None, None, None];
+        let cases = [(s, None), (s, Some(1)), (&zero_scenario, Some(1))];
         for i in 0..PLAN_REPEATS {
             eprintln!(
                 "planning {} with active-set (run {}/{PLAN_REPEATS}) ...",
                 s.name,
                 i + 1
             );
-            for (scenario, best) in [(s, &mut fast), (&zero_scenario, &mut zero)] {
-                let r = plan_run(scenario, SolverKind::ActiveSet);
-                if let Some(b) = best.as_ref() {
+            for (k, &(scenario, threads)) in cases.iter().enumerate() {
+                let r = plan_run(scenario, SolverKind::ActiveSet, threads);
+                // The margin-0 plan is another problem's; the two with the margin must agree.
+                let reference = if k < 2 { &best[0] } else { &best[2] };
+                if let Some(b) = reference {
                     if b.outcome.durations != r.outcome.durations {
                         return Err(format!("{}: two runs gave different plans", s.name));
                     }
                 }
-                if best
+                if best[k]
                     .as_ref()
                     .is_none_or(|b| r.planning_s() < b.planning_s())
                 {
-                    *best = Some(r);
+                    best[k] = Some(r);
                 }
             }
         }
-        let (fast, zero) = (fast.expect("one run"), zero.expect("one run"));
+        let [fast, one, zero] = best.map(|r| r.expect("one run"));
         let paper = if s.name == "step_over" { "7.92s" } else { "" };
-        for (r, margin) in [(&fast, s.params.margin), (&zero, 0.0)] {
+        for (r, margin) in [
+            (&fast, s.params.margin),
+            (&one, s.params.margin),
+            (&zero, 0.0),
+        ] {
+            let us_per_qp = if r.outcome.threads == 1 {
+                format!("{:.2}", r.us_per_qp())
+            } else {
+                "-".to_string()
+            };
             println!(
-                "{:<11} {:<11} {:>5.1}mm {:>10.4} {:>10.4} {:>10.4} {:>9} {:>10} {:>9.2} {:>8.3}s {:>7}",
+                "{:<11} {:<11} {:>5.1}mm {:>7} {:>7} {:>10.4} {:>10.4} {:>10.4} {:>9} {:>10} {:>9} {:>8.3}s {:>7}",
                 r.scenario,
                 r.outcome.solver,
                 1e3 * margin,
+                r.outcome.starts.len(),
+                r.outcome.threads,
                 r.outcome.initial_s,
                 r.outcome.improve_s,
                 r.planning_s(),
                 r.outcome.qp_count,
                 r.outcome.certified,
-                r.us_per_qp(),
+                us_per_qp,
                 r.outcome.total,
                 paper
             );
         }
+        println!(
+            "{:<11} one planning call: {:.3} s on {} threads, {:.3} s on one ({} starts; target for \
+             step_over ≤ 0.5 s on the 2-core machine: {})",
+            s.name,
+            fast.planning_s(),
+            fast.outcome.threads,
+            one.planning_s(),
+            fast.outcome.starts.len(),
+            if fast.planning_s() <= 0.5 {
+                "met"
+            } else {
+                "NOT met"
+            }
+        );
         if s.params.margin > 0.0 {
             println!(
-                "{:<11} ratio margin {:.1} mm / margin 0: {:.2}x (planning time, this run)",
+                "{:<11} ratio margin {:.1} mm / margin 0: {:.2}x (planning time on one thread, this run)",
                 s.name,
                 1e3 * s.params.margin,
-                fast.planning_s() / zero.planning_s()
+                one.planning_s() / zero.planning_s()
             );
         }
         eprintln!(
@@ -594,16 +655,20 @@ fn parse_param(text: &str) -> Result<(String, String), String> {
 fn run_plan(
     path: &Path,
     params: &Params,
-    seed: Option<u64>,
+    options: PlanOptions,
+    improve_mode: Option<mcdcm_planner::ImproveMode>,
     json: Option<PathBuf>,
-    solver: SolverKind,
     quiet: bool,
 ) -> Result<bool, String> {
-    let (scenario, inputs) = outputs::load_input(path, params)?;
+    let solver = options.solver;
+    let (mut scenario, inputs) = outputs::load_input(path, params)?;
+    if let Some(m) = improve_mode {
+        scenario.params.improve_mode = m;
+    }
     let json_path =
         json.unwrap_or_else(|| PathBuf::from(format!("out/{}.plan.json", scenario.name)));
     outputs::check_output_file(&json_path, &inputs)?;
-    let mut outcome = progress::plan_reported(&scenario, PlanOptions { seed, solver }, quiet);
+    let mut outcome = progress::plan_reported(&scenario, options, quiet);
     outcome.compute_margins(&scenario, solver);
     let plan_json = outcome.to_json(&scenario);
     let text = serde_json::to_string_pretty(&plan_json).map_err(|e| e.to_string())?;
@@ -611,6 +676,31 @@ fn run_plan(
         .map_err(|e| format!("{}: cannot write: {e}", json_path.display()))?;
     print_summary(&scenario, &outcome, &json_path);
     Ok(outcome.feasible)
+}
+
+/// Best, median and worst total of the feasible starts, and how many were feasible; `None` for
+/// a single start or when none was feasible.
+fn start_spread(o: &PlanOutcome) -> Option<(f64, f64, f64, usize)> {
+    if o.starts.len() < 2 {
+        return None;
+    }
+    let mut t: Vec<f64> = o
+        .starts
+        .iter()
+        .filter(|s| s.feasible)
+        .map(|s| s.total)
+        .collect();
+    if t.is_empty() {
+        return None;
+    }
+    t.sort_by(f64::total_cmp);
+    let n = t.len();
+    let median = if n % 2 == 1 {
+        t[n / 2]
+    } else {
+        0.5 * (t[n / 2 - 1] + t[n / 2])
+    };
+    Some((t[0], median, t[n - 1], n))
 }
 
 #[allow(clippy::print_stdout)]
@@ -630,7 +720,20 @@ fn print_summary(scenario: &Scenario, o: &PlanOutcome, json_path: &Path) {
         scenario.robot.mass,
         scenario.robot.time_constant()
     );
-    let _ = writeln!(out, "solver     {}   seed {}", o.solver, o.seed);
+    if o.starts.len() > 1 {
+        let _ = writeln!(
+            out,
+            "solver     {}   seed {} (start {} of {} from seed {}, {} threads)",
+            o.solver,
+            o.seed,
+            o.kept_start + 1,
+            o.starts.len(),
+            o.base_seed,
+            o.threads
+        );
+    } else {
+        let _ = writeln!(out, "solver     {}   seed {}", o.solver, o.seed);
+    }
     let _ = writeln!(out, "stances    {}", scenario.stances.len());
     for (i, (s, v)) in scenario.stances.iter().zip(&scenario.vrps).enumerate() {
         let names: Vec<String> = s
@@ -672,11 +775,50 @@ fn print_summary(scenario: &Scenario, o: &PlanOutcome, json_path: &Path) {
         "duration   initial {initial_total:.3} s -> improved {:.3} s",
         o.total
     );
+    if let Some((best, median, worst, feasible)) = start_spread(o) {
+        let _ = writeln!(
+            out,
+            "starts     {} ({feasible} feasible): best {best:.3} s, median {median:.3} s, worst {worst:.3} s",
+            o.starts.len()
+        );
+    }
     let _ = writeln!(
         out,
-        "planning   initial {:.3} s ({} iterations, {} candidates) + improvement {:.3} s ({} checks)",
-        o.initial_s, o.iterations, o.evaluations, o.improve_s, o.improve_checks
+        "planning   {:.3} s wall; kept start: initial {:.3} s ({} iterations, {} candidates) + \
+         improvement {:.3} s ({} checks, {} rounds, {} transfers, {})",
+        o.wall_s,
+        o.initial_s,
+        o.iterations,
+        o.evaluations,
+        o.improve_s,
+        o.improve_checks,
+        o.improve_rounds,
+        o.transfers,
+        scenario.params.improve_mode.name()
     );
+    let bound = mcdcm_planner::bound::lower_bound(scenario);
+    let known = mcdcm_planner::best_known::best_known(scenario);
+    let fixed = scenario.fixed_durations.is_some();
+    let known = match &known {
+        Some(k) if o.feasible => format!(
+            "best known {:.3} s ({}), this plan {:+.1} %",
+            k.total,
+            k.found_by,
+            100.0 * (o.total / k.total - 1.0)
+        ),
+        Some(k) => format!("best known {:.3} s ({})", k.total, k.found_by),
+        None => format!(
+            "no best known plan recorded for this problem (fingerprint {})",
+            mcdcm_planner::best_known::fingerprint(scenario)
+        ),
+    };
+    if !fixed {
+        let _ = writeln!(
+            out,
+            "yardstick  lower bound {:.3} s (T_min per segment, swings at v_max); {known}",
+            bound.total
+        );
+    }
     let _ = writeln!(out, "QPs        {}", o.qp_count);
     if let (Some((h, t, stance)), Some(m)) = (o.min_margin(scenario), &o.margins) {
         let _ = writeln!(

@@ -64,6 +64,10 @@ pub fn plan_line(p: Progress) -> String {
             format!("plan: search iteration {i}/{n}, fewest infeasible samples {best}")
         }
         Progress::Improve(j, m) => format!("plan: Algorithm 2, segment {j}/{m}"),
+        Progress::Start(k, n, best) => match best {
+            Some(t) => format!("plan: start {k}/{n} done, shortest feasible {t:.3} s"),
+            None => format!("plan: start {k}/{n} done, none feasible yet"),
+        },
     }
 }
 

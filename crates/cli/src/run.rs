@@ -145,6 +145,7 @@ pub fn run_scenario(
         &PlanOptions {
             seed,
             solver: SolverKind::ActiveSet,
+            ..PlanOptions::default()
         },
         &mut |p: Progress| reporter.say(&plan_line(p)),
     );

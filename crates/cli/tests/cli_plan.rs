@@ -26,7 +26,8 @@ fn feasible_plan_prints_summary_and_writes_json() {
     for needle in [
         "duration   initial",
         "improved",
-        "planning   initial",
+        "planning   ",
+        "kept start: initial",
         "QPs",
         "transitions",
         "result     feasible",
@@ -51,6 +52,57 @@ fn feasible_plan_prints_summary_and_writes_json() {
         "samples",
     ] {
         assert!(plan.get(key).is_some(), "plan lacks '{key}'");
+    }
+}
+
+#[test]
+fn step_over_prints_its_starts_and_the_yardstick() {
+    let dir = scratch("yardstick");
+    let json = dir.join("so.json");
+    let out = mcdcm(&[
+        "plan",
+        "scenarios/step_over.yaml",
+        "--starts",
+        "3",
+        "--threads",
+        "1",
+        "--json",
+        json.to_str().unwrap(),
+        "-q",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    for needle in [
+        "starts     3 (3 feasible): best ",
+        "from seed 1, 1 threads",
+        "yardstick  lower bound 6.725 s",
+        "best known 7.475 s",
+        "fixed_point)",
+    ] {
+        assert!(stdout.contains(needle), "missing '{needle}' in:\n{stdout}");
+    }
+    let plan: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(plan["search"]["starts"].as_array().unwrap().len(), 3);
+    assert_eq!(plan["search"]["base_seed"], 1);
+    assert_eq!(plan["planner"]["improve_mode"], "fixed_point");
+    // The paper's single pass from one start, and bad counts refused before anything runs.
+    let out = mcdcm(&[
+        "plan",
+        "scenarios/step_over.yaml",
+        "--improve-mode",
+        "paper",
+        "--starts",
+        "1",
+        "--json",
+        json.to_str().unwrap(),
+        "-q",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("1 rounds, 0 transfers, paper)"), "{stdout}");
+    assert!(!stdout.contains("starts     "), "{stdout}");
+    for bad in ["0", "1001", "x"] {
+        let out = mcdcm(&["plan", "scenarios/step_over.yaml", "--starts", bad, "-q"]);
+        assert_eq!(out.status.code(), Some(1), "--starts {bad}");
     }
 }
 

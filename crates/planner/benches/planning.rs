@@ -33,7 +33,11 @@ fn plans(c: &mut Criterion) {
     ] {
         let s = scenario(file);
         for &solver in solvers {
-            let options = PlanOptions { seed: None, solver };
+            let options = PlanOptions {
+                seed: None,
+                solver,
+                ..PlanOptions::default()
+            };
             g.bench_function(format!("{}/{solver:?}", s.name), |b| {
                 b.iter(|| black_box(plan(&s, &options, &mut |_| {})))
             });

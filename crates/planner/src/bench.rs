@@ -3,7 +3,7 @@
 //! checking the last candidates of the fast plan verdict by verdict ([`replay_with_clarabel`]:
 //! a whole clarabel plan with the default margin's four corners runs for far longer than a CI
 //! budget), the counters of how the checks were decided, and the cost of the per-sample
-//! dynamic check. Wall-clock figures on one thread.
+//! dynamic check. Wall-clock figures; plans on the machine's cores or on one thread.
 
 use std::time::Instant;
 
@@ -23,14 +23,14 @@ pub struct PlanRun {
     pub outcome: PlanOutcome,
     /// How its wrench checks were decided, per stance.
     pub stats: CheckStats,
-    /// Every candidate it checked, in order.
+    /// Every candidate the kept start checked, in order.
     pub candidates: Vec<Candidate>,
 }
 
 impl PlanRun {
-    /// initial + improvement (s), as in the plan file's `timing`.
+    /// The whole planning run, every start, wall clock (s), as in the plan file's `timing`.
     pub fn planning_s(&self) -> f64 {
-        self.outcome.initial_s + self.outcome.improve_s
+        self.outcome.wall_s
     }
 
     /// Planning time per QP solved (µs), everything else included.
@@ -56,11 +56,22 @@ pub struct SampleCheckCost {
     pub clarabel_us: f64,
 }
 
-/// Plans `scenario` with `solver`, recording the candidates (a copy of each candidate's
-/// durations and verdict, inside the planning time: microseconds per plan).
-pub fn plan_run(scenario: &Scenario, solver: SolverKind) -> PlanRun {
-    let options = PlanOptions { seed: None, solver };
-    let (outcome, stats, candidates) = plan_recorded(scenario, &options, true, &mut |_| {});
+/// Plans `scenario` with `solver` on `threads` threads (the machine's cores when `None`),
+/// recording the candidates (a copy of each candidate's durations and verdict, inside the
+/// planning time: microseconds per plan); keeps those of the start whose plan was kept.
+pub fn plan_run(scenario: &Scenario, solver: SolverKind, threads: Option<usize>) -> PlanRun {
+    let options = PlanOptions {
+        solver,
+        threads,
+        ..PlanOptions::default()
+    };
+    let (outcome, stats, mut candidates) = plan_recorded(scenario, &options, true, &mut |_| {});
+    let first: usize = outcome.starts[..outcome.kept_start]
+        .iter()
+        .map(|s| s.recorded)
+        .sum();
+    candidates.truncate(first + outcome.starts[outcome.kept_start].recorded);
+    candidates.drain(..first);
     PlanRun {
         scenario: scenario.name.clone(),
         solver,

@@ -22,6 +22,8 @@
 //! outcome ([`PlanOutcome::failure`]: time, stance, limb, constraint), never a panic.
 
 pub mod bench;
+pub mod best_known;
+pub mod bound;
 pub mod certificate;
 pub mod check_stats;
 pub mod checker;
@@ -46,7 +48,7 @@ pub use checker::{
 };
 pub use failure::{Constraint, Failure};
 pub use overlap::Warning;
-pub use params::{ImproveOrder, PlannerParams};
+pub use params::{DEFAULT_STARTS, ImproveMode, ImproveOrder, PlannerParams};
 pub use plan_json::PlanJson;
 pub use planner::{
     PlanOptions, PlanOutcome, Progress, SolverKind, failure_json, plan, plan_profiled,

@@ -26,6 +26,11 @@ pub struct PlannerParams {
     pub improve: bool,
     /// The order in which Algorithm 2 visits the segments.
     pub improve_order: ImproveOrder,
+    /// One pass of Algorithm 2, as in the paper, or rounds to a fixed point ([`crate::improve`]).
+    pub improve_mode: ImproveMode,
+    /// Starts of the search and improvement, each from its own seed; the shortest feasible
+    /// plan is kept ([`crate::planner`]).
+    pub starts: usize,
     /// Robustness margin (m): half-width of the square of VRP offsets (x, y) around ν_d under
     /// which every sample must stay feasible ([`crate::margin`]); 0 checks ν_d alone.
     pub margin: f64,
@@ -34,6 +39,34 @@ pub struct PlannerParams {
 /// The default robustness margin (m), see [`PlannerParams::margin`]: the largest round value
 /// for which step_over plans within 9 s and wall_lean (hand-fixed durations) stays feasible.
 pub const DEFAULT_MARGIN: f64 = 0.02;
+
+/// The default number of starts, see [`PlannerParams::starts`]: with the fixed point of
+/// Algorithm 2 every seed 1…40 of the shipped scenarios lands within a few per cent of the best
+/// known plan from one start; two use both cores of the reference machine.
+pub const DEFAULT_STARTS: usize = 2;
+
+/// Most starts a scenario may ask for.
+pub const MAX_STARTS: usize = 1000;
+
+/// How far Algorithm 2 goes ([`crate::improve`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ImproveMode {
+    /// One pass over the segments, as in the paper.
+    Paper,
+    /// Passes and transfers between neighbouring segments until a round gains less than Δt.
+    #[default]
+    FixedPoint,
+}
+
+impl ImproveMode {
+    /// The name used in files: `paper` or `fixed_point`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ImproveMode::Paper => "paper",
+            ImproveMode::FixedPoint => "fixed_point",
+        }
+    }
+}
 
 /// The order in which Algorithm 2 shortens the segments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -69,6 +102,8 @@ impl Default for PlannerParams {
             mutation: 0.3,
             improve: true,
             improve_order: ImproveOrder::Sequential,
+            improve_mode: ImproveMode::FixedPoint,
+            starts: DEFAULT_STARTS,
             margin: DEFAULT_MARGIN,
         }
     }

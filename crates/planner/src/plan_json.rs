@@ -185,6 +185,12 @@ pub struct PlannerJson {
     pub improve: bool,
     /// Order of Algorithm 2: `sequential` (the paper's) or `longest_first`.
     pub improve_order: String,
+    /// `paper` (one pass of Algorithm 2) or `fixed_point`; `paper` in older files.
+    #[serde(default = "paper_mode")]
+    pub improve_mode: String,
+    /// Starts of the search and improvement; 1 in older files.
+    #[serde(default = "one")]
+    pub starts: usize,
     /// Robustness margin (m): half-width of the square of VRP offsets every sample tolerates
     /// (0 in files written before it).
     #[serde(default)]
@@ -262,6 +268,12 @@ pub struct TimingJson {
     pub initial_s: f64,
     /// Algorithm 2 (s).
     pub improve_s: f64,
+    /// The whole planning run, every start, wall clock (s); absent in older files.
+    #[serde(default)]
+    pub wall_s: Option<f64>,
+    /// Threads the starts ran on; absent in older files.
+    #[serde(default)]
+    pub threads: Option<usize>,
     /// The per-sample margins of the final plan, not part of the planning time (s); `None`
     /// when they were not computed.
     #[serde(default)]
@@ -277,6 +289,42 @@ pub struct SearchJson {
     pub evaluations: usize,
     /// Candidates checked by Algorithm 2.
     pub improve_checks: usize,
+    /// Rounds of Algorithm 2 (1: the paper's single pass; 0 in older files).
+    #[serde(default)]
+    pub improve_rounds: usize,
+    /// Transfers between neighbouring segments Algorithm 2 kept.
+    #[serde(default)]
+    pub transfers: usize,
+    /// The seed asked for: the first start's (`seed` is the kept start's).
+    #[serde(default)]
+    pub base_seed: u64,
+    /// Index of the kept start in `starts`.
+    #[serde(default)]
+    pub kept_start: usize,
+    /// Every start, in order (empty in older files).
+    #[serde(default)]
+    pub starts: Vec<StartJson>,
+}
+
+/// One start of the search and improvement.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StartJson {
+    /// Its seed.
+    pub seed: u64,
+    /// Whether its plan is feasible.
+    pub feasible: bool,
+    /// Total of the search's durations (s).
+    pub initial_total: f64,
+    /// Total after Algorithm 2 (s).
+    pub total: f64,
+}
+
+fn paper_mode() -> String {
+    "paper".into()
+}
+
+fn one() -> usize {
+    1
 }
 
 /// One sample of the reference.

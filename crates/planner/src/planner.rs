@@ -1,6 +1,8 @@
 //! The whole planner of Sec. V-D: the randomized search, Algorithm 2, and the plan it yields.
 
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
 use std::time::Instant;
 
 use mcdcm_robot::{Joint, Limb};
@@ -9,7 +11,7 @@ use mcdcm_wrench::{ActiveSetSolver, ClarabelSolver, WrenchSolver};
 use crate::check_stats::CheckStats;
 use crate::checker::{Candidate, Checker, Evaluation, Mode, plan_segments};
 use crate::failure::{Constraint, Failure};
-use crate::improve::improve;
+use crate::improve::{ImproveReport, improve};
 use crate::margin::{SampleMargins, sample_margins};
 use crate::plan_json::*;
 use crate::scenario::Scenario;
@@ -43,6 +45,11 @@ pub struct PlanOptions {
     pub seed: Option<u64>,
     /// The wrench QP solver.
     pub solver: SolverKind,
+    /// Starts; the scenario's `planner.starts` when `None`.
+    pub starts: Option<usize>,
+    /// Threads the starts run on; the machine's cores (at most the starts) when `None`. The
+    /// plan does not depend on it.
+    pub threads: Option<usize>,
 }
 
 /// Progress of a planning run, for progress bars.
@@ -52,6 +59,24 @@ pub enum Progress {
     Search(usize, usize, usize),
     /// Algorithm 2 finished segment j of M.
     Improve(usize, usize),
+    /// A start of several finished: (starts done, starts, shortest feasible total so far (s)).
+    Start(usize, usize, Option<f64>),
+}
+
+/// What one start of a planning run found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StartSummary {
+    /// Its seed.
+    pub seed: u64,
+    /// Whether its plan is feasible.
+    pub feasible: bool,
+    /// Total of the search's durations (s).
+    pub initial_total: f64,
+    /// Total after Algorithm 2 (s).
+    pub total: f64,
+    /// Candidates it recorded (0 unless the run records, [`plan_recorded`]); the record holds
+    /// the starts' candidates one start after the other.
+    pub recorded: usize,
 }
 
 /// The result of planning: feasible or not, always with the best durations found.
@@ -69,28 +94,51 @@ pub struct PlanOutcome {
     pub transitions: Vec<f64>,
     /// Total duration (s).
     pub total: f64,
-    /// Time of the search phase (s).
+    /// Time of the kept start's search phase (s).
     pub initial_s: f64,
-    /// Time of Algorithm 2 (s).
+    /// Time of the kept start's Algorithm 2 (s).
     pub improve_s: f64,
-    /// QPs solved.
+    /// Wall-clock time of the whole planning run, every start (s).
+    pub wall_s: f64,
+    /// QPs solved, over all starts.
     pub qp_count: u64,
     /// Wrench checks (samples, or corners of the margin's square) decided by a certificate,
-    /// without a QP.
+    /// without a QP, over all starts.
     pub certified: u64,
-    /// Search iterations.
+    /// Search iterations of the kept start.
     pub iterations: usize,
-    /// Candidates evaluated by the search.
+    /// Candidates evaluated by the kept start's search.
     pub evaluations: usize,
-    /// Candidates checked by Algorithm 2.
+    /// Candidates checked by the kept start's Algorithm 2.
     pub improve_checks: usize,
-    /// The seed used.
+    /// Rounds of the kept start's Algorithm 2.
+    pub improve_rounds: usize,
+    /// Transfers kept by the kept start's Algorithm 2.
+    pub transfers: usize,
+    /// The seed of the kept start.
     pub seed: u64,
+    /// The seed asked for (the first start's).
+    pub base_seed: u64,
+    /// Every start, in order (one entry for fixed durations).
+    pub starts: Vec<StartSummary>,
+    /// Index of the kept start in [`PlanOutcome::starts`].
+    pub kept_start: usize,
+    /// Threads the starts ran on.
+    pub threads: usize,
     /// Name of the wrench solver.
     pub solver: &'static str,
     /// The per-sample margins of the final plan ([`PlanOutcome::compute_margins`]), `None`
     /// until computed; never part of the planning time.
     pub margins: Option<SampleMargins>,
+}
+
+/// The seed of start `k` of a run asked for with `seed`: seed + k (wrapping). A run of n
+/// starts from seed s therefore contains every start of the runs from seeds s … s + n − m with
+/// m ≤ n starts, so a reference run with many starts is never beaten by a default run from a
+/// seed it covers (`crate::best_known`). SplitMix64 mixes neighbouring seeds into unrelated
+/// streams.
+pub fn start_seed(seed: u64, k: usize) -> u64 {
+    seed.wrapping_add(k as u64)
 }
 
 /// Plans `scenario`. Never fails: an infeasible scenario is an outcome.
@@ -115,14 +163,149 @@ pub fn plan_profiled(
 
 /// [`plan_profiled`], and with `record` every candidate the planner checked, in order (the
 /// same plan: recording changes nothing, but its copies are inside the planning time).
+///
+/// With several starts ([`PlannerParams::starts`](crate::PlannerParams::starts)) start k
+/// searches and improves from [`start_seed`]`(seed, k)` on its own checker, the starts spread
+/// over the threads; the plan kept is the shortest feasible one, ties to the lowest k, or
+/// start 0's when none is feasible. Each start depends only on its seed, so the plan is the
+/// same bit for bit whatever the thread count, the order the starts finish in, or the load.
+/// Counters and the record are those of all starts, in start order.
 pub fn plan_recorded(
     scenario: &Scenario,
     options: &PlanOptions,
     record: bool,
     progress: &mut dyn FnMut(Progress),
 ) -> (PlanOutcome, CheckStats, Vec<Candidate>) {
-    let seed = options.seed.unwrap_or(scenario.seed);
-    let mut checker = Checker::new(scenario, options.solver);
+    let wall = Instant::now();
+    let base_seed = options.seed.unwrap_or(scenario.seed);
+    let starts = if scenario.fixed_durations.is_some() {
+        1
+    } else {
+        options.starts.unwrap_or(scenario.params.starts).max(1)
+    };
+    let threads = options
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, starts);
+    let mut runs: Vec<Option<StartRun>> = (0..starts).map(|_| None).collect();
+    if threads == 1 {
+        for k in 0..starts {
+            let seed = start_seed(base_seed, k);
+            let run = if starts == 1 {
+                plan_start(scenario, options.solver, seed, record, progress)
+            } else {
+                plan_start(scenario, options.solver, seed, record, &mut |_| {})
+            };
+            runs[k] = Some(run);
+            if starts > 1 {
+                progress(Progress::Start(k + 1, starts, shortest(&runs)));
+            }
+        }
+    } else {
+        let next = AtomicUsize::new(0);
+        let (tx, rx) = mpsc::channel::<(usize, StartRun)>();
+        std::thread::scope(|s| {
+            for _ in 0..threads {
+                let tx = tx.clone();
+                let next = &next;
+                s.spawn(move || {
+                    loop {
+                        let k = next.fetch_add(1, Ordering::Relaxed);
+                        if k >= starts {
+                            break;
+                        }
+                        let seed = start_seed(base_seed, k);
+                        let run = plan_start(scenario, options.solver, seed, record, &mut |_| {});
+                        if tx.send((k, run)).is_err() {
+                            break;
+                        }
+                    }
+                });
+            }
+            drop(tx);
+            for (done, (k, run)) in rx.iter().enumerate() {
+                runs[k] = Some(run);
+                progress(Progress::Start(done + 1, starts, shortest(&runs)));
+            }
+        });
+    }
+    let runs: Vec<StartRun> = runs
+        .into_iter()
+        .map(|r| r.expect("every start ran"))
+        .collect();
+    let kept = kept_start(&runs);
+    let mut stats = CheckStats::new(scenario.stances.len());
+    let mut log = Vec::new();
+    let (mut qp_count, mut certified) = (0, 0);
+    let summaries: Vec<StartSummary> = runs
+        .iter()
+        .map(|r| StartSummary {
+            seed: r.outcome.seed,
+            feasible: r.outcome.feasible,
+            initial_total: r.outcome.initial_durations.iter().sum(),
+            total: r.outcome.total,
+            recorded: r.log.len(),
+        })
+        .collect();
+    let mut outcome = None;
+    for (k, mut r) in runs.into_iter().enumerate() {
+        for (a, b) in stats.stances.iter_mut().zip(&r.stats.stances) {
+            a.add(b);
+        }
+        qp_count += r.outcome.qp_count;
+        certified += r.outcome.certified;
+        log.append(&mut r.log);
+        if k == kept {
+            outcome = Some(r.outcome);
+        }
+    }
+    let mut outcome = outcome.expect("the kept start exists");
+    outcome.qp_count = qp_count;
+    outcome.certified = certified;
+    outcome.base_seed = base_seed;
+    outcome.starts = summaries;
+    outcome.kept_start = kept;
+    outcome.threads = threads;
+    outcome.wall_s = wall.elapsed().as_secs_f64();
+    (outcome, stats, log)
+}
+
+/// One start's outcome, counters and record.
+struct StartRun {
+    outcome: PlanOutcome,
+    stats: CheckStats,
+    log: Vec<Candidate>,
+}
+
+/// The shortest feasible total among the starts that finished.
+fn shortest(runs: &[Option<StartRun>]) -> Option<f64> {
+    runs.iter()
+        .flatten()
+        .filter(|r| r.outcome.feasible)
+        .map(|r| r.outcome.total)
+        .min_by(f64::total_cmp)
+}
+
+/// The start kept: the shortest feasible, ties to the lowest index; 0 when none is feasible.
+fn kept_start(runs: &[StartRun]) -> usize {
+    let mut kept: Option<usize> = None;
+    for (k, r) in runs.iter().enumerate() {
+        if r.outcome.feasible && kept.is_none_or(|b| r.outcome.total < runs[b].outcome.total) {
+            kept = Some(k);
+        }
+    }
+    kept.unwrap_or(0)
+}
+
+/// The search and Algorithm 2 from one seed.
+fn plan_start(
+    scenario: &Scenario,
+    solver: SolverKind,
+    seed: u64,
+    record: bool,
+    progress: &mut dyn FnMut(Progress),
+) -> StartRun {
+    let mut checker = Checker::new(scenario, solver);
     if record {
         checker.start_log();
     }
@@ -146,9 +329,9 @@ pub fn plan_recorded(
 
     let start = Instant::now();
     let mut durations = initial_durations.clone();
-    let mut improve_checks = 0;
+    let mut report = ImproveReport::default();
     if search_eval.feasible && scenario.fixed_durations.is_none() && scenario.params.improve {
-        improve_checks = improve(&mut checker, scenario, &mut durations, &mut |j, m| {
+        report = improve(&mut checker, scenario, &mut durations, &mut |j, m| {
             progress(Progress::Improve(j, m))
         });
     }
@@ -168,16 +351,27 @@ pub fn plan_recorded(
         total: final_eval.total,
         initial_s,
         improve_s,
+        wall_s: initial_s + improve_s,
         qp_count: checker.qp_count(),
         certified: checker.certified_count(),
         iterations,
         evaluations,
-        improve_checks,
+        improve_checks: report.checks,
+        improve_rounds: report.rounds,
+        transfers: report.transfers,
         seed,
+        base_seed: seed,
+        starts: Vec::new(),
+        kept_start: 0,
+        threads: 1,
         solver: checker.solver_name(),
         margins: None,
     };
-    (outcome, checker.stats().clone(), checker.take_log())
+    StartRun {
+        outcome,
+        stats: checker.stats().clone(),
+        log: checker.take_log(),
+    }
 }
 
 /// [`plan`], then the per-sample margins of the final plan ([`PlanOutcome::compute_margins`]),
@@ -197,6 +391,36 @@ fn v3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 }
 
 impl PlanOutcome {
+    /// The outcome of a feasible plan known by its durations and transition times alone (a
+    /// plan replayed, not planned here: no search, no timings, no counters).
+    pub fn known(durations: Vec<f64>, transitions: Vec<f64>, total: f64, seed: u64) -> Self {
+        PlanOutcome {
+            feasible: true,
+            failure: None,
+            initial_durations: durations.clone(),
+            durations,
+            transitions,
+            total,
+            initial_s: 0.0,
+            improve_s: 0.0,
+            wall_s: 0.0,
+            qp_count: 0,
+            certified: 0,
+            iterations: 0,
+            evaluations: 0,
+            improve_checks: 0,
+            improve_rounds: 0,
+            transfers: 0,
+            seed,
+            base_seed: seed,
+            starts: Vec::new(),
+            kept_start: 0,
+            threads: 1,
+            solver: "active-set",
+            margins: None,
+        }
+    }
+
     /// Computes the per-sample margins h_k of the final plan ([`sample_margins`]) with solvers
     /// of `kind` and keeps them in [`PlanOutcome::margins`].
     pub fn compute_margins(&mut self, scenario: &Scenario, kind: SolverKind) {
@@ -315,6 +539,13 @@ impl PlanOutcome {
                 mutation: p.mutation,
                 improve: p.improve && scenario.fixed_durations.is_none(),
                 improve_order: p.improve_order.name().into(),
+                improve_mode: p.improve_mode.name().into(),
+                // The starts run, or the scenario's setting for a plan known from elsewhere.
+                starts: if self.starts.is_empty() {
+                    p.starts
+                } else {
+                    self.starts.len()
+                },
                 margin: p.margin,
             },
             stances: scenario
@@ -374,6 +605,8 @@ impl PlanOutcome {
             timing: TimingJson {
                 initial_s: self.initial_s,
                 improve_s: self.improve_s,
+                wall_s: Some(self.wall_s),
+                threads: Some(self.threads),
                 margins_s: self.margins.as_ref().map(|m| m.seconds),
             },
             qp_count: self.qp_count,
@@ -381,6 +614,20 @@ impl PlanOutcome {
                 iterations: self.iterations,
                 evaluations: self.evaluations,
                 improve_checks: self.improve_checks,
+                improve_rounds: self.improve_rounds,
+                transfers: self.transfers,
+                base_seed: self.base_seed,
+                kept_start: self.kept_start,
+                starts: self
+                    .starts
+                    .iter()
+                    .map(|s| StartJson {
+                        seed: s.seed,
+                        feasible: s.feasible,
+                        initial_total: s.initial_total,
+                        total: s.total,
+                    })
+                    .collect(),
             },
             samples,
             environment: scenario.environment.iter().map(env_json).collect(),

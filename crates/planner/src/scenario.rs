@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::env_spec::EnvSpec;
 use crate::overlap::{Warning, overlap_warnings};
-use crate::params::{ImproveOrder, PlannerParams};
+use crate::params::{ImproveMode, ImproveOrder, MAX_STARTS, PlannerParams};
 use crate::vrp_placement::{place_vrps, support_height};
 
 /// Range of every coordinate of a position: contacts, VRPs, `x0`, `xi_end`, via points,
@@ -216,6 +216,10 @@ pub struct PlannerSpec {
     pub improve: Option<bool>,
     /// Order of Algorithm 2.
     pub improve_order: Option<ImproveOrderSpec>,
+    /// One pass of Algorithm 2 (`paper`) or to a fixed point.
+    pub improve_mode: Option<ImproveModeSpec>,
+    /// Starts of the search, each from its own seed.
+    pub starts: Option<usize>,
     /// Robustness margin (m).
     pub margin: Option<f64>,
 }
@@ -228,6 +232,16 @@ pub enum ImproveOrderSpec {
     Sequential,
     /// Longest initial duration first.
     LongestFirst,
+}
+
+/// Extent of Algorithm 2 as written in files.
+#[derive(Debug, Deserialize, Serialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+pub enum ImproveModeSpec {
+    /// One pass, as in the paper.
+    Paper,
+    /// Rounds until nothing shortens.
+    FixedPoint,
 }
 
 /// A contact as written in files.
@@ -671,6 +685,12 @@ fn planner_params(
             Some(ImproveOrderSpec::Sequential) => ImproveOrder::Sequential,
             Some(ImproveOrderSpec::LongestFirst) => ImproveOrder::LongestFirst,
         },
+        improve_mode: match p.improve_mode {
+            None => d.improve_mode,
+            Some(ImproveModeSpec::Paper) => ImproveMode::Paper,
+            Some(ImproveModeSpec::FixedPoint) => ImproveMode::FixedPoint,
+        },
+        starts: p.starts.unwrap_or(d.starts),
         margin: p.margin.unwrap_or(d.margin),
     };
     check_range(bad, "planner.dt", &[out.dt], DT_RANGE)?;
@@ -682,6 +702,12 @@ fn planner_params(
     check_range(bad, "planner.margin", &[out.margin], MARGIN_RANGE)?;
     if out.t_max < out.t_min {
         return Err(bad("planner.t_max", "must be ≥ t_min".into()));
+    }
+    if !(1..=MAX_STARTS).contains(&out.starts) {
+        return Err(bad(
+            "planner.starts",
+            format!("must be in 1 ..= {MAX_STARTS}, got {}", out.starts),
+        ));
     }
     if !(1..=MAX_ITERATIONS).contains(&out.i_max) {
         return Err(bad(

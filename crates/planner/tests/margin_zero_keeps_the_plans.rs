@@ -3,11 +3,13 @@
 //! commit before the margin (810ad4f, default options, the scenarios' own seeds): durations and
 //! transitions are the same (and the number of QPs was, 23 375 and 130, until the Newton
 //! certificates decided most of them without a solve). The default margin (> 0) plans
-//! differently, so the comparison can fail.
+//! differently, so the comparison can fail. Those plans came from one start and the paper's
+//! single pass of Algorithm 2, so the comparison runs the planner that way
+//! (`improve_mode: paper`, one start); the defaults plan shorter.
 
 mod common;
 
-use mcdcm_planner::{PlanOptions, PlanOutcome, plan};
+use mcdcm_planner::{ImproveMode, PlanOptions, PlanOutcome, plan};
 
 fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
@@ -16,6 +18,8 @@ fn bits(v: &[f64]) -> Vec<u64> {
 fn planned(file: &str, margin: f64) -> PlanOutcome {
     let mut scenario = common::shipped(file);
     scenario.params.margin = margin;
+    scenario.params.improve_mode = ImproveMode::Paper;
+    scenario.params.starts = 1;
     plan(&scenario, &PlanOptions::default(), &mut |_| {})
 }
 
@@ -78,6 +82,16 @@ fn step_over_with_margin_zero_is_the_plan_of_before() {
     let d = planned("step_over.yaml", mcdcm_planner::params::DEFAULT_MARGIN);
     assert!(d.feasible);
     assert_ne!(bits(&d.durations), bits(&o.durations));
+    // And the default planner (fixed point, two starts) a shorter one at margin 0 too.
+    let mut s = common::shipped("step_over.yaml");
+    s.params.margin = 0.0;
+    let f = plan(&s, &PlanOptions::default(), &mut |_| {});
+    assert!(
+        f.feasible && f.total < o.total,
+        "{} s vs {} s",
+        f.total,
+        o.total
+    );
 }
 
 #[test]

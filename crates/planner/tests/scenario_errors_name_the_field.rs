@@ -183,3 +183,29 @@ fn bad_planner_parameter() {
     ));
     assert_eq!(field, "planner.dt");
 }
+
+#[test]
+fn bad_start_count_and_improve_mode() {
+    for starts in ["0", "1001"] {
+        let (field, msg) = invalid_field(&format!(
+            "{HEAD}planner: {{starts: {starts}}}\nstances:\n  - {{contacts: [r, l], vrp: [0, 0, 0.9]}}\n"
+        ));
+        assert_eq!(field, "planner.starts");
+        assert!(msg.contains("1 ..= 1000"), "{msg}");
+    }
+    let e = err(&format!(
+        "{HEAD}planner: {{improve_mode: twice}}\nstances:\n  - {{contacts: [r, l], vrp: [0, 0, 0.9]}}\n"
+    ));
+    let msg = e.to_string();
+    assert!(msg.contains("test.yaml:6:"), "names the line: {msg}");
+    assert!(
+        msg.contains("paper") && msg.contains("fixed_point"),
+        "{msg}"
+    );
+    let s = common::scenario_from(&format!(
+        "{HEAD}planner: {{improve_mode: paper, starts: 3}}\nstances:\n  - {{contacts: [r, l], vrp: [0, 0, 0.9]}}\n"
+    ))
+    .expect("valid");
+    assert_eq!(s.params.improve_mode, mcdcm_planner::ImproveMode::Paper);
+    assert_eq!(s.params.starts, 3);
+}

@@ -24,6 +24,7 @@ fn both(file: &str, margin: Option<f64>) -> (PlanOutcome, PlanOutcome) {
                 &PlanOptions {
                     seed: None,
                     solver: SolverKind::Clarabel,
+                    ..PlanOptions::default()
                 },
                 &mut |_| {},
             )
@@ -33,6 +34,7 @@ fn both(file: &str, margin: Option<f64>) -> (PlanOutcome, PlanOutcome) {
             &PlanOptions {
                 seed: None,
                 solver: SolverKind::ActiveSet,
+                ..PlanOptions::default()
             },
             &mut |_| {},
         );

@@ -543,6 +543,7 @@ fn plan_from_script(state: &Shared, s: &mut ScenarioBuilder, seed: Option<u64>) 
             let options = PlanOptions {
                 seed,
                 solver: SolverKind::ActiveSet,
+                ..PlanOptions::default()
             };
             PlanResult {
                 outcome: plan(&scenario, &options, &mut |_| {}),

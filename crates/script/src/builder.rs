@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use mcdcm_planner::scenario::{
-    ContactSpec, EnvSpec, ImproveOrderSpec, PlannerSpec, StanceSpec, SwingEntry,
+    ContactSpec, EnvSpec, ImproveModeSpec, ImproveOrderSpec, PlannerSpec, StanceSpec, SwingEntry,
 };
 use mcdcm_planner::{Scenario, ScenarioSpec, build_scenario_with};
 use mcdcm_robot::{ConfigError, ConfigErrorKind, Limb, RobotModel};
@@ -355,6 +355,17 @@ impl ScenarioBuilder {
                 "i_max" => p.i_max = Some(count(&value)?),
                 "candidates" => p.candidates = Some(count(&value)?),
                 "elites" => p.elites = Some(count(&value)?),
+                "starts" => p.starts = Some(count(&value)?),
+                "improve_mode" => {
+                    p.improve_mode = Some(choice(
+                        &value,
+                        "planner.improve_mode",
+                        &[
+                            ("paper", ImproveModeSpec::Paper),
+                            ("fixed_point", ImproveModeSpec::FixedPoint),
+                        ],
+                    )?)
+                }
                 "improve" => {
                     p.improve = Some(
                         value
@@ -363,20 +374,14 @@ impl ScenarioBuilder {
                     )
                 }
                 "improve_order" => {
-                    let s = value
-                        .clone()
-                        .into_string()
-                        .map_err(|t| type_err("a string for planner.improve_order", t))?;
-                    p.improve_order = Some(match s.as_str() {
-                        "sequential" => ImproveOrderSpec::Sequential,
-                        "longest_first" => ImproveOrderSpec::LongestFirst,
-                        other => {
-                            return Err(rt(format!(
-                                "planner.improve_order: expected \"sequential\" or \
-                                 \"longest_first\", got \"{other}\""
-                            )));
-                        }
-                    })
+                    p.improve_order = Some(choice(
+                        &value,
+                        "planner.improve_order",
+                        &[
+                            ("sequential", ImproveOrderSpec::Sequential),
+                            ("longest_first", ImproveOrderSpec::LongestFirst),
+                        ],
+                    )?)
                 }
                 "q_diag" => {
                     let a = value.clone().try_cast::<Array>().ok_or_else(|| {
@@ -400,7 +405,8 @@ impl ScenarioBuilder {
                 other => {
                     return Err(rt(format!(
                         "unknown planner parameter '{other}' (known: dt, t_min, t_max, w_div_max, \
-                         i_max, q_diag, candidates, elites, mutation, improve, improve_order, margin)"
+                         i_max, q_diag, candidates, elites, mutation, improve, improve_order, improve_mode, \
+                         starts, margin)"
                     )));
                 }
             }
@@ -563,4 +569,28 @@ fn apply_override(robot: &mut RobotModel, o: &RobotOverride) -> Result<(), Strin
 pub fn rpy_deg_of(o: &Orientation) -> [f64; 3] {
     let (r, p, y) = Rotation3::from_matrix_unchecked(o.0).euler_angles();
     [r.to_degrees(), p.to_degrees(), y.to_degrees()]
+}
+
+/// The option named by the string `value` among `options` (name, value); an error naming
+/// `field` and every name otherwise.
+fn choice<T: Copy>(
+    value: &Dynamic,
+    field: &str,
+    options: &[(&str, T)],
+) -> Result<T, Box<EvalAltResult>> {
+    let s = value
+        .clone()
+        .into_string()
+        .map_err(|t| type_err(&format!("a string for {field}"), t))?;
+    options
+        .iter()
+        .find(|(name, _)| *name == s)
+        .map(|(_, v)| *v)
+        .ok_or_else(|| {
+            let names: Vec<String> = options.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+            rt(format!(
+                "{field}: expected {}, got \"{s}\"",
+                names.join(" or ")
+            ))
+        })
 }

@@ -22,5 +22,9 @@ pub fn scenario_from(text: &str) -> Result<Scenario, mcdcm_robot::ConfigError> {
 
 /// The default options with the given solver.
 pub fn options(solver: SolverKind) -> PlanOptions {
-    PlanOptions { seed: None, solver }
+    PlanOptions {
+        seed: None,
+        solver,
+        ..PlanOptions::default()
+    }
 }
