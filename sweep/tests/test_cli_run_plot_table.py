@@ -1,6 +1,7 @@
 """`mcdcm-sweep run` writes one Parquet table with the cases' parameters, the metrics and the
 metadata (sweep file, FMU SHA-256, versions); `plot` draws the push-recovery map and the
-Monte-Carlo histograms; `table` prints the largest recovered push per direction and onset."""
+Monte-Carlo histograms; `table` prints the largest recovered push per direction and onset
+(beside J_max and the ratio, test_capture_column.py)."""
 
 import hashlib
 import math
@@ -78,7 +79,7 @@ def test_run_plot_and_table(fmu, tmp_path):
     p = cli("table", str(out_push))
     assert p.returncode == 0, p.stderr
     lines = p.stdout.splitlines()
-    assert lines[0] == "| direction (deg) | onset 0.05 s |"
+    assert lines[0] == "| direction (deg) | onset 0.05 s | J_max | ratio |"
     by_dir = {r["push_direction_rad"]: r for r in rows}
     for line, d in zip(lines[2:4], (0.0, math.pi)):
         # The cell is the largest impulse that did not fall, computed here from the rows.

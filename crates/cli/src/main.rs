@@ -15,6 +15,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use mcdcm_planner::{PlanOptions, PlanOutcome, Scenario, SolverKind};
 use mcdcm_script::{Params, load_any};
 
+mod capture;
 mod cosim;
 mod export;
 mod outputs;
@@ -96,6 +97,42 @@ enum Command {
         /// get every tick.
         #[arg(long, value_name = "HZ", default_value_t = mcdcm_record::DEFAULT_SCENE_RATE)]
         scene_rate: f64,
+        /// No progress messages.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// The largest push impulse each planned stance absorbs without a new contact:
+    /// J_max(t, u) = (m / b) s_max, s_max the largest s with the VRP ν = ξ_d(t) + s u feasible
+    /// under the controller's contact limits; prints a table, writes JSON (docs/capture-format.md).
+    Capture {
+        /// Scenario file (YAML, possibly naming a `script:`) or Rhai script (.rhai).
+        scenario: PathBuf,
+        /// Script parameter NAME=VALUE (repeatable).
+        #[arg(long = "param", value_name = "NAME=VALUE", value_parser = parse_param)]
+        params: Vec<(String, String)>,
+        /// Seed of the randomized search (default: the scenario's `seed`).
+        #[arg(long, allow_negative_numbers = true)]
+        seed: Option<u64>,
+        /// Plan time in s, in [0, total] (repeatable, or comma-separated; default: the middle of
+        /// each stance's fixed VRP segment).
+        #[arg(
+            long = "t",
+            value_name = "T",
+            value_delimiter = ',',
+            allow_negative_numbers = true
+        )]
+        times: Vec<f64>,
+        /// Number of horizontal directions, 360°·k/N from +x towards +y, 1 … 360.
+        #[arg(
+            long,
+            default_value_t = 8,
+            value_name = "N",
+            allow_negative_numbers = true
+        )]
+        directions: i64,
+        /// Where to write the capture JSON (default: out/NAME.capture.json).
+        #[arg(long)]
+        json: Option<PathBuf>,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -300,6 +337,33 @@ fn main() -> ExitCode {
                 Ok(run::RunStatus::Completed) => ExitCode::SUCCESS,
                 Ok(run::RunStatus::Infeasible) => ExitCode::from(2),
                 Ok(run::RunStatus::Fell) => ExitCode::from(3),
+                Err(msg) => {
+                    eprintln!("error: {msg}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::Capture {
+            scenario,
+            params,
+            seed,
+            times,
+            directions,
+            json,
+            quiet,
+        } => {
+            let request = capture::CaptureRequest {
+                scenario,
+                params: params.into_iter().collect(),
+                seed,
+                times,
+                directions,
+                json,
+                quiet,
+            };
+            match capture::run_capture(&request) {
+                Ok(capture::CaptureStatus::Written) => ExitCode::SUCCESS,
+                Ok(capture::CaptureStatus::Infeasible) => ExitCode::from(2),
                 Err(msg) => {
                     eprintln!("error: {msg}");
                     ExitCode::from(1)

@@ -610,8 +610,10 @@ impl BalanceController {
 
 /// `limits` made safe for the plant: μ and τ_z,max scaled by [`BalanceGains::friction_scale`]
 /// (a hand's μ also by [`BalanceGains::hand_friction_scale`]) and [`BalanceGains::tau_z_scale`], the CoP box shrunk by [`BalanceGains::cop_margin`] (m) on
-/// every side, each side by at most 45 % of the box's extent along that axis.
-fn conservative_limits(
+/// every side, each side by at most 45 % of the box's extent along that axis; `hand` for a hand's
+/// contact. The one place these margins are applied: the controller's contacts and the limit of
+/// `mcdcm capture` (`mcdcm_planner::capture`) both go through it.
+pub fn conservative_limits(
     mut limits: ContactLimits,
     gains: &BalanceGains,
     hand: bool,

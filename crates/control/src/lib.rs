@@ -60,6 +60,7 @@ mod whole_body_com;
 
 pub use controller::{
     BalanceController, BalanceData, BalanceModel, ComReference, LimbTask, PoseReference,
+    conservative_limits,
 };
 pub use error::ControlError;
 pub use gains::{BalanceGains, LimbGains};

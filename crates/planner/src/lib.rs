@@ -20,8 +20,14 @@
 //! shortens them with Algorithm 2 ([`improve`]). A scenario may fix the durations instead; the
 //! planner then only finds the transitions and checks feasibility. Infeasibility is an
 //! outcome ([`PlanOutcome::failure`]: time, stance, limb, constraint), never a panic.
+//!
+//! On a plan, [`capture`] computes the physical limit of push recovery without a new contact:
+//! J_max(t, u) = (m / b) s_max, s_max the largest s for which the VRP ν = ξ_d(t) + s u is
+//! feasible for the stance at x_d(t) by (12) and the wrench check (`mcdcm capture`).
 
 pub mod bench;
+pub mod capture;
+pub mod capture_json;
 pub mod certificate;
 pub mod check_stats;
 pub mod checker;
@@ -40,6 +46,8 @@ pub mod swing;
 pub mod timeline;
 pub mod vrp_placement;
 
+pub use capture::{Capture, CapturePoint};
+pub use capture_json::CaptureJson;
 pub use checker::{
     Candidate, Checker, Evaluation, Mode, plan_segments, reference_wrench, stance_wrench_contacts,
     vrp_segments,

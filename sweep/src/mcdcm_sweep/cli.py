@@ -116,12 +116,13 @@ def cmd_plot(a) -> int:
 
 
 def cmd_table(a) -> int:
-    from .recovery import markdown_table
+    from .capture import limits
+    from .recovery import markdown_table, push_rows
     from .runner import fall_rate
     from .table import read_table
 
-    rows, _ = read_table(a.dir)
-    sys.stdout.write(markdown_table(rows))
+    rows, meta = read_table(a.dir)
+    sys.stdout.write(markdown_table(rows, limits(rows, meta) if push_rows(rows) else None))
     mc = [r for r in rows if not math.isfinite(r["push_impulse_Ns"])]
     if mc:
         rate = fall_rate(mc)
@@ -181,7 +182,7 @@ def parser() -> argparse.ArgumentParser:
     pl = sub.add_parser("plot", help="push-recovery map and Monte-Carlo histograms of DIR as PNG")
     pl.add_argument("dir", metavar="DIR")
     pl.set_defaults(fn=cmd_plot)
-    t = sub.add_parser("table", help="largest recovered push per direction and onset (Markdown)")
+    t = sub.add_parser("table", help="largest recovered push per direction and onset beside J_max (mcdcm capture) and their ratio (Markdown)")
     t.add_argument("dir", metavar="DIR")
     t.set_defaults(fn=cmd_table)
     b = sub.add_parser("bench", help="the same cases on 1 then 2 workers: wall times and speedup")

@@ -1,7 +1,11 @@
 """The figures of a sweep's results (PNG, matplotlib's Agg backend):
 
 - ``push_recovery_map.png``: per onset time a polar panel, angle the push direction θ, radius
-  the impulse (N·s); a green dot recovered, a red cross fell, a grey square an error;
+  the impulse (N·s); a green dot recovered, a red cross fell, a grey square an error; a green
+  line through the largest recovered push of each direction and a dashed black one through
+  J_max (``mcdcm capture``, :mod:`mcdcm_sweep.capture`; on the same ring scale, linear between
+  rings, clipped at the outer edge), the panel's title giving the smallest ratio recovered /
+  J_max; without J_max the figure says why;
 - ``montecarlo_histograms.png``: over the cases without a push (the Monte-Carlo over model
   errors), histograms of com_rms_m, com_max_m, final_com_error_m (mm), max_tilt_rad (deg on
   the axis, for reading), foot_slip_m and hand_slip_m (mm), titled with the fall rate.
@@ -11,9 +15,9 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import List
+from typing import List, Optional
 
-from .recovery import push_rows
+from .recovery import largest_recovered, push_rows, ratio
 
 PUSH_MAP = "push_recovery_map.png"
 HISTOGRAMS = "montecarlo_histograms.png"
@@ -28,7 +32,25 @@ def _plt():
     return plt
 
 
-def plot_push_map(rows: List[dict], path: Path) -> bool:
+def _ring_radius(impulses: List[float], j: float, rmax: float) -> float:
+    """The radius of impulse `j` (N·s) on the map's ring scale: ring k + 1 at the k-th of the
+    sweep's sorted `impulses`, linear between rings (and from radius 0 at 0 N·s), extrapolated
+    past the last ring, clipped at `rmax`."""
+    pts = [(v, k + 1.0) for k, v in enumerate(impulses)]
+    if pts[0][0] > 0:
+        pts.insert(0, (0.0, 0.0))
+    if j <= pts[0][0] or len(pts) == 1:
+        return min(rmax, pts[0][1])
+    for (x0, r0), (x1, r1) in zip(pts, pts[1:]):
+        if j <= x1:
+            return r0 + (j - x0) / (x1 - x0) * (r1 - r0)
+    (x0, r0), (x1, r1) = pts[-2], pts[-1]
+    return min(rmax, r1 + (j - x1) / (x1 - x0) * (r1 - r0))
+
+
+def plot_push_map(rows: List[dict], path: Path, limits=None) -> bool:
+    """Draws the push map of `rows` to `path`, with J_max from `limits`
+    (:class:`mcdcm_sweep.capture.Limits`, None: not drawn) beside the largest recovered push."""
     rows = push_rows(rows)
     if not rows:
         return False
@@ -54,10 +76,24 @@ def plot_push_map(rows: List[dict], path: Path) -> bool:
             pts = [r for r in sel if pick(r)]
             if pts:
                 ax.scatter([r["push_direction_rad"] for r in pts], [ring[r["push_impulse_Ns"]] for r in pts], label=label, **style)
+        title = f"onset {t:g} s"
+        if limits is not None:
+            best = largest_recovered(sel)
+            dirs = sorted({k[1] for k in best})
+            closed = dirs + dirs[:1]
+            rec = [best[(t, d)]["recovered"] for d in closed]
+            ax.plot(closed, [0.0 if math.isnan(j) else _ring_radius(impulses, j, rmax) for j in rec], color="tab:green", lw=1, label="largest recovered")
+            jm = [limits.get(t, d) for d in closed]
+            if not any(math.isnan(j) for j in jm):
+                ax.plot(closed, [_ring_radius(impulses, j, rmax) for j in jm], color="black", ls="--", lw=1.2, label="J_max (mcdcm capture)")
+                ratios = [ratio(r, j) for r, j in zip(rec[:-1], jm[:-1])]
+                known = [q for q in ratios if not math.isnan(q)]
+                if known:
+                    title += f"\nrecovered / J_max >= {min(known):.2f}"
         ax.set_ylim(0, rmax)
         ax.set_yticks([ring[v] for v in impulses])
         ax.set_yticklabels([f"{v:g}" for v in impulses], fontsize=7)
-        ax.set_title(f"onset {t:g} s", pad=14)
+        ax.set_title(title, pad=14)
     # One legend for every panel: the kinds of point any panel shows.
     handles = {}
     for ax in fig.axes:
@@ -65,6 +101,8 @@ def plot_push_map(rows: List[dict], path: Path) -> bool:
             handles.setdefault(label, h)
     fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=len(handles), fontsize=9)
     fig.suptitle("Push recovery: direction (degrees from +x towards +y) x impulse (N s, one ring per impulse)")
+    if limits is not None and not limits.values:
+        fig.text(0.5, 0.035, limits.note, ha="center", fontsize=8, color="dimgrey")
     fig.tight_layout(rect=(0, 0.06, 1, 0.94))
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -106,9 +144,11 @@ def plot_dir(out_dir) -> List[Path]:
     from .table import read_table
 
     out = Path(out_dir)
-    rows, _ = read_table(out)
+    from .capture import limits
+
+    rows, meta = read_table(out)
     written = []
-    if plot_push_map(rows, out / PUSH_MAP):
+    if plot_push_map(rows, out / PUSH_MAP, limits(rows, meta) if push_rows(rows) else None):
         written.append(out / PUSH_MAP)
     if plot_histograms(rows, out / HISTOGRAMS):
         written.append(out / HISTOGRAMS)
