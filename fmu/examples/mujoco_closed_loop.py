@@ -13,6 +13,7 @@ computed from MuJoCo's own data with the definitions of `summary.json` (docs/run
 
     python fmu/examples/mujoco_closed_loop.py [--fmu PATH] [--scenario scenarios/wall_lean.yaml]
         [--csv out.csv] [--plot out.png | --no-plot] [--summary out.json] [--bench] [--stop T]
+        [--mass-scale S]
 
 The FMU path is `--fmu`, else $MCDCM_FMU, else target/fmu/MultiContactDcm.fmu; the `mcdcm`
 binary (for the export) is $MCDCM_CLI, else target/release/mcdcm, else `mcdcm` on PATH.
@@ -111,10 +112,17 @@ class Fmu:
 class Robot:
     """The MuJoCo model and the addresses the loop needs."""
 
-    def __init__(self, mjcf):
+    def __init__(self, mjcf, mass_scale=1.0):
         self.m = mujoco.MjModel.from_xml_path(str(mjcf))
+        if mass_scale != 1.0:
+            # A model error MuJoCo's robot has and the controller is not told of: every body's
+            # mass and inertia times mass_scale (the world body has none).
+            self.m.body_mass[:] *= mass_scale
+            self.m.body_inertia[:] *= mass_scale
         self.d = mujoco.MjData(self.m)
         m = self.m
+        if mass_scale != 1.0:
+            mujoco.mj_setConst(m, self.d)
         jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in JOINT_NAMES]
         self.qadr = np.array([m.jnt_qposadr[i] for i in jid])
         self.dadr = np.array([m.jnt_dofadr[i] for i in jid])
@@ -276,15 +284,17 @@ class Progress:
         self.stream.flush()
 
 
-def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, show_progress=True, bench=False):
+def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, show_progress=True, bench=False,
+        mass_scale=1.0):
     """Runs the loop and writes `csv_path` (if given) as soon as it ends; returns (summary dict,
-    bench dict or None). Plotting is :func:`plot`'s, on that CSV."""
+    bench dict or None). Plotting is :func:`plot`'s, on that CSV. `mass_scale` multiplies every
+    MuJoCo body's mass and inertia (the controller keeps its model)."""
     scenario = Path(scenario)
     work = Path(tempfile.mkdtemp(prefix="mcdcm_mujoco_"))
     if mjcf is None:
         mjcf = work / "toro.xml"
         export_mjcf(scenario.resolve() if scenario.exists() else scenario, mjcf)
-    robot = Robot(mjcf)
+    robot = Robot(mjcf, mass_scale)
     fmu = Fmu(fmu_path, scenario if not scenario.exists() else scenario.resolve())
     try:
         # The FMU's init.* posture and MuJoCo's keyframe init: the same start.
@@ -341,6 +351,7 @@ def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, show_progress=T
         summary = metrics.summary(scenario)
         summary["simulated_s"] = len(metrics.errors) * DT
         summary["init_max_difference"] = init_diff
+        summary["mujoco_mass_scale"] = mass_scale
         bench_result = None
         if bench:
             ticks = len(metrics.errors)
@@ -430,8 +441,13 @@ def main():
     p.add_argument("--bench", action="store_true",
                    help="report µs per mj_step, per FMU joint-mode doStep, per internal-plant doStep and per rapier step (mcdcm bench --closed-loop-only)")
     p.add_argument("--quiet", action="store_true")
+    p.add_argument("--mass-scale", type=float, default=1.0,
+                   help="every MuJoCo body's mass and inertia times this (a model error the controller is not told of)")
     a = p.parse_args()
-    summary, bench = run(a.fmu, a.scenario, a.mjcf, a.stop, a.csv, not a.quiet, a.bench)
+    if not (0.5 <= a.mass_scale <= 2.0):
+        p.error(f"--mass-scale {a.mass_scale}: expected a factor in [0.5, 2]")
+    summary, bench = run(a.fmu, a.scenario, a.mjcf, a.stop, a.csv, not a.quiet, a.bench,
+                         a.mass_scale)
     if bench:
         summary["bench"] = bench
     Path(a.summary).write_text(json.dumps(summary, indent=2))

@@ -125,19 +125,21 @@ impl PlanData {
                 "scenario '{}' ({}) is infeasible: {why} (planned in {:.3} s)",
                 scenario.name,
                 path.display(),
-                outcome.initial_s + outcome.improve_s
+                outcome.wall_s
             ));
         }
         let line = format!(
             "planned scenario '{}' ({}), seed {}: total {:.4} s over {} stances, {} QPs, in {:.3} s \
-             (search {:.3} s + Algorithm 2 {:.3} s)",
+             ({} starts on {} threads; the kept one: search {:.3} s + Algorithm 2 {:.3} s)",
             scenario.name,
             path.display(),
             outcome.seed,
             outcome.total,
             scenario.stance_count(),
             outcome.qp_count,
-            outcome.initial_s + outcome.improve_s,
+            outcome.wall_s,
+            outcome.starts.len(),
+            outcome.threads,
             outcome.initial_s,
             outcome.improve_s
         );

@@ -26,6 +26,16 @@ example = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(example)
 
 
+def assert_tracked(summary):
+    """The acceptance limits of issue 13 (module docs), but the contact timing."""
+    assert not summary["fallen"], summary
+    assert summary["com_rms_m"] <= 0.02, summary
+    assert summary["com_max_m"] <= 0.05, summary
+    assert summary["final_com_error_m"] <= 0.02, summary
+    assert summary["max_torso_tilt_deg"] <= 5.0, summary
+    assert summary["max_foot_slip_m"] <= 0.01, summary
+
+
 @pytest.mark.parametrize("name", ["step_over", "wall_lean"])
 def test_the_fmu_balances_the_robot_on_mujoco(fmu_path, tmp_path, name):
     os.environ.setdefault("MCDCM_CLI", str(example.cli_binary()))
@@ -33,15 +43,27 @@ def test_the_fmu_balances_the_robot_on_mujoco(fmu_path, tmp_path, name):
                              csv_path=tmp_path / "loop.csv", show_progress=False)
     print(name, summary)
     assert summary["init_max_difference"] < 1e-12, summary
-    assert not summary["fallen"], summary
-    assert summary["com_rms_m"] <= 0.02, summary
-    assert summary["com_max_m"] <= 0.05, summary
-    assert summary["final_com_error_m"] <= 0.02, summary
-    assert summary["max_torso_tilt_deg"] <= 5.0, summary
-    assert summary["max_foot_slip_m"] <= 0.01, summary
+    assert_tracked(summary)
     assert summary["contact_events_missed"] == 0, summary
     timing = summary["contact_timing_error_s"]
     assert timing is not None and timing <= 0.05, summary
+
+
+@pytest.mark.parametrize("name", ["step_over", "wall_lean"])
+@pytest.mark.parametrize("mass_scale", [1.2, 0.85])
+def test_a_heavier_or_lighter_mujoco_robot_is_balanced(fmu_path, tmp_path, name, mass_scale):
+    """Issue 23: every MuJoCo body's mass and inertia × 1.2 and × 0.85, the controller not told
+    (its observer's vertical channel carries the weight): the limits of the nominal MuJoCo test
+    above. The hand slip is printed, not checked: on MuJoCo it is 20 mm on step_over already with
+    the nominal model (README), above the rapier runs' 10 mm."""
+    os.environ.setdefault("MCDCM_CLI", str(example.cli_binary()))
+    summary, _ = example.run(fmu_path, REPO / "scenarios" / f"{name}.yaml",
+                             show_progress=False, mass_scale=mass_scale)
+    print(name, mass_scale, {k: summary[k] for k in ("fallen", "com_rms_m", "com_max_m",
+                                                     "final_com_error_m", "max_torso_tilt_deg",
+                                                     "max_foot_slip_m", "max_hand_slip_m")})
+    assert summary["mujoco_mass_scale"] == mass_scale
+    assert_tracked(summary)
 
 
 EXAMPLE = REPO / "fmu" / "examples" / "mujoco_closed_loop.py"

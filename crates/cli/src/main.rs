@@ -787,12 +787,12 @@ fn print_summary(scenario: &Scenario, o: &PlanOutcome, json_path: &Path) {
     if o.starts.len() > 1 {
         let _ = writeln!(
             out,
-            "solver     {}   seed {} (start {} of {} from seed {}, {} threads)",
+            "solver     {}   seed {} (kept start {} of {}, seed {}; {} threads)",
             o.solver,
             o.seed,
             o.kept_start + 1,
             o.starts.len(),
-            o.base_seed,
+            o.kept_seed,
             o.threads
         );
     } else {

@@ -168,7 +168,7 @@ pub fn run_scenario(
         "plan       {:.3} s over {} stances, planned in {:.3} s (seed {})",
         outcome.total,
         scenario.stance_count(),
-        outcome.initial_s + outcome.improve_s,
+        outcome.wall_s,
         outcome.seed
     );
     let exec = ExecutionPlan::from_outcome(scenario, &outcome).map_err(|e| e.to_string())?;

@@ -74,7 +74,8 @@ fn step_over_prints_its_starts_and_the_yardstick() {
     assert!(out.status.success(), "{stdout}");
     for needle in [
         "starts     3 (3 feasible): best ",
-        "from seed 1, 1 threads",
+        "seed 1 (kept start ",
+        "; 1 threads)",
         "yardstick  lower bound 6.725 s",
         "best known 7.475 s",
         "fixed_point)",
@@ -83,7 +84,9 @@ fn step_over_prints_its_starts_and_the_yardstick() {
     }
     let plan: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     assert_eq!(plan["search"]["starts"].as_array().unwrap().len(), 3);
-    assert_eq!(plan["search"]["base_seed"], 1);
+    assert_eq!(plan["seed"], 1);
+    let kept = plan["search"]["kept_start"].as_u64().unwrap();
+    assert_eq!(plan["search"]["kept_seed"], 1 + kept);
     assert_eq!(plan["planner"]["improve_mode"], "fixed_point");
     // The paper's single pass from one start, and bad counts refused before anything runs.
     let out = mcdcm(&[

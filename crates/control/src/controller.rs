@@ -427,11 +427,21 @@ impl BalanceController {
             let measured =
                 mass * (state.com_velocity - v_last) / dt - (data.last_contact_force - weight);
             let alpha = (model.gains.observer_rate * dt).min(1.0);
-            data.disturbance += alpha * (measured - data.disturbance);
-            let norm = data.disturbance.norm();
-            if norm > model.gains.observer_max_force {
-                data.disturbance *= model.gains.observer_max_force / norm;
+            let alpha_z = (model.gains.observer_rate_vertical * dt).min(1.0);
+            let step = measured - data.disturbance;
+            data.disturbance += Vector3::new(alpha * step.x, alpha * step.y, alpha_z * step.z);
+            // Horizontal and vertical channels bounded apart: a push or a contact-model force
+            // horizontally, the weight actually carried vertically (anti-windup: the state
+            // itself is clamped, so it leaves a saturation as soon as the input does).
+            let d = &mut data.disturbance;
+            let horizontal = d.xy().norm();
+            if horizontal > model.gains.observer_max_force {
+                let k = model.gains.observer_max_force / horizontal;
+                d.x *= k;
+                d.y *= k;
             }
+            let d_z_max = model.gains.observer_max_vertical * mass * gravity;
+            d.z = d.z.clamp(-d_z_max, d_z_max);
         }
         data.last_com_velocity = Some(state.com_velocity);
         let f_contacts = f + weight - data.disturbance; // f − m g − d̂

@@ -62,8 +62,17 @@ pub struct BalanceGains {
     /// F_{k−1} the contact forces commanded in the previous tick, and subtracted from the force
     /// the contacts are asked for.
     pub observer_rate: f64,
-    /// Largest |d̂| the observer may feed back (N).
+    /// Rate of the observer's vertical channel (1/s; 0 turns it off): faster than the
+    /// horizontal one, because the DCM law recovers a CoM height error only at K_ξ, so a weight
+    /// error must be taken up before the CoM sinks.
+    pub observer_rate_vertical: f64,
+    /// Largest horizontal |d̂_xy| the observer may feed back (N): a horizontal force the
+    /// contacts are asked for on top of the DCM law's.
     pub observer_max_force: f64,
+    /// Largest vertical |d̂_z| the observer may feed back, as a fraction of the model's weight
+    /// m g (−): the weight the robot actually carries may differ from the model's by this much
+    /// (a mass error or a payload) and be carried; 0.35 holds ±35 %.
+    pub observer_max_vertical: f64,
     /// Control period Δt the observer assumes between ticks (s).
     pub dt: f64,
 }
@@ -135,7 +144,9 @@ impl Default for BalanceGains {
             d_contact_angular: 10.0,
             hand_friction_scale: 0.6,
             observer_rate: 10.0,
+            observer_rate_vertical: 40.0,
             observer_max_force: 40.0,
+            observer_max_vertical: 0.35,
             dt: 1e-3,
         }
     }
@@ -184,7 +195,9 @@ impl BalanceGains {
             ("d_contact_linear", self.d_contact_linear),
             ("d_contact_angular", self.d_contact_angular),
             ("observer_rate", self.observer_rate),
+            ("observer_rate_vertical", self.observer_rate_vertical),
             ("observer_max_force", self.observer_max_force),
+            ("observer_max_vertical", self.observer_max_vertical),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(ControlError::InvalidGain { name, value });

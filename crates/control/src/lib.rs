@@ -12,8 +12,10 @@
 //!    a PD keeping the torso (base) upright. The contacts are asked for f − m g − d̂, where d̂ is
 //!    a first-order observer of the force on the CoM besides the commanded contact forces and
 //!    gravity, from the CoM momentum: with F_{k−1} the contact forces commanded in the last tick,
-//!    d̂_k = d̂_{k−1} + λ Δt (m (ẋ_k − ẋ_{k−1})/Δt − F_{k−1} − m g − d̂_{k−1}), |d̂| ≤ d_max
-//!    ([`BalanceGains::observer_rate`] λ = 10 1/s, d_max = 40 N). Without it a constant unmodelled
+//!    d̂_k = d̂_{k−1} + λ Δt (m (ẋ_k − ẋ_{k−1})/Δt − F_{k−1} − m g − d̂_{k−1}), clamped to
+//!    |d̂_xy| ≤ d_max horizontally and |d̂_z| ≤ ρ m g vertically
+//!    ([`BalanceGains::observer_rate`] λ = 10 1/s, d_max = 40 N, ρ = 0.35: the weight the robot
+//!    actually carries, m' g with |m' − m| ≤ 0.35 m, is carried, the error in it decaying at λ). Without it a constant unmodelled
 //!    force d leaves the DCM error b d / (m K_ξ) — 4 cm for d = 3 N at the paper's
 //!    K_ξ = 0.3 1/s (measured in step_over: the supporting limbs' inertia as the swing leg moves
 //!    the torso, and the soft contacts, gave 2–3.5 N); with it the error decays at K_ξ while d̂

@@ -295,9 +295,10 @@ pub struct SearchJson {
     /// Transfers between neighbouring segments Algorithm 2 kept.
     #[serde(default)]
     pub transfers: usize,
-    /// The seed asked for: the first start's (`seed` is the kept start's).
+    /// The seed of the start whose plan was kept (`seed` is the one asked for, the first
+    /// start's).
     #[serde(default)]
-    pub base_seed: u64,
+    pub kept_seed: u64,
     /// Index of the kept start in `starts`.
     #[serde(default)]
     pub kept_start: usize,

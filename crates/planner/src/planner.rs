@@ -115,10 +115,10 @@ pub struct PlanOutcome {
     pub improve_rounds: usize,
     /// Transfers kept by the kept start's Algorithm 2.
     pub transfers: usize,
-    /// The seed of the kept start.
+    /// The seed asked for (the first start's): the one that reproduces this plan.
     pub seed: u64,
-    /// The seed asked for (the first start's).
-    pub base_seed: u64,
+    /// The seed of the kept start ([`start_seed`]).
+    pub kept_seed: u64,
     /// Every start, in order (one entry for fixed durations).
     pub starts: Vec<StartSummary>,
     /// Index of the kept start in [`PlanOutcome::starts`].
@@ -262,7 +262,8 @@ pub fn plan_recorded(
     let mut outcome = outcome.expect("the kept start exists");
     outcome.qp_count = qp_count;
     outcome.certified = certified;
-    outcome.base_seed = base_seed;
+    outcome.kept_seed = outcome.seed;
+    outcome.seed = base_seed;
     outcome.starts = summaries;
     outcome.kept_start = kept;
     outcome.threads = threads;
@@ -360,7 +361,7 @@ fn plan_start(
         improve_rounds: report.rounds,
         transfers: report.transfers,
         seed,
-        base_seed: seed,
+        kept_seed: seed,
         starts: Vec::new(),
         kept_start: 0,
         threads: 1,
@@ -412,7 +413,7 @@ impl PlanOutcome {
             improve_rounds: 0,
             transfers: 0,
             seed,
-            base_seed: seed,
+            kept_seed: seed,
             starts: Vec::new(),
             kept_start: 0,
             threads: 1,
@@ -616,7 +617,7 @@ impl PlanOutcome {
                 improve_checks: self.improve_checks,
                 improve_rounds: self.improve_rounds,
                 transfers: self.transfers,
-                base_seed: self.base_seed,
+                kept_seed: self.kept_seed,
                 kept_start: self.kept_start,
                 starts: self
                     .starts

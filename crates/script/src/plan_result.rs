@@ -70,9 +70,7 @@ pub(crate) fn register(engine: &mut Engine) {
             .map(|l| l.name().to_string())
             .unwrap_or_default()
     });
-    engine.register_get("planning_time", |r: &mut PlanResult| {
-        r.outcome.initial_s + r.outcome.improve_s
-    });
+    engine.register_get("planning_time", |r: &mut PlanResult| r.outcome.wall_s);
     engine.register_get("vrps", |r: &mut PlanResult| -> Array {
         r.vrps
             .iter()

@@ -23,6 +23,7 @@ pub fn double_support_limits() -> Vec<(usize, ContactLimits)> {
 }
 
 /// The plant in its nominal posture and a controller with `gains` in double support.
+#[allow(dead_code)] // the model-error tests build their own plant
 pub fn setup(gains: BalanceGains) -> (PlantConfig, Plant, BalanceController) {
     let config = PlantConfig::toro();
     let plant = Plant::new(&config, &Environment::default()).expect("plant");
