@@ -231,7 +231,7 @@ def test_set_debug_logging_categories(make_slave):
     t.fmu.setDebugLogging(True, ["logPlanner"])
     t.init(stop=1.0)
     planner = [m for _, c, m in t.log.messages if c == "logPlanner"]
-    assert planner and "planned scenario 'step_over'" in planner[0] and " s (search " in planner[0]
+    assert planner and "planned scenario 'step_over'" in planner[0] and "the kept one: search " in planner[0]
     assert not [c for _, c, _ in t.log.messages if c == "logEvents"]
     t.fmu.doStep(0.0, 0.5)  # crosses two transitions, but logEvents is off
     assert not [c for _, c, _ in t.log.messages if c == "logEvents"]

@@ -48,7 +48,9 @@ def test_model_description_structure(model, cli_plan):
     assert model.coSimulation.canGetAndSetFMUstate and model.coSimulation.canSerializeFMUstate
     # DefaultExperiment: the default scenario's plan duration, as the CLI plans it, plus the
     # 1 s of settling that `mcdcm run` simulates after the plan.
-    assert abs(float(model.defaultExperiment.stopTime) - (cli_plan("step_over")["total"] + 1.0)) < 1e-12
+    # The plan + 1 s rounded to whole 1 ms ticks, as `mcdcm run` counts them.
+    ticks = round((cli_plan("step_over")["total"] + 1.0) / 1e-3)
+    assert abs(float(model.defaultExperiment.stopTime) - ticks * 1e-3) < 1e-12
     assert float(model.defaultExperiment.stepSize) == 0.001
     outputs = [v for v in model.modelVariables if v.causality == "output"]
     assert {u.variable.name for u in model.outputs} == {v.name for v in outputs}
