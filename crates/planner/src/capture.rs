@@ -64,7 +64,7 @@ use mcdcm_robot::Limb;
 use mcdcm_wrench::{ContactLimits, WrenchContact, WrenchProblem, WrenchSolver};
 use nalgebra::Vector2;
 
-use crate::checker::{plan_segments, reference_wrench, wrench_contact};
+use crate::checker::{plan_segments, reference_wrench, segment_midpoints, wrench_contact};
 use crate::margin::shifted_wrench;
 use crate::planner::SolverKind;
 use crate::scenario::Scenario;
@@ -118,15 +118,7 @@ pub fn impulse(mass: f64, b: f64, s: f64) -> f64 {
 /// (segment 2i of the VRP plan, held by stance σ_{i+1} throughout, away from the transitions'
 /// force ramps), one per stance.
 pub fn default_times(durations: &[f64]) -> Vec<f64> {
-    let mut start = 0.0;
-    let mut out = Vec::new();
-    for (j, &d) in durations.iter().enumerate() {
-        if j % 2 == 0 {
-            out.push(start + 0.5 * d);
-        }
-        start += d;
-    }
-    out
+    segment_midpoints(durations, 0)
 }
 
 /// `n` horizontal directions θ_k = 2π k / n (rad, from +x towards +y), k = 0 … n − 1.

@@ -210,6 +210,20 @@ pub fn plan_segments(
     )
 }
 
+/// The middle of every other segment from segment `first` (0-based): `first` = 0 gives the
+/// fixed segments (stance σ_{i+1} alone), 1 the transition segments (s).
+pub fn segment_midpoints(durations: &[f64], first: usize) -> Vec<f64> {
+    let mut start = 0.0;
+    let mut out = Vec::new();
+    for (j, &d) in durations.iter().enumerate() {
+        if j % 2 == first % 2 {
+            out.push(start + 0.5 * d);
+        }
+        start += d;
+    }
+    out
+}
+
 /// The VRP plan of Sec. V-D: ν_1, ν_1→ν_2, ν_2, …, ν_N (M = 2N − 1 segments), each stance's
 /// VRP as given; [`plan_segments`] adds the start at rest.
 pub fn vrp_segments(vrps: &[Vector3<f64>], durations: &[f64], out: &mut Vec<SegmentSpec>) {
@@ -673,15 +687,8 @@ impl<'s> Checker<'s> {
                 },
             };
             // Transitions in the middle of their segments, as for a failed transition.
-            let mut start = 0.0;
-            let mut transitions = Vec::new();
-            for (j, &d) in durations.iter().enumerate() {
-                if j % 2 == 1 {
-                    transitions.push(start + 0.5 * d);
-                }
-                start += d;
-            }
-            return self.infeasible(f, transitions, start);
+            let transitions = segment_midpoints(durations, 1);
+            return self.infeasible(f, transitions, durations.iter().sum());
         }
         let mut states = std::mem::take(&mut self.states);
         let mut infeasible = std::mem::take(&mut self.infeasible);
