@@ -494,7 +494,14 @@ impl Instance {
             p.set_pushes(log, until);
         }
         let (from, was_fallen) = (p.last_tick(), p.fallen());
+        let logged = p.retime_events().len();
         let fell_at = p.advance_to(k, push)?;
+        if self.log.enabled(Status::Ok, Category::Events) {
+            for e in p.retime_events().iter().skip(logged) {
+                self.log
+                    .log(Status::Ok, Category::Events, &retime_message(e));
+            }
+        }
         if built && self.log.enabled(Status::Ok, Category::Plant) {
             let msg = format!(
                 "built the closed loop on the internal plant (K_xi = {k_xi} 1/s, controlPeriod \
@@ -910,7 +917,15 @@ impl Instance {
                     }
                     // The tick of this point, on the inputs as they are now, is committed.
                     s.ensure_outputs()?;
-                    s.joints.as_mut().expect("ensured by the outputs").commit();
+                    let j = s.joints.as_mut().expect("ensured by the outputs");
+                    let logged = j.committed_retime_events();
+                    j.commit();
+                    if s.log.enabled(Status::Ok, Category::Events) {
+                        let j = s.joints.as_ref().expect("present");
+                        for e in j.controller().retimer().events().iter().skip(logged) {
+                            s.log.log(Status::Ok, Category::Events, &retime_message(e));
+                        }
+                    }
                 }
                 PlantInterface::Com => {}
             }
@@ -1126,4 +1141,23 @@ impl mcdcm_fmi2::Model for Instance {
     fn set_fmu_state(&mut self, snapshot: &mut Snapshot) -> Status {
         Instance::set_fmu_state(self, snapshot)
     }
+}
+
+/// The log line of a re-timing event.
+pub(crate) fn retime_message(e: &mcdcm_sim::RetimeEvent) -> String {
+    let what = match e.kind {
+        mcdcm_sim::RetimeKind::Hold => "the plan waits",
+        mcdcm_sim::RetimeKind::Resume => "the plan goes on",
+        mcdcm_sim::RetimeKind::GaveUp => "the plan goes on after the longest wait",
+    };
+    format!(
+        "re-timing at t = {} s (plan time {} s): {what} before the lift-off of {} at plan time {} \
+         s; |DCM error| {:.1} mm, allowed {:.1} mm",
+        e.t_s,
+        e.plan_time_s,
+        e.limb,
+        e.lift_off_s,
+        1e3 * e.error_m,
+        1e3 * e.allowed_m
+    )
 }

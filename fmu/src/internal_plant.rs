@@ -253,6 +253,11 @@ impl InternalPlant {
         self.sim.fallen()
     }
 
+    /// The re-timing events of the loop so far (`mcdcm_sim::Retimer`).
+    pub fn retime_events(&self) -> &[mcdcm_sim::RetimeEvent] {
+        self.sim.controller().retimer().events()
+    }
+
     /// The record of the last tick.
     pub fn sample(&self) -> &Sample {
         self.sim.last_sample()
@@ -356,6 +361,9 @@ pub(crate) fn fill_from_sample(
     r[real_out::TORSO_TILT] = s.torso_tilt;
     r[real_out::Q..real_out::Q + 24].copy_from_slice(&s.q);
     r[real_out::TAU..real_out::TAU + 24].copy_from_slice(&s.tau);
+    put(r, real_out::ESTIMATE, &s.com_offset_estimate);
+    put(r, real_out::ESTIMATE + 3, &s.com_shift);
+    put(r, real_out::ESTIMATE + 6, &s.force_estimate);
     out.bools[bool_out::FALLEN] = fallen;
     out.ints[int_out::STANCE] = s.stance as i32;
     let mut status = 0;

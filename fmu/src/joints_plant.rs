@@ -111,9 +111,14 @@ impl JointsPlant {
         Ok(())
     }
 
+    /// How many re-timing events the committed ticks made.
+    pub fn committed_retime_events(&self) -> usize {
+        self.committed.retime_events()
+    }
+
     /// Commits the tick computed last ([`Self::tick`]) and moves to the next one.
     pub fn commit(&mut self) {
-        self.committed = self.control.memory();
+        self.control.memory_into(&mut self.committed);
         self.ticks += 1;
     }
 

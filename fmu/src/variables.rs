@@ -260,8 +260,13 @@ pub mod real_out {
     pub const METRICS: usize = INIT + INIT_COUNT;
     /// Number of `metrics.*` outputs.
     pub const METRICS_COUNT: usize = 7;
+    /// `estimate.*`, in the order of [`ESTIMATE_NAMES`](super::ESTIMATE_NAMES), x, y, z each:
+    /// the whole-body controller's estimates (internal and joint-level plants).
+    pub const ESTIMATE: usize = METRICS + METRICS_COUNT;
+    /// Number of `estimate.*` outputs.
+    pub const ESTIMATE_COUNT: usize = 9;
     /// Number of Real outputs.
-    pub const COUNT: usize = METRICS + METRICS_COUNT;
+    pub const COUNT: usize = ESTIMATE + ESTIMATE_COUNT;
     /// The internal plant's block: `PLANT_COM..COUNT`.
     pub const PLANT_BLOCK: std::ops::Range<usize> = PLANT_COM..COUNT;
 }
@@ -342,6 +347,25 @@ pub const METRICS_NAMES: [(&str, &str, &str); 7] = [
         "fallTime",
         "s",
         "Plan time at which the robot was found fallen (summary.json fall_time_s); -1 while it has not fallen",
+    ),
+];
+
+/// The `estimate.*` output groups in slot order (x, y, z each): name, unit, description.
+pub const ESTIMATE_NAMES: [(&str, &str, &str); 3] = [
+    (
+        "comOffset",
+        "m",
+        "CoM-offset estimate: how far the CoM gravity acts on lies from the controller's model CoM, integrated from the moment the contacts exert about the estimated CoM (z is not observable and stays 0)",
+    ),
+    (
+        "comShift",
+        "m",
+        "Shift of the CoM reference that follows the CoM-offset estimate (a critically damped filter), so the real CoM is brought onto x_d",
+    ),
+    (
+        "force",
+        "N",
+        "Force observer's estimate of the force on the CoM besides the commanded contact forces and the model's weight (a push, a mass error: z carries the weight the model does not know)",
     ),
 ];
 
@@ -812,6 +836,18 @@ fn perturbations(b: &mut Builder) {
             Feedthrough::None,
             ParamDeps::Measured,
         );
+    }
+    for (k, (name, unit, d)) in ESTIMATE_NAMES.iter().enumerate() {
+        for (i, ax) in AXES.iter().enumerate() {
+            b.out_real(
+                format!("estimate.{name}.{ax}"),
+                unit,
+                format!("{d}, {ax}, world frame (plant = internal or joints; 0 with plant = com)"),
+                real_out::ESTIMATE + 3 * k + i,
+                Feedthrough::Sensors,
+                ParamDeps::Measured,
+            );
+        }
     }
 }
 

@@ -42,10 +42,12 @@ CASES = {
         scenario="scenarios/wall_lean.yaml", push_impulse_Ns=8.0, push_direction_rad=0.0,
         push_onset_s=1.0, push_duration_s=0.1, friction=0.5, mass_scale=0.97,
         com_offset_x_m=0.004, com_offset_y_m=-0.002, com_offset_z_m=0.003),
-    # 12 N·s to the right at 0.15 s on step_over, with model errors: it falls.
-    "step_over 12 N·s right at 0.15 s": dict(
-        scenario="scenarios/step_over.yaml", push_impulse_Ns=12.0,
-        push_direction_rad=-math.pi / 2, push_onset_s=0.15, push_duration_s=0.1,
+    # 30 N·s forward at 0.15 s on step_over, with model errors: it falls (beyond σ1's
+    # J_max of 17.6 N·s forward; 12 N·s to the right fell before the plan's re-timing, and now
+    # stands with the clock waiting 0.8 s, so its run outlasts the FMU's default experiment).
+    "step_over 30 N·s forward at 0.15 s": dict(
+        scenario="scenarios/step_over.yaml", push_impulse_Ns=30.0,
+        push_direction_rad=0.0, push_onset_s=0.15, push_duration_s=0.1,
         friction=0.6, mass_scale=1.04, com_offset_x_m=-0.003, com_offset_z_m=0.005),
 }
 
@@ -126,4 +128,4 @@ def test_a_sweep_row_is_mcdcm_run(fmu, cli, tmp_path):
     assert abs(one_late - on_time) > 1e-9 * on_time, "a tick's shift changes the metrics"
     wall_lean = rows[0]
     assert wall_lean["sim_time_s"] == pytest.approx(8.0, abs=1e-9), "wall_lean's plan + 1 s"
-    assert fell == ["step_over 12 N·s right at 0.15 s"], "one case falls: its fall time is compared"
+    assert fell == ["step_over 30 N·s forward at 0.15 s"], "one case falls: its fall time is compared"

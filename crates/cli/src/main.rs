@@ -102,6 +102,10 @@ enum Command {
         /// component within ±0.1 m; the planner and controller keep their model.
         #[arg(long, value_name = "X,Y,Z", value_parser = run::parse_com_offset, allow_negative_numbers = true)]
         com_offset: Option<[f64; 3]>,
+        /// Run the plan on its own clock: never wait before a lift-off for the measured DCM
+        /// (the re-timing of docs/run-format.md is on by default).
+        #[arg(long)]
+        no_retime: bool,
         /// Do not write DIR/run.mcap (the Foxglove recording).
         #[arg(long)]
         no_mcap: bool,
@@ -346,6 +350,7 @@ fn main() -> ExitCode {
             friction,
             mass_scale,
             com_offset,
+            no_retime,
             no_mcap,
             scene_rate,
             quiet,
@@ -364,6 +369,7 @@ fn main() -> ExitCode {
                 k_xi,
                 push,
                 model_error,
+                !no_retime,
                 (!no_mcap).then_some(scene_rate),
                 quiet,
             ) {

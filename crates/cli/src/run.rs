@@ -124,6 +124,7 @@ pub fn run_scenario(
     k_xi: f64,
     push: Option<Push>,
     model_error: ModelError,
+    retime: bool,
     mcap: Option<f64>,
     quiet: bool,
 ) -> Result<RunStatus, String> {
@@ -181,6 +182,10 @@ pub fn run_scenario(
         settle_time,
         push,
         model_error,
+        retime: mcdcm_sim::RetimeOptions {
+            enabled: retime,
+            ..defaults.retime
+        },
         ..defaults
     };
     let tty = reporter.is_terminal();
@@ -283,6 +288,17 @@ fn summary_lines(path: &Path, planned: &str, s: &Summary, dir: &Path) -> Vec<Str
             s.contact_events_missed,
             opt(s.min_swing_clearance_m, 1e3, "mm"),
             s.max_contact_force_ratio
+        ),
+        format!(
+            "clock      {}",
+            if s.retiming.holds == 0 {
+                "on plan (no wait at a lift-off)".to_string()
+            } else {
+                format!(
+                    "waited {:.3} s in {} hold(s) before lift-offs for the DCM (summary.json retiming)",
+                    s.retiming.delay_s, s.retiming.holds
+                )
+            }
         ),
         format!(
             "results    {}/summary.json, {}/trajectory.csv, {}/plan.json",
@@ -769,7 +785,7 @@ fn tracking_data(
         name: plan.scenario.clone(),
         t: samples.iter().map(|s| s.t).collect(),
         com_ref: samples.iter().map(|s| v3(&s.com_ref)).collect(),
-        com_meas: samples.iter().map(|s| v3(&s.com)).collect(),
+        com_meas: samples.iter().map(|s| v3(&s.com_true)).collect(),
         dcm_ref: samples.iter().map(|s| v3(&s.dcm_ref)).collect(),
         dcm_meas: samples.iter().map(|s| v3(&s.dcm)).collect(),
         normal_force: std::array::from_fn(|l| samples.iter().map(|s| s.normal_force[l]).collect()),
@@ -777,6 +793,9 @@ fn tracking_data(
         tau: samples.iter().map(|s| s.tau).collect(),
         stance_start_times,
         fall_time: result.summary.fall_time_s,
+        com_offset_estimate: samples.iter().map(|s| v3(&s.com_offset_estimate)).collect(),
+        com_shift: samples.iter().map(|s| v3(&s.com_shift)).collect(),
+        force_estimate: samples.iter().map(|s| v3(&s.force_estimate)).collect(),
     }
 }
 

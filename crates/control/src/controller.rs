@@ -9,6 +9,7 @@ use mcdcm_wrench::{
     WrenchSolver,
 };
 
+use crate::com_offset::ComOffsetEstimate;
 use crate::error::ControlError;
 use crate::gains::BalanceGains;
 use crate::jacobian::LimbKinematics;
@@ -127,6 +128,14 @@ pub struct BalanceData {
     last_com_velocity: Option<Vector3<f64>>,
     /// The sum of the contact forces commanded in the last tick (N, world).
     last_contact_force: Vector3<f64>,
+    /// The moment about the estimated CoM the contacts were asked for in the last tick (N·m,
+    /// world): the QP's achieved wrench.
+    last_contact_moment: Vector3<f64>,
+    /// The CoM-offset estimate and the reference shift ([`ComOffsetEstimate`]).
+    com_offset: ComOffsetEstimate,
+    /// Extra horizontal DCM gain ΔK (1/s) on top of K_ξ, set per tick
+    /// ([`BalanceController::set_recovery_gain`]); 0 normally.
+    recovery_gain: f64,
 }
 
 /// The passivity-based whole-body balance controller of Henze, Roa and Ott (2016) with the DCM
@@ -199,6 +208,9 @@ impl BalanceController {
                 disturbance: Vector3::zeros(),
                 last_com_velocity: None,
                 last_contact_force: Vector3::zeros(),
+                last_contact_moment: Vector3::zeros(),
+                com_offset: ComOffsetEstimate::default(),
+                recovery_gain: 0.0,
             },
         })
     }
@@ -370,6 +382,20 @@ impl BalanceController {
         self.data.disturbance
     }
 
+    /// Sets an extra horizontal DCM gain ΔK ≥ 0 (1/s) for the next ticks: the force (13) gets
+    /// (m/b) ΔK (ξ_d − ξ) in x and y on top, so the DCM error decays at K_ξ + ΔK instead of K_ξ
+    /// — used while the plan's clock waits for the DCM before a lift-off. 0 (the default)
+    /// leaves (13) exactly as it is. A negative or non-finite gain is clamped to 0.
+    pub fn set_recovery_gain(&mut self, gain: f64) {
+        self.data.recovery_gain = if gain.is_finite() { gain.max(0.0) } else { 0.0 };
+    }
+
+    /// The CoM-offset estimate δ̂ and the reference shift after the last tick
+    /// ([`ComOffsetEstimate`], [`BalanceGains::com_offset_rate`]).
+    pub fn com_offset_estimate(&self) -> &ComOffsetEstimate {
+        &self.data.com_offset
+    }
+
     /// Desired wrench at the CoM W = (f − m g − d̂, τ_torso) of the last tick (N, N·m, world axes).
     pub fn desired_wrench(&self) -> Vector6<f64> {
         self.data.w_desired
@@ -409,14 +435,37 @@ impl BalanceController {
         let gravity = model.config.gravity;
         let mass = model.config.total_mass;
 
-        // 1. Desired CoM wrench.
-        let f = model.dcm.force(
+        // CoM-offset estimate from the last tick's contact moment about ĉ, and the shift of
+        // the reference that moves the model CoM by it.
+        if data.last_com_velocity.is_some() {
+            data.com_offset.update(
+                &data.last_contact_moment,
+                data.last_contact_force.z,
+                mass * gravity,
+                &model.gains,
+            );
+        }
+        let shift = data.com_offset;
+        let com_hat = state.com + shift.offset; // ĉ = x_m + δ̂
+
+        // 1. Desired CoM wrench: (13) on the model CoM with the reference shifted by s.
+        let x_ref = reference.position - shift.shift;
+        let v_ref = reference.velocity - shift.shift_velocity;
+        let mut f = model.dcm.force(
             &state.com,
             &state.com_velocity,
-            &reference.position,
-            &reference.velocity,
-            &reference.acceleration,
+            &x_ref,
+            &v_ref,
+            &(reference.acceleration - shift.shift_acceleration),
         ); // (13)
+        if data.recovery_gain > 0.0 {
+            // (m/b) ΔK (ξ_d − ξ), horizontally: the DCM error decays at K_ξ + ΔK.
+            let b = model.gains.b;
+            let e = (x_ref + b * v_ref) - (state.com + b * state.com_velocity);
+            let k = mass / b * data.recovery_gain;
+            f.x += k * e.x;
+            f.y += k * e.y;
+        }
         // Force-disturbance observer: what moved the CoM besides the commanded contact forces
         // and gravity in the last tick.
         let weight = Vector3::new(0.0, 0.0, mass * gravity);
@@ -490,7 +539,7 @@ impl BalanceController {
         if count > 0 {
             let solution = data.solver.solve(&WrenchProblem {
                 contacts: &data.contacts[..count],
-                com: state.com,
+                com: com_hat,
                 w_d: w,
                 q_diag: model.gains.q_diag,
             });
@@ -503,8 +552,14 @@ impl BalanceController {
                     Vector6::new(force.x, force.y, force.z, torque.x, torque.y, torque.z);
                 data.last_contact_force += force;
             }
+            data.last_contact_moment = Vector3::new(
+                w[3] + solution.w_div[3],
+                w[4] + solution.w_div[4],
+                w[5] + solution.w_div[5],
+            );
             data.solution = Some(solution);
         } else {
+            data.last_contact_moment = Vector3::zeros();
             data.solution = None;
         }
 

@@ -73,6 +73,16 @@ pub struct BalanceGains {
     /// m g (−): the weight the robot actually carries may differ from the model's by this much
     /// (a mass error or a payload) and be carried; 0.35 holds ±35 %.
     pub observer_max_vertical: f64,
+    /// Rate λ of the CoM-offset estimator (1/s; 0 turns it off): the horizontal offset δ̂ of
+    /// the CoM gravity acts on from the model's is integrated from the moment the contacts
+    /// are asked for about the estimated CoM ([`crate::ComOffsetEstimate`]); stable below
+    /// D_o / I ≈ 6.7 1/s with the default torso PD.
+    pub com_offset_rate: f64,
+    /// Largest |δ̂_x|, |δ̂_y| (m): the anti-windup bound of the CoM-offset estimate.
+    pub com_offset_max: f64,
+    /// Natural frequency ω of the critically damped filter that moves the CoM reference by the
+    /// estimated offset (rad/s; 0 leaves the reference where the plan has it).
+    pub com_shift_rate: f64,
     /// Control period Δt the observer assumes between ticks (s).
     pub dt: f64,
 }
@@ -147,6 +157,9 @@ impl Default for BalanceGains {
             observer_rate_vertical: 40.0,
             observer_max_force: 40.0,
             observer_max_vertical: 0.35,
+            com_offset_rate: 2.0,
+            com_offset_max: 0.04,
+            com_shift_rate: 4.0,
             dt: 1e-3,
         }
     }
@@ -198,6 +211,9 @@ impl BalanceGains {
             ("observer_rate_vertical", self.observer_rate_vertical),
             ("observer_max_force", self.observer_max_force),
             ("observer_max_vertical", self.observer_max_vertical),
+            ("com_offset_rate", self.com_offset_rate),
+            ("com_offset_max", self.com_offset_max),
+            ("com_shift_rate", self.com_shift_rate),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(ControlError::InvalidGain { name, value });

@@ -20,9 +20,18 @@
 //!    K_ξ = 0.3 1/s (measured in step_over: the supporting limbs' inertia as the swing leg moves
 //!    the torso, and the soft contacts, gave 2–3.5 N); with it the error decays at K_ξ while d̂
 //!    follows d at λ.
+//!
+//!    Where gravity acts is estimated too ([`ComOffsetEstimate`]): the offset δ̂ of the real CoM
+//!    from the model's is integrated from the moment the contacts exert about ĉ = x + δ̂,
+//!    δ̂ ← clamp(δ̂ + λ Δt (−M_y, M_x)/F_z, ±δ_max) (λ = 2 1/s, δ_max = 4 cm; z is not
+//!    observable), the QP takes its torques about ĉ, and (13) runs on x with the reference
+//!    shifted by s, a critically damped copy of δ̂ (ω = 4 rad/s) with its derivatives as
+//!    feed-forward, so the real CoM is brought onto x_d in about a second instead of at K_ξ.
+//!    While the plan's clock waits before a lift-off (`mcdcm_sim`'s re-timing), an extra
+//!    horizontal gain ΔK adds (m/b) ΔK (ξ_d − ξ) ([`BalanceController::set_recovery_gain`]).
 //! 2. W is distributed over the active contacts by the contact-wrench QP of Sec. V-C
 //!    (`mcdcm_wrench::ActiveSetSolver`: friction pyramid, f_z limits, |τ_z|, CoP box; weight Q;
-//!    small regularisation), torques taken about the measured CoM x:
+//!    small regularisation), torques taken about the estimated CoM ĉ:
 //!    min ½ (G F − W)ᵀ Q (G F − W) over feasible F = (F_1 … F_K). The planner's limits are made
 //!    conservative for the simulated contacts (μ and τ_z,max scaled down, CoP box shrunk by a
 //!    margin; [`BalanceGains`]); contact frames come from the measured end-effector poses.
@@ -53,6 +62,7 @@
 //! allocates nothing. Joint order and units are the plant's (`mcdcm_plant`): joint `6 l + k` is
 //! joint `k` ∈ (α, β, d, γ₁, γ₂, γ₃) of limb `l` ∈ (foot_r, foot_l, hand_r, hand_l); SI units.
 
+mod com_offset;
 mod controller;
 mod error;
 mod gains;
@@ -60,6 +70,7 @@ mod jacobian;
 mod state;
 mod whole_body_com;
 
+pub use com_offset::ComOffsetEstimate;
 pub use controller::{
     BalanceController, BalanceData, BalanceModel, ComReference, LimbTask, PoseReference,
     conservative_limits,

@@ -8,8 +8,9 @@
 //!   projected along z).
 //! - [`tracking`]: a closed-loop run ([`TrackingData`]): CoM and DCM reference against measured
 //!   (m), normal contact forces with their limits (N), torque envelopes of the revolute joints
-//!   per limb (N·m) and the prismatic `d` joints' forces (N) on their own panels; a fall is a
-//!   vertical line at its time.
+//!   per limb (N·m) and the prismatic `d` joints' forces (N) on their own panels, the
+//!   controller's estimates (CoM offset and reference shift (m), force observer (N)); a fall is
+//!   a vertical line at its time.
 //!
 //! Every function checks its input first (non-empty, finite, one value per time sample),
 //! writes one PNG and returns a [`PlotInfo`]: the image size and, per panel, the axis ranges

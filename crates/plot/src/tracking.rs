@@ -1,5 +1,6 @@
 //! Tracking plots of a closed-loop run: CoM and DCM reference against measured, contact
-//! forces and joint torques.
+//! forces, joint torques and the controller's estimates (CoM offset and the reference shift
+//! that follows it, the force observer's d̂).
 
 use std::path::Path;
 
@@ -19,7 +20,7 @@ use crate::validate;
 pub const LIMBS: [&str; 4] = style::LIMB_NAMES;
 
 /// Image size (pixels).
-pub const TRACKING_SIZE: (u32, u32) = (1800, 2250);
+pub const TRACKING_SIZE: (u32, u32) = (1800, 2600);
 /// Index of the prismatic joint `d` within a limb's six joints (α, β, d, γ₁, γ₂, γ₃): its
 /// generalized force is a force (N), drawn apart from the revolute joints' torques (N·m).
 pub const PRISMATIC_JOINT: usize = 2;
@@ -27,6 +28,14 @@ pub const PRISMATIC_JOINT: usize = 2;
 pub const FORCE_MIN_SPAN: f64 = 10.0;
 /// Smallest vertical axis range of a torque panel (N·m).
 pub const TORQUE_MIN_SPAN: f64 = 1.0;
+/// Smallest vertical axis range of the CoM-offset estimate panel (m).
+pub const OFFSET_MIN_SPAN: f64 = 0.01;
+/// Colours of the x, y, z components in the estimate panels.
+const AXIS_COLORS: [RGBColor; 3] = [
+    RGBColor(0xD6, 0x27, 0x28),
+    RGBColor(0x2C, 0xA0, 0x2C),
+    RGBColor(0x1F, 0x77, 0xB4),
+];
 
 /// Measured CoM line colour (the reference is dashed black).
 const COM_MEAS: RGBColor = RGBColor(0x00, 0x9E, 0x73);
@@ -58,6 +67,12 @@ pub struct TrackingData {
     pub stance_start_times: Vec<f64>,
     /// When the robot fell (s), if it did: a red vertical line in every panel.
     pub fall_time: Option<f64>,
+    /// The controller's CoM-offset estimate δ̂ (m), drawn x and y solid; empty: not drawn.
+    pub com_offset_estimate: Vec<[f64; 3]>,
+    /// The CoM reference shift that follows δ̂ (m), x and y dashed; empty: not drawn.
+    pub com_shift: Vec<[f64; 3]>,
+    /// The force observer's estimate d̂ (N), x, y, z; empty: not drawn.
+    pub force_estimate: Vec<[f64; 3]>,
 }
 
 impl TrackingData {
@@ -83,6 +98,16 @@ impl TrackingData {
             "tracking.normal_force_limit",
             self.normal_force_limit.iter().map(std::slice::from_ref),
         )?;
+        for (name, v) in [
+            ("tracking.com_offset_estimate", &self.com_offset_estimate),
+            ("tracking.com_shift", &self.com_shift),
+            ("tracking.force_estimate", &self.force_estimate),
+        ] {
+            if !v.is_empty() {
+                validate::same_len(name, v.len(), n)?;
+                validate::finite(name, v.iter().map(|x| &x[..]))?;
+            }
+        }
         validate::same_len("tracking.tau", self.tau.len(), n)?;
         validate::finite("tracking.tau", self.tau.iter().map(|x| &x[..]))?;
         validate::finite(
@@ -178,6 +203,12 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
         Swatch::DashedMulti(LIMB, 2),
         "f_z,max (limb colour)",
     ));
+    for (a, name) in ["x", "y", "z"].iter().enumerate() {
+        entries.push(Entry::new(
+            Swatch::Line(AXIS_COLORS[a], 2),
+            format!("estimate {name}"),
+        ));
+    }
     entries.push(Entry::new(Swatch::Line(TRANSITION, 1), "transition"));
     entries.push(Entry::new(
         Swatch::Fill(STANCE_BG[1], 1.0),
@@ -250,7 +281,7 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
     let prismatic_panel = |name: &str, label: &str, limbs: [usize; 2]| Panel {
         name: name.into(),
         y_label: label.into(),
-        time_label: true,
+        time_label: false,
         stance_labels: false,
         min_span: FORCE_MIN_SPAN,
         traces: limbs
@@ -287,6 +318,33 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
             .collect(),
         markers: markers(),
     };
+    // The estimates: each component its colour, the shift dashed beside the offset.
+    let components = |v: &[[f64; 3]], axes: &[usize], dashed: bool| -> Vec<Trace> {
+        if v.is_empty() {
+            return vec![];
+        }
+        axes.iter()
+            .map(|&a| {
+                line(
+                    t.iter().zip(v).map(|(&t, x)| (t, x[a])).collect(),
+                    AXIS_COLORS[a],
+                    dashed,
+                )
+            })
+            .collect()
+    };
+    let mut offset_traces = components(&data.com_offset_estimate, &[0, 1], false);
+    offset_traces.extend(components(&data.com_shift, &[0, 1], true));
+    let estimate_panel = |name: &str, label: &str, traces: Vec<Trace>, min_span| Panel {
+        name: name.into(),
+        y_label: label.into(),
+        time_label: true,
+        stance_labels: false,
+        min_span,
+        traces,
+        bands: vec![],
+        markers: markers(),
+    };
     let panels = [
         axis_panel("CoM", &data.com_ref, &data.com_meas, COM_MEAS, 0),
         axis_panel("DCM", &data.dcm_ref, &data.dcm_meas, DCM, 0),
@@ -300,8 +358,20 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
         torque_panel("torque_arms", "arm torques τ, revolute (N·m)", [2, 3]),
         prismatic_panel("prismatic_legs", "leg d-joint forces (N)", [0, 1]),
         prismatic_panel("prismatic_arms", "arm d-joint forces (N)", [2, 3]),
+        estimate_panel(
+            "estimate_com_offset",
+            "CoM offset est. x, y; shift dashed (m)",
+            offset_traces,
+            OFFSET_MIN_SPAN,
+        ),
+        estimate_panel(
+            "estimate_force",
+            "force est. d̂ x, y, z (N)",
+            components(&data.force_estimate, &[0, 1, 2], false),
+            FORCE_MIN_SPAN,
+        ),
     ];
-    let areas = panels_area.split_evenly((6, 2));
+    let areas = panels_area.split_evenly((7, 2));
     let infos = panels
         .iter()
         .zip(&areas)

@@ -214,6 +214,9 @@ fn tracking_data(fall_time: Option<f64>) -> TrackingData {
             .chain(plan.transitions.iter().copied())
             .collect(),
         fall_time,
+        com_offset_estimate: vec![[0.001, -0.002, 0.0]; t.len()],
+        com_shift: vec![[0.0005, -0.001, 0.0]; t.len()],
+        force_estimate: vec![[1.0, 2.0, 3.0]; t.len()],
         t,
     }
 }

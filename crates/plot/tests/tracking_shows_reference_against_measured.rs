@@ -51,12 +51,24 @@ fn synthetic() -> TrackingData {
             .chain(plan.transitions.iter().copied())
             .collect(),
         fall_time: None,
+        com_offset_estimate: t
+            .iter()
+            .map(|&t| [0.02 * (1.0 - (-2.0 * t).exp()), -0.01 * t / plan.total, 0.0])
+            .collect(),
+        com_shift: t
+            .iter()
+            .map(|&t| [0.02 * (1.0 - (-t).exp()), -0.01 * t / plan.total, 0.0])
+            .collect(),
+        force_estimate: t
+            .iter()
+            .map(|&t| [3.0 * (TAU * t).sin(), -2.0, 40.0 * t / plan.total])
+            .collect(),
         t,
     }
 }
 
 #[test]
-fn tracking_has_twelve_panels_that_fit_their_data() {
+fn tracking_has_fourteen_panels_that_fit_their_data() {
     let data = synthetic();
     let png = temp_png("step_over_tracking.png");
     let info = mcdcm_plot::tracking(&data, &png).expect("tracking drawn");
@@ -77,7 +89,9 @@ fn tracking_has_twelve_panels_that_fit_their_data() {
             "torque_legs",
             "torque_arms",
             "prismatic_legs",
-            "prismatic_arms"
+            "prismatic_arms",
+            "estimate_com_offset",
+            "estimate_force"
         ]
     );
     for p in &info.panels {
@@ -106,6 +120,30 @@ fn tracking_has_twelve_panels_that_fit_their_data() {
                 (a.min(v), b.max(v))
             })
     };
+    // The estimate panels span what they draw: the offset x rises to (nearly) 2 cm, d̂_z to
+    // (nearly) 40 N.
+    let offset = info
+        .panel("estimate_com_offset")
+        .expect("estimate_com_offset");
+    assert!(
+        offset.y_data.max > 0.019 && offset.y_data.max <= 0.02,
+        "{:?}",
+        offset.y_data
+    );
+    assert!(offset.y_label.contains("(m)"), "{}", offset.y_label);
+    let force = info.panel("estimate_force").expect("estimate_force");
+    let fz_max = data
+        .force_estimate
+        .iter()
+        .map(|f| f[2])
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(fz_max > 39.0);
+    assert_eq!(force.y_data.max, fz_max);
+    assert!(
+        force.y_data.min <= -2.0 && force.y_data.min >= -3.0,
+        "{:?}",
+        force.y_data
+    );
     let legs = info.panel("torque_legs").expect("torque_legs");
     assert_eq!((legs.y_data.min, legs.y_data.max), fold(&|k| k % 6 != 2));
     assert!(legs.y_label.contains("N·m"), "{}", legs.y_label);

@@ -23,6 +23,8 @@
 //! message Joints { double t = 1; LimbJoints foot_r = 2; … LimbJoints hand_l = 5; }
 //! message Stance { double t = 1; uint64 stance = 2; double torso_tilt = 3; double w_div = 4;
 //!   Vector3 base_position = 5; Quaternion torso = 6; }
+//! message Estimate { double t = 1; Vector3 com_true = 2; Vector3 com_offset = 3;
+//!   Vector3 com_shift = 4; Vector3 force = 5; }                            // m, m, m, N
 //! ```
 
 use crate::frames::JOINT_NAMES;
@@ -162,6 +164,16 @@ fn messages(limbs: &[&str]) -> Vec<Message> {
                 ("w_div", Double),
                 ("base_position", V),
                 ("torso", Kind::Message("Quaternion")),
+            ],
+        ),
+        message(
+            "Estimate",
+            &[
+                ("t", Double),
+                ("com_true", V),
+                ("com_offset", V),
+                ("com_shift", V),
+                ("force", V),
             ],
         ),
     ]

@@ -126,7 +126,8 @@ mod ch {
     pub const WRENCHES: usize = 8;
     pub const JOINTS: usize = 9;
     pub const STANCE: usize = 10;
-    pub const COUNT: usize = 11;
+    pub const ESTIMATE: usize = 11;
+    pub const COUNT: usize = 12;
 }
 
 /// Writes one signal message of a sample.
@@ -171,6 +172,7 @@ fn channel_specs() -> [(&'static str, &'static str, Encoding); ch::COUNT] {
         ("/contact_wrenches", "mcdcm.ContactWrenches", Protobuf),
         ("/joints", "mcdcm.Joints", Protobuf),
         ("/stance", "mcdcm.Stance", Protobuf),
+        ("/estimate", "mcdcm.Estimate", Protobuf),
     ]
 }
 
@@ -201,6 +203,7 @@ struct Channel {
 /// | `/contact_wrenches` | `mcdcm.ContactWrenches` | per limb, per sample |
 /// | `/joints` | `mcdcm.Joints` | q and τ by joint name, per sample |
 /// | `/stance` | `mcdcm.Stance` | stance, torso tilt and pose, ‖w_div‖, per sample |
+/// | `/estimate` | `mcdcm.Estimate` | the plant's own CoM, the controller's CoM-offset estimate, reference shift and force estimate, per sample |
 pub struct McapRecorder {
     writer: Writer<BufWriter<File>>,
     path: String,
@@ -389,13 +392,14 @@ impl McapRecorder {
     }
 
     fn write_signals(&mut self, bin: &mut Vec<u8>, ns: u64, s: &Sample) -> Result<(), RecordError> {
-        let encoders: [(usize, Encoder); 6] = [
+        let encoders: [(usize, Encoder); 7] = [
             (ch::COM, signals::write_com),
             (ch::DCM, signals::write_dcm),
             (ch::VRP, signals::write_vrp),
             (ch::WRENCHES, signals::write_contact_wrenches),
             (ch::JOINTS, signals::write_joints),
             (ch::STANCE, signals::write_stance),
+            (ch::ESTIMATE, signals::write_estimate),
         ];
         for (channel, encode) in encoders {
             bin.clear();

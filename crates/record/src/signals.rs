@@ -121,3 +121,12 @@ pub(crate) fn write_stance(out: &mut Vec<u8>, s: &Sample) {
     vec3(out, 5, &s.base_position);
     quat(out, 6, &s.torso);
 }
+
+/// `/estimate` (`mcdcm.Estimate`).
+pub(crate) fn write_estimate(out: &mut Vec<u8>, s: &Sample) {
+    double(out, 1, s.t);
+    vec3(out, 2, &s.com_true);
+    vec3(out, 3, &s.com_offset_estimate);
+    vec3(out, 4, &s.com_shift);
+    vec3(out, 5, &s.force_estimate);
+}

@@ -26,6 +26,7 @@ fn channels_carry_foxglove_schemas() {
         ("/contact_wrenches", "mcdcm.ContactWrenches"),
         ("/joints", "mcdcm.Joints"),
         ("/stance", "mcdcm.Stance"),
+        ("/estimate", "mcdcm.Estimate"),
     ];
     let topics: Vec<&str> = channels.keys().map(String::as_str).collect();
     let mut want: Vec<&str> = expected.iter().map(|(t, _)| *t).collect();

@@ -75,6 +75,12 @@ fn values_read_back_equal_the_samples() {
                 assert_eq!(bits(&j[name]["tau"][joint]), s.tau[6 * l + i].to_bits());
             }
         }
+        let e = &messages["/estimate"][k].json;
+        assert_eq!(bits(&e["t"]), s.t.to_bits());
+        assert_eq!(vec3_bits(&e["com_true"]), want(&s.com_true));
+        assert_eq!(vec3_bits(&e["com_offset"]), want(&s.com_offset_estimate));
+        assert_eq!(vec3_bits(&e["com_shift"]), want(&s.com_shift));
+        assert_eq!(vec3_bits(&e["force"]), want(&s.force_estimate));
         let st = &messages["/stance"][k].json;
         assert_eq!(st["stance"].as_u64().unwrap() as usize, s.stance);
         assert_eq!(bits(&st["torso_tilt"]), s.torso_tilt.to_bits());

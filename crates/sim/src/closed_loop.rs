@@ -2,17 +2,18 @@
 //! controller computes joint torques from the measured state and the reference CoM of the plan,
 //! and the plant advances by Δt under them.
 
-use mcdcm_control::{BalanceGains, MeasuredState};
+use mcdcm_control::{BalanceGains, MeasuredState, WholeBodyCom};
 use mcdcm_plant::{ModelError, NUM_LIMBS, Plant, PlantConfig};
 use mcdcm_robot::{Limb, RobotModel};
 use nalgebra::{Vector3, Vector6};
 
 use crate::environment::plant_environment;
 use crate::error::SimError;
-use crate::metrics::{Metrics, PushRecord, Summary};
+use crate::metrics::{Metrics, PushRecord, RetimingSummary, Summary};
 use crate::plan::ExecutionPlan;
 use crate::plan_controller::PlanController;
 use crate::push::Push;
+use crate::retime::RetimeOptions;
 use crate::sample::Sample;
 use crate::schedule::{Schedule, ScheduleOptions};
 
@@ -56,6 +57,9 @@ pub struct SimOptions {
     /// (friction, mass scale, torso CoM offset); only the plant is built with it. None by
     /// default.
     pub model_error: ModelError,
+    /// The plan's clock: whether and how it waits at a lift-off for the measured DCM
+    /// ([`RetimeOptions`]; on by default).
+    pub retime: RetimeOptions,
 }
 
 impl Default for SimOptions {
@@ -72,6 +76,7 @@ impl Default for SimOptions {
             contact_threshold: 10.0,
             push: None,
             model_error: ModelError::default(),
+            retime: RetimeOptions::default(),
         }
     }
 }
@@ -177,6 +182,8 @@ pub struct ClosedLoop {
     plant_seconds: f64,
     /// A force on the torso set from outside for the next ticks (N, world frame).
     extra_force: Option<Vector3<f64>>,
+    /// The plant's own mass distribution (with its model errors): its true CoM for the metrics.
+    true_com: WholeBodyCom,
 }
 
 impl ClosedLoop {
@@ -188,7 +195,9 @@ impl ClosedLoop {
         let env = plant_environment(&plan.scenario.environment)?;
         let model_error = options.model_error;
         let control = PlanController::new(plan, options)?;
-        let mut plant = Plant::new(&model_error.apply(control.config())?, &env)?;
+        let plant_config = model_error.apply(control.config())?;
+        let mut plant = Plant::new(&plant_config, &env)?;
+        let true_com = WholeBodyCom::new(&plant_config);
         let posture = control.initial_posture();
         plant.set_configuration(&posture.base, &posture.q)?;
         let plan = control.plan();
@@ -213,6 +222,7 @@ impl ClosedLoop {
             metrics: Metrics::new(initial),
             fz_max,
             plant_seconds: 0.0,
+            true_com,
             extra_force: None,
         })
     }
@@ -257,14 +267,15 @@ impl ClosedLoop {
         self.k
     }
 
-    /// Number of ticks a full run takes: until `settle_time` after the plan's end.
+    /// Number of ticks a full run takes: until `settle_time` after the plan's end, plus the
+    /// delay of the re-timing so far ([`crate::Retimer::delay`]).
     pub fn total_ticks(&self) -> u64 {
-        self.last_tick
+        self.last_tick + (self.control.retimer().delay() / self.control.options().dt).ceil() as u64
     }
 
     /// Whether the run is over: all ticks done, or the robot fell.
     pub fn finished(&self) -> bool {
-        self.k >= self.last_tick || self.metrics.fallen()
+        self.k >= self.total_ticks() || self.metrics.fallen()
     }
 
     /// Wall-clock time spent in the plant's steps so far (s); the rest of a tick is the
@@ -330,6 +341,7 @@ impl ClosedLoop {
         }
         let was_fallen = self.control.fell_at().is_some();
         let tau = self.control.tick(t, &measured, s)?;
+        s.com_true = self.true_com.com(&measured).0;
         let mut normals = [None; NUM_LIMBS];
         let mut clearance: Option<f64> = None;
         for (l, command) in self.control.commands().iter().enumerate() {
@@ -392,6 +404,7 @@ impl ClosedLoop {
             friction: e.friction,
             mass_scale: e.mass_scale,
             com_offset_m: [e.com_offset.x, e.com_offset.y, e.com_offset.z],
+            retiming: RetimingSummary::from_retimer(self.control.retimer()),
             ..summary
         }
     }

@@ -32,6 +32,7 @@ mod plan;
 mod plan_controller;
 mod push;
 mod record;
+mod retime;
 mod run;
 mod sample;
 mod schedule;
@@ -41,11 +42,15 @@ pub use closed_loop::{ClosedLoop, DEFAULT_K_XI, SimOptions, plant_config};
 pub use environment::plant_environment;
 pub use error::SimError;
 pub use initial::{initial_posture, place_robot};
-pub use metrics::{EVENT_MATCH_WINDOW, Metrics, PushRecord, Summary};
+pub use metrics::{EVENT_MATCH_WINDOW, Metrics, PushRecord, RetimingSummary, Summary};
 pub use plan::ExecutionPlan;
 pub use plan_controller::{ControllerMemory, PlanController};
 pub use push::Push;
 pub use record::{CsvRecorder, csv_columns};
+pub use retime::{
+    GATE_DIRECTIONS, Gate, HOLD_CAPACITY_FRACTION, LATE_FACTOR, MAX_EVENTS, RESTART_DISTANCE,
+    RESUME_FRACTION, REWIND_RATE, RetimeEvent, RetimeKind, RetimeOptions, Retimed, Retimer, gates,
+};
 pub use run::{RunOutput, RunResult, run, run_with};
 pub use sample::Sample;
 pub use schedule::{

@@ -5,6 +5,7 @@ use mcdcm_robot::Limb;
 use nalgebra::Vector3;
 use serde::Serialize;
 
+use crate::retime::{RetimeEvent, RetimeKind};
 use crate::sample::Sample;
 use crate::schedule::{PlannedEvent, Schedule};
 
@@ -24,7 +25,8 @@ pub struct Summary {
     pub fallen: bool,
     /// When it fell (s), if it did.
     pub fall_time_s: Option<f64>,
-    /// RMS of |x − x_d| over all ticks (m).
+    /// RMS of |x − x_d| over all ticks (m), x the plant's own CoM (`Sample::com_true`: with a
+    /// model error, where its mass really is, not where the controller's model puts it).
     pub com_rms_m: f64,
     /// Largest |x − x_d| (m).
     pub com_max_m: f64,
@@ -74,6 +76,21 @@ pub struct Summary {
     pub mass_scale: f64,
     /// Shift of the plant's torso CoM in the torso frame (m): a plant-only model error.
     pub com_offset_m: [f64; 3],
+    /// The plan's re-timing: how long the clock waited at the lift-offs, and each wait.
+    pub retiming: RetimingSummary,
+}
+
+/// What the re-timing did in a run (`crate::Retimer`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct RetimingSummary {
+    /// Total delay of plan time behind time at the last tick (s).
+    pub delay_s: f64,
+    /// Number of holds (gates closed).
+    pub holds: usize,
+    /// The events, in order (at most `crate::MAX_EVENTS`).
+    pub events: Vec<RetimeEvent>,
+    /// Events beyond those, not listed.
+    pub dropped_events: usize,
 }
 
 /// A push as `summary.json` records it.
@@ -138,7 +155,7 @@ impl Metrics {
         clearance: Option<f64>,
     ) {
         self.ticks += 1;
-        let e = (s.com - s.com_ref).norm();
+        let e = (s.com_true - s.com_ref).norm();
         self.sum_sq += e * e;
         self.com_max = self.com_max.max(e);
         self.last_error = e;
@@ -152,7 +169,8 @@ impl Metrics {
             }
             let touching = s.measured_contact[l];
             if touching != self.in_contact[l] {
-                self.measured.push((l, s.t, touching));
+                // Plan time: with the re-timing the planned events move with the clock.
+                self.measured.push((l, s.plan_time, touching));
                 self.in_contact[l] = touching;
             }
             match (s.planned_contact[l] && touching, normals[l]) {
@@ -288,6 +306,23 @@ impl Metrics {
             friction: ModelError::default().friction,
             mass_scale: ModelError::default().mass_scale,
             com_offset_m: [0.0; 3],
+            retiming: RetimingSummary::default(),
+        }
+    }
+}
+
+impl RetimingSummary {
+    /// The record of `retimer`'s clock.
+    pub fn from_retimer(retimer: &crate::Retimer) -> Self {
+        Self {
+            delay_s: retimer.delay(),
+            holds: retimer
+                .events()
+                .iter()
+                .filter(|e| e.kind == RetimeKind::Hold)
+                .count(),
+            events: retimer.events().to_vec(),
+            dropped_events: retimer.dropped_events(),
         }
     }
 }

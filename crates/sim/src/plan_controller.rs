@@ -18,6 +18,7 @@ use crate::closed_loop::{SimOptions, plant_config};
 use crate::error::SimError;
 use crate::initial::initial_posture;
 use crate::plan::ExecutionPlan;
+use crate::retime::{Retimer, gates};
 use crate::sample::Sample;
 use crate::schedule::{LimbCommand, Schedule};
 
@@ -28,6 +29,14 @@ use crate::schedule::{LimbCommand, Schedule};
 pub struct ControllerMemory {
     data: BalanceData,
     fell_at: Option<f64>,
+    retimer: Retimer,
+}
+
+impl ControllerMemory {
+    /// The number of re-timing events up to this copy.
+    pub fn retime_events(&self) -> usize {
+        self.retimer.events().len()
+    }
 }
 
 /// The plan's controller on a measured state. A clone continues bit-identically.
@@ -43,6 +52,7 @@ pub struct PlanController {
     b: f64,
     fell_at: Option<f64>,
     commands: [LimbCommand; NUM_LIMBS],
+    retimer: Retimer,
 }
 
 impl PlanController {
@@ -71,6 +81,12 @@ impl PlanController {
         controller.set_joint_limits(&lower, &upper)?;
         let commands = Limb::ALL.map(|limb| schedule.command(limb, 0.0));
         let b = robot.time_constant();
+        let gate_list = if options.retime.enabled {
+            gates(&plan, &schedule, &gains, &options.retime, &options.schedule)
+        } else {
+            Vec::new()
+        };
+        let retimer = Retimer::new(options.retime, gate_list);
         Ok(Self {
             com_model: WholeBodyCom::new(&config),
             plan,
@@ -82,6 +98,7 @@ impl PlanController {
             b,
             fell_at: None,
             commands,
+            retimer,
         })
     }
 
@@ -125,6 +142,11 @@ impl PlanController {
         &self.commands
     }
 
+    /// The plan's clock (re-timing at the lift-offs, [`Retimer`]).
+    pub fn retimer(&self) -> &Retimer {
+        &self.retimer
+    }
+
     /// Plan time at which a tick first found the robot fallen, if one did.
     pub fn fell_at(&self) -> Option<f64> {
         self.fell_at
@@ -135,7 +157,16 @@ impl PlanController {
         ControllerMemory {
             data: self.controller.data().clone(),
             fell_at: self.fell_at,
+            retimer: self.retimer.snapshot(),
         }
+    }
+
+    /// Copies what carries over to the next tick into `memory` (a [`Self::memory`] of this
+    /// controller or of a clone of it), reusing its storage: allocates nothing.
+    pub fn memory_into(&self, memory: &mut ControllerMemory) {
+        memory.data.clone_from(self.controller.data());
+        memory.fell_at = self.fell_at;
+        memory.retimer.restore_from(&self.retimer);
     }
 
     /// Goes back to a [`Self::memory`] of this controller: the next tick is then the one that
@@ -143,6 +174,7 @@ impl PlanController {
     pub fn restore(&mut self, memory: &ControllerMemory) {
         self.controller.restore_data(&memory.data);
         self.fell_at = memory.fell_at;
+        self.retimer.restore_from(&memory.retimer);
     }
 
     /// One tick at plan time `t` (s) on the measured state `m`: the joint torques τ (N·m; N for
@@ -171,25 +203,41 @@ impl PlanController {
         if self.fell_at.is_some() && !self.controller.in_fallback() {
             self.controller.enter_fallback(&state.q)?;
         }
-        let reference = self.plan.trajectory.eval(t);
+        let plan = &self.plan;
+        let retimed = self
+            .retimer
+            .reference(t, self.b, |tau| plan.trajectory.eval(tau));
+        let (tau, reference) = (retimed.tau, retimed.state);
+        // While the clock waits, the DCM error decays at K_hold instead of K_ξ.
+        let boost = self
+            .retimer
+            .recovery_gain(self.controller.model().gains.k_xi.x, self.b);
+        self.controller.set_recovery_gain(boost);
         let s = sample;
         for limb in Limb::ALL {
             let l = limb.index();
-            let command = self.schedule.command(limb, t);
+            let command = self.schedule.command(limb, tau);
             self.controller.set_limb_task(l, command.task)?;
             s.planned_contact[l] = command.holding;
             self.commands[l] = command;
         }
-        let tau = *self
+        let tau_cmd = *self
             .controller
             .tick(&state, &ComReference::from_dcm_state(&reference));
         s.t = t;
-        s.stance = self.plan.stance_at(t.min(self.plan.total));
+        s.plan_time = tau;
+        s.stance = self.plan.stance_at(tau.min(self.plan.total));
         s.com_ref = reference.com;
         s.com_vel_ref = reference.com_vel;
         s.com_acc_ref = reference.com_acc;
         s.com = state.com;
         s.com_vel = state.com_velocity;
+        let estimate = *self.controller.com_offset_estimate();
+        s.com_offset_estimate = estimate.offset;
+        s.com_shift = estimate.shift;
+        s.com_estimate = state.com + estimate.offset;
+        s.com_true = state.com;
+        s.force_estimate = self.controller.disturbance_estimate();
         s.dcm_ref = reference.dcm;
         s.dcm = state.com + self.b * state.com_velocity; // (1)
         s.vrp_ref = reference.vrp;
@@ -200,7 +248,7 @@ impl PlanController {
             .clamp(-1.0, 1.0)
             .acos();
         s.q = state.q;
-        s.tau = tau;
+        s.tau = tau_cmd;
         for l in 0..NUM_LIMBS {
             // Zero for limbs that do not support (the controller commands only QP contacts).
             s.wrench_cmd[l] = self.controller.commanded_limb_wrench(l);
@@ -211,17 +259,26 @@ impl PlanController {
             .map_or(0.0, |sol| sol.w_div_norm());
         if self.fell_at.is_none()
             && (s.torso_tilt > self.options.fall_tilt
-                || (s.com - s.com_ref).norm() > self.options.fall_com_error)
+                || (s.com_estimate - s.com_ref).norm() > self.options.fall_com_error)
         {
             self.fell_at = Some(t);
         }
-        if tau.iter().any(|v| !v.is_finite()) {
+        if self.fell_at.is_none() {
+            // The measured DCM against the re-timed one, as the DCM law sees it: the model CoM
+            // plus the reference shift of the CoM-offset estimate.
+            let xi = state.com
+                + estimate.shift
+                + self.b * (state.com_velocity + estimate.shift_velocity);
+            self.retimer
+                .advance(t, &(xi - reference.dcm), self.options.dt);
+        }
+        if tau_cmd.iter().any(|v| !v.is_finite()) {
             return Err(SimError::NonFinite {
                 t,
                 what: "joint torque command",
             });
         }
-        Ok(tau)
+        Ok(tau_cmd)
     }
 }
 

@@ -51,8 +51,23 @@ pub fn csv_columns() -> Vec<String> {
             c.push(format!("q_{}_{j}", limb.name()));
         }
     }
+    for group in ESTIMATE_GROUPS {
+        for axis in ["x", "y", "z"] {
+            c.push(format!("{group}_{axis}"));
+        }
+    }
+    c.push("plan_time".into());
     c
 }
+
+/// The last column groups (x, y, z each): the plant's own CoM (m), the controller's CoM-offset
+/// estimate δ̂ (m), the reference shift that follows it (m), the force observer's estimate d̂ (N).
+const ESTIMATE_GROUPS: [&str; 4] = [
+    "com_true",
+    "estimate_com_offset",
+    "estimate_com_shift",
+    "estimate_force",
+];
 
 /// Writes `trajectory.csv` row by row.
 pub struct CsvRecorder {
@@ -115,6 +130,15 @@ impl CsvRecorder {
         for v in s.tau.iter().chain(s.q.iter()) {
             let _ = write!(line, ",{v}");
         }
+        for v in [
+            s.com_true,
+            s.com_offset_estimate,
+            s.com_shift,
+            s.force_estimate,
+        ] {
+            let _ = write!(line, ",{},{},{}", v.x, v.y, v.z);
+        }
+        let _ = write!(line, ",{}", s.plan_time);
         line.push('\n');
         self.out
             .write_all(line.as_bytes())

@@ -10,7 +10,10 @@ use nalgebra::{UnitQuaternion, Vector3, Vector6};
 pub struct Sample {
     /// Time t_k = k Δt (s).
     pub t: f64,
-    /// Index of the planned stance active at t_k (the last one after the plan ends).
+    /// Plan time τ at t_k (s): t_k less the delay of the re-timing (`crate::Retimer`); the
+    /// references, the stance and the limbs' schedule are the plan's at τ.
+    pub plan_time: f64,
+    /// Index of the planned stance active at τ (the last one after the plan ends).
     pub stance: usize,
     /// Reference CoM x_d (m).
     pub com_ref: Vector3<f64>,
@@ -22,6 +25,20 @@ pub struct Sample {
     pub com: Vector3<f64>,
     /// Measured CoM velocity ẋ (m/s).
     pub com_vel: Vector3<f64>,
+    /// The CoM the controller balances, ĉ = x + δ̂: the measured (model) CoM plus the
+    /// estimated offset of the one gravity acts on (m).
+    pub com_estimate: Vector3<f64>,
+    /// The plant's own whole-body CoM, from its true mass distribution (with its model errors)
+    /// (m): what the tracking metrics judge. The built-in plant sets it; where the simulator does
+    /// not say (an external plant) it is the measured `com`.
+    pub com_true: Vector3<f64>,
+    /// The controller's CoM-offset estimate δ̂ (m; z = 0, `mcdcm_control::ComOffsetEstimate`).
+    pub com_offset_estimate: Vector3<f64>,
+    /// The shift s of the CoM reference that follows δ̂ (m).
+    pub com_shift: Vector3<f64>,
+    /// The force observer's estimate d̂ of the force on the CoM besides the commanded contact
+    /// forces and the model's weight (N).
+    pub force_estimate: Vector3<f64>,
     /// Reference DCM ξ_d (m).
     pub dcm_ref: Vector3<f64>,
     /// Measured DCM ξ = x + b ẋ (m), eq. (1).
@@ -62,12 +79,18 @@ impl Default for Sample {
     fn default() -> Self {
         Self {
             t: 0.0,
+            plan_time: 0.0,
             stance: 0,
             com_ref: Vector3::zeros(),
             com_vel_ref: Vector3::zeros(),
             com_acc_ref: Vector3::zeros(),
             com: Vector3::zeros(),
             com_vel: Vector3::zeros(),
+            com_estimate: Vector3::zeros(),
+            com_true: Vector3::zeros(),
+            com_offset_estimate: Vector3::zeros(),
+            com_shift: Vector3::zeros(),
+            force_estimate: Vector3::zeros(),
             dcm_ref: Vector3::zeros(),
             dcm: Vector3::zeros(),
             vrp_ref: Vector3::zeros(),

@@ -23,14 +23,18 @@ fn metrics_match_hand_computed_values() {
         let t = k as f64 * dt;
         let mut s = Sample {
             t,
+            plan_time: t,
             ..Sample::default()
         };
-        // CoM error 3 mm for the first half, 4 mm for the second: RMS √12.5 mm, max 4 mm.
-        s.com = Vector3::new(
+        // The plant's CoM error 3 mm for the first half, 4 mm for the second: RMS √12.5 mm,
+        // max 4 mm. The controller's model CoM is elsewhere (as with a CoM offset): the metrics
+        // judge the plant's.
+        s.com_true = Vector3::new(
             if k < n / 2 { 0.003 } else { 0.0 },
             if k < n / 2 { 0.0 } else { 0.004 },
             0.0,
         );
+        s.com = Vector3::new(0.02, -0.02, 0.0);
         s.torso_tilt = if k == 10 { 2f64.to_radians() } else { 0.0 };
         for l in 0..2 {
             s.planned_contact[l] = true;

@@ -159,13 +159,14 @@ pub fn read_back(path: &Path) -> (BTreeMap<String, ChannelInfo>, BTreeMap<String
 }
 
 /// The topics with one message per sample.
-pub const PER_SAMPLE: [&str; 6] = [
+pub const PER_SAMPLE: [&str; 7] = [
     "/com",
     "/dcm",
     "/vrp",
     "/contact_wrenches",
     "/joints",
     "/stance",
+    "/estimate",
 ];
 
 /// The topics of the 3D scene at `RecordOptions::scene_rate`.

@@ -1,0 +1,199 @@
+//! The CoM-offset estimator: where gravity acts, relative to the model's whole-body CoM.
+//!
+//! The controller computes the CoM x_m from its own model of the mass distribution
+//! ([`crate::WholeBodyCom`]). A real robot's CoM c differs from it by an offset δ = c − x_m (a
+//! payload, a battery, cables, a wrong link mass). A force observer cannot see δ: it changes no
+//! force, only the moment gravity exerts about the point the controller balances about. The
+//! estimator finds it from that moment.
+//!
+//! **Moment balance.** The wrench QP is asked for a torque τ_d about the estimated CoM
+//! ĉ = x_m + δ̂ and returns contact wrenches whose moment about ĉ is
+//! M = τ_d + w_div,τ (the QP's achieved wrench, `WrenchSolution::w_div`). Gravity, −F_z e_z with
+//! F_z the vertical contact force that carries the weight, acts at c, so with the error
+//! e = δ − δ̂ the centroidal angular momentum L obeys
+//!
+//! L̇ = M + e × (−F_z e_z) = M + F_z (−e_y, e_x, 0).
+//!
+//! At rest (L̇ = 0) the horizontal error is e_x = −M_y / F_z, e_y = M_x / F_z: the torso tilts
+//! until the torso PD asks for exactly the moment that holds gravity's. The estimate integrates it,
+//!
+//! δ̂_{k+1} = clamp(δ̂_k + λ Δt (−M_y, M_x) / F_z, ±δ_max)  (per axis),
+//!
+//! with λ = [`BalanceGains::com_offset_rate`] and δ_max = [`BalanceGains::com_offset_max`]; the
+//! clamp is the anti-windup (the state itself is bounded, so it leaves saturation as soon as the
+//! moment changes sign). With the torso PD's stiffness K_o, damping D_o and the whole-body
+//! pitch/roll inertia I ≈ 12 kg·m² about the CoM, the loop I θ̈ + D_o θ̇ + K_o θ = F_z e,
+//! δ̂̇ = λ K_o θ / F_z has the characteristic polynomial I s³ + D_o s² + K_o s + λ K_o, stable
+//! for λ < D_o / I ≈ 6.7 1/s (Routh); λ = 2 1/s settles in about 1.5 s. The update runs only
+//! while the contacts carry at least half the model's weight (F_z ≥ m g / 2): in the air, or
+//! touching down, the moment says nothing about δ. The vertical component of δ changes no
+//! moment of an upright robot and is not estimated (δ̂_z = 0): a CoM higher or lower than the
+//! model's changes the DCM time constant b slightly, which the DCM law (13) absorbs.
+//!
+//! **Moving the CoM.** Knowing δ̂, the controller wants the true CoM on the plan, i.e. the model
+//! CoM at x_d − δ̂. Fed into the DCM error, the correction would decay at K_ξ only (0.3 1/s:
+//! 3.3 s), far slower than a stance lasts. Instead the reference is shifted by s, a smooth copy
+//! of δ̂ with its own derivatives, and the DCM law (13) runs on the model CoM with the reference
+//! (x_d − s, ẋ_d − ṡ, ẍ_d − s̈): the feed-forward m ẍ_d of (13) then moves the CoM with s
+//! instead of waiting for the error to decay. s follows δ̂ through a critically damped
+//! second-order filter,
+//!
+//! s̈ = ω² (δ̂ − s) − 2 ω ṡ,  ω = [`BalanceGains::com_shift_rate`],
+//!
+//! integrated semi-implicitly (ṡ first, then s) each tick. A step of δ̂ reaches 90 % of s in
+//! 3.9 / ω (0.98 s at ω = 4 rad/s), with a peak acceleration ω² δ̂ (0.32 m/s² for 2 cm) the
+//! double support carries easily. Every quantity is in metres, world frame, SI units.
+
+use nalgebra::Vector3;
+
+use crate::gains::BalanceGains;
+
+/// The estimate δ̂ and the reference shift s of the CoM-offset estimator (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ComOffsetEstimate {
+    /// Estimated offset δ̂ of the CoM gravity acts on from the model's CoM (m, world; z = 0).
+    pub offset: Vector3<f64>,
+    /// Reference shift s, the filtered δ̂ (m).
+    pub shift: Vector3<f64>,
+    /// Its velocity ṡ (m/s).
+    pub shift_velocity: Vector3<f64>,
+    /// Its acceleration s̈ (m/s²) in the last tick.
+    pub shift_acceleration: Vector3<f64>,
+}
+
+impl ComOffsetEstimate {
+    /// One estimator step from the moment `moment` (N·m, world) the contacts were asked for
+    /// about the estimated CoM in the last tick and the vertical contact force `f_z` (N) they
+    /// carried; `weight` = m g (N) of the model. Then one filter step of the shift. Δt, λ, δ_max
+    /// and ω from `gains`; λ = 0 freezes δ̂, ω = 0 freezes the shift.
+    pub fn update(&mut self, moment: &Vector3<f64>, f_z: f64, weight: f64, gains: &BalanceGains) {
+        let dt = gains.dt;
+        if gains.com_offset_rate > 0.0 && f_z >= 0.5 * weight && f_z.is_finite() {
+            let error = Vector3::new(-moment.y / f_z, moment.x / f_z, 0.0);
+            let step = gains.com_offset_rate * dt;
+            let max = gains.com_offset_max;
+            for i in 0..2 {
+                if error[i].is_finite() {
+                    self.offset[i] = (self.offset[i] + step * error[i]).clamp(-max, max);
+                }
+            }
+        }
+        let w = gains.com_shift_rate;
+        if w > 0.0 {
+            let acc = w * w * (self.offset - self.shift) - 2.0 * w * self.shift_velocity;
+            self.shift_velocity += dt * acc;
+            self.shift += dt * self.shift_velocity;
+            self.shift_acceleration = acc;
+        } else {
+            self.shift_acceleration = Vector3::zeros();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A rigid body standing on a point contact that the estimator drives: gravity at c, the
+    /// contacts asked for the moment of a PD on the tilt, the estimate moving the balance point.
+    /// The moment the contacts exert about ĉ at rest is F_z (e_y, −e_x): fed back, δ̂ → δ.
+    #[test]
+    fn converges_to_a_known_offset() {
+        let gains = BalanceGains::default();
+        let weight = 750.0;
+        let delta = Vector3::new(0.012, -0.021, 0.0);
+        let mut est = ComOffsetEstimate::default();
+        // Quasi-static: the moment that holds gravity's about ĉ.
+        let mut t = 0.0;
+        let mut t90 = None;
+        while t < 5.0 {
+            let e = delta - est.offset;
+            let moment = Vector3::new(weight * e.y, -weight * e.x, 0.0);
+            est.update(&moment, weight, weight, &gains);
+            t += gains.dt;
+            if t90.is_none() && (delta - est.offset).norm() < 0.1 * delta.norm() {
+                t90 = Some(t);
+            }
+        }
+        // After 5 s the first-order error is |δ| e^{−5 λ}.
+        let residual = delta.norm() * (-5.0 * gains.com_offset_rate).exp();
+        assert!(
+            (est.offset - delta).norm() < 1.5 * residual,
+            "{:?}",
+            est.offset
+        );
+        assert!(
+            (est.shift - delta).norm() < 1e-3 * delta.norm(),
+            "{:?}",
+            est.shift
+        );
+        assert_eq!(est.offset.z, 0.0);
+        // First order at λ: 90 % at ln 10 / λ.
+        let expected = 10f64.ln() / gains.com_offset_rate;
+        let t90 = t90.unwrap();
+        assert!((t90 - expected).abs() < 0.01, "t90 {t90} s vs {expected} s");
+    }
+
+    /// Saturation: an offset beyond δ_max leaves δ̂ at δ_max, and the estimate leaves the bound
+    /// as soon as the moment changes sign (no windup beyond the clamp).
+    #[test]
+    fn windup_is_bounded() {
+        let gains = BalanceGains::default();
+        let weight = 750.0;
+        let mut est = ComOffsetEstimate::default();
+        // A huge constant moment for 10 s.
+        for _ in 0..10_000 {
+            est.update(&Vector3::new(-200.0, 300.0, 0.0), weight, weight, &gains);
+        }
+        let max = gains.com_offset_max;
+        assert_eq!(est.offset.x, -max);
+        assert_eq!(est.offset.y, -max);
+        // Reverse it: one tick later the estimate is already inside the bound.
+        est.update(&Vector3::new(200.0, -300.0, 0.0), weight, weight, &gains);
+        assert!(
+            est.offset.x > -max && est.offset.y > -max,
+            "{:?}",
+            est.offset
+        );
+    }
+
+    /// Nothing to estimate in the air or when the moment is zero: the estimate does not move.
+    #[test]
+    fn no_moment_or_no_support_changes_nothing() {
+        let gains = BalanceGains::default();
+        let mut est = ComOffsetEstimate::default();
+        for _ in 0..1000 {
+            est.update(&Vector3::zeros(), 750.0, 750.0, &gains);
+        }
+        assert_eq!(est, ComOffsetEstimate::default());
+        for _ in 0..1000 {
+            est.update(&Vector3::new(50.0, 50.0, 0.0), 100.0, 750.0, &gains);
+        }
+        assert_eq!(est.offset, Vector3::zeros());
+    }
+
+    /// The shift filter for a step of δ̂ against the closed-form step response of a critically
+    /// damped second-order filter, s(t) = δ (1 − (1 + ω t) e^{−ω t}).
+    #[test]
+    fn the_shift_follows_the_closed_form() {
+        let gains = BalanceGains {
+            com_offset_rate: 0.0, // δ̂ held
+            ..BalanceGains::default()
+        };
+        let w = gains.com_shift_rate;
+        let mut est = ComOffsetEstimate {
+            offset: Vector3::new(0.02, 0.0, 0.0),
+            ..Default::default()
+        };
+        let mut worst: f64 = 0.0;
+        for k in 1..=3000 {
+            est.update(&Vector3::zeros(), 750.0, 750.0, &gains);
+            let t = k as f64 * gains.dt;
+            let exact = 0.02 * (1.0 - (1.0 + w * t) * (-w * t).exp());
+            worst = worst.max((est.shift.x - exact).abs());
+        }
+        // Semi-implicit Euler at 1 ms: first-order error, ≈ ω Δt of the amplitude.
+        assert!(worst < 0.02 * w * gains.dt, "worst {worst}");
+        assert!(worst > 0.0);
+    }
+}
