@@ -48,9 +48,14 @@
 //! that the current, larger stance holds. While it waits the controller's DCM gain is raised
 //! from K_ξ to K_ξ + (1 − r)(K_hold − K_ξ) ([`RetimeOptions::hold_gain`],
 //! `BalanceController::set_recovery_gain`), so the error decays at K_hold rather than at the
-//! paper's 0.3 1/s. Once the error is below [`RESUME_FRACTION`] of the smallest e_allow over
-//! the directions, r* = 1 and the clock runs again. A gate held longer than [`RetimeOptions::max_hold`] is passed anyway (an event
-//! says so). With r = 1 and no delay the reference is the plan's exactly: τ = t − delay with
+//! paper's 0.3 1/s — K_hold lowered where (1 + b K_hold)|e| would exceed
+//! [`HOLD_CAPACITY_FRACTION`] of the held stance's own s_max ([`Retimer::recovery_gain`]). Once
+//! the error is below [`RESUME_FRACTION`] of the smallest e_allow over the directions, r* = 1
+//! and the clock runs again. An error that appears after τ_g (a push just before the lift-off)
+//! stops the clock only when it exceeds [`LATE_FACTOR`] times e_allow; the clock then runs back
+//! to τ_g at r* = −[`REWIND_RATE`] (a LIP motion run backwards needs the same VRP: ẍ is even in
+//! r) and waits there, so that its restart is again over before the contact unloads. A gate
+//! held longer than [`RetimeOptions::max_hold`] is passed anyway (an event says so). With r = 1 and no delay the reference is the plan's exactly: τ = t − delay with
 //! delay = ∫ (1 − r) dt = 0, so a run that never closes a gate is bit for bit the plan's.
 //!
 //! Every closing and opening is a [`RetimeEvent`] (`summary.json`'s `retiming`, the FMU's log);
@@ -116,8 +121,8 @@ pub struct RetimeOptions {
 impl Default for RetimeOptions {
     /// On, κ = 0.5, ω = 8 rad/s (the clock stops within 0.25 s of plan time and 0.6 s of
     /// time), at most 10 s per gate, K_hold = 2 1/s. On the shipped scenarios with the nominal
-    /// model the DCM error at the gates stays below the smallest allowed error (2.8 mm towards
-    /// the swing side before σ3 of step_over), so no gate closes (checked by
+    /// model the DCM error at the gates stays below the smallest allowed error (about 3.6 mm
+    /// towards the swing side before σ3 of step_over), so no gate closes (checked by
     /// `tests/retiming_yields_to_the_measured_state.rs`).
     fn default() -> Self {
         Self {
