@@ -244,16 +244,7 @@ pub fn vrp_segments(vrps: &[Vector3<f64>], durations: &[f64], out: &mut Vec<Segm
 
 /// The contacts of every stance with their limits (Table I), as the wrench QP takes them.
 pub fn stance_wrench_contacts(scenario: &Scenario) -> Vec<Vec<WrenchContact>> {
-    scenario
-        .stances
-        .iter()
-        .map(|s| {
-            s.contacts
-                .iter()
-                .map(|c| wrench_contact(&scenario.robot, c))
-                .collect()
-        })
-        .collect()
+    crate::capture::mapped_stance_contacts(scenario, &|_, limits| limits)
 }
 
 /// One contact with its limb's limits (Table I), as the wrench QP takes it.

@@ -235,7 +235,6 @@ impl PlanController {
         let estimate = *self.controller.com_offset_estimate();
         s.com_offset_estimate = estimate.offset;
         s.com_shift = estimate.shift;
-        s.com_estimate = state.com + estimate.offset;
         s.com_true = state.com;
         s.force_estimate = self.controller.disturbance_estimate();
         s.dcm_ref = reference.dcm;
@@ -259,7 +258,7 @@ impl PlanController {
             .map_or(0.0, |sol| sol.w_div_norm());
         if self.fell_at.is_none()
             && (s.torso_tilt > self.options.fall_tilt
-                || (s.com_estimate - s.com_ref).norm() > self.options.fall_com_error)
+                || (s.com + s.com_offset_estimate - s.com_ref).norm() > self.options.fall_com_error)
         {
             self.fell_at = Some(t);
         }

@@ -253,20 +253,13 @@ pub fn gates(
     ) else {
         return Vec::new();
     };
-    // Start of each segment.
-    let mut starts = Vec::with_capacity(plan.durations.len() + 1);
-    let mut t0 = 0.0;
-    for &d in &plan.durations {
-        starts.push(t0);
-        t0 += d;
-    }
     let mut out = Vec::with_capacity(lift_offs.len());
     for (t_lo, limb) in lift_offs {
         // The stance after the lift-off and its fixed VRP segment 2 k.
         let next = plan.stance_at(t_lo);
         let seg = 2 * next;
         let allowed = if seg < plan.durations.len() {
-            let (a, d) = (starts[seg], plan.durations[seg]);
+            let (a, d) = (plan.trajectory.segment_start_time(seg), plan.durations[seg]);
             let mut table = [f64::INFINITY; GATE_DIRECTIONS];
             let mut counted = false;
             for frac in [0.1, 0.5, 0.9] {
@@ -474,25 +467,37 @@ impl Retimer {
         let brake = 2.0 / self.options.rate_frequency;
         let e = Vector3::new(error.x, error.y, 0.0);
         self.last_error = e;
-        // A copy (no heap: the gate is plain data), so the events can be recorded.
-        if let Some(g) = self.gates.get(self.next).cloned()
-            && (tau >= g.at - brake || self.target != 1.0)
-        {
-            let allowed = g.allowed_for(&e);
+        // What the decision needs of the gate, read before the events are recorded; outside
+        // its window (and at full rate) nothing is read.
+        let gate = self
+            .gates
+            .get(self.next)
+            .filter(|g| tau >= g.at - brake || self.target != 1.0)
+            .map(|g| {
+                (
+                    g.limb,
+                    g.lift_off,
+                    g.at,
+                    g.latest,
+                    g.allowed_for(&e),
+                    g.smallest_allowed(),
+                )
+            });
+        if let Some((limb, lift_off, at, latest, allowed, smallest)) = gate {
             let norm = e.norm();
             let event = |kind| RetimeEvent {
                 t_s: t,
                 plan_time_s: tau,
                 kind,
-                limb: g.limb.name(),
-                lift_off_s: g.lift_off,
+                limb: limb.name(),
+                lift_off_s: lift_off,
                 error_m: norm,
                 allowed_m: allowed,
             };
             let held_for = self.held_since.map_or(0.0, |s| t - s);
             if self.target < 0.0 {
                 // Running back to τ_g after a late hold; then wait there.
-                if tau <= g.at {
+                if tau <= at {
                     self.target = 0.0;
                 }
             } else if self.target == 0.0 {
@@ -502,28 +507,28 @@ impl Retimer {
                     self.target = 1.0;
                     self.held_since = None;
                     self.next += 1;
-                } else if norm <= RESUME_FRACTION * g.smallest_allowed() {
+                } else if norm <= RESUME_FRACTION * smallest {
                     let e = event(RetimeKind::Resume);
                     self.record(e);
                     self.target = 1.0;
                     self.held_since = None;
                 }
-            } else if norm > allowed && tau <= g.at + 1e-9 {
+            } else if norm > allowed && tau <= at + 1e-9 {
                 // In time: brake and stop at τ_g (braking from full rate covers `brake`).
                 let e = event(RetimeKind::Hold);
                 self.record(e);
                 self.held_since = Some(t);
-                self.stop_at = g.at;
+                self.stop_at = at;
                 self.target = 0.0;
-            } else if norm > LATE_FACTOR * allowed && tau < g.latest {
+            } else if norm > LATE_FACTOR * allowed && tau < latest {
                 // Late: stop, run back to τ_g, and wait there, so that the restart is over
                 // before the lift-off's ramp.
                 let e = event(RetimeKind::Hold);
                 self.record(e);
                 self.held_since = Some(t);
-                self.stop_at = g.latest;
+                self.stop_at = latest;
                 self.target = -REWIND_RATE;
-            } else if tau >= g.latest {
+            } else if tau >= latest {
                 self.next += 1;
             }
         }

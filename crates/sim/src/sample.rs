@@ -25,9 +25,6 @@ pub struct Sample {
     pub com: Vector3<f64>,
     /// Measured CoM velocity ẋ (m/s).
     pub com_vel: Vector3<f64>,
-    /// The CoM the controller balances, ĉ = x + δ̂: the measured (model) CoM plus the
-    /// estimated offset of the one gravity acts on (m).
-    pub com_estimate: Vector3<f64>,
     /// The plant's own whole-body CoM, from its true mass distribution (with its model errors)
     /// (m): what the tracking metrics judge. The built-in plant sets it; where the simulator does
     /// not say (an external plant) it is the measured `com`.
@@ -86,7 +83,6 @@ impl Default for Sample {
             com_acc_ref: Vector3::zeros(),
             com: Vector3::zeros(),
             com_vel: Vector3::zeros(),
-            com_estimate: Vector3::zeros(),
             com_true: Vector3::zeros(),
             com_offset_estimate: Vector3::zeros(),
             com_shift: Vector3::zeros(),
