@@ -135,7 +135,7 @@ fn same_path(a: &Path, b: &Path) -> bool {
 
 /// Writes every file through `NAME.partial` and renames them only when all were written; on a
 /// failure every partial file is removed, so nothing is left.
-fn write_all(files: &[(&PathBuf, String)]) -> Result<(), String> {
+pub(crate) fn write_all(files: &[(&PathBuf, String)]) -> Result<(), String> {
     let partial = |p: &Path| {
         let mut name = p.file_name().unwrap_or_default().to_os_string();
         name.push(".partial");
@@ -160,7 +160,7 @@ fn write_all(files: &[(&PathBuf, String)]) -> Result<(), String> {
 }
 
 /// SplitMix64: a seed means the same configurations whatever the build.
-struct SplitMix64(u64);
+pub(crate) struct SplitMix64(pub(crate) u64);
 
 impl SplitMix64 {
     fn next_u64(&mut self) -> u64 {
@@ -172,12 +172,32 @@ impl SplitMix64 {
     }
 
     /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
+    pub(crate) fn unit(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(crate) fn range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.unit()
+    }
+
+    /// A base pose for the dynamics JSONs: position in [−1, 1]² × [0.5, 1.5] m, a uniformly
+    /// random orientation (Shoemake's three-uniform method).
+    pub(crate) fn base_pose(&mut self) -> Isometry3<f64> {
+        let p = Vector3::new(
+            self.range(-1.0, 1.0),
+            self.range(-1.0, 1.0),
+            self.range(0.5, 1.5),
+        );
+        let (u1, u2, u3) = (self.unit(), self.unit(), self.unit());
+        let tau = std::f64::consts::TAU;
+        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(
+            b * (tau * u3).cos(),
+            a * (tau * u2).sin(),
+            a * (tau * u2).cos(),
+            b * (tau * u3).sin(),
+        ));
+        Isometry3::from_parts(Translation3::from(p), q)
     }
 }
 
@@ -206,20 +226,7 @@ fn dynamics_json(
     let mut rng = SplitMix64(seed);
     let mut list = Vec::with_capacity(samples);
     for _ in 0..samples {
-        let p = Vector3::new(
-            rng.range(-1.0, 1.0),
-            rng.range(-1.0, 1.0),
-            rng.range(0.5, 1.5),
-        );
-        let (u1, u2, u3) = (rng.unit(), rng.unit(), rng.unit());
-        let tau = std::f64::consts::TAU;
-        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-        let q = UnitQuaternion::from_quaternion(Quaternion::new(
-            b * (tau * u3).cos(),
-            a * (tau * u2).sin(),
-            a * (tau * u2).cos(),
-            b * (tau * u3).sin(),
-        ));
+        let base = rng.base_pose();
         let mut joints = [0.0; NUM_JOINTS];
         for (j, v) in joints.iter_mut().enumerate() {
             let (lo, hi) = (ranges.lower[j], ranges.upper[j]);
@@ -229,7 +236,6 @@ fn dynamics_json(
                 rng.range(-GAMMA_RANGE, GAMMA_RANGE)
             };
         }
-        let base = Isometry3::from_parts(Translation3::from(p), q);
         plant
             .set_configuration(&base, &joints)
             .map_err(|e| e.to_string())?;

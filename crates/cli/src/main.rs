@@ -20,6 +20,7 @@ mod cosim;
 mod export;
 mod outputs;
 mod progress;
+mod robot;
 mod run;
 
 #[derive(Parser)]
@@ -193,6 +194,30 @@ enum Command {
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
+    },
+    /// A humanoid from its URDF: read a robot description with a `urdf` key (or a bare URDF),
+    /// print the tree it builds, its mass and CoM at the nominal posture, each limb's chain,
+    /// root and contact frame relative to the CoM, and the posture-controlled joints
+    /// (docs/urdf-robots.md).
+    Robot {
+        /// Robot description (YAML with a `urdf` key) or a URDF file (.urdf).
+        robot: PathBuf,
+        /// A folder to look for the URDF in (repeatable; before MCDCM_ROBOT_PATH).
+        #[arg(long = "robot-path", value_name = "DIR")]
+        robot_path: Vec<PathBuf>,
+        /// The floating base of a bare URDF (default: its root link).
+        #[arg(long, value_name = "LINK")]
+        base_link: Option<String>,
+        /// Tests: write the tree's mass, CoM, gravity and mass matrix at seeded random
+        /// configurations as JSON.
+        #[arg(long, value_name = "PATH", hide = true)]
+        dynamics_json: Option<PathBuf>,
+        /// Tests: number of configurations in --dynamics-json.
+        #[arg(long, default_value_t = 100, hide = true)]
+        dynamics_samples: usize,
+        /// Tests: seed of the configurations in --dynamics-json.
+        #[arg(long, default_value_t = 1, hide = true)]
+        dynamics_seed: u64,
     },
     /// Benchmark the planner and the closed loop: the scenarios planned with both wrench solvers
     /// in one run, the per-sample check, then the closed loop's real-time factor and the cost of
@@ -442,6 +467,33 @@ fn main() -> ExitCode {
                         "error: infeasible plan, so no initial posture; nothing written: {why}"
                     );
                     ExitCode::from(2)
+                }
+                Err(msg) => {
+                    eprintln!("error: {msg}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::Robot {
+            robot,
+            robot_path,
+            base_link,
+            dynamics_json,
+            dynamics_samples,
+            dynamics_seed,
+        } => {
+            let request = robot::RobotRequest {
+                path: robot,
+                roots: robot_path,
+                base_link,
+                dynamics: dynamics_json,
+                samples: dynamics_samples,
+                seed: dynamics_seed,
+            };
+            match robot::run_robot(&request) {
+                Ok(table) => {
+                    let _ = std::io::stdout().write_all(table.as_bytes());
+                    ExitCode::SUCCESS
                 }
                 Err(msg) => {
                     eprintln!("error: {msg}");

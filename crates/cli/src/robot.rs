@@ -1,0 +1,264 @@
+//! `mcdcm robot`: a humanoid from its URDF (a robot description with a `urdf` key, or a bare
+//! URDF): the tree it builds, its mass and CoM at the nominal posture, each limb's chain, root
+//! and contact frame relative to the CoM, the posture-controlled joints; and, hidden for the
+//! Pinocchio tests, its mass, CoM, gravity and mass matrix at seeded random configurations as
+//! JSON (`docs/urdf-robots.md`).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use mcdcm_urdf::{BASE_DOF, Motion, Tree, UrdfRobot, load_urdf_robot, read_urdf, search_roots};
+use nalgebra::{Isometry3, Point3, Vector3};
+use serde_json::json;
+
+use crate::export::{SplitMix64, write_all};
+use crate::outputs::check_output_file;
+
+/// What `mcdcm robot` was asked.
+pub struct RobotRequest {
+    /// A robot description (`.yaml`) or a URDF (`.urdf`).
+    pub path: PathBuf,
+    /// URDF search roots given with `--robot-path`.
+    pub roots: Vec<PathBuf>,
+    /// The floating base of a bare URDF (default: its root link).
+    pub base_link: Option<String>,
+    /// The dynamics JSON, if wanted (tests).
+    pub dynamics: Option<PathBuf>,
+    /// Random configurations in it.
+    pub samples: usize,
+    /// Their seed.
+    pub seed: u64,
+}
+
+/// Range of the random continuous joints (rad).
+const CONTINUOUS_RANGE: f64 = std::f64::consts::PI;
+
+/// Loads the robot and returns its table; writes the dynamics JSON if asked (nothing written
+/// on an error).
+pub fn run_robot(request: &RobotRequest) -> Result<String, String> {
+    if request.dynamics.is_some() && !(1..=100_000).contains(&request.samples) {
+        return Err(format!(
+            "--dynamics-samples {}: must be in [1, 100000]",
+            request.samples
+        ));
+    }
+    let is_urdf = request
+        .path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    let (robot, tree): (Option<UrdfRobot>, Tree) = if is_urdf {
+        let urdf = read_urdf(&request.path).map_err(|e| e.to_string())?;
+        let tree =
+            Tree::new(&urdf, request.base_link.as_deref(), &[]).map_err(|e| e.to_string())?;
+        (None, tree)
+    } else {
+        if request.base_link.is_some() {
+            return Err(
+                "--base-link: only for a bare URDF; a robot description names its `base_link`"
+                    .into(),
+            );
+        }
+        let robot = load_urdf_robot(&request.path, &search_roots(&request.roots))
+            .map_err(|e| e.to_string())?;
+        let tree = robot.tree.clone();
+        (Some(robot), tree)
+    };
+    let mut inputs = vec![request.path.clone()];
+    inputs.extend(robot.as_ref().map(|r| r.urdf.clone()));
+    if let Some(out) = &request.dynamics {
+        check_output_file(out, &inputs)?;
+        let text = dynamics_json(&tree, request.samples, request.seed)?;
+        write_all(&[(out, text)])?;
+    }
+    Ok(table(&request.path, robot.as_ref(), &tree))
+}
+
+fn table(path: &Path, robot: Option<&UrdfRobot>, tree: &Tree) -> String {
+    let mut s = String::new();
+    let joints: Vec<_> = tree.bodies[1..]
+        .iter()
+        .map(|b| b.joint.as_ref().expect("joint"))
+        .collect();
+    let count =
+        |f: &dyn Fn(&&mcdcm_urdf::TreeJoint) -> bool| joints.iter().filter(|j| f(j)).count();
+    let name = robot.map_or(tree.name.as_str(), |r| r.name.as_str());
+    let _ = writeln!(s, "{name} — {}", path.display());
+    if let Some(r) = robot {
+        let _ = writeln!(
+            s,
+            "URDF      {} (robot \"{}\")",
+            r.urdf.display(),
+            tree.name
+        );
+    }
+    let _ = writeln!(
+        s,
+        "tree      {} bodies below the base \"{}\": {} movable joints ({} revolute, {} prismatic; {} continuous, {} mimic, treated as independent), {} merged",
+        tree.bodies.len(),
+        tree.bodies[0].link,
+        joints.len(),
+        count(&|j| j.motion == Motion::Revolute),
+        count(&|j| j.motion == Motion::Prismatic),
+        count(&|j| j.continuous),
+        count(&|j| j.mimic),
+        tree.merged.len(),
+    );
+    let nominal = robot.map_or_else(
+        || {
+            joints
+                .iter()
+                .map(|j| {
+                    if (j.lower..=j.upper).contains(&0.0) {
+                        0.0
+                    } else {
+                        0.5 * (j.lower + j.upper)
+                    }
+                })
+                .collect()
+        },
+        |r| r.nominal.clone(),
+    );
+    let poses = tree.body_poses(&Isometry3::identity(), &nominal);
+    let com = tree.com(&poses);
+    let _ = writeln!(s, "mass      {:.3} kg", tree.mass());
+    let _ = writeln!(
+        s,
+        "CoM       ({:.4}, {:.4}, {:.4}) m in the base frame at the nominal posture{}",
+        com.x,
+        com.y,
+        com.z,
+        if robot.is_some() {
+            ""
+        } else {
+            " (joints at 0, or mid-range where 0 is outside)"
+        }
+    );
+    let Some(robot) = robot else {
+        return s;
+    };
+    let _ = writeln!(s, "gravity   {} m/s²", robot.gravity);
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "limb    link                          joints  root rel. CoM (m)            contact rel. CoM (m)         mu    fz (N)        tau_z (N·m)  sole/palm x, y (m)"
+    );
+    let mut in_chain = vec![false; joints.len()];
+    for e in &robot.end_effectors {
+        for &j in &e.chain {
+            in_chain[j] = true;
+        }
+        let root = e
+            .chain
+            .first()
+            .map_or(Vector3::zeros(), |&j| poses[j + 1].translation.vector)
+            - com;
+        let contact = (poses[e.body] * e.placement * Point3::origin()).coords - com;
+        let v = |p: Vector3<f64>| format!("({:7.4}, {:7.4}, {:7.4})", p.x, p.y, p.z);
+        let _ = writeln!(
+            s,
+            "{:<7} {:<29} {:>6}  {}  {}  {:<4}  {:>5}..{:<5}  {:>11}  [{}, {}] × [{}, {}]",
+            e.limb,
+            e.link,
+            e.chain.len(),
+            v(root),
+            v(contact),
+            e.mu,
+            e.fz_min,
+            e.fz_max,
+            e.tau_z_max,
+            e.cop_min[0],
+            e.cop_max[0],
+            e.cop_min[1],
+            e.cop_max[1],
+        );
+    }
+    let posture: Vec<&str> = joints
+        .iter()
+        .zip(&in_chain)
+        .filter(|(_, c)| !**c)
+        .map(|(j, _)| j.name.as_str())
+        .collect();
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "posture-controlled joints (in no limb's chain): {}{}",
+        posture.len(),
+        if posture.is_empty() {
+            String::new()
+        } else {
+            format!(": {}", posture.join(", "))
+        }
+    );
+    s
+}
+
+/// The tree's mass, CoM, gravity and mass matrix at `samples` seeded configurations: base
+/// position in [−1, 1]² × [0.5, 1.5] m, a uniformly random base orientation (Shoemake), each
+/// joint uniform in its limits (continuous joints in [−π, π]).
+fn dynamics_json(tree: &Tree, samples: usize, seed: u64) -> Result<String, String> {
+    let gravity = 9.81;
+    let n = tree.joint_count();
+    let mut rng = SplitMix64(seed);
+    let mut list = Vec::with_capacity(samples);
+    for _ in 0..samples {
+        let base = rng.base_pose();
+        let q: Vec<f64> = tree.bodies[1..]
+            .iter()
+            .map(|body| {
+                let j = body.joint.as_ref().expect("joint");
+                if j.continuous {
+                    rng.range(-CONTINUOUS_RANGE, CONTINUOUS_RANGE)
+                } else {
+                    rng.range(j.lower, j.upper)
+                }
+            })
+            .collect();
+        let poses = tree.body_poses(&base, &q);
+        let g = tree.gravity(&poses, gravity);
+        let m = tree.mass_matrix(&poses);
+        let com = tree.com(&poses);
+        let rq = base.rotation.quaternion();
+        let p = base.translation.vector;
+        let rows = |r0: usize| -> Vec<Vec<f64>> {
+            (r0..BASE_DOF + n)
+                .map(|i| (r0..BASE_DOF + n).map(|j| m[(i, j)]).collect())
+                .collect()
+        };
+        list.push(json!({
+            "base_position": [p.x, p.y, p.z],
+            "base_quaternion_wxyz": [rq.w, rq.i, rq.j, rq.k],
+            "q": q,
+            "total_mass": tree.mass(),
+            "com": [com.x, com.y, com.z],
+            "gravity_torques": g.as_slice()[BASE_DOF..].to_vec(),
+            "mass_matrix": rows(BASE_DOF),
+            "gravity_full": g.as_slice().to_vec(),
+            "mass_matrix_full": rows(0),
+        }));
+    }
+    let joints: Vec<_> = tree.bodies[1..]
+        .iter()
+        .map(|b| {
+            let j = b.joint.as_ref().expect("joint");
+            json!({
+                "name": j.name,
+                "kind": if j.continuous { "continuous" } else if j.motion == Motion::Prismatic { "prismatic" } else { "revolute" },
+            })
+        })
+        .collect();
+    let names: Vec<&str> = tree.bodies[1..]
+        .iter()
+        .map(|b| b.joint.as_ref().expect("joint").name.as_str())
+        .collect();
+    let value = json!({
+        "format": "mcdcm robot dynamics 1",
+        "seed": seed,
+        "gravity": gravity,
+        "base_link": tree.bodies[0].link,
+        "joints": names,
+        "joint_kinds": joints,
+        "velocity_coordinates": "base linear and angular velocity in the base frame (6), then the joints",
+        "samples": list,
+    });
+    serde_json::to_string(&value).map_err(|e| e.to_string())
+}

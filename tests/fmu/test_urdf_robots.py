@@ -1,0 +1,189 @@
+"""Humanoids from their URDF: `mcdcm robot` builds the same rigid-body model as Pinocchio.
+
+For Unitree G1 and PAL Talos (their robot descriptions in scenarios/robots/, the URDFs from
+example-robot-data 6.0.0, which tests/run installs), TORO (the URDF `mcdcm export` writes) and
+iCub (a bare URDF): at 100 seeded random configurations (`mcdcm robot --dynamics-json`), the
+total mass, the whole-body CoM, the generalized gravity (base and joints) and the whole mass
+matrix in free-flyer coordinates equal Pinocchio's (`buildModelFromUrdf` with a free-flyer root,
+`buildReducedModel` for the joints a description locks) to 1e-9 relative. The contact frames
+`mcdcm robot` prints equal Pinocchio's frame placements at the nominal posture. Mutated URDFs
+(one link mass, one joint axis) fail the same comparison, so it can fail.
+"""
+
+import importlib.metadata
+import json
+import re
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import REPO, cli_binary
+
+import pinocchio as pin  # noqa: E402  (tests/run installs it)
+
+SHARE = Path(str(importlib.metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share")))
+ROBOTS = SHARE / "example-robot-data" / "robots"
+TOL = 1e-9
+
+
+def rel(a, b):
+    """‖a − b‖∞ / ‖b‖∞."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+
+
+def run_robot(path, *extra):
+    return subprocess.run(
+        [str(cli_binary()), "robot", str(path), "--robot-path", str(SHARE), *map(str, extra)],
+        cwd=REPO, check=True, capture_output=True, text=True,
+    ).stdout
+
+
+def mcdcm_dynamics(path, tmp_path):
+    out = tmp_path / f"{Path(path).stem}.dynamics.json"
+    run_robot(path, "--dynamics-json", out, "--dynamics-samples", 100, "--dynamics-seed", 5)
+    return json.loads(out.read_text())
+
+
+@pytest.fixture(scope="module")
+def toro_urdf(tmp_path_factory):
+    d = tmp_path_factory.mktemp("toro")
+    subprocess.run(
+        [str(cli_binary()), "export", str(REPO / "scenarios" / "step_over.yaml"),
+         "--mjcf", str(d / "toro.xml"), "--urdf", str(d / "toro.urdf"), "-q"],
+        cwd=REPO, check=True, capture_output=True,
+    )
+    return d / "toro.urdf"
+
+
+def description(name):
+    return yaml.safe_load((REPO / "scenarios" / "robots" / f"{name}.yaml").read_text())
+
+
+def pinocchio_model(urdf, locked=None):
+    """Pinocchio's model of `urdf` with a free-flyer root, the joints of `locked` held."""
+    model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+    if locked:
+        q = pin.neutral(model)
+        for name, value in locked.items():
+            j = model.getJointId(name)
+            assert j < model.njoints, name
+            q[model.idx_qs[j]] = value
+        model = pin.buildReducedModel(model, [model.getJointId(n) for n in locked], q)
+    return model
+
+
+def compare(dynamics, model):
+    """Largest relative differences of mass, CoM, gravity and mass matrix over the samples."""
+    data = model.createData()
+    model.gravity.linear[:] = [0.0, 0.0, -dynamics["gravity"]]
+    jids = [model.getJointId(n) for n in dynamics["joints"]]
+    assert all(j < model.njoints for j in jids), "a joint of mcdcm's tree is not in Pinocchio's"
+    assert model.nv == 6 + len(jids), (model.nv, len(jids))
+    perm = list(range(6)) + [model.idx_vs[j] for j in jids]
+    worst = dict(mass=0.0, com=0.0, gravity=0.0, mass_matrix=0.0)
+    for s in dynamics["samples"]:
+        q = np.zeros(model.nq)
+        q[0:3] = s["base_position"]
+        w, x, y, z = s["base_quaternion_wxyz"]
+        q[3:7] = [x, y, z, w]
+        for j, v in zip(jids, s["q"]):
+            i = model.idx_qs[j]
+            if model.nqs[j] == 2:  # a continuous joint: (cos, sin)
+                q[i:i + 2] = [np.cos(v), np.sin(v)]
+            else:
+                q[i] = v
+        m = pin.crba(model, data, q)
+        m = np.triu(m) + np.triu(m, 1).T
+        g = pin.computeGeneralizedGravity(model, data, q)
+        c = pin.centerOfMass(model, data, q)
+        total = pin.computeTotalMass(model)
+        worst["mass"] = max(worst["mass"], abs(s["total_mass"] - total) / total)
+        worst["com"] = max(worst["com"], rel(s["com"], c))
+        worst["gravity"] = max(worst["gravity"], rel(s["gravity_full"], g[perm]))
+        worst["mass_matrix"] = max(worst["mass_matrix"], rel(s["mass_matrix_full"], m[np.ix_(perm, perm)]))
+        # The joint-space parts the dynamics JSON also carries are the same numbers.
+        assert s["gravity_torques"] == s["gravity_full"][6:]
+    return worst
+
+
+CASES = {
+    "g1": lambda _: REPO / "scenarios" / "robots" / "g1.yaml",
+    "talos": lambda _: REPO / "scenarios" / "robots" / "talos.yaml",
+    "toro": lambda toro: toro,
+    "icub": lambda _: ROBOTS / "icub_description" / "robots" / "icub_reduced.urdf",
+}
+
+
+def urdf_and_locks(name, path):
+    if path.suffix == ".urdf":
+        return path, None
+    d = description(name)
+    return SHARE / d["urdf"].removeprefix("package://"), d.get("locked_joints")
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_the_tree_is_pinocchios_model(name, toro_urdf, tmp_path):
+    path = CASES[name](toro_urdf)
+    urdf, locked = urdf_and_locks(name, path)
+    dynamics = mcdcm_dynamics(path, tmp_path)
+    assert len(dynamics["samples"]) == 100
+    worst = compare(dynamics, pinocchio_model(urdf, locked))
+    assert all(v <= TOL for v in worst.values()), f"{name}: {worst}"
+
+
+def mutate(text, pattern, replacement):
+    new, n = re.subn(pattern, replacement, text, count=1)
+    assert n == 1, pattern
+    return new
+
+
+@pytest.mark.parametrize("what", ["mass", "axis"])
+def test_a_wrong_urdf_fails_the_comparison(what, tmp_path):
+    original = ROBOTS / "g1_description" / "urdf" / "g1_29dof_rev_1_0.urdf"
+    text = original.read_text()
+    if what == "mass":  # the left knee link 1 % heavier
+        start = text.index('<link name="left_knee_link">')
+        head, tail = text[:start], text[start:]
+        text = head + mutate(tail, r'<mass value="([0-9.]+)"', lambda m: f'<mass value="{float(m.group(1)) * 1.01}"')
+    else:  # the left knee about x instead of y
+        start = text.index('<joint name="left_knee_joint"')
+        head, tail = text[:start], text[start:]
+        text = head + mutate(tail, r'<axis xyz="0 1 0"', '<axis xyz="1 0 0"')
+    mutant = tmp_path / "g1_mutant.urdf"
+    mutant.write_text(text)
+    worst = compare(mcdcm_dynamics(mutant, tmp_path), pinocchio_model(original))
+    assert any(v > 1e-4 for v in worst.values()), f"{what}: the mutant passes: {worst}"
+
+
+@pytest.mark.parametrize("name", ["g1", "talos"])
+def test_printed_contact_frames_are_pinocchios(name):
+    """`mcdcm robot`'s table: mass, chains, and each contact frame relative to the CoM at the
+    nominal posture (base at the origin) equal Pinocchio's frame placements to the 0.1 mm shown."""
+    d = description(name)
+    table = run_robot(REPO / "scenarios" / "robots" / f"{name}.yaml")
+    urdf, locked = urdf_and_locks(name, REPO / "scenarios" / "robots" / f"{name}.yaml")
+    model = pinocchio_model(urdf, locked)
+    data = model.createData()
+    q = pin.neutral(model)
+    for joint, value in d.get("nominal_posture", {}).items():
+        q[model.idx_qs[model.getJointId(joint)]] = value
+    pin.framesForwardKinematics(model, data, q)
+    com = pin.centerOfMass(model, data, q)
+    assert f"mass      {pin.computeTotalMass(model):.3f} kg" in table
+    rows = {line.split()[0]: line for line in table.splitlines() if re.match(r"^(foot|hand)_[rl] ", line)}
+    assert sorted(rows) == ["foot_l", "foot_r", "hand_l", "hand_r"]
+    for limb, e in d["end_effectors"].items():
+        frame = data.oMf[model.getFrameId(e["link"])]
+        cf = e["contact_frame"]
+        r = pin.rpy.rpyToMatrix(*np.radians(cf.get("rpy_deg", [0, 0, 0])))
+        contact = frame * pin.SE3(r, np.array(cf.get("xyz", [0, 0, 0]), float))
+        expected = contact.translation - com
+        numbers = [float(v) for v in re.findall(r"-?\d+\.\d+", rows[limb].split(")")[1])][:3]
+        assert np.max(np.abs(np.array(numbers) - expected)) <= 0.6e-4, (limb, numbers, expected)
+    # G1's waist (3 joints) and Talos's torso and head (4) belong to no limb.
+    posture = {"g1": 3, "talos": 4}[name]
+    assert f"posture-controlled joints (in no limb's chain): {posture}:" in table
