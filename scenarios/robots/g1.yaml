@@ -27,6 +27,7 @@ end_effectors:
     tau_z_max: 3
     cop_min: [-0.05, -0.025]
     cop_max: [0.12, 0.025]
+    v_max_cap: [0.5, 0.5, 0.5]   # m/s, the swing speeds TORO's Table I allows; the joints allow more
   foot_l:
     link: left_ankle_roll_link
     contact_frame: {xyz: [0.0, 0.0, -0.035]}
@@ -36,6 +37,7 @@ end_effectors:
     tau_z_max: 3
     cop_min: [-0.05, -0.025]
     cop_max: [0.12, 0.025]
+    v_max_cap: [0.5, 0.5, 0.5]
   # The rubber hand pushing along the forearm (the link's +x): contact z = -x of the link.
   hand_r:
     link: right_rubber_hand
@@ -46,6 +48,7 @@ end_effectors:
     tau_z_max: 1
     cop_min: [-0.015, -0.015]
     cop_max: [0.015, 0.015]
+    v_max_cap: [0.75, 0.75, 0.75]
   hand_l:
     link: left_rubber_hand
     contact_frame: {xyz: [0.03, 0.0, 0.0], rpy_deg: [0, -90, 0]}
@@ -55,3 +58,4 @@ end_effectors:
     tau_z_max: 1
     cop_min: [-0.015, -0.015]
     cop_max: [0.015, 0.015]
+    v_max_cap: [0.75, 0.75, 0.75]

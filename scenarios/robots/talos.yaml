@@ -41,6 +41,7 @@ end_effectors:
     tau_z_max: 10
     cop_min: [-0.105, -0.065]
     cop_max: [0.105, 0.065]
+    v_max_cap: [0.5, 0.5, 0.5]   # m/s, the swing speeds TORO's Table I allows; the joints allow more
   foot_l:
     link: left_sole_link
     contact_frame: {xyz: [0.0, 0.0, 0.0]}
@@ -50,6 +51,7 @@ end_effectors:
     tau_z_max: 10
     cop_min: [-0.105, -0.065]
     cop_max: [0.105, 0.065]
+    v_max_cap: [0.5, 0.5, 0.5]
   # The closed gripper pushing along the wrist's -z: contact z = +z of the link, at its tip.
   hand_r:
     link: gripper_right_base_link
@@ -60,6 +62,7 @@ end_effectors:
     tau_z_max: 2
     cop_min: [-0.02, -0.02]
     cop_max: [0.02, 0.02]
+    v_max_cap: [0.75, 0.75, 0.75]
   hand_l:
     link: gripper_left_base_link
     contact_frame: {xyz: [0.0, 0.0, -0.1]}
@@ -69,3 +72,4 @@ end_effectors:
     tau_z_max: 2
     cop_min: [-0.02, -0.02]
     cop_max: [0.02, 0.02]
+    v_max_cap: [0.75, 0.75, 0.75]

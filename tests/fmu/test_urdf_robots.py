@@ -159,22 +159,29 @@ def test_a_wrong_urdf_fails_the_comparison(what, tmp_path):
     assert any(v > 1e-4 for v in worst.values()), f"{what}: the mutant passes: {worst}"
 
 
+def pinocchio_at_nominal(name):
+    """Pinocchio's model of a shipped description at its nominal posture, base at the origin:
+    (model, data with joint and frame placements, CoM)."""
+    urdf, locked = urdf_and_locks(name, REPO / "scenarios" / "robots" / f"{name}.yaml")
+    model = pinocchio_model(urdf, locked)
+    data = model.createData()
+    q = pin.neutral(model)
+    for joint, value in description(name).get("nominal_posture", {}).items():
+        q[model.idx_qs[model.getJointId(joint)]] = value
+    pin.framesForwardKinematics(model, data, q)
+    return model, data, pin.centerOfMass(model, data, q)
+
+
 @pytest.mark.parametrize("name", ["g1", "talos"])
 def test_printed_contact_frames_are_pinocchios(name):
     """`mcdcm robot`'s table: mass, chains, and each contact frame relative to the CoM at the
     nominal posture (base at the origin) equal Pinocchio's frame placements to the 0.1 mm shown."""
     d = description(name)
     table = run_robot(REPO / "scenarios" / "robots" / f"{name}.yaml")
-    urdf, locked = urdf_and_locks(name, REPO / "scenarios" / "robots" / f"{name}.yaml")
-    model = pinocchio_model(urdf, locked)
-    data = model.createData()
-    q = pin.neutral(model)
-    for joint, value in d.get("nominal_posture", {}).items():
-        q[model.idx_qs[model.getJointId(joint)]] = value
-    pin.framesForwardKinematics(model, data, q)
-    com = pin.centerOfMass(model, data, q)
+    model, data, com = pinocchio_at_nominal(name)
     assert f"mass      {pin.computeTotalMass(model):.3f} kg" in table
-    rows = {line.split()[0]: line for line in table.splitlines() if re.match(r"^(foot|hand)_[rl] ", line)}
+    first = table.split("planning model")[0]  # the tree's table, not the derived model's
+    rows = {line.split()[0]: line for line in first.splitlines() if re.match(r"^(foot|hand)_[rl] ", line)}
     assert sorted(rows) == ["foot_l", "foot_r", "hand_l", "hand_r"]
     for limb, e in d["end_effectors"].items():
         frame = data.oMf[model.getFrameId(e["link"])]
@@ -187,3 +194,30 @@ def test_printed_contact_frames_are_pinocchios(name):
     # G1's waist (3 joints) and Talos's torso and head (4) belong to no limb.
     posture = {"g1": 3, "talos": 4}[name]
     assert f"posture-controlled joints (in no limb's chain): {posture}:" in table
+
+
+@pytest.mark.parametrize("name", ["g1", "talos"])
+def test_the_derived_planning_model_has_pinocchios_roots_and_loads(name, tmp_path):
+    """`mcdcm robot --derive`: a robot file in robots/toro.yaml's form whose mass is the URDF's,
+    whose feet's joint offsets are the first leg joint's origin less the CoM at the nominal
+    posture as Pinocchio places them, whose boxes hold the nominal contact, and whose every
+    random point inside a box was reached (the header's measure)."""
+    out = tmp_path / f"{name}_model.yaml"
+    run_robot(REPO / "scenarios" / "robots" / f"{name}.yaml", "--derive", out)
+    text = out.read_text()
+    model = yaml.safe_load(text)
+    d = description(name)
+    pm, data, com = pinocchio_at_nominal(name)
+    assert abs(model["mass"] - pin.computeTotalMass(pm)) < 1e-9
+    first_leg_joint = {"g1": {"foot_r": "right_hip_pitch_joint", "foot_l": "left_hip_pitch_joint"},
+                       "talos": {"foot_r": "leg_right_1_joint", "foot_l": "leg_left_1_joint"}}[name]
+    for limb, joint in first_leg_joint.items():
+        root = data.oMi[pm.getJointId(joint)].translation
+        assert np.max(np.abs(np.array(model["limbs"][limb]["joint_offset"]) - (root - com))) < 1e-9, limb
+    for limb, m in model["limbs"].items():
+        lo, hi = m["q_min"], m["q_max"]
+        assert lo["alpha_deg"] <= hi["alpha_deg"] and lo["beta_deg"] <= hi["beta_deg"] and lo["d"] < hi["d"], limb
+        assert m["v_max"] == d["end_effectors"][limb]["v_max_cap"], limb
+    shares = re.findall(r"(\d+) of (\d+) random points inside reached", text)
+    assert len(shares) == 4
+    assert all(int(a) >= 0.99 * int(b) for a, b in shares), shares

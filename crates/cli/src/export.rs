@@ -159,48 +159,27 @@ pub(crate) fn write_all(files: &[(&PathBuf, String)]) -> Result<(), String> {
     Ok(())
 }
 
-/// SplitMix64: a seed means the same configurations whatever the build.
-pub(crate) struct SplitMix64(pub(crate) u64);
+pub(crate) use mcdcm_urdf::SplitMix64;
 
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    pub(crate) fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub(crate) fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    /// A base pose for the dynamics JSONs: position in [−1, 1]² × [0.5, 1.5] m, a uniformly
-    /// random orientation (Shoemake's three-uniform method).
-    pub(crate) fn base_pose(&mut self) -> Isometry3<f64> {
-        let p = Vector3::new(
-            self.range(-1.0, 1.0),
-            self.range(-1.0, 1.0),
-            self.range(0.5, 1.5),
-        );
-        let (u1, u2, u3) = (self.unit(), self.unit(), self.unit());
-        let tau = std::f64::consts::TAU;
-        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-        let q = UnitQuaternion::from_quaternion(Quaternion::new(
-            b * (tau * u3).cos(),
-            a * (tau * u2).sin(),
-            a * (tau * u2).cos(),
-            b * (tau * u3).sin(),
-        ));
-        Isometry3::from_parts(Translation3::from(p), q)
-    }
+/// A base pose for the dynamics JSONs: position in [−1, 1]² × [0.5, 1.5] m, a uniformly random
+/// orientation (Shoemake's three-uniform method).
+pub(crate) fn base_pose(rng: &mut SplitMix64) -> Isometry3<f64> {
+    let p = Vector3::new(
+        rng.range(-1.0, 1.0),
+        rng.range(-1.0, 1.0),
+        rng.range(0.5, 1.5),
+    );
+    let (u1, u2, u3) = (rng.unit(), rng.unit(), rng.unit());
+    let tau = std::f64::consts::TAU;
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    let q = UnitQuaternion::from_quaternion(Quaternion::new(
+        b * (tau * u3).cos(),
+        a * (tau * u2).sin(),
+        a * (tau * u2).cos(),
+        b * (tau * u3).sin(),
+    ));
+    Isometry3::from_parts(Translation3::from(p), q)
 }
-
 /// Range of the random γ joints (rad), which have no range in the robot file.
 const GAMMA_RANGE: f64 = 1.0;
 
@@ -226,7 +205,7 @@ fn dynamics_json(
     let mut rng = SplitMix64(seed);
     let mut list = Vec::with_capacity(samples);
     for _ in 0..samples {
-        let base = rng.base_pose();
+        let base = base_pose(&mut rng);
         let mut joints = [0.0; NUM_JOINTS];
         for (j, v) in joints.iter_mut().enumerate() {
             let (lo, hi) = (ranges.lower[j], ranges.upper[j]);

@@ -208,6 +208,9 @@ enum Command {
         /// The floating base of a bare URDF (default: its root link).
         #[arg(long, value_name = "LINK")]
         base_link: Option<String>,
+        /// Write the derived planning model (a robot file in robots/toro.yaml's format).
+        #[arg(long, value_name = "PATH")]
+        derive: Option<PathBuf>,
         /// Tests: write the tree's mass, CoM, gravity and mass matrix at seeded random
         /// configurations as JSON.
         #[arg(long, value_name = "PATH", hide = true)]
@@ -478,6 +481,7 @@ fn main() -> ExitCode {
             robot,
             robot_path,
             base_link,
+            derive,
             dynamics_json,
             dynamics_samples,
             dynamics_seed,
@@ -486,6 +490,7 @@ fn main() -> ExitCode {
                 path: robot,
                 roots: robot_path,
                 base_link,
+                derive,
                 dynamics: dynamics_json,
                 samples: dynamics_samples,
                 seed: dynamics_seed,

@@ -7,11 +7,14 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use mcdcm_urdf::{BASE_DOF, Motion, Tree, UrdfRobot, load_urdf_robot, read_urdf, search_roots};
+use mcdcm_urdf::{
+    BASE_DOF, DeriveOptions, DerivedModel, Motion, Tree, UrdfRobot, derive_planning_model,
+    load_urdf_robot, planning_model_yaml, read_urdf, search_roots,
+};
 use nalgebra::{Isometry3, Point3, Vector3};
 use serde_json::json;
 
-use crate::export::{SplitMix64, write_all};
+use crate::export::{SplitMix64, base_pose, write_all};
 use crate::outputs::check_output_file;
 
 /// What `mcdcm robot` was asked.
@@ -28,6 +31,8 @@ pub struct RobotRequest {
     pub samples: usize,
     /// Their seed.
     pub seed: u64,
+    /// Where to write the derived planning model (a robot file in `robots/toro.yaml`'s format).
+    pub derive: Option<PathBuf>,
 }
 
 /// Range of the random continuous joints (rad).
@@ -65,12 +70,109 @@ pub fn run_robot(request: &RobotRequest) -> Result<String, String> {
     };
     let mut inputs = vec![request.path.clone()];
     inputs.extend(robot.as_ref().map(|r| r.urdf.clone()));
-    if let Some(out) = &request.dynamics {
+    let outputs: Vec<&PathBuf> = request
+        .dynamics
+        .iter()
+        .chain(request.derive.iter())
+        .collect();
+    for out in &outputs {
         check_output_file(out, &inputs)?;
-        let text = dynamics_json(&tree, request.samples, request.seed)?;
-        write_all(&[(out, text)])?;
     }
-    Ok(table(&request.path, robot.as_ref(), &tree))
+    if outputs.len() == 2 && outputs[0] == outputs[1] {
+        return Err(format!(
+            "{}: given for two outputs; each file needs its own path",
+            outputs[0].display()
+        ));
+    }
+    if request.derive.is_some() && robot.is_none() {
+        return Err(
+            "--derive: needs a robot description (a bare URDF names no end effectors)".into(),
+        );
+    }
+    let mut text = table(&request.path, robot.as_ref(), &tree);
+    let mut files = Vec::new();
+    if let Some(robot) = &robot {
+        let started = std::time::Instant::now();
+        let model = derive_planning_model(robot, &DeriveOptions::default());
+        text += &model_table(&model, started.elapsed().as_secs_f64());
+        // The derived file must load as a planning model: a value out of its range is an error
+        // here, not in a later `mcdcm plan`.
+        let name = request
+            .derive
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("derived planning model"));
+        let checked = planning_model_yaml(&model, robot).and_then(|yaml| {
+            mcdcm_robot::parse_robot(&yaml, &name)
+                .map(|_| yaml)
+                .map_err(|e| format!("it does not load: {e}"))
+        });
+        match (checked, &request.derive) {
+            (Ok(yaml), Some(out)) => files.push((out, yaml)),
+            (Ok(_), None) => {}
+            (Err(e), Some(_)) => {
+                return Err(format!(
+                    "{}: no planning model can be derived: {e}",
+                    request.path.display()
+                ));
+            }
+            (Err(e), None) => {
+                let _ = writeln!(text, "no planning model can be derived: {e}");
+            }
+        }
+    }
+    if let Some(out) = &request.dynamics {
+        files.push((out, dynamics_json(&tree, request.samples, request.seed)?));
+    }
+    let refs: Vec<(&PathBuf, String)> = files.into_iter().collect();
+    write_all(&refs)?;
+    Ok(text)
+}
+
+/// The derived planning model beside Table I's form.
+fn model_table(model: &DerivedModel, seconds: f64) -> String {
+    let mut s = String::new();
+    let solves: usize = model.limbs.iter().map(|l| l.solves).sum();
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "planning model (Sec. V, Table I's form), derived in {seconds:.2} s ({solves} IK solves): m = {:.3} kg, dz_vrp = {:.4} m (b = {:.4} s)",
+        model.mass,
+        model.dz_vrp,
+        (model.dz_vrp / model.gravity).sqrt()
+    );
+    let _ = writeln!(
+        s,
+        "limb    joint_offset (m)             alpha (deg)       beta (deg)        d (m)           v_max (m/s)            inside    around"
+    );
+    for l in &model.limbs {
+        let o = l.joint_offset;
+        let _ = writeln!(
+            s,
+            "{:<7} ({:7.4}, {:7.4}, {:7.4})  [{:6.1}, {:6.1}]  [{:6.1}, {:6.1}]  [{:.3}, {:.3}]  ({:.2}, {:.2}, {:.2})  {:>4}/{:<4} {:>4}/{:<4}",
+            l.limb,
+            o.x,
+            o.y,
+            o.z,
+            l.q_min[0].to_degrees(),
+            l.q_max[0].to_degrees(),
+            l.q_min[1].to_degrees(),
+            l.q_max[1].to_degrees(),
+            l.q_min[2],
+            l.q_max[2],
+            l.v_max.x,
+            l.v_max.y,
+            l.v_max.z,
+            l.inside.0,
+            l.inside.1,
+            l.covered.0,
+            l.covered.1,
+        );
+    }
+    let _ = writeln!(
+        s,
+        "inside: random (alpha, beta, d) in the box the chain reaches; around: reached points of the region around the box that the box holds"
+    );
+    s
 }
 
 fn table(path: &Path, robot: Option<&UrdfRobot>, tree: &Tree) -> String {
@@ -201,7 +303,7 @@ fn dynamics_json(tree: &Tree, samples: usize, seed: u64) -> Result<String, Strin
     let mut rng = SplitMix64(seed);
     let mut list = Vec::with_capacity(samples);
     for _ in 0..samples {
-        let base = rng.base_pose();
+        let base = base_pose(&mut rng);
         let q: Vec<f64> = tree.bodies[1..]
             .iter()
             .map(|body| {

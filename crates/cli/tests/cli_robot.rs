@@ -20,9 +20,10 @@ fn four_limbs() -> String {
         let mut parent = "trunk".to_string();
         for k in 1..=2 {
             let link = format!("{limb}_{k}");
+            let axis = if k == 1 { "0 1 0" } else { "1 0 0" };
             s += &format!(
                 r#"<link name="{link}"><inertial><origin xyz="0 0 -0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial></link>
-<joint name="{link}" type="revolute"><parent link="{parent}"/><child link="{link}"/><origin xyz="0 {y} {z}"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="100" velocity="5"/></joint>"#
+<joint name="{link}" type="revolute"><parent link="{parent}"/><child link="{link}"/><origin xyz="0 {y} {z}"/><axis xyz="{axis}"/><limit lower="-2" upper="2" effort="100" velocity="5"/></joint>"#
             );
             parent = link;
         }
@@ -31,7 +32,9 @@ fn four_limbs() -> String {
 }
 
 fn description(urdf: &str) -> String {
-    let mut s = format!("name: Four\nurdf: {urdf}\nbase_link: trunk\nend_effectors:\n");
+    let mut s = format!(
+        "name: Four\nurdf: {urdf}\nbase_link: trunk\nnominal_posture_deg: {{foot_r_1: 20, foot_l_1: 20, hand_r_1: 20, hand_l_1: 20}}\nend_effectors:\n"
+    );
     for limb in ["foot_r", "foot_l", "hand_r", "hand_l"] {
         s += &format!(
             "  {limb}: {{link: {limb}_2, contact_frame: {{xyz: [0, 0, -0.3]}}, mu: 0.5, fz_min: 5, fz_max: 300, tau_z_max: 2, cop_min: [-0.05, -0.03], cop_max: [0.1, 0.03]}}\n"
@@ -149,4 +152,109 @@ fn bad_input_is_exit_1_with_its_place_and_writes_nothing() {
     ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("is an input of this command"));
+}
+
+#[test]
+fn the_shipped_toro_urdf_is_the_generators() {
+    let dir = scratch("robot-toro-urdf");
+    let urdf = dir.join("toro.urdf");
+    let out = mcdcm(&[
+        "export",
+        "scenarios/step_over.yaml",
+        "--mjcf",
+        dir.join("toro.xml").to_str().unwrap(),
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let shipped = std::fs::read(common::root().join("scenarios/robots/toro.urdf")).unwrap();
+    assert!(
+        std::fs::read(&urdf).unwrap() == shipped,
+        "scenarios/robots/toro.urdf is not what `mcdcm export --urdf` writes: copy it again"
+    );
+}
+
+/// TORO's exported URDF is an RRP chain with a spherical wrist at the contact point, so the
+/// planning model derived from it must be Table I (robots/toro.yaml): the same joint ranges
+/// (the hands' d_min on the 2 cm grid from d = 0.5 m: 0.26 for 0.25), roots within the 3.1 mm
+/// the whole-body CoM sits off the torso origin, Δz_vrp, mass and the capped speeds.
+#[test]
+fn toro_derived_from_its_urdf_is_table_one() {
+    let dir = scratch("robot-toro-model");
+    let model_path = dir.join("toro_model.yaml");
+    let out = mcdcm(&[
+        "robot",
+        "scenarios/robots/toro_urdf.yaml",
+        "--derive",
+        model_path.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("planning model (Sec. V, Table I's form)"),
+        "{stdout}"
+    );
+    let derived = mcdcm_robot::load_robot(&model_path).unwrap();
+    let table =
+        mcdcm_robot::load_robot(&common::root().join("scenarios/robots/toro.yaml")).unwrap();
+    assert!((derived.mass - table.mass).abs() < 1e-9);
+    assert!(
+        (derived.dz_vrp - table.dz_vrp).abs() < 1e-3,
+        "{}",
+        derived.dz_vrp
+    );
+    for limb in mcdcm_robot::Limb::ALL {
+        let (d, t) = (derived.limb(limb), table.limb(limb));
+        for k in 0..3 {
+            let hand_d_min = !limb.is_foot() && k == 2;
+            if hand_d_min {
+                assert!(
+                    d.q_min[2] >= t.q_min[2] && d.q_min[2] <= t.q_min[2] + 0.02 + 1e-9,
+                    "{limb}: {:?}",
+                    d.q_min
+                );
+            } else {
+                assert!(
+                    (d.q_min[k] - t.q_min[k]).abs() < 1e-9,
+                    "{limb} q_min: {:?} vs {:?}",
+                    d.q_min,
+                    t.q_min
+                );
+            }
+            assert!(
+                (d.q_max[k] - t.q_max[k]).abs() < 1e-9,
+                "{limb} q_max: {:?} vs {:?}",
+                d.q_max,
+                t.q_max
+            );
+        }
+        assert!(
+            (d.joint_offset - t.joint_offset).norm() < 0.004,
+            "{limb}: {} vs {}",
+            d.joint_offset,
+            t.joint_offset
+        );
+        assert_eq!(d.v_max, t.v_max, "{limb}");
+        assert_eq!(
+            (d.mu, d.fz_min, d.fz_max, d.tau_z_max),
+            (t.mu, t.fz_min, t.fz_max, t.tau_z_max)
+        );
+    }
+    // Every random point of every box was reached, and the boxes hold every reached grid point.
+    let text = std::fs::read_to_string(&model_path).unwrap();
+    assert_eq!(
+        text.matches("200 of 200 random points inside reached")
+            .count(),
+        4,
+        "{text}"
+    );
 }

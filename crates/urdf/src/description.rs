@@ -17,8 +17,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use mcdcm_robot::{
-    COP_RANGE, ConfigError, FORCE_RANGE, GRAVITY_RANGE, MU_RANGE, Range, TORQUE_RANGE, check_range,
-    parse_yaml, read_config_text,
+    COP_RANGE, ConfigError, FORCE_RANGE, GRAVITY_RANGE, MU_RANGE, Range, SPEED_RANGE, TORQUE_RANGE,
+    check_range, parse_yaml, read_config_text,
 };
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde::Deserialize;
@@ -83,6 +83,8 @@ struct EndEffectorFile {
     tau_z_max: f64,
     cop_min: [f64; 2],
     cop_max: [f64; 2],
+    #[serde(default)]
+    v_max_cap: Option<[f64; 3]>,
 }
 
 /// An end effector: the link, its contact frame and the limits of its contact.
@@ -110,6 +112,9 @@ pub struct EndEffector {
     pub cop_min: [f64; 2],
     /// Its other corner (m).
     pub cop_max: [f64; 2],
+    /// The largest end-effector speed per axis the planning model may use (m/s), if given;
+    /// the derived v_max is what the joints' velocity limits allow, capped by it.
+    pub v_max_cap: Option<[f64; 3]>,
     /// The limb's own joints, base side first: those on the path from the base to the link
     /// that no other end effector's path shares (tree joint indices).
     pub chain: Vec<usize>,
@@ -309,6 +314,9 @@ pub fn load_urdf_robot(path: &Path, roots: &[PathBuf]) -> Result<UrdfRobot, Desc
         check_range(&bad, &f("tau_z_max"), &[e.tau_z_max], TORQUE_RANGE)?;
         check_range(&bad, &f("cop_min"), &e.cop_min, COP_RANGE)?;
         check_range(&bad, &f("cop_max"), &e.cop_max, COP_RANGE)?;
+        if let Some(cap) = &e.v_max_cap {
+            check_range(&bad, &f("v_max_cap"), cap, SPEED_RANGE)?;
+        }
         if e.fz_min > e.fz_max {
             return Err(bad(
                 &f("fz_min"),
@@ -348,6 +356,7 @@ pub fn load_urdf_robot(path: &Path, roots: &[PathBuf]) -> Result<UrdfRobot, Desc
             tau_z_max: e.tau_z_max,
             cop_min: e.cop_min,
             cop_max: e.cop_max,
+            v_max_cap: e.v_max_cap,
             chain: Vec::new(),
         });
     }

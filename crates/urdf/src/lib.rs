@@ -21,7 +21,10 @@
 mod description;
 mod dynamics;
 mod error;
+mod kinematics;
+mod planning_model;
 mod read;
+mod rng;
 mod tree;
 
 pub use description::{
@@ -30,8 +33,13 @@ pub use description::{
 };
 pub use dynamics::BASE_DOF;
 pub use error::{UrdfError, UrdfErrorKind};
+pub use planning_model::{
+    DeriveOptions, DerivedLimb, DerivedModel, derive_planning_model, planning_model_yaml, rrp_of,
+    rrp_point,
+};
 pub use read::{
     Collision, Geometry, Inertial, Joint, JointType, Limit, Link, MAX_URDF_BYTES, Mimic, Urdf,
     parse_urdf, read_urdf,
 };
+pub use rng::SplitMix64;
 pub use tree::{Body, Frame, Motion, Tree, TreeJoint};

@@ -250,3 +250,68 @@ fn a_locked_joint_is_merged_at_its_value() {
     let gb = locked.gravity(&locked.body_poses(&base, &q_locked), G);
     assert!((ga[0] - gb[0]).abs() < 1e-12 && (ga[4] - gb[4]).abs() < 1e-12);
 }
+
+#[test]
+fn rrp_coordinates_round_trip_eq_23() {
+    let mut rng = Rng(14);
+    for _ in 0..1000 {
+        let q = [
+            rng.range(-3.1, 3.1),
+            rng.range(-1.5, 1.5),
+            rng.range(0.1, 1.5),
+        ];
+        let back = mcdcm_urdf::rrp_of(&mcdcm_urdf::rrp_point(q));
+        for k in 0..3 {
+            assert!((back[k] - q[k]).abs() < 1e-12, "{q:?} -> {back:?}");
+        }
+    }
+    // Eq. (23) at α = β = 0: straight down; α > 0 swings the point to −x; β > 0 to +y.
+    let p = mcdcm_urdf::rrp_point([0.0, 0.0, 0.9]);
+    assert!((p - Vector3::new(0.0, 0.0, -0.9)).norm() < 1e-15);
+    assert!(mcdcm_urdf::rrp_point([0.3, 0.0, 0.9]).x < 0.0);
+    assert!(mcdcm_urdf::rrp_point([0.0, 0.3, 0.9]).y > 0.0);
+}
+
+#[test]
+fn frame_jacobians_match_finite_differences_of_the_poses() {
+    let (_, tree) = setup();
+    let mut rng = Rng(15);
+    let joints: Vec<usize> = (0..tree.joint_count()).collect();
+    let placement = Isometry3::from_parts(
+        Translation3::new(0.03, -0.02, -0.05),
+        UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+    );
+    let mut j = nalgebra::DMatrix::zeros(6, joints.len());
+    for _ in 0..10 {
+        let (base, q) = random_state(&tree, &mut rng);
+        for body in 0..tree.bodies.len() {
+            tree.frame_jacobian(
+                &tree.body_poses(&base, &q),
+                body,
+                &placement,
+                &joints,
+                &mut j,
+            );
+            for c in 0..joints.len() {
+                let h = 1e-6;
+                let mut qp = q.clone();
+                let mut qm = q.clone();
+                qp[c] += h;
+                qm[c] -= h;
+                let fp = tree.frame_pose(&tree.body_poses(&base, &qp), body, &placement);
+                let fm = tree.frame_pose(&tree.body_poses(&base, &qm), body, &placement);
+                let v = (fp.translation.vector - fm.translation.vector) / (2.0 * h);
+                let w = (fp.rotation * fm.rotation.inverse()).scaled_axis() / (2.0 * h);
+                let col = j.column(c);
+                assert!(
+                    (col.fixed_rows::<3>(0) - v).norm() < 1e-7,
+                    "linear, body {body}, joint {c}"
+                );
+                assert!(
+                    (col.fixed_rows::<3>(3) - w).norm() < 1e-7,
+                    "angular, body {body}, joint {c}"
+                );
+            }
+        }
+    }
+}
