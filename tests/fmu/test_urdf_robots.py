@@ -5,7 +5,9 @@ example-robot-data 6.0.0, which tests/run installs), TORO (the URDF `mcdcm expor
 iCub (a bare URDF): at 100 seeded random configurations (`mcdcm robot --dynamics-json`), the
 total mass, the whole-body CoM, the generalized gravity (base and joints) and the whole mass
 matrix in free-flyer coordinates equal Pinocchio's (`buildModelFromUrdf` with a free-flyer root,
-`buildReducedModel` for the joints a description locks) to 1e-9 relative. The contact frames
+`buildReducedModel` for the joints a description locks) to 1e-9 relative; so do rapier's mass,
+CoM, joint-space gravity torques and mass matrix of the multibody built from the same tree
+(`--dynamics-rapier`, `mcdcm_plant::TreePlant`) for G1, Talos and TORO. The contact frames
 `mcdcm robot` prints equal Pinocchio's frame placements at the nominal posture. Mutated URDFs
 (one link mass, one joint axis) fail the same comparison, so it can fail.
 """
@@ -42,9 +44,10 @@ def run_robot(path, *extra):
     ).stdout
 
 
-def mcdcm_dynamics(path, tmp_path):
-    out = tmp_path / f"{Path(path).stem}.dynamics.json"
-    run_robot(path, "--dynamics-json", out, "--dynamics-samples", 100, "--dynamics-seed", 5)
+def mcdcm_dynamics(path, tmp_path, rapier=False):
+    out = tmp_path / f"{Path(path).stem}.{'rapier' if rapier else 'tree'}.dynamics.json"
+    run_robot(path, "--dynamics-json", out, "--dynamics-samples", 100, "--dynamics-seed", 5,
+              *(["--dynamics-rapier"] if rapier else []))
     return json.loads(out.read_text())
 
 
@@ -77,7 +80,8 @@ def pinocchio_model(urdf, locked=None):
 
 
 def compare(dynamics, model):
-    """Largest relative differences of mass, CoM, gravity and mass matrix over the samples."""
+    """Largest relative differences of mass, CoM, gravity and mass matrix over the samples (the
+    whole free-flyer vectors and matrices where the JSON has them, else the joint parts)."""
     data = model.createData()
     model.gravity.linear[:] = [0.0, 0.0, -dynamics["gravity"]]
     jids = [model.getJointId(n) for n in dynamics["joints"]]
@@ -103,10 +107,15 @@ def compare(dynamics, model):
         total = pin.computeTotalMass(model)
         worst["mass"] = max(worst["mass"], abs(s["total_mass"] - total) / total)
         worst["com"] = max(worst["com"], rel(s["com"], c))
-        worst["gravity"] = max(worst["gravity"], rel(s["gravity_full"], g[perm]))
-        worst["mass_matrix"] = max(worst["mass_matrix"], rel(s["mass_matrix_full"], m[np.ix_(perm, perm)]))
-        # The joint-space parts the dynamics JSON also carries are the same numbers.
-        assert s["gravity_torques"] == s["gravity_full"][6:]
+        if "gravity_full" in s:
+            worst["gravity"] = max(worst["gravity"], rel(s["gravity_full"], g[perm]))
+            worst["mass_matrix"] = max(worst["mass_matrix"], rel(s["mass_matrix_full"], m[np.ix_(perm, perm)]))
+            # The joint-space parts the dynamics JSON also carries are the same numbers.
+            assert s["gravity_torques"] == s["gravity_full"][6:]
+        else:
+            joints = perm[6:]
+            worst["gravity"] = max(worst["gravity"], rel(s["gravity_torques"], g[joints]))
+            worst["mass_matrix"] = max(worst["mass_matrix"], rel(s["mass_matrix"], m[np.ix_(joints, joints)]))
     return worst
 
 
@@ -135,14 +144,38 @@ def test_the_tree_is_pinocchios_model(name, toro_urdf, tmp_path):
     assert all(v <= TOL for v in worst.values()), f"{name}: {worst}"
 
 
+@pytest.mark.parametrize("name", ["g1", "talos", "toro"])
+def test_rapiers_multibody_of_the_tree_is_pinocchios_model(name, toro_urdf, tmp_path):
+    path = CASES[name](toro_urdf)
+    urdf, locked = urdf_and_locks(name, path)
+    dynamics = mcdcm_dynamics(path, tmp_path, rapier=True)
+    assert dynamics["source"] == "rapier" and len(dynamics["samples"]) == 100
+    worst = compare(dynamics, pinocchio_model(urdf, locked))
+    assert all(v <= TOL for v in worst.values()), f"{name}: {worst}"
+
+
+def test_rapier_refuses_icubs_point_mass_leg(tmp_path):
+    """iCub's right-leg links have mass but zero inertia, which rapier's multibody cannot carry
+    (measured 3e-4 relative off in the mass matrix): a clear error, not wrong numbers."""
+    urdf = ROBOTS / "icub_description" / "robots" / "icub_reduced.urdf"
+    out = tmp_path / "icub.json"
+    r = subprocess.run(
+        [str(cli_binary()), "robot", str(urdf), "--dynamics-json", str(out), "--dynamics-rapier"],
+        cwd=REPO, capture_output=True, text=True,
+    )
+    assert r.returncode == 1 and "r_hip_1" in r.stderr and "positive inertia" in r.stderr, r.stderr
+    assert not out.exists()
+
+
 def mutate(text, pattern, replacement):
     new, n = re.subn(pattern, replacement, text, count=1)
     assert n == 1, pattern
     return new
 
 
+@pytest.mark.parametrize("rapier", [False, True], ids=["tree", "rapier"])
 @pytest.mark.parametrize("what", ["mass", "axis"])
-def test_a_wrong_urdf_fails_the_comparison(what, tmp_path):
+def test_a_wrong_urdf_fails_the_comparison(what, rapier, tmp_path):
     original = ROBOTS / "g1_description" / "urdf" / "g1_29dof_rev_1_0.urdf"
     text = original.read_text()
     if what == "mass":  # the left knee link 1 % heavier
@@ -155,7 +188,7 @@ def test_a_wrong_urdf_fails_the_comparison(what, tmp_path):
         text = head + mutate(tail, r'<axis xyz="0 1 0"', '<axis xyz="1 0 0"')
     mutant = tmp_path / "g1_mutant.urdf"
     mutant.write_text(text)
-    worst = compare(mcdcm_dynamics(mutant, tmp_path), pinocchio_model(original))
+    worst = compare(mcdcm_dynamics(mutant, tmp_path, rapier), pinocchio_model(original))
     assert any(v > 1e-4 for v in worst.values()), f"{what}: the mutant passes: {worst}"
 
 

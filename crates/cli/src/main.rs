@@ -221,6 +221,9 @@ enum Command {
         /// Tests: seed of the configurations in --dynamics-json.
         #[arg(long, default_value_t = 1, hide = true)]
         dynamics_seed: u64,
+        /// Tests: --dynamics-json from rapier's multibody built from the tree.
+        #[arg(long, hide = true)]
+        dynamics_rapier: bool,
     },
     /// Benchmark the planner and the closed loop: the scenarios planned with both wrench solvers
     /// in one run, the per-sample check, then the closed loop's real-time factor and the cost of
@@ -485,8 +488,10 @@ fn main() -> ExitCode {
             dynamics_json,
             dynamics_samples,
             dynamics_seed,
+            dynamics_rapier,
         } => {
             let request = robot::RobotRequest {
+                rapier: dynamics_rapier,
                 path: robot,
                 roots: robot_path,
                 base_link,

@@ -31,6 +31,9 @@ pub struct RobotRequest {
     pub samples: usize,
     /// Their seed.
     pub seed: u64,
+    /// Whose dynamics the JSON holds: the tree's own (`false`) or rapier's multibody built from
+    /// it (`true`).
+    pub rapier: bool,
     /// Where to write the derived planning model (a robot file in `robots/toro.yaml`'s format).
     pub derive: Option<PathBuf>,
 }
@@ -121,7 +124,12 @@ pub fn run_robot(request: &RobotRequest) -> Result<String, String> {
         }
     }
     if let Some(out) = &request.dynamics {
-        files.push((out, dynamics_json(&tree, request.samples, request.seed)?));
+        let text = if request.rapier {
+            rapier_dynamics_json(&tree, request.samples, request.seed)?
+        } else {
+            dynamics_json(&tree, request.samples, request.seed)?
+        };
+        files.push((out, text));
     }
     let refs: Vec<(&PathBuf, String)> = files.into_iter().collect();
     write_all(&refs)?;
@@ -304,17 +312,7 @@ fn dynamics_json(tree: &Tree, samples: usize, seed: u64) -> Result<String, Strin
     let mut list = Vec::with_capacity(samples);
     for _ in 0..samples {
         let base = base_pose(&mut rng);
-        let q: Vec<f64> = tree.bodies[1..]
-            .iter()
-            .map(|body| {
-                let j = body.joint.as_ref().expect("joint");
-                if j.continuous {
-                    rng.range(-CONTINUOUS_RANGE, CONTINUOUS_RANGE)
-                } else {
-                    rng.range(j.lower, j.upper)
-                }
-            })
-            .collect();
+        let q = random_joints(tree, &mut rng);
         let poses = tree.body_poses(&base, &q);
         let g = tree.gravity(&poses, gravity);
         let m = tree.mass_matrix(&poses);
@@ -348,10 +346,7 @@ fn dynamics_json(tree: &Tree, samples: usize, seed: u64) -> Result<String, Strin
             })
         })
         .collect();
-    let names: Vec<&str> = tree.bodies[1..]
-        .iter()
-        .map(|b| b.joint.as_ref().expect("joint").name.as_str())
-        .collect();
+    let names = joint_names(tree);
     let value = json!({
         "format": "mcdcm robot dynamics 1",
         "seed": seed,
@@ -363,4 +358,70 @@ fn dynamics_json(tree: &Tree, samples: usize, seed: u64) -> Result<String, Strin
         "samples": list,
     });
     serde_json::to_string(&value).map_err(|e| e.to_string())
+}
+
+/// As [`dynamics_json`] (the same configurations for a seed), but what rapier's multibody built
+/// from the tree ([`mcdcm_plant::TreePlant`]) holds: its bodies' total mass and CoM, its
+/// joint-space gravity torques and mass matrix, the joint positions it reads back.
+fn rapier_dynamics_json(tree: &Tree, samples: usize, seed: u64) -> Result<String, String> {
+    let gravity = 9.81;
+    let mut plant = mcdcm_plant::TreePlant::new(tree, gravity).map_err(|e| e.to_string())?;
+    let mut rng = SplitMix64(seed);
+    let mut list = Vec::with_capacity(samples);
+    for _ in 0..samples {
+        let base = base_pose(&mut rng);
+        let q = random_joints(tree, &mut rng);
+        plant
+            .set_configuration(&base, &q)
+            .map_err(|e| e.to_string())?;
+        let (m, g) = plant
+            .joint_space_dynamics()
+            .ok_or("rapier's multibody has no mass matrix")?;
+        let com = plant.com();
+        let rq = base.rotation.quaternion();
+        let p = base.translation.vector;
+        list.push(json!({
+            "base_position": [p.x, p.y, p.z],
+            "base_quaternion_wxyz": [rq.w, rq.i, rq.j, rq.k],
+            "q": plant.joint_positions(),
+            "total_mass": plant.total_mass(),
+            "com": [com.x, com.y, com.z],
+            "gravity_torques": g.as_slice().to_vec(),
+            "mass_matrix": m.row_iter().map(|r| r.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
+        }));
+    }
+    let names = joint_names(tree);
+    let value = json!({
+        "format": "mcdcm robot dynamics 1",
+        "source": "rapier",
+        "seed": seed,
+        "gravity": gravity,
+        "base_link": tree.bodies[0].link,
+        "joints": names,
+        "samples": list,
+    });
+    serde_json::to_string(&value).map_err(|e| e.to_string())
+}
+
+/// Every joint uniform within its limits (continuous ones in [−π, π]).
+fn random_joints(tree: &Tree, rng: &mut SplitMix64) -> Vec<f64> {
+    tree.bodies[1..]
+        .iter()
+        .map(|body| {
+            let j = body.joint.as_ref().expect("joint");
+            if j.continuous {
+                rng.range(-CONTINUOUS_RANGE, CONTINUOUS_RANGE)
+            } else {
+                rng.range(j.lower, j.upper)
+            }
+        })
+        .collect()
+}
+
+/// The tree's joint names, in its order.
+fn joint_names(tree: &Tree) -> Vec<&str> {
+    tree.bodies[1..]
+        .iter()
+        .map(|b| b.joint.as_ref().expect("joint").name.as_str())
+        .collect()
 }

@@ -58,6 +58,21 @@ pub enum PlantError {
         /// The value.
         value: f64,
     },
+    /// A moving body of a URDF tree has mass but a principal moment of inertia that is zero
+    /// (a point mass, or a rod): rapier's multibody cannot carry it faithfully (measured: the
+    /// joint-space mass matrix 3e-4 relative off on iCub's point-mass right leg), and MuJoCo
+    /// refuses such bodies too.
+    #[error(
+        "body of link {link}: {mass} kg with principal moments {moments:?} kg·m²: every moving body needs a positive inertia"
+    )]
+    DegenerateInertia {
+        /// The URDF link that starts the body.
+        link: String,
+        /// Its mass (kg).
+        mass: f64,
+        /// Its principal moments (kg·m²).
+        moments: [f64; 3],
+    },
     /// The rapier multibody refused a joint (internal error; should not happen).
     #[error("rapier refused the multibody joint of link {link}")]
     JointRejected {

@@ -17,6 +17,10 @@
 //!
 //! The environment ([`Environment`]: ground, boxes, spheres) becomes fixed colliders with
 //! friction μ. Contacts are rapier's soft contacts (≈ 0.5 mm penetration).
+//!
+//! [`TreePlant`] is the same kind of multibody built from any URDF's rigid-body tree
+//! (`mcdcm_urdf::Tree`); today it gives rapier's mass, CoM, gravity torques and mass matrix of
+//! G1, Talos and TORO for the checks against Pinocchio.
 
 mod config;
 mod convert;
@@ -26,6 +30,7 @@ pub mod export;
 mod kinematics;
 mod model_error;
 mod plant;
+mod tree_plant;
 mod wrench;
 
 pub use config::{
@@ -36,4 +41,5 @@ pub use error::PlantError;
 pub use kinematics::{limb_inverse_kinematics, limb_link_frames};
 pub use model_error::{COM_OFFSET_MAX, FRICTION_RANGE, MASS_SCALE_RANGE, ModelError};
 pub use plant::{JointSpaceDynamics, Plant};
+pub use tree_plant::TreePlant;
 pub use wrench::ContactWrench;

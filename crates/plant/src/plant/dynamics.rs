@@ -35,16 +35,10 @@ impl Plant {
     /// `Multibody::dof_inverse_inertia`), whose LU factors are multiplied back into M, and its
     /// body Jacobians give g_q. The plant itself is not changed.
     pub fn joint_space_dynamics(&self) -> Option<JointSpaceDynamics> {
-        let mut mb = self.multibody_joints.get_multibody(self.multibody)?.clone();
-        // Runs forward kinematics and assembles M + armature into the LU of the copy.
-        mb.dof_inverse_inertia(&self.bodies);
-        let n = mb.ndofs();
-        let (p, l, u) = mb.inv_augmented_mass().clone().unpack();
-        let mut full: DMatrix<f64> = l * u;
-        p.inv_permute_rows(&mut full);
-        if full.nrows() != n || full.ncols() != n {
-            return None;
-        }
+        let (mb, full) = assembled_mass(
+            self.multibody_joints.get_multibody(self.multibody)?,
+            &self.bodies,
+        )?;
         let mut mass_matrix = [[0.0; NUM_JOINTS]; NUM_JOINTS];
         for (i, row) in mass_matrix.iter_mut().enumerate() {
             for (j, value) in row.iter_mut().enumerate() {
@@ -85,4 +79,21 @@ impl Plant {
             .get_multibody(self.multibody)
             .map(|mb| mb.augmented_mass())
     }
+}
+
+/// A copy of `multibody` with its mass matrix assembled at Δt = 0 (armature on the diagonal, no
+/// damping or spring terms; rapier's `Multibody::dof_inverse_inertia`), and that matrix (all its
+/// DoFs, rapier's order) multiplied back from the LU factors rapier keeps.
+pub(crate) fn assembled_mass(
+    multibody: &rapier3d_f64::dynamics::Multibody,
+    bodies: &rapier3d_f64::dynamics::RigidBodySet,
+) -> Option<(rapier3d_f64::dynamics::Multibody, DMatrix<f64>)> {
+    let mut mb = multibody.clone();
+    // Runs forward kinematics and assembles M + armature into the LU of the copy.
+    mb.dof_inverse_inertia(bodies);
+    let n = mb.ndofs();
+    let (p, l, u) = mb.inv_augmented_mass().clone().unpack();
+    let mut full: DMatrix<f64> = l * u;
+    p.inv_permute_rows(&mut full);
+    (full.nrows() == n && full.ncols() == n).then_some((mb, full))
 }

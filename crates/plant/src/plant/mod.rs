@@ -16,6 +16,7 @@ mod loose_box;
 
 pub(crate) use build::GROUND_HALF;
 pub use dynamics::JointSpaceDynamics;
+pub(crate) use dynamics::assembled_mass;
 
 /// The simulated robot and its world. See the crate docs for the joint order and units.
 pub struct Plant {
