@@ -7,7 +7,8 @@ total mass, the whole-body CoM, the generalized gravity (base and joints) and th
 matrix in free-flyer coordinates equal Pinocchio's (`buildModelFromUrdf` with a free-flyer root,
 `buildReducedModel` for the joints a description locks) to 1e-9 relative; so do rapier's mass,
 CoM, joint-space gravity torques and mass matrix of the multibody built from the same tree
-(`--dynamics-rapier`, `mcdcm_plant::TreePlant`) for G1, Talos and TORO. The contact frames
+(`--dynamics-rapier`, `mcdcm_plant::TreePlant`) for G1, Talos and TORO, and MuJoCo's on the
+MJCF `mcdcm robot --mjcf` writes (`mj_fullM`, `qfrc_bias` at rest, `subtree_com`). The contact frames
 `mcdcm robot` prints equal Pinocchio's frame placements at the nominal posture. Mutated URDFs
 (one link mass, one joint axis) fail the same comparison, so it can fail.
 """
@@ -24,7 +25,8 @@ import yaml
 
 from conftest import REPO, cli_binary
 
-import pinocchio as pin  # noqa: E402  (tests/run installs it)
+import mujoco  # noqa: E402  (tests/run installs it)
+import pinocchio as pin  # noqa: E402
 
 SHARE = Path(str(importlib.metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share")))
 ROBOTS = SHARE / "example-robot-data" / "robots"
@@ -123,6 +125,7 @@ CASES = {
     "g1": lambda _: REPO / "scenarios" / "robots" / "g1.yaml",
     "talos": lambda _: REPO / "scenarios" / "robots" / "talos.yaml",
     "toro": lambda toro: toro,
+    "toro_urdf": lambda _: REPO / "scenarios" / "robots" / "toro_urdf.yaml",
     "icub": lambda _: ROBOTS / "icub_description" / "robots" / "icub_reduced.urdf",
 }
 
@@ -131,7 +134,9 @@ def urdf_and_locks(name, path):
     if path.suffix == ".urdf":
         return path, None
     d = description(name)
-    return SHARE / d["urdf"].removeprefix("package://"), d.get("locked_joints")
+    if d["urdf"].startswith("package://"):
+        return SHARE / d["urdf"].removeprefix("package://"), d.get("locked_joints")
+    return path.parent / d["urdf"], d.get("locked_joints")
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
@@ -152,6 +157,59 @@ def test_rapiers_multibody_of_the_tree_is_pinocchios_model(name, toro_urdf, tmp_
     assert dynamics["source"] == "rapier" and len(dynamics["samples"]) == 100
     worst = compare(dynamics, pinocchio_model(urdf, locked))
     assert all(v <= TOL for v in worst.values()), f"{name}: {worst}"
+
+
+def mujoco_dynamics(mjcf, samples_from):
+    """MuJoCo's mass, CoM, joint-space gravity and mass matrix at the configurations of a
+    dynamics JSON, in that JSON's form (the joint parts)."""
+    m = mujoco.MjModel.from_xml_path(str(mjcf))
+    d = mujoco.MjData(m)
+    jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in samples_from["joints"]]
+    assert min(jid) >= 0, "a joint is missing in the MJCF"
+    qadr = np.array([m.jnt_qposadr[i] for i in jid])
+    dadr = np.array([m.jnt_dofadr[i] for i in jid])
+    full = np.zeros((m.nv, m.nv))
+    samples = []
+    for s in samples_from["samples"]:
+        d.qpos[:3] = s["base_position"]
+        d.qpos[3:7] = s["base_quaternion_wxyz"]
+        d.qpos[qadr] = s["q"]
+        d.qvel[:] = 0.0
+        mujoco.mj_forward(m, d)
+        mujoco.mj_fullM(m, d, full)
+        samples.append(dict(
+            base_position=s["base_position"], base_quaternion_wxyz=s["base_quaternion_wxyz"],
+            q=list(d.qpos[qadr]), total_mass=float(np.sum(m.body_mass)), com=list(d.subtree_com[0]),
+            gravity_torques=list(d.qfrc_bias[dadr]), mass_matrix=full[np.ix_(dadr, dadr)].tolist(),
+        ))
+    return dict(joints=samples_from["joints"], gravity=-m.opt.gravity[2], samples=samples)
+
+
+@pytest.mark.parametrize("name", ["g1", "talos", "toro_urdf"])
+def test_the_exported_mjcf_in_mujoco_is_pinocchios_model(name, toro_urdf, tmp_path):
+    path = CASES[name](toro_urdf)
+    urdf, locked = urdf_and_locks(name, path)
+    mjcf = tmp_path / f"{name}.xml"
+    run_robot(path, "--mjcf", mjcf)
+    dynamics = mujoco_dynamics(mjcf, mcdcm_dynamics(path, tmp_path))
+    worst = compare(dynamics, pinocchio_model(urdf, locked))
+    assert all(v <= TOL for v in worst.values()), f"{name}: {worst}"
+    # The keyframe `init` stands the robot on its soles: both foot boxes on the ground.
+    m = mujoco.MjModel.from_xml_path(str(mjcf))
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    mujoco.mj_forward(m, d)
+    for foot in ["foot_r_contact", "foot_l_contact"]:
+        g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, foot)
+        assert g >= 0 and abs(d.geom_xpos[g][2] - m.geom_size[g][2]) < 1e-5, (foot, d.geom_xpos[g])
+    # A body 1 % heavier in the MJCF fails the same comparison.
+    text = mjcf.read_text()
+    i = text.index('<inertial', text.index('<body', text.index('<body') + 1))
+    mutant = text[:i] + mutate(text[i:], r'mass="([0-9.e-]+)"', lambda m: f'mass="{float(m.group(1)) * 1.01}"')
+    bad = tmp_path / f"{name}_mutant.xml"
+    bad.write_text(mutant)
+    worst = compare(mujoco_dynamics(bad, mcdcm_dynamics(path, tmp_path)), pinocchio_model(urdf, locked))
+    assert any(v > 1e-4 for v in worst.values()), f"{name}: the mutant passes: {worst}"
 
 
 def test_rapier_refuses_icubs_point_mass_leg(tmp_path):

@@ -211,6 +211,10 @@ enum Command {
         /// Write the derived planning model (a robot file in robots/toro.yaml's format).
         #[arg(long, value_name = "PATH")]
         derive: Option<PathBuf>,
+        /// Write the robot's tree as MJCF (MuJoCo: bodies, joints, collision primitives, a
+        /// motor per joint, a ground plane).
+        #[arg(long, value_name = "PATH")]
+        mjcf: Option<PathBuf>,
         /// Tests: write the tree's mass, CoM, gravity and mass matrix at seeded random
         /// configurations as JSON.
         #[arg(long, value_name = "PATH", hide = true)]
@@ -485,6 +489,7 @@ fn main() -> ExitCode {
             robot_path,
             base_link,
             derive,
+            mjcf,
             dynamics_json,
             dynamics_samples,
             dynamics_seed,
@@ -496,6 +501,7 @@ fn main() -> ExitCode {
                 roots: robot_path,
                 base_link,
                 derive,
+                mjcf,
                 dynamics: dynamics_json,
                 samples: dynamics_samples,
                 seed: dynamics_seed,

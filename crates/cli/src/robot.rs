@@ -34,9 +34,14 @@ pub struct RobotRequest {
     /// Whose dynamics the JSON holds: the tree's own (`false`) or rapier's multibody built from
     /// it (`true`).
     pub rapier: bool,
+    /// Where to write the tree as MJCF (MuJoCo).
+    pub mjcf: Option<PathBuf>,
     /// Where to write the derived planning model (a robot file in `robots/toro.yaml`'s format).
     pub derive: Option<PathBuf>,
 }
+
+/// Thickness of the sole and palm boxes written into the MJCF (m).
+const SOLE_THICKNESS: f64 = 0.01;
 
 /// Range of the random continuous joints (rad).
 const CONTINUOUS_RANGE: f64 = std::f64::consts::PI;
@@ -122,6 +127,53 @@ pub fn run_robot(request: &RobotRequest) -> Result<String, String> {
                 let _ = writeln!(text, "no planning model can be derived: {e}");
             }
         }
+    }
+    if let Some(out) = &request.mjcf {
+        let urdf_path = robot.as_ref().map_or(&request.path, |r| &r.urdf);
+        let urdf = read_urdf(urdf_path).map_err(|e| e.to_string())?;
+        let gravity = robot.as_ref().map_or(9.81, |r| r.gravity);
+        let name = robot
+            .as_ref()
+            .map_or(tree.name.as_str(), |r| r.name.as_str());
+        // A description's robot starts from its nominal posture, standing: the base raised
+        // until the lower foot contact is on the ground (z = 0).
+        let init = robot.as_ref().map(|r| {
+            let poses = tree.body_poses(&Isometry3::identity(), &r.nominal);
+            let lowest = r
+                .end_effectors
+                .iter()
+                .filter(|e| e.limb.starts_with("foot"))
+                .map(|e| (poses[e.body] * e.placement).translation.z)
+                .fold(f64::INFINITY, f64::min);
+            (Isometry3::translation(0.0, 0.0, -lowest), r.nominal.clone())
+        });
+        let posture = init.as_ref().map(|(b, q)| (b, q.as_slice()));
+        // Each end effector's sole or palm as a 1 cm box standing on its contact plane.
+        let soles: Vec<_> = robot
+            .iter()
+            .flat_map(|r| &r.end_effectors)
+            .map(|e| {
+                let h = SOLE_THICKNESS;
+                let centre = Vector3::new(
+                    0.5 * (e.cop_min[0] + e.cop_max[0]),
+                    0.5 * (e.cop_min[1] + e.cop_max[1]),
+                    0.5 * h,
+                );
+                mcdcm_plant::export::ContactBox {
+                    name: format!("{}_contact", e.limb),
+                    body: e.body,
+                    pose: e.placement * Isometry3::translation(centre.x, centre.y, centre.z),
+                    half: [
+                        0.5 * (e.cop_max[0] - e.cop_min[0]),
+                        0.5 * (e.cop_max[1] - e.cop_min[1]),
+                        0.5 * h,
+                    ],
+                }
+            })
+            .collect();
+        let text = mcdcm_plant::export::tree_to_mjcf(&tree, &urdf, name, gravity, &soles, posture)
+            .map_err(|e| format!("MJCF: {e}"))?;
+        files.push((out, text));
     }
     if let Some(out) = &request.dynamics {
         let text = if request.rapier {

@@ -31,6 +31,36 @@ pub struct TreePlant {
     gravity: f64,
 }
 
+/// A body's principal axes (as a rotation from the body frame) and moments (kg·m², ≥ 0), by
+/// nalgebra's symmetric eigensolver (machine precision; parry's `with_inertia_matrix`
+/// diagonalizes less exactly: 1e-5 relative on G1's hips). A body with mass and a zero moment is
+/// [`PlantError::DegenerateInertia`].
+pub(crate) fn principal_inertia(
+    body: &mcdcm_urdf::Body,
+) -> Result<(UnitQuaternion<f64>, Vector3<f64>), PlantError> {
+    let eigen = body.inertia.symmetric_eigen();
+    if body.mass > 0.0 && eigen.eigenvalues.min() <= 1e-12 * body.mass {
+        return Err(PlantError::DegenerateInertia {
+            link: body.link.clone(),
+            mass: body.mass,
+            moments: [
+                eigen.eigenvalues[0],
+                eigen.eigenvalues[1],
+                eigen.eigenvalues[2],
+            ],
+        });
+    }
+    let mut axes = eigen.eigenvectors;
+    let mut moments = eigen.eigenvalues;
+    if axes.determinant() < 0.0 {
+        axes.swap_columns(1, 2);
+        moments.swap_rows(1, 2);
+    }
+    let frame =
+        UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(axes));
+    Ok((frame, moments.map(|m| m.max(0.0))))
+}
+
 /// The rotation taking x to `axis` (a half turn about z for −x).
 fn x_to(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
@@ -47,33 +77,11 @@ impl TreePlant {
         let mut multibody_joints = MultibodyJointSet::new();
         let mut links = Vec::with_capacity(tree.bodies.len());
         for body in &tree.bodies {
-            // Principal axes by nalgebra's symmetric eigensolver (machine precision; parry's
-            // `with_inertia_matrix` diagonalizes less exactly: 1e-5 relative on G1's hips).
-            let eigen = body.inertia.symmetric_eigen();
-            if body.mass > 0.0 && eigen.eigenvalues.min() <= 1e-12 * body.mass {
-                return Err(PlantError::DegenerateInertia {
-                    link: body.link.clone(),
-                    mass: body.mass,
-                    moments: [
-                        eigen.eigenvalues[0],
-                        eigen.eigenvalues[1],
-                        eigen.eigenvalues[2],
-                    ],
-                });
-            }
-            let mut axes = eigen.eigenvectors;
-            let mut moments = eigen.eigenvalues;
-            if axes.determinant() < 0.0 {
-                axes.swap_columns(1, 2);
-                moments.swap_rows(1, 2);
-            }
-            let frame = UnitQuaternion::from_rotation_matrix(
-                &nalgebra::Rotation3::from_matrix_unchecked(axes),
-            );
+            let (frame, moments) = principal_inertia(body)?;
             let props = MassProperties::with_principal_inertia_frame(
                 to_glam(&body.com),
                 body.mass,
-                to_glam(&moments.map(|m| m.max(0.0))),
+                to_glam(&moments),
                 rot_to_glam(&frame),
             );
             links.push(

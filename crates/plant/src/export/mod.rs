@@ -15,10 +15,12 @@
 //! y and z ∈ [0, thickness].
 
 mod mjcf;
+mod tree_mjcf;
 mod urdf;
 mod xml;
 
 pub use mjcf::to_mjcf;
+pub use tree_mjcf::{ContactBox, tree_to_mjcf};
 pub use urdf::{EFFORT_LIMIT, VELOCITY_LIMIT, to_urdf};
 
 use nalgebra::Vector3;
