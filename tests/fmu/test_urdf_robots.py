@@ -312,3 +312,16 @@ def test_the_derived_planning_model_has_pinocchios_roots_and_loads(name, tmp_pat
     shares = re.findall(r"(\d+) of (\d+) random points inside reached", text)
     assert len(shares) == 4
     assert all(int(a) >= 0.99 * int(b) for a, b in shares), shares
+
+
+def test_the_shipped_talos_model_is_what_mcdcm_robot_derives(tmp_path):
+    """scenarios/robots/talos_model.yaml (which scenarios/talos/step_over.yaml plans on) is the
+    output of `mcdcm robot scenarios/robots/talos.yaml --derive`, byte for byte."""
+    out = tmp_path / "talos_model.yaml"
+    subprocess.run(
+        [str(cli_binary()), "robot", "scenarios/robots/talos.yaml", "--robot-path", str(SHARE),
+         "--derive", str(out)],
+        cwd=REPO, check=True, capture_output=True,
+    )
+    shipped = (REPO / "scenarios" / "robots" / "talos_model.yaml").read_text()
+    assert out.read_text() == shipped, "derive it again: mcdcm robot scenarios/robots/talos.yaml --derive scenarios/robots/talos_model.yaml"

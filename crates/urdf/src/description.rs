@@ -129,6 +129,8 @@ pub struct UrdfRobot {
     pub description: PathBuf,
     /// The URDF found for it.
     pub urdf: PathBuf,
+    /// The description's `urdf` as written (`package://…` or a relative path).
+    pub urdf_source: String,
     /// Gravity (m/s², along −z).
     pub gravity: f64,
     /// The rigid-body tree (locked joints merged).
@@ -404,6 +406,7 @@ pub fn load_urdf_robot(path: &Path, roots: &[PathBuf]) -> Result<UrdfRobot, Desc
         name: file.name,
         description: path.to_path_buf(),
         urdf: urdf_path,
+        urdf_source: file.urdf.clone(),
         gravity: file.gravity,
         tree,
         end_effectors,

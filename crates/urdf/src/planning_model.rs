@@ -8,23 +8,27 @@
 //! feasible for (α, β, d) in a box [q_min, q_max]. From the tree at its nominal posture (base
 //! upright at the origin) this module takes m, the CoM x, each limb's **root** (the origin of
 //! its first own joint; Δp_i = root − x) and its nominal (α, β, d) (the nominal contact point
-//! relative to the root), then grows the box around the nominal point on a grid (steps Δα = Δβ,
-//! Δd) one face at a time, round-robin over the six faces: a face is added only if the limb's
-//! real chain reaches **every** grid point on it, and a face that fails is closed. Reaching a
-//! point means: damped least squares over the limb's own joints (the others at the nominal
-//! posture), joint limits enforced at every step, warm-started from the neighbouring grid
-//! point's solution, ends within [`DeriveOptions::position_tolerance`] of it and, for a foot,
+//! relative to the root). On a grid around the nominal point (steps Δα = Δβ, Δd) a flood fill
+//! from it solves the limb's real chain for every grid point it can reach through reached
+//! neighbours. Reaching a point means: damped least squares over the limb's own joints (the
+//! others at the nominal posture), joint limits enforced at every step, warm-started from the
+//! neighbour's solution, ends within [`DeriveOptions::position_tolerance`] of it and, for a foot,
 //! with the contact frame within [`DeriveOptions::orientation_tolerance`] of its nominal
-//! orientation (the sole stays flat; a hand's orientation is not held). So every grid point of
-//! the box is reachable by construction; between grid points it is measured: of seeded uniform
-//! samples inside the box, the share the chain reaches ([`DerivedLimb::inside`]), and of the
-//! samples of a region around the box that the chain reaches, the share the box holds
-//! ([`DerivedLimb::covered`]).
+//! orientation (the sole stays flat; a hand's orientation is not held). The box is then chosen
+//! among the boxes around the nominal point whose every grid point was reached: the most
+//! **balanced** one, whose smallest span, as a share of the reach along that axis through the
+//! nominal point, is largest (ties to the larger volume). (The largest volume alone gave G1's
+//! foot a box with 2° of backward reach and Talos's a 4 cm range of d: a product of spans
+//! favours whichever axis is cheapest.) So every grid point of the box is reachable by
+//! construction; between grid points it is measured: of seeded uniform samples inside the box,
+//! the share the chain reaches ([`DerivedLimb::inside`]), and of the grid points the fill
+//! reached, the share the box holds ([`DerivedLimb::covered`]).
 //!
 //! The end-effector speed limit v_max (per axis) is what the joints' URDF velocity limits give
 //! along that axis at the nominal posture, Σ_j v_j |e · J_v,j|, capped by the description's
-//! `v_max_cap`; a joint without a velocity limit is unbounded, so the cap must bound it. (The smallest over the box
-//! would be 0 wherever the box holds a singular posture, e.g. an arm stretched sideways.)
+//! `v_max_cap`; a joint without a velocity limit is unbounded, so the cap must bound it. (The
+//! smallest over the box would be 0 wherever the box holds a singular posture, e.g. an arm
+//! stretched sideways.)
 //! Δz_vrp (b = √(Δz_vrp/g)) is the CoM height above the feet's contact points at the nominal
 //! posture. Units: m, rad, kg, m/s.
 
@@ -92,8 +96,7 @@ pub struct DerivedLimb {
     pub solves: usize,
     /// Of the random samples inside the box: (reached, tried).
     pub inside: (usize, usize),
-    /// Of the random samples in the region around the box that the chain reaches:
-    /// (inside the box, reached).
+    /// Of the grid points the flood fill reached: (inside the box, reached).
     pub covered: (usize, usize),
 }
 
@@ -571,7 +574,24 @@ fn largest_box(
         s(k + 1) - s(k)
     };
     let origin = [0, 1, 2].map(|a| (-extent[a].0) as usize);
-    let mut best = (0.0f64, 1usize, origin, origin);
+    // The reach along each axis through the nominal point: the run of reached grid points on
+    // that line (in steps), which normalizes each span below.
+    let reach = [0, 1, 2].map(|a| {
+        let on = |i: i32| {
+            let mut index = [0i32; 3];
+            index[a] = i;
+            reached.contains_key(&index)
+        };
+        let (mut lo, mut hi) = (0, 0);
+        while lo > extent[a].0 && on(lo - 1) {
+            lo -= 1;
+        }
+        while hi < extent[a].1 && on(hi + 1) {
+            hi += 1;
+        }
+        ((hi - lo) as f64).max(1.0)
+    });
+    let mut best = (0.0f64, 0.0f64, origin, origin);
     for i0 in (0..=origin[0]).rev() {
         for i1 in origin[0]..n[0] {
             if slice(i0, i1, origin[1], origin[1], origin[2]) > 0 {
@@ -594,10 +614,14 @@ fn largest_box(
                         k1 += 1;
                     }
                     let spans = [i1 - i0, j1 - j0, k1 - k0];
+                    // Balanced: the smallest share of its axis's reach any span has, then the
+                    // volume (see the module docs).
+                    let share = (0..3)
+                        .map(|a| spans[a] as f64 / reach[a])
+                        .fold(f64::INFINITY, f64::min);
                     let volume = spans.iter().map(|&v| v as f64).product::<f64>();
-                    let points = spans.iter().map(|v| v + 1).product::<usize>();
-                    if (volume, points) > (best.0, best.1) {
-                        best = (volume, points, [i0, j0, k0], [i1, j1, k1]);
+                    if (share, volume) > (best.0, best.1) {
+                        best = (share, volume, [i0, j0, k0], [i1, j1, k1]);
                     }
                 }
             }
@@ -647,9 +671,9 @@ pub fn planning_model_yaml(model: &DerivedModel, robot: &UrdfRobot) -> Result<St
     );
     let _ = writeln!(
         s,
-        "# from {} and {}",
+        "# from {} and its URDF {}",
         robot.description.display(),
-        robot.urdf.display()
+        robot.urdf_source
     );
     let _ = writeln!(
         s,
