@@ -20,6 +20,10 @@ end_effectors:
   # m, x from -0.05 to 0.12 m, y from -0.025/-0.03 to 0.025/0.03 m).
   foot_r:
     link: right_ankle_roll_link
+    # The planning model's hip: the roll joint, about which the leg swings sideways (the pitch
+    # joint sits 5 cm inboard of it; measured from there the sole, kept flat, could not move
+    # inward at all, docs/urdf-robots.md).
+    root_joint: right_hip_roll_joint
     contact_frame: {xyz: [0.0, 0.0, -0.035]}
     mu: 0.4
     fz_min: 10
@@ -30,6 +34,7 @@ end_effectors:
     v_max_cap: [0.5, 0.5, 0.5]   # m/s, the swing speeds TORO's Table I allows; the joints allow more
   foot_l:
     link: left_ankle_roll_link
+    root_joint: left_hip_roll_joint
     contact_frame: {xyz: [0.0, 0.0, -0.035]}
     mu: 0.4
     fz_min: 10

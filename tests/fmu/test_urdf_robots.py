@@ -290,8 +290,9 @@ def test_printed_contact_frames_are_pinocchios(name):
 @pytest.mark.parametrize("name", ["g1", "talos"])
 def test_the_derived_planning_model_has_pinocchios_roots_and_loads(name, tmp_path):
     """`mcdcm robot --derive`: a robot file in robots/toro.yaml's form whose mass is the URDF's,
-    whose feet's joint offsets are the first leg joint's origin less the CoM at the nominal
-    posture as Pinocchio places them, whose boxes hold the nominal contact, and whose every
+    whose feet's joint offsets are the root joint's origin (G1: the hip roll joint its
+    description names; Talos: its first leg joint) less the CoM at the nominal posture as
+    Pinocchio places them, whose boxes hold the nominal contact, and whose every
     random point inside a box was reached (the header's measure)."""
     out = tmp_path / f"{name}_model.yaml"
     run_robot(REPO / "scenarios" / "robots" / f"{name}.yaml", "--derive", out)
@@ -300,7 +301,7 @@ def test_the_derived_planning_model_has_pinocchios_roots_and_loads(name, tmp_pat
     d = description(name)
     pm, data, com = pinocchio_at_nominal(name)
     assert abs(model["mass"] - pin.computeTotalMass(pm)) < 1e-9
-    first_leg_joint = {"g1": {"foot_r": "right_hip_pitch_joint", "foot_l": "left_hip_pitch_joint"},
+    first_leg_joint = {"g1": {"foot_r": "right_hip_roll_joint", "foot_l": "left_hip_roll_joint"},
                        "talos": {"foot_r": "leg_right_1_joint", "foot_l": "leg_left_1_joint"}}[name]
     for limb, joint in first_leg_joint.items():
         root = data.oMi[pm.getJointId(joint)].translation
@@ -314,14 +315,16 @@ def test_the_derived_planning_model_has_pinocchios_roots_and_loads(name, tmp_pat
     assert all(int(a) >= 0.99 * int(b) for a, b in shares), shares
 
 
-def test_the_shipped_talos_model_is_what_mcdcm_robot_derives(tmp_path):
-    """scenarios/robots/talos_model.yaml (which scenarios/talos/step_over.yaml plans on) is the
-    output of `mcdcm robot scenarios/robots/talos.yaml --derive`, byte for byte."""
-    out = tmp_path / "talos_model.yaml"
+@pytest.mark.parametrize("name", ["talos", "g1"])
+def test_the_shipped_models_are_what_mcdcm_robot_derives(name, tmp_path):
+    """scenarios/robots/<name>_model.yaml (which scenarios/<name>/step_over.yaml plans on) is the
+    output of `mcdcm robot scenarios/robots/<name>.yaml --derive`, byte for byte."""
+    out = tmp_path / f"{name}_model.yaml"
     subprocess.run(
-        [str(cli_binary()), "robot", "scenarios/robots/talos.yaml", "--robot-path", str(SHARE),
+        [str(cli_binary()), "robot", f"scenarios/robots/{name}.yaml", "--robot-path", str(SHARE),
          "--derive", str(out)],
         cwd=REPO, check=True, capture_output=True,
     )
-    shipped = (REPO / "scenarios" / "robots" / "talos_model.yaml").read_text()
-    assert out.read_text() == shipped, "derive it again: mcdcm robot scenarios/robots/talos.yaml --derive scenarios/robots/talos_model.yaml"
+    shipped = (REPO / "scenarios" / "robots" / f"{name}_model.yaml").read_text()
+    assert out.read_text() == shipped, (
+        f"derive it again: mcdcm robot scenarios/robots/{name}.yaml --derive scenarios/robots/{name}_model.yaml")

@@ -259,31 +259,33 @@ fn toro_derived_from_its_urdf_is_table_one() {
     );
 }
 
-/// The paper's step_over adapted to PAL Talos plans on the planning model derived from its URDF
-/// (scenarios/robots/talos_model.yaml; its freshness against `mcdcm robot --derive` is checked
-/// in tests/fmu/test_urdf_robots.py, which has Talos's URDF).
+/// The paper's step_over adapted to PAL Talos and to Unitree G1 plans on the planning model
+/// derived from each URDF (scenarios/robots/{talos,g1}_model.yaml; their freshness against
+/// `mcdcm robot --derive` is checked in tests/fmu/test_urdf_robots.py, which has the URDFs).
 #[test]
-fn talos_plans_the_paper_step_over() {
-    let dir = scratch("robot-talos-plan");
-    let json = dir.join("plan.json");
-    let out = mcdcm(&[
-        "plan",
-        "scenarios/talos/step_over.yaml",
-        "--json",
-        json.to_str().unwrap(),
-        "-q",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let plan: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    assert_eq!(plan["feasible"], true, "{}", plan["failure"]);
-    assert_eq!(plan["robot"]["name"], "Talos");
-    assert!((plan["robot"]["mass"].as_f64().unwrap() - 90.272).abs() < 1e-3);
-    let total = plan["total"].as_f64().unwrap();
-    assert!(total > 2.0 && total < 20.0, "{total}");
-    assert_eq!(plan["stances"].as_array().unwrap().len(), 7);
+fn talos_and_g1_plan_the_paper_step_over() {
+    for (robot, scenario, mass) in [
+        ("Talos", "scenarios/talos/step_over.yaml", 90.272),
+        ("G1", "scenarios/g1/step_over.yaml", 33.341),
+    ] {
+        let dir = scratch(&format!("robot-{robot}-plan"));
+        let json = dir.join("plan.json");
+        let out = mcdcm(&["plan", scenario, "--json", json.to_str().unwrap(), "-q"]);
+        assert!(
+            out.status.success(),
+            "{robot}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let plan: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(plan["feasible"], true, "{robot}: {}", plan["failure"]);
+        assert_eq!(plan["robot"]["name"], robot);
+        assert!(
+            (plan["robot"]["mass"].as_f64().unwrap() - mass).abs() < 1e-3,
+            "{robot}"
+        );
+        let total = plan["total"].as_f64().unwrap();
+        assert!(total > 2.0 && total < 20.0, "{robot}: {total}");
+        assert_eq!(plan["stances"].as_array().unwrap().len(), 7, "{robot}");
+    }
 }

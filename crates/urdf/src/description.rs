@@ -85,6 +85,8 @@ struct EndEffectorFile {
     cop_max: [f64; 2],
     #[serde(default)]
     v_max_cap: Option<[f64; 3]>,
+    #[serde(default)]
+    root_joint: Option<String>,
 }
 
 /// An end effector: the link, its contact frame and the limits of its contact.
@@ -115,6 +117,10 @@ pub struct EndEffector {
     /// The largest end-effector speed per axis the planning model may use (m/s), if given;
     /// the derived v_max is what the joints' velocity limits allow, capped by it.
     pub v_max_cap: Option<[f64; 3]>,
+    /// The limb's root for the planning model: the origin of this joint of its chain at the
+    /// nominal posture (index into the chain; 0, its first own joint, unless the description
+    /// names `root_joint`).
+    pub root: usize,
     /// The limb's own joints, base side first: those on the path from the base to the link
     /// that no other end effector's path shares (tree joint indices).
     pub chain: Vec<usize>,
@@ -359,6 +365,7 @@ pub fn load_urdf_robot(path: &Path, roots: &[PathBuf]) -> Result<UrdfRobot, Desc
             cop_min: e.cop_min,
             cop_max: e.cop_max,
             v_max_cap: e.v_max_cap,
+            root: 0,
             chain: Vec::new(),
         });
     }
@@ -400,6 +407,21 @@ pub fn load_urdf_robot(path: &Path, roots: &[PathBuf]) -> Result<UrdfRobot, Desc
                 ),
             )
             .into());
+        }
+        if let Some(name) = &file.end_effectors[e.limb].root_joint {
+            let Some(k) = e.chain.iter().position(|&j| {
+                tree.bodies[j + 1]
+                    .joint
+                    .as_ref()
+                    .is_some_and(|t| &t.name == name)
+            }) else {
+                return Err(bad(
+                    &format!("end_effectors.{}.root_joint", e.limb),
+                    format!("\"{name}\" is not one of the limb's own joints"),
+                )
+                .into());
+            };
+            e.root = k;
         }
     }
     Ok(UrdfRobot {

@@ -7,7 +7,7 @@
 //!
 //! feasible for (α, β, d) in a box [q_min, q_max]. From the tree at its nominal posture (base
 //! upright at the origin) this module takes m, the CoM x, each limb's **root** (the origin of
-//! its first own joint; Δp_i = root − x) and its nominal (α, β, d) (the nominal contact point
+//! its first own joint, or of the description's `root_joint`; Δp_i = root − x) and its nominal (α, β, d) (the nominal contact point
 //! relative to the root). On a grid around the nominal point (steps Δα = Δβ, Δd) a flood fill
 //! from it solves the limb's real chain for every grid point it can reach through reached
 //! neighbours. Reaching a point means: damped least squares over the limb's own joints (the
@@ -362,7 +362,7 @@ fn derive_limb(
 ) -> DerivedLimb {
     let tree = &robot.tree;
     let contact = |e: &EndEffector| poses[e.body] * e.placement;
-    let root = poses[e.chain[0] + 1].translation.vector;
+    let root = poses[e.chain[e.root] + 1].translation.vector;
     let nominal_contact = contact(e);
     let orientation = e
         .limb
@@ -373,8 +373,8 @@ fn derive_limb(
     let nominal = rrp_of(&(nominal_contact.translation.vector - root));
     // The farthest the chain can reach from its root: its rigid segments between joint
     // origins at the nominal posture, plus every prismatic joint's travel.
-    let mut reach = 0.0;
-    let mut previous = root;
+    let mut previous = poses[e.chain[0] + 1].translation.vector;
+    let mut reach = (previous - root).norm();
     for &j in &e.chain[1..] {
         let o = poses[j + 1].translation.vector;
         reach += (o - previous).norm();

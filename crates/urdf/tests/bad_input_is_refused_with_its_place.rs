@@ -222,6 +222,13 @@ fn a_description_loads_with_its_chains_and_posture() {
     assert!((robot.nominal[k] - 10f64.to_radians()).abs() < 1e-15);
     let chains: Vec<usize> = robot.end_effectors.iter().map(|e| e.chain.len()).collect();
     assert_eq!(chains, [2, 2, 2, 2]);
+    assert!(robot.end_effectors.iter().all(|e| e.root == 0));
+    let text = DESCRIPTION.replace(
+        "link: foot_r_tip,",
+        "link: foot_r_tip, root_joint: foot_r_2,",
+    );
+    let robot = load(&dir, &text).unwrap();
+    assert_eq!(robot.end_effectors[0].root, 1);
     // The tip is 0.3 m below the second joint: its contact frame sits in that body.
     let e = &robot.end_effectors[0];
     assert!(
@@ -240,7 +247,7 @@ fn two_limbs_on_one_chain_are_refused() {
 #[test]
 fn a_bad_description_names_its_field_or_line() {
     let dir = scratch("bad");
-    let cases: [(&str, &str, &str); 7] = [
+    let cases: [(&str, &str, &str); 8] = [
         (
             "link: foot_r_tip,",
             "link: soul,",
@@ -275,6 +282,11 @@ fn a_bad_description_names_its_field_or_line() {
             "name: Four",
             "name: Four\nmass: 3",
             "robot.yaml:2:1: unknown field `mass`",
+        ),
+        (
+            "link: foot_r_tip,",
+            "link: foot_r_tip, root_joint: hand_r_1,",
+            "end_effectors.foot_r.root_joint: \"hand_r_1\" is not one of the limb's own joints",
         ),
     ];
     for (from, to, expected) in cases {
