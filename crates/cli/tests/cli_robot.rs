@@ -259,16 +259,18 @@ fn toro_derived_from_its_urdf_is_table_one() {
     );
 }
 
-/// The paper's step_over adapted to PAL Talos and to Unitree G1 plans on the planning model
+/// The paper's two scenarios adapted to PAL Talos and to Unitree G1 plan on the planning model
 /// derived from each URDF (scenarios/robots/{talos,g1}_model.yaml; their freshness against
 /// `mcdcm robot --derive` is checked in tests/fmu/test_urdf_robots.py, which has the URDFs).
 #[test]
-fn talos_and_g1_plan_the_paper_step_over() {
-    for (robot, scenario, mass) in [
-        ("Talos", "scenarios/talos/step_over.yaml", 90.272),
-        ("G1", "scenarios/g1/step_over.yaml", 33.341),
+fn talos_and_g1_plan_the_paper_scenarios() {
+    for (robot, scenario, mass, stances) in [
+        ("Talos", "scenarios/talos/step_over.yaml", 90.272, 7),
+        ("G1", "scenarios/g1/step_over.yaml", 33.341, 7),
+        ("Talos", "scenarios/talos/wall_lean.yaml", 90.272, 3),
+        ("G1", "scenarios/g1/wall_lean.yaml", 33.341, 3),
     ] {
-        let dir = scratch(&format!("robot-{robot}-plan"));
+        let dir = scratch(&format!("robot-{robot}-{stances}-plan"));
         let json = dir.join("plan.json");
         let out = mcdcm(&["plan", scenario, "--json", json.to_str().unwrap(), "-q"]);
         assert!(
@@ -286,6 +288,10 @@ fn talos_and_g1_plan_the_paper_step_over() {
         );
         let total = plan["total"].as_f64().unwrap();
         assert!(total > 2.0 && total < 20.0, "{robot}: {total}");
-        assert_eq!(plan["stances"].as_array().unwrap().len(), 7, "{robot}");
+        assert_eq!(
+            plan["stances"].as_array().unwrap().len(),
+            stances,
+            "{scenario}"
+        );
     }
 }
