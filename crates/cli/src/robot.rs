@@ -138,7 +138,7 @@ pub fn run_robot(request: &RobotRequest) -> Result<String, String> {
         // A description's robot starts from its nominal posture, standing: the base raised
         // until the lower foot contact is on the ground (z = 0).
         let init = robot.as_ref().map(|r| {
-            let poses = tree.body_poses(&Isometry3::identity(), &r.nominal);
+            let poses = tree.body_poses(&r.upright, &r.nominal);
             let lowest = r
                 .end_effectors
                 .iter()
@@ -280,12 +280,13 @@ fn table(path: &Path, robot: Option<&UrdfRobot>, tree: &Tree) -> String {
         },
         |r| r.nominal.clone(),
     );
-    let poses = tree.body_poses(&Isometry3::identity(), &nominal);
+    let upright = robot.map_or(Isometry3::identity(), |r| r.upright);
+    let poses = tree.body_poses(&upright, &nominal);
     let com = tree.com(&poses);
     let _ = writeln!(s, "mass      {:.3} kg", tree.mass());
     let _ = writeln!(
         s,
-        "CoM       ({:.4}, {:.4}, {:.4}) m in the base frame at the nominal posture{}",
+        "CoM       ({:.4}, {:.4}, {:.4}) m in the body frame at the nominal posture{}",
         com.x,
         com.y,
         com.z,

@@ -7,6 +7,22 @@ mod common;
 
 use common::{mcdcm, scratch};
 
+/// `mcdcm plan ARGS --json DIR/plan.json -q`: the plan file, after checking the command succeeded.
+fn plan_file(what: &str, args: &[&str]) -> serde_json::Value {
+    let dir = scratch("robot-plan");
+    let json = dir.join("plan.json");
+    let mut all = vec!["plan"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--json", json.to_str().unwrap(), "-q"]);
+    let out = mcdcm(&all);
+    assert!(
+        out.status.success(),
+        "{what}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap()
+}
+
 fn four_limbs() -> String {
     let mut s = String::from(
         r#"<robot name="four"><link name="trunk"><inertial><mass value="10"/><inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.2"/></inertial></link>"#,
@@ -270,16 +286,7 @@ fn talos_and_g1_plan_the_paper_scenarios() {
         ("Talos", "scenarios/talos/wall_lean.yaml", 90.272, 3),
         ("G1", "scenarios/g1/wall_lean.yaml", 33.341, 3),
     ] {
-        let dir = scratch(&format!("robot-{robot}-{stances}-plan"));
-        let json = dir.join("plan.json");
-        let out = mcdcm(&["plan", scenario, "--json", json.to_str().unwrap(), "-q"]);
-        assert!(
-            out.status.success(),
-            "{robot}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let plan: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let plan = plan_file(scenario, &[scenario]);
         assert_eq!(plan["feasible"], true, "{robot}: {}", plan["failure"]);
         assert_eq!(plan["robot"]["name"], robot);
         assert!(
@@ -294,4 +301,34 @@ fn talos_and_g1_plan_the_paper_scenarios() {
             "{scenario}"
         );
     }
+}
+
+/// scripts/wall_lean_fit.rhai fits the paper's wall_lean to whatever robot file it is given
+/// (`robot_model(path)`): it plans for TORO (its default), G1 and Talos with nothing else.
+#[test]
+fn the_fitted_wall_lean_plans_for_every_robot() {
+    for robot in [
+        "../scenarios/robots/toro.yaml",
+        "../scenarios/robots/g1_model.yaml",
+        "../scenarios/robots/talos_model.yaml",
+    ] {
+        let param = format!("robot={robot}");
+        let plan = plan_file(robot, &["scripts/wall_lean_fit.rhai", "--param", &param]);
+        assert_eq!(plan["feasible"], true, "{robot}: {}", plan["failure"]);
+        assert_eq!(plan["stances"].as_array().unwrap().len(), 3, "{robot}");
+    }
+    // A robot file that is not one is an error naming it.
+    let out = mcdcm(&[
+        "plan",
+        "scripts/wall_lean_fit.rhai",
+        "--param",
+        "robot=../scenarios/robots/g1.yaml",
+        "-q",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("g1.yaml"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

@@ -421,6 +421,24 @@ pub(crate) fn register(engine: &mut Engine, state: &Shared) {
         }
     });
 
+    // The planning model of a robot file, for scripts that fit a scenario to the robot.
+    let st = state.clone();
+    engine.register_fn("robot_model", move |path: &str| -> R<Map> {
+        let p = std::path::Path::new(path);
+        if p.is_absolute()
+            || !matches!(p.extension().and_then(|e| e.to_str()), Some("yaml" | "yml"))
+        {
+            return Err(rt(format!(
+                "robot_model('{path}'): give a relative path to a .yaml robot file \
+                 (relative to the script's folder)"
+            )));
+        }
+        let script = st.borrow().path.clone();
+        let full = script.parent().unwrap_or(std::path::Path::new(".")).join(p);
+        let model = mcdcm_robot::load_robot(&full).map_err(|e| rt(e.to_string()))?;
+        Ok(robot_model_map(&model))
+    });
+
     // Parameters.
     let st = state.clone();
     engine.register_fn("param", move |name: &str, default: INT| -> R<INT> {
@@ -558,4 +576,40 @@ fn plan_from_script(state: &Shared, s: &mut ScenarioBuilder, seed: Option<u64>) 
     st.plan_seconds += took;
     st.longest_plan_seconds = st.longest_plan_seconds.max(took);
     result
+}
+
+/// A planning model as a script map: `name`, `mass` (kg), `gravity` (m/s²), `dz_vrp` (m) and
+/// `limbs`, a map from `foot_r` … `hand_l` to `joint_offset` (Vec3, m), `q_min`, `q_max` ([α, β]
+/// rad, d m), `v_max` (Vec3, m/s), `mu`, `fz_min`, `fz_max` (N), `tau_z_max` (N·m), `cop_min`,
+/// `cop_max` ([x, y], m).
+fn robot_model_map(model: &mcdcm_robot::RobotModel) -> Map {
+    let floats = |v: &[f64]| -> Dynamic {
+        v.iter()
+            .map(|x| Dynamic::from(*x))
+            .collect::<Array>()
+            .into()
+    };
+    let mut limbs = Map::new();
+    for limb in mcdcm_robot::Limb::ALL {
+        let p = model.limb(limb);
+        let mut m = Map::new();
+        m.insert("joint_offset".into(), Dynamic::from(Vec3(p.joint_offset)));
+        m.insert("q_min".into(), floats(&p.q_min));
+        m.insert("q_max".into(), floats(&p.q_max));
+        m.insert("v_max".into(), Dynamic::from(Vec3(p.v_max)));
+        m.insert("mu".into(), Dynamic::from(p.mu));
+        m.insert("fz_min".into(), Dynamic::from(p.fz_min));
+        m.insert("fz_max".into(), Dynamic::from(p.fz_max));
+        m.insert("tau_z_max".into(), Dynamic::from(p.tau_z_max));
+        m.insert("cop_min".into(), floats(&p.cop_min));
+        m.insert("cop_max".into(), floats(&p.cop_max));
+        limbs.insert(limb.name().into(), Dynamic::from(m));
+    }
+    let mut out = Map::new();
+    out.insert("name".into(), Dynamic::from(model.name.clone()));
+    out.insert("mass".into(), Dynamic::from(model.mass));
+    out.insert("gravity".into(), Dynamic::from(model.gravity));
+    out.insert("dz_vrp".into(), Dynamic::from(model.dz_vrp));
+    out.insert("limbs".into(), Dynamic::from(limbs));
+    out
 }

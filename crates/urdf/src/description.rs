@@ -46,6 +46,8 @@ struct DescriptionFile {
     name: String,
     urdf: String,
     base_link: String,
+    #[serde(default)]
+    body_frame: Option<FrameFile>,
     #[serde(default = "default_gravity")]
     gravity: f64,
     end_effectors: BTreeMap<String, EndEffectorFile>,
@@ -145,6 +147,10 @@ pub struct UrdfRobot {
     pub end_effectors: Vec<EndEffector>,
     /// The nominal posture: one position per tree joint (rad or m; 0 where not given).
     pub nominal: Vec<f64>,
+    /// The base pose that puts the planning model's body axes (x forward, y left, z up) on the
+    /// world's at the origin: the inverse of the description's `body_frame` (identity when the
+    /// base link's own axes are those).
+    pub upright: Isometry3<f64>,
 }
 
 /// Loading a description failed: in the description file, or in the URDF it names.
@@ -424,6 +430,19 @@ pub fn load_urdf_robot(path: &Path, roots: &[PathBuf]) -> Result<UrdfRobot, Desc
             e.root = k;
         }
     }
+    let upright = match &file.body_frame {
+        None => Isometry3::identity(),
+        Some(f) => {
+            check_range(&bad, "body_frame.xyz", &f.xyz, FRAME_OFFSET_RANGE)?;
+            check_range(&bad, "body_frame.rpy_deg", &f.rpy_deg, ANGLE_RANGE_DEG)?;
+            let [r, p, y] = f.rpy_deg.map(f64::to_radians);
+            Isometry3::from_parts(
+                Translation3::from(Vector3::from(f.xyz)),
+                UnitQuaternion::from_rotation_matrix(&Rotation3::from_euler_angles(r, p, y)),
+            )
+            .inverse()
+        }
+    };
     Ok(UrdfRobot {
         name: file.name,
         description: path.to_path_buf(),
@@ -433,6 +452,7 @@ pub fn load_urdf_robot(path: &Path, roots: &[PathBuf]) -> Result<UrdfRobot, Desc
         tree,
         end_effectors,
         nominal,
+        upright,
     })
 }
 

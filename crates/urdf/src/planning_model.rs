@@ -6,9 +6,10 @@
 //! p = x + Δp_i + r(α, β, d),  r = (−d sin α cos β,  d sin β,  −d cos α cos β),
 //!
 //! feasible for (α, β, d) in a box [q_min, q_max]. From the tree at its nominal posture (base
-//! upright at the origin) this module takes m, the CoM x, each limb's **root** (the origin of
-//! its first own joint, or of the description's `root_joint`; Δp_i = root − x) and its nominal (α, β, d) (the nominal contact point
-//! relative to the root). On a grid around the nominal point (steps Δα = Δβ, Δd) a flood fill
+//! upright at the origin: the description's `body_frame` on the world's axes) this module takes
+//! m, the CoM x, each limb's **root** (the origin of its first own joint, or of the description's
+//! `root_joint`; Δp_i = root − x) and its nominal (α, β, d) (the nominal contact point relative
+//! to the root). On a grid around the nominal point (steps Δα = Δβ, Δd) a flood fill
 //! from it solves the limb's real chain for every grid point it can reach through reached
 //! neighbours. Reaching a point means: damped least squares over the limb's own joints (the
 //! others at the nominal posture), joint limits enforced at every step, warm-started from the
@@ -320,7 +321,7 @@ fn model_bounds(options: &DeriveOptions) -> ([f64; 3], [f64; 3]) {
 /// Derives the simplified model of `robot` (see the module docs).
 pub fn derive_planning_model(robot: &UrdfRobot, options: &DeriveOptions) -> DerivedModel {
     let tree = &robot.tree;
-    let poses = tree.body_poses(&Isometry3::identity(), &robot.nominal);
+    let poses = tree.body_poses(&robot.upright, &robot.nominal);
     let com = tree.com(&poses);
     let contact = |e: &EndEffector| poses[e.body] * e.placement;
     let feet: Vec<f64> = robot

@@ -229,6 +229,23 @@ fn a_description_loads_with_its_chains_and_posture() {
     );
     let robot = load(&dir, &text).unwrap();
     assert_eq!(robot.end_effectors[0].root, 1);
+    // A base link whose axes are not the body's: body_frame turns them (here half a turn about
+    // z), and the derived model is then in the body's axes.
+    let turned = DESCRIPTION.replace(
+        "base_link: trunk\n",
+        "base_link: trunk\nbody_frame: {rpy_deg: [0, 0, 180]}\n",
+    );
+    let robot = load(&dir, &turned).unwrap();
+    let half_turn = nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::PI);
+    assert!(robot.upright.rotation.angle_to(&half_turn.inverse()) < 1e-12);
+    let plain =
+        mcdcm_urdf::derive_planning_model(&load(&dir, DESCRIPTION).unwrap(), &Default::default());
+    let model = mcdcm_urdf::derive_planning_model(&robot, &Default::default());
+    let (a, b) = (plain.limbs[0].joint_offset, model.limbs[0].joint_offset);
+    assert!(
+        (a.x + b.x).abs() < 1e-12 && (a.y + b.y).abs() < 1e-12 && (a.z - b.z).abs() < 1e-12,
+        "{a} vs {b}"
+    );
     // The tip is 0.3 m below the second joint: its contact frame sits in that body.
     let e = &robot.end_effectors[0];
     assert!(
