@@ -101,6 +101,12 @@ pub fn run_robot(request: &RobotRequest) -> Result<String, String> {
     let mut files = Vec::new();
     if let Some(robot) = &robot {
         let started = std::time::Instant::now();
+        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+            eprintln!(
+                "deriving {}'s planning model: a chain solve per grid point of each limb (seconds) ...",
+                robot.name
+            );
+        }
         let model = derive_planning_model(robot, &DeriveOptions::default());
         text += &model_table(&model, started.elapsed().as_secs_f64());
         // The derived file must load as a planning model: a value out of its range is an error
