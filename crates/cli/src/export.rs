@@ -159,7 +159,7 @@ pub(crate) fn write_all(files: &[(&PathBuf, String)]) -> Result<(), String> {
     Ok(())
 }
 
-pub(crate) use mcdcm_urdf::SplitMix64;
+pub(crate) use mcdcm_robot::rng::SplitMix64;
 
 /// A base pose for the dynamics JSONs: position in [−1, 1]² × [0.5, 1.5] m, a uniformly random
 /// orientation (Shoemake's three-uniform method).
@@ -169,7 +169,7 @@ pub(crate) fn base_pose(rng: &mut SplitMix64) -> Isometry3<f64> {
         rng.range(-1.0, 1.0),
         rng.range(0.5, 1.5),
     );
-    let (u1, u2, u3) = (rng.unit(), rng.unit(), rng.unit());
+    let (u1, u2, u3) = (rng.uniform(), rng.uniform(), rng.uniform());
     let tau = std::f64::consts::TAU;
     let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
     let q = UnitQuaternion::from_quaternion(Quaternion::new(
@@ -202,7 +202,7 @@ fn dynamics_json(
     plant
         .step(&[0.0; NUM_JOINTS], 1e-3)
         .map_err(|e| e.to_string())?;
-    let mut rng = SplitMix64(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut list = Vec::with_capacity(samples);
     for _ in 0..samples {
         let base = base_pose(&mut rng);

@@ -367,7 +367,7 @@ fn table(path: &Path, robot: Option<&UrdfRobot>, tree: &Tree) -> String {
 fn dynamics_json(tree: &Tree, samples: usize, seed: u64) -> Result<String, String> {
     let gravity = 9.81;
     let n = tree.joint_count();
-    let mut rng = SplitMix64(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut list = Vec::with_capacity(samples);
     for _ in 0..samples {
         let base = base_pose(&mut rng);
@@ -425,7 +425,7 @@ fn dynamics_json(tree: &Tree, samples: usize, seed: u64) -> Result<String, Strin
 fn rapier_dynamics_json(tree: &Tree, samples: usize, seed: u64) -> Result<String, String> {
     let gravity = 9.81;
     let mut plant = mcdcm_plant::TreePlant::new(tree, gravity).map_err(|e| e.to_string())?;
-    let mut rng = SplitMix64(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut list = Vec::with_capacity(samples);
     for _ in 0..samples {
         let base = base_pose(&mut rng);

@@ -23,28 +23,9 @@ fn plan_file(what: &str, args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap()
 }
 
+/// The test robot: second joints about x, no tip links.
 fn four_limbs() -> String {
-    let mut s = String::from(
-        r#"<robot name="four"><link name="trunk"><inertial><mass value="10"/><inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.2"/></inertial></link>"#,
-    );
-    for (limb, y, z) in [
-        ("foot_r", -0.1, -0.2),
-        ("foot_l", 0.1, -0.2),
-        ("hand_r", -0.2, 0.3),
-        ("hand_l", 0.2, 0.3),
-    ] {
-        let mut parent = "trunk".to_string();
-        for k in 1..=2 {
-            let link = format!("{limb}_{k}");
-            let axis = if k == 1 { "0 1 0" } else { "1 0 0" };
-            s += &format!(
-                r#"<link name="{link}"><inertial><origin xyz="0 0 -0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial></link>
-<joint name="{link}" type="revolute"><parent link="{parent}"/><child link="{link}"/><origin xyz="0 {y} {z}"/><axis xyz="{axis}"/><limit lower="-2" upper="2" effort="100" velocity="5"/></joint>"#
-            );
-            parent = link;
-        }
-    }
-    s + "</robot>"
+    mcdcm_testkit::four_limb_urdf("1 0 0", false)
 }
 
 fn description(urdf: &str) -> String {

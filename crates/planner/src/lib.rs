@@ -41,7 +41,7 @@ pub mod overlap;
 pub mod params;
 pub mod plan_json;
 pub mod planner;
-pub mod rng;
+pub use mcdcm_robot::rng;
 pub mod scenario;
 pub mod search;
 pub mod swing;

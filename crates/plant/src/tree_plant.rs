@@ -9,10 +9,10 @@
 //! for these robots.
 
 use mcdcm_urdf::{Motion, Tree};
-use nalgebra::{DMatrix, DVector, Isometry3, Point3, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, DVector, Isometry3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 
-use crate::convert::{pose_to_glam, pose_to_na, rot_to_glam, to_glam, to_na};
+use crate::convert::{pose_to_glam, rot_to_glam, to_glam, to_na};
 use crate::error::PlantError;
 
 /// The rapier multibody of a [`Tree`].
@@ -243,15 +243,6 @@ impl TreePlant {
         moment / mass
     }
 
-    /// Each body's pose as rapier holds it (tree order).
-    pub fn body_poses(&self) -> Vec<Isometry3<f64>> {
-        self.links
-            .iter()
-            .filter_map(|h| self.bodies.get(*h))
-            .map(|rb| pose_to_na(rb.position()))
-            .collect()
-    }
-
     /// The joint-space mass matrix M_qq (n × n, tree order) and gravity torques g_q (the torques
     /// that hold the robot still) from rapier's multibody at the current configuration.
     pub fn joint_space_dynamics(&self) -> Option<(DMatrix<f64>, DVector<f64>)> {
@@ -271,11 +262,5 @@ impl TreePlant {
             }
         }
         Some((m, g))
-    }
-
-    /// The point `p` (body frame of tree body `body`) in the world, as rapier places it.
-    pub fn point(&self, body: usize, p: &Vector3<f64>) -> Option<Vector3<f64>> {
-        let rb = self.bodies.get(*self.links.get(body)?)?;
-        Some((pose_to_na(rb.position()) * Point3::from(*p)).coords)
     }
 }

@@ -33,6 +33,7 @@ mod kinematics;
 mod limb;
 mod model;
 mod range;
+pub mod rng;
 mod yaml_input;
 
 pub use config::{

@@ -82,3 +82,36 @@ pub fn strip_vrps(text: &str) -> String {
     }
     out
 }
+
+/// A URDF of a 10 kg trunk with four limbs `foot_r`, `foot_l`, `hand_r`, `hand_l`, each two
+/// revolute joints `<limb>_1` (about y) and `<limb>_2` (about `second_axis`, e.g. `"0 1 0"`) with
+/// 1 kg links, and, if `tips`, a massless `<limb>_tip` link fixed 0.3 m below the second: a
+/// small robot for the URDF tests of `mcdcm-urdf` and `mcdcm robot`.
+pub fn four_limb_urdf(second_axis: &str, tips: bool) -> String {
+    let mut s = String::from(
+        r#"<robot name="four"><link name="trunk"><inertial><mass value="10"/><inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.2"/></inertial></link>"#,
+    );
+    for (limb, y, z) in [
+        ("foot_r", -0.1, -0.2),
+        ("foot_l", 0.1, -0.2),
+        ("hand_r", -0.2, 0.3),
+        ("hand_l", 0.2, 0.3),
+    ] {
+        let mut parent = "trunk".to_string();
+        for k in 1..=2 {
+            let link = format!("{limb}_{k}");
+            let axis = if k == 1 { "0 1 0" } else { second_axis };
+            s += &format!(
+                r#"<link name="{link}"><inertial><origin xyz="0 0 -0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial></link>
+<joint name="{link}" type="revolute"><parent link="{parent}"/><child link="{link}"/><origin xyz="0 {y} {z}"/><axis xyz="{axis}"/><limit lower="-2" upper="2" effort="100" velocity="5"/></joint>"#
+            );
+            parent = link;
+        }
+        if tips {
+            s += &format!(
+                r#"<link name="{limb}_tip"/><joint name="{limb}_tip" type="fixed"><parent link="{parent}"/><child link="{limb}_tip"/><origin xyz="0 0 -0.3"/></joint>"#
+            );
+        }
+    }
+    s + "</robot>"
+}

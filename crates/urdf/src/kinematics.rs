@@ -1,6 +1,7 @@
 //! Frames on the tree and their Jacobians.
 //!
-//! A frame fixed in body k at placement P (in the body frame) has the world pose T_k P. Its
+//! A frame fixed in body k at placement P (in the body frame) has the world pose T_k P (body
+//! poses from [`Tree::body_poses`]). Its
 //! Jacobian with respect to a set of joints J (the base held) maps their rates to the frame's
 //! linear and angular velocity in the world: for a joint j that is an ancestor of body k
 //! (or k itself), with world axis â_j through o_j,
@@ -26,16 +27,6 @@ impl Tree {
                 None => return false,
             }
         }
-    }
-
-    /// The world pose of the frame at `placement` in body `body`.
-    pub fn frame_pose(
-        &self,
-        poses: &[Isometry3<f64>],
-        body: usize,
-        placement: &Isometry3<f64>,
-    ) -> Isometry3<f64> {
-        poses[body] * placement
     }
 
     /// Writes into `jacobian` (6 × `joints.len()`: linear rows, then angular) the Jacobian of

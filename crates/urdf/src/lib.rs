@@ -24,7 +24,6 @@ mod error;
 mod kinematics;
 mod planning_model;
 mod read;
-mod rng;
 mod tree;
 
 pub use description::{
@@ -41,5 +40,4 @@ pub use read::{
     Collision, Geometry, Inertial, Joint, JointType, Limit, Link, MAX_URDF_BYTES, Mimic, Urdf,
     parse_urdf, read_urdf,
 };
-pub use rng::SplitMix64;
 pub use tree::{Body, Frame, Motion, Tree, TreeJoint};

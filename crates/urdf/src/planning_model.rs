@@ -38,8 +38,8 @@ use std::collections::HashMap;
 use nalgebra::{DMatrix, DVector, Isometry3, UnitQuaternion, Vector3};
 
 use crate::description::{EndEffector, UrdfRobot};
-use crate::rng::SplitMix64;
 use crate::tree::{Motion, Tree};
+use mcdcm_robot::rng::SplitMix64;
 
 /// How the box is found and measured.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -643,10 +643,10 @@ fn coverage(
     g: &Grown,
     options: &DeriveOptions,
 ) -> ((usize, usize), (usize, usize)) {
-    let mut rng = SplitMix64(options.seed);
+    let mut rng = SplitMix64::new(options.seed);
     let mut inside = (0, 0);
     for _ in 0..options.coverage_samples {
-        let q = [0, 1, 2].map(|a| g.q_min[a] + (g.q_max[a] - g.q_min[a]) * rng.unit());
+        let q = [0, 1, 2].map(|a| g.q_min[a] + (g.q_max[a] - g.q_min[a]) * rng.uniform());
         let start = g.solutions[&g.nearest(q)].clone();
         inside.1 += 1;
         if ik.solve(&(root + rrp_point(q)), &start).is_some() {

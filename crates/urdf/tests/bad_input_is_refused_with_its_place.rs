@@ -157,31 +157,10 @@ fn a_tree_needs_one_parent_per_link_and_a_base_that_floats() {
     );
 }
 
-/// A trunk with four two-joint limbs (`<limb>_1`, `<limb>_2` revolute, then a fixed `<limb>_tip`).
+/// A trunk with four two-joint limbs (`<limb>_1`, `<limb>_2` revolute about y, then a fixed
+/// `<limb>_tip`).
 fn four_limbs() -> String {
-    let mut s = String::from(
-        r#"<robot name="four"><link name="trunk"><inertial><mass value="10"/><inertia ixx="0.3" ixy="0" ixz="0" iyy="0.3" iyz="0" izz="0.2"/></inertial></link>"#,
-    );
-    for (limb, y, z) in [
-        ("foot_r", -0.1, -0.2),
-        ("foot_l", 0.1, -0.2),
-        ("hand_r", -0.2, 0.3),
-        ("hand_l", 0.2, 0.3),
-    ] {
-        let mut parent = "trunk".to_string();
-        for k in 1..=2 {
-            let link = format!("{limb}_{k}");
-            s += &format!(
-                r#"<link name="{link}"><inertial><origin xyz="0 0 -0.15"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.002"/></inertial></link>
-<joint name="{link}" type="revolute"><parent link="{parent}"/><child link="{link}"/><origin xyz="0 {y} {z}"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="100" velocity="5"/></joint>"#
-            );
-            parent = link;
-        }
-        s += &format!(
-            r#"<link name="{limb}_tip"/><joint name="{limb}_tip" type="fixed"><parent link="{parent}"/><child link="{limb}_tip"/><origin xyz="0 0 -0.3"/></joint>"#
-        );
-    }
-    s + "</robot>"
+    mcdcm_testkit::four_limb_urdf("0 1 0", true)
 }
 
 fn scratch(name: &str) -> PathBuf {

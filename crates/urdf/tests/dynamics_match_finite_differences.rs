@@ -116,7 +116,7 @@ fn the_tree_merges_fixed_joints_and_numbers_bodies_depth_first() {
 #[test]
 fn mass_and_com_equal_a_sum_over_the_links() {
     let (urdf, tree) = setup();
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let total: f64 = urdf
         .links
         .iter()
@@ -142,7 +142,7 @@ fn mass_and_com_equal_a_sum_over_the_links() {
 #[test]
 fn gravity_is_the_gradient_of_the_potential() {
     let (_, tree) = setup();
-    let mut rng = Rng(12);
+    let mut rng = Rng::new(12);
     let dof = BASE_DOF + tree.joint_count();
     let potential =
         |b: &Isometry3<f64>, q: &[f64]| tree.mass() * G * tree.com(&tree.body_poses(b, q)).z;
@@ -169,7 +169,7 @@ fn gravity_is_the_gradient_of_the_potential() {
 #[test]
 fn the_mass_matrix_is_the_kinetic_energy_of_the_body_velocities() {
     let (_, tree) = setup();
-    let mut rng = Rng(13);
+    let mut rng = Rng::new(13);
     let dof = BASE_DOF + tree.joint_count();
     // 2 T(v) from central differences of every body's CoM and orientation.
     let twice_kinetic = |base: &Isometry3<f64>, q: &[f64], v: &[f64]| {
@@ -253,7 +253,7 @@ fn a_locked_joint_is_merged_at_its_value() {
 
 #[test]
 fn rrp_coordinates_round_trip_eq_23() {
-    let mut rng = Rng(14);
+    let mut rng = Rng::new(14);
     for _ in 0..1000 {
         let q = [
             rng.range(-3.1, 3.1),
@@ -275,7 +275,7 @@ fn rrp_coordinates_round_trip_eq_23() {
 #[test]
 fn frame_jacobians_match_finite_differences_of_the_poses() {
     let (_, tree) = setup();
-    let mut rng = Rng(15);
+    let mut rng = Rng::new(15);
     let joints: Vec<usize> = (0..tree.joint_count()).collect();
     let placement = Isometry3::from_parts(
         Translation3::new(0.03, -0.02, -0.05),
@@ -298,8 +298,8 @@ fn frame_jacobians_match_finite_differences_of_the_poses() {
                 let mut qm = q.clone();
                 qp[c] += h;
                 qm[c] -= h;
-                let fp = tree.frame_pose(&tree.body_poses(&base, &qp), body, &placement);
-                let fm = tree.frame_pose(&tree.body_poses(&base, &qm), body, &placement);
+                let fp = tree.body_poses(&base, &qp)[body] * placement;
+                let fm = tree.body_poses(&base, &qm)[body] * placement;
                 let v = (fp.translation.vector - fm.translation.vector) / (2.0 * h);
                 let w = (fp.rotation * fm.rotation.inverse()).scaled_axis() / (2.0 * h);
                 let col = j.column(c);

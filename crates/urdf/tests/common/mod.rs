@@ -108,4 +108,4 @@ pub const SMALL: &str = r#"<?xml version="1.0"?>
 
 /// Seeded test draws.
 #[allow(unused_imports)]
-pub use mcdcm_urdf::SplitMix64 as Rng;
+pub use mcdcm_robot::rng::SplitMix64 as Rng;

@@ -1,4 +1,5 @@
-//! A small seeded generator for the randomized search.
+//! A small seeded generator: the planner's randomized search, the URDF derivation's coverage
+//! samples, the dynamics JSONs' configurations.
 //!
 //! SplitMix64 (Steele, Lea and Flood 2014): 64 bits of state, one multiply-xorshift chain per
 //! draw. Ours, rather than a crate's, so that the same seed gives the same plan bit for bit
