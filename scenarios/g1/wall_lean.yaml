@@ -1,8 +1,9 @@
 # Paper Fig. 5 for Unitree G1: lean on a wall with both hands and return, on the planning model
 # derived from its URDF (../robots/g1_model.yaml). Scaled by hand to its derived reach: feet at
 # y = ±0.10 m, CoM at 0.66 m, the wall's face 0.33 m ahead with the hands at ±0.20 m, 0.95 m
-# high; in the lean the CoM is 1 cm past the toes. The durations are the paper's, fixed. Plans
-# only (issue 24). SI units (m, s).
+# high; in the lean the CoM is 1 cm past the toes. The durations are the paper's, fixed.
+# Execute it on G1's own tree: `mcdcm run scenarios/g1/wall_lean.yaml --urdf-robot
+# scenarios/robots/g1.yaml` (docs/urdf-robots.md). SI units (m, s).
 name: wall_lean_g1
 description: Lean on a wall with both hands and return (paper Fig. 5), Unitree G1
 robot: ../robots/g1_model.yaml

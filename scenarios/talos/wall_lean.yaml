@@ -3,7 +3,9 @@
 # y = ±0.086 m, CoM at 0.82 m, the wall's face 0.56 m ahead with the hands at ±0.36 m, 1.15 m
 # high (its hand boxes reach sideways from the shoulders by 15-30°); in the lean the CoM is
 # 1.5 cm past the toes (TORO's: 5 cm; further, the feet leave their box behind the hips). The
-# durations are the paper's, fixed. Plans only (issue 24). SI units (m, s).
+# durations are the paper's, fixed. Execute it on Talos's own tree: `mcdcm run
+# scenarios/talos/wall_lean.yaml --urdf-robot scenarios/robots/talos.yaml` (docs/urdf-robots.md).
+# SI units (m, s).
 name: wall_lean_talos
 description: Lean on a wall with both hands and return (paper Fig. 5), PAL Talos
 robot: ../robots/talos_model.yaml

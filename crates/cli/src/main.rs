@@ -114,6 +114,14 @@ enum Command {
         /// get every tick.
         #[arg(long, value_name = "HZ", default_value_t = mcdcm_record::DEFAULT_SCENE_RATE)]
         scene_rate: f64,
+        /// Execute on this humanoid's own URDF tree instead of the built-in TORO plant: a robot
+        /// description (YAML with a `urdf` key) whose derived planning model the scenario uses
+        /// (its mass must match); docs/urdf-robots.md.
+        #[arg(long, value_name = "FILE")]
+        urdf_robot: Option<PathBuf>,
+        /// A folder to look for that robot's URDF in (repeatable; before MCDCM_ROBOT_PATH).
+        #[arg(long = "robot-path", value_name = "DIR")]
+        robot_path: Vec<PathBuf>,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -253,6 +261,14 @@ enum Command {
         /// A --param COMPONENT.NAME=VALUE for the --cosim system (repeatable).
         #[arg(long = "cosim-param", value_name = "COMPONENT.NAME=VALUE")]
         cosim_params: Vec<String>,
+        /// Only time one rapier step of this URDF robot's own tree (repeatable): standing on
+        /// its soles at the nominal posture, no torques, 2000 steps of 1 ms, best of 3
+        /// (`tests/fmu/bench_tree_step.py` puts MuJoCo's mj_step on its MJCF beside it).
+        #[arg(long = "tree-step", value_name = "ROBOT.yaml")]
+        tree_step: Vec<PathBuf>,
+        /// A folder to look for the --tree-step robots' URDFs in (repeatable).
+        #[arg(long = "robot-path", value_name = "DIR")]
+        robot_path: Vec<PathBuf>,
     },
     /// Co-simulate an SSP of FMI 2.0 co-simulation FMUs with a fixed step: initialize until the
     /// connections settle, step Gauss-Seidel in the order of the FMUs' output dependencies (or
@@ -388,9 +404,15 @@ fn main() -> ExitCode {
             no_retime,
             no_mcap,
             scene_rate,
+            urdf_robot,
+            robot_path,
             quiet,
         } => {
             let params: Params = params.into_iter().collect();
+            let urdf = urdf_robot.map(|description| run::UrdfRun {
+                description,
+                roots: robot_path,
+            });
             let model_error = mcdcm_plant::ModelError {
                 friction,
                 mass_scale,
@@ -406,6 +428,7 @@ fn main() -> ExitCode {
                 model_error,
                 !no_retime,
                 (!no_mcap).then_some(scene_rate),
+                urdf.as_ref(),
                 quiet,
             ) {
                 Ok(run::RunStatus::Completed) => ExitCode::SUCCESS,
@@ -518,12 +541,24 @@ fn main() -> ExitCode {
             }
         }
         Command::Bench {
+            tree_step,
+            robot_path,
+            ..
+        } if !tree_step.is_empty() => match run::bench_tree_step(&tree_step, &robot_path) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(msg) => {
+                eprintln!("error: {msg}");
+                ExitCode::from(1)
+            }
+        },
+        Command::Bench {
             scenarios,
             repeats,
             closed_loop_only,
             replay,
             cosim,
             cosim_params,
+            ..
         } => match run_bench(&scenarios, repeats, closed_loop_only, replay).and_then(|()| {
             cosim
                 .as_deref()

@@ -114,6 +114,15 @@ const OUTPUT_FILES: &[&str] = &[
     "tracking.png",
 ];
 
+/// `mcdcm run --urdf-robot FILE [--robot-path DIR]…`: execute on that robot's own tree.
+#[derive(Debug, Clone)]
+pub struct UrdfRun {
+    /// The robot description.
+    pub description: PathBuf,
+    /// Extra search roots for its URDF.
+    pub roots: Vec<PathBuf>,
+}
+
 /// Plans `path` and runs it; see the `run` subcommand. `mcap`: record DIR/run.mcap with the 3D
 /// scene at this rate (Hz), or not at all.
 pub fn run_scenario(
@@ -126,6 +135,7 @@ pub fn run_scenario(
     model_error: ModelError,
     retime: bool,
     mcap: Option<f64>,
+    urdf: Option<&UrdfRun>,
     quiet: bool,
 ) -> Result<RunStatus, String> {
     if !(k_xi.is_finite() && k_xi > 0.0) {
@@ -138,6 +148,10 @@ pub fn run_scenario(
         ));
     }
     let (scenario, inputs) = crate::outputs::load_input(path, params)?;
+    let tree_robot = match urdf {
+        Some(u) => Some(load_tree_robot(u, &scenario)?),
+        None => None,
+    };
     let dir = out.unwrap_or_else(|| PathBuf::from(format!("out/{}", scenario.name)));
     crate::outputs::check_output_dir(&dir, OUTPUT_FILES, &inputs)?;
     let mut reporter = Reporter::new(quiet);
@@ -196,6 +210,40 @@ pub fn run_scenario(
             reporter.say(&simulate_line(t, t_end, 40));
         }
     };
+    if let Some(robot) = &tree_robot {
+        let result = mcdcm_sim::run_tree(
+            exec,
+            options,
+            robot,
+            mcdcm_plant::TreeWorldSettings::default(),
+            RunOutput {
+                dir: Some(&dir),
+                keep_samples: true,
+            },
+            &mut on_step,
+        )
+        .map_err(|e| e.to_string())?;
+        reporter.finish_line();
+        let pngs = draw_plots(&plan_json, &result, &dir)?;
+        let s = &result.summary;
+        let mut lines = summary_lines(path, &planned, s, &dir);
+        lines.insert(
+            1,
+            format!(
+                "robot      {} ({}, its own URDF tree)",
+                robot.name,
+                robot.description.display()
+            ),
+        );
+        lines.push(format!("plots      {}", pngs.join(", ")));
+        lines.push("recording  none (no MCAP for a URDF robot yet)".to_string());
+        print_lines(&lines);
+        return Ok(if s.fallen {
+            RunStatus::Fell
+        } else {
+            RunStatus::Completed
+        });
+    }
     let mcap_path = dir.join("run.mcap");
     let mut recorder = if let Some(scene_rate) = mcap {
         let config = plant_config(&exec.scenario.robot);
@@ -247,6 +295,67 @@ pub fn run_scenario(
     } else {
         RunStatus::Completed
     })
+}
+
+/// `mcdcm bench --tree-step ROBOT.yaml…`: one rapier step of each robot's own tree, standing on
+/// its soles on flat ground at the nominal posture, no torques, 2000 steps of 1 ms from rest,
+/// best of 3 runs (µs per step).
+pub fn bench_tree_step(robots: &[PathBuf], roots: &[PathBuf]) -> Result<(), String> {
+    const STEPS: usize = 2000;
+    let search = mcdcm_urdf::search_roots(roots);
+    let mut lines = vec![format!(
+        "mcdcm bench --tree-step: {STEPS} steps of 1 ms from standing, no torques, best of 3 \
+         (load {})",
+        load_average().unwrap_or_else(|| "unknown".into())
+    )];
+    for path in robots {
+        let robot = mcdcm_urdf::load_urdf_robot(path, &search).map_err(|e| e.to_string())?;
+        let base = mcdcm_sim::standing_base(&robot, &robot.nominal, 0.0);
+        let tau = vec![0.0; robot.tree.joint_count()];
+        let mut best = f64::INFINITY;
+        for _ in 0..3 {
+            let mut plant = mcdcm_sim::tree_plant(
+                &robot,
+                &mcdcm_plant::Environment::default(),
+                mcdcm_plant::TreeWorldSettings::default(),
+            )
+            .map_err(|e| e.to_string())?;
+            plant
+                .set_configuration(&base, &robot.nominal)
+                .map_err(|e| e.to_string())?;
+            let start = std::time::Instant::now();
+            for _ in 0..STEPS {
+                plant.step(&tau, 1e-3).map_err(|e| e.to_string())?;
+            }
+            best = best.min(start.elapsed().as_secs_f64() / STEPS as f64);
+        }
+        lines.push(format!(
+            "tree step  {}: {} bodies, {} joints: {:.1} µs per step",
+            robot.name,
+            robot.tree.bodies.len(),
+            robot.tree.joint_count(),
+            best * 1e6
+        ));
+    }
+    print_lines(&lines);
+    Ok(())
+}
+
+/// Loads the robot description of `--urdf-robot` and checks that `scenario`'s robot model is
+/// its derived one (the same total mass to 10⁻⁹ relative).
+fn load_tree_robot(u: &UrdfRun, scenario: &Scenario) -> Result<mcdcm_urdf::UrdfRobot, String> {
+    let roots = mcdcm_urdf::search_roots(&u.roots);
+    let robot = mcdcm_urdf::load_urdf_robot(&u.description, &roots).map_err(|e| e.to_string())?;
+    let (tree_mass, model_mass) = (robot.tree.mass(), scenario.robot.mass);
+    if ((tree_mass - model_mass) / tree_mass).abs() > 1e-9 {
+        return Err(format!(
+            "--urdf-robot {}: its tree weighs {tree_mass} kg but the scenario's robot model {model_mass} kg; \
+             plan with its derived model (mcdcm robot {} --derive MODEL.yaml)",
+            u.description.display(),
+            u.description.display()
+        ));
+    }
+    Ok(robot)
 }
 
 fn opt(v: Option<f64>, scale: f64, unit: &str) -> String {

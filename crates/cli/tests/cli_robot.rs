@@ -313,3 +313,128 @@ fn the_fitted_wall_lean_plans_for_every_robot() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// The share root of example-robot-data 6.0.0 (its `cmeel.prefix/share`), or why there is none:
+/// first the folders of `MCDCM_ROBOT_PATH`, then what `importlib.metadata` of a Python says
+/// (tests/run's venv: `$MCDCM_CACHE/venv` or `~/.cache/mcdcm/venv`, then the clone's `.venv`,
+/// then `python3`). The root must hold iCub's URDF.
+fn example_robot_data() -> Result<std::path::PathBuf, String> {
+    const ICUB: &str = "example-robot-data/robots/icub_description/robots/icub_reduced.urdf";
+    let holds = |r: &std::path::Path| r.join(ICUB).is_file();
+    let roots: Vec<std::path::PathBuf> = std::env::var_os("MCDCM_ROBOT_PATH")
+        .map(|v| std::env::split_paths(&v).collect())
+        .unwrap_or_default();
+    if let Some(root) = roots.into_iter().find(|r| holds(r)) {
+        return Ok(root);
+    }
+    let cache = std::env::var_os("MCDCM_CACHE")
+        .map(std::path::PathBuf::from)
+        .or_else(|| {
+            std::env::var_os("HOME").map(|h| std::path::Path::new(&h).join(".cache/mcdcm"))
+        });
+    let mut pythons: Vec<std::path::PathBuf> = cache
+        .into_iter()
+        .map(|c| c.join("venv/bin/python"))
+        .collect();
+    pythons.push(common::root().join(".venv/bin/python"));
+    pythons.push("python3".into());
+    let locate = "import importlib.metadata as m; print(m.distribution('example-robot-data').locate_file('cmeel.prefix/share'))";
+    for python in &pythons {
+        let out = std::process::Command::new(python)
+            .args(["-c", locate])
+            .output();
+        if let Some(out) = out.ok().filter(|o| o.status.success()) {
+            let root = std::path::PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+            if holds(&root) {
+                return Ok(root);
+            }
+        }
+    }
+    Err(format!(
+        "no search root holds {ICUB} (MCDCM_ROBOT_PATH, or example-robot-data==6.0.0 installed for one of {pythons:?})"
+    ))
+}
+
+/// `to` relative to the folder `from` (both made absolute and canonical).
+fn relative(from: &std::path::Path, to: &std::path::Path) -> std::path::PathBuf {
+    let (from, to) = (from.canonicalize().unwrap(), to.canonicalize().unwrap());
+    let common = from
+        .components()
+        .zip(to.components())
+        .take_while(|(a, b)| a == b)
+        .count();
+    let mut path = std::path::PathBuf::new();
+    for _ in from.components().skip(common) {
+        path.push("..");
+    }
+    for c in to.components().skip(common) {
+        path.push(c);
+    }
+    path
+}
+
+/// iCub is a robot description and nothing else: scenarios/robots/icub.yaml, with iCub's URDF
+/// from example-robot-data, derives a planning model whose four limbs each have a box of at
+/// least one grid step along every axis (the hands' once collapsed to their nominal point), and
+/// scripts/wall_lean_fit.rhai plans the paper's wall_lean on that model. Skipped, saying why,
+/// where example-robot-data is not installed.
+#[test]
+fn icub_from_its_description_alone_plans_the_fitted_wall_lean() {
+    let share = match example_robot_data() {
+        Ok(share) => share,
+        Err(why) => {
+            eprintln!("skipped: {why}");
+            return;
+        }
+    };
+    let dir = scratch("robot-icub");
+    let model_path = dir.join("icub_model.yaml");
+    let out = mcdcm(&[
+        "robot",
+        "scenarios/robots/icub.yaml",
+        "--robot-path",
+        share.to_str().unwrap(),
+        "--derive",
+        model_path.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let model = mcdcm_robot::load_robot(&model_path).unwrap();
+    assert_eq!(model.name, "iCub");
+    assert!((model.mass - 28.347).abs() < 1e-3, "{}", model.mass);
+    for limb in mcdcm_robot::Limb::ALL {
+        let l = model.limb(limb);
+        let step = [5f64.to_radians(), 5f64.to_radians(), 0.02];
+        for k in 0..3 {
+            assert!(
+                l.q_max[k] - l.q_min[k] > step[k] - 1e-9,
+                "{limb}: axis {k} spans {:?} to {:?}",
+                l.q_min,
+                l.q_max
+            );
+        }
+    }
+    // Between the grid points, nearly every random point of every box is reached.
+    let text = std::fs::read_to_string(&model_path).unwrap();
+    for line in text
+        .lines()
+        .filter(|l| l.contains("random points inside reached"))
+    {
+        let n: Vec<usize> = line
+            .split_whitespace()
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        assert!(n[0] as f64 >= 0.99 * n[1] as f64, "{line}");
+    }
+    let param = format!(
+        "robot={}",
+        relative(&common::root().join("scripts"), &model_path).display()
+    );
+    let plan = plan_file("iCub", &["scripts/wall_lean_fit.rhai", "--param", &param]);
+    assert_eq!(plan["feasible"], true, "iCub: {}", plan["failure"]);
+    assert_eq!(plan["robot"]["name"], "iCub");
+    assert_eq!(plan["stances"].as_array().unwrap().len(), 3);
+}

@@ -12,7 +12,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{mcdcm, root, scratch};
+use common::{mcdcm, num, root, scratch, tracking_violations};
 
 /// Largest measured normal force over f_z,max a shipped run may reach.
 const FORCE_RATIO_MAX: f64 = 1.3;
@@ -63,58 +63,16 @@ fn run(file: &str, out: &Path, extra: &[&str]) -> serde_json::Value {
         .expect("JSON")
 }
 
-fn num(s: &serde_json::Value, key: &str) -> f64 {
-    s[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} is not a number: {}", s[key]))
-}
-
 fn violations(file: &str, s: &serde_json::Value) -> Vec<String> {
-    let mut bad = Vec::new();
-    let mut limit = |ok: bool, what: String| {
-        if !ok {
-            bad.push(format!("{file}: {what}"));
-        }
-    };
-    limit(
-        s["fallen"] == false,
-        format!("fell at {}", s["fall_time_s"]),
-    );
-    let rms = num(s, "com_rms_m");
-    limit(rms <= 0.02, format!("CoM RMS {rms} m > 0.02"));
-    let max = num(s, "com_max_m");
-    limit(max <= 0.05, format!("CoM max {max} m > 0.05"));
-    let fin = num(s, "final_com_error_m");
-    limit(fin <= 0.02, format!("final CoM error {fin} m > 0.02"));
-    let tilt = num(s, "max_torso_tilt_deg");
-    limit(tilt <= 5.0, format!("torso tilt {tilt}° > 5"));
-    let slip = num(s, "max_foot_slip_m");
-    limit(slip <= 0.01, format!("foot slip {slip} m > 0.01"));
-    let hand = num(s, "max_hand_slip_m");
     let hand_bound = HAND_SLIP_DOCUMENTED
         .iter()
         .find(|(f, _)| *f == file)
         .map_or(HAND_SLIP_MAX, |(_, b)| *b);
-    limit(
-        hand <= hand_bound,
-        format!("hand slip {hand} m > {hand_bound}"),
-    );
-    if let Some(c) = s["min_swing_clearance_m"].as_f64() {
-        limit(c > 0.0, format!("swing clearance {c} m"));
-    }
-    let missed = s["contact_events_missed"].as_u64().expect("count");
-    limit(
-        missed == 0,
-        format!("{missed} planned contact events missed"),
-    );
-    if let Some(t) = s["contact_timing_error_s"].as_f64() {
-        limit(t <= 0.05, format!("contact timing error {t} s > 0.05"));
-    }
-    let ratio = num(s, "max_contact_force_ratio");
     let bound = FORCE_RATIO_DOCUMENTED
         .iter()
         .find(|(f, _)| *f == file)
         .map_or(FORCE_RATIO_MAX, |(_, b)| *b);
+    let mut bad = tracking_violations(file, s, hand_bound, Some(bound));
     if bound > FORCE_RATIO_MAX {
         let text = std::fs::read_to_string(root().join(file)).expect("shipped file");
         let header: String = text
@@ -122,15 +80,12 @@ fn violations(file: &str, s: &serde_json::Value) -> Vec<String> {
             .take_while(|l| l.starts_with("//"))
             .collect::<Vec<_>>()
             .join("\n");
-        limit(
-            header.contains("f_z,max"),
-            "its top comment does not explain the touch-down force".into(),
-        );
+        if !header.contains("f_z,max") {
+            bad.push(format!(
+                "{file}: its top comment does not explain the touch-down force"
+            ));
+        }
     }
-    limit(
-        ratio <= bound,
-        format!("normal force {ratio} × f_z,max > {bound}"),
-    );
     bad
 }
 

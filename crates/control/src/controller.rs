@@ -4,14 +4,12 @@ use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
 use mcdcm_dcm::{DcmController, DcmState};
 use mcdcm_plant::{JOINTS_PER_LIMB, LimbKind, NUM_JOINTS, NUM_LIMBS, PlantConfig};
-use mcdcm_wrench::{
-    ActiveSetSolver, ContactLimits, MAX_CONTACTS, WrenchContact, WrenchProblem, WrenchSolution,
-    WrenchSolver,
-};
+use mcdcm_wrench::{ContactLimits, MAX_CONTACTS, WrenchContact, WrenchSolution};
 
+use crate::centroidal_law::{CentroidalInput, CentroidalLaw};
 use crate::com_offset::ComOffsetEstimate;
 use crate::error::ControlError;
-use crate::gains::BalanceGains;
+use crate::gains::{BalanceGains, LimbGains};
 use crate::jacobian::LimbKinematics;
 use crate::state::RobotState;
 
@@ -102,7 +100,8 @@ pub struct BalanceModel {
 /// Preallocated scratch and the last tick's results (crocoddyl's "data").
 #[derive(Debug, Clone)]
 pub struct BalanceData {
-    solver: ActiveSetSolver,
+    /// The centroidal law: observer, CoM-offset estimate, QP and its warm start.
+    law: CentroidalLaw,
     /// The task of each limb; supporting limbs' limits are stored conservative.
     tasks: [LimbTask; NUM_LIMBS],
     /// Contact geometry of the last tick, stance limbs in limb order.
@@ -110,10 +109,6 @@ pub struct BalanceData {
     /// Limb index of each entry of `contacts`.
     contact_limb: [usize; MAX_CONTACTS],
     count: usize,
-    /// Desired wrench at the CoM W = (f − m g, τ_torso) of the last tick (N, N·m).
-    w_desired: Vector6<f64>,
-    /// The last QP solution.
-    solution: Option<WrenchSolution>,
     /// World wrench (force, torque about the end-effector point) the ground is to exert on each
     /// limb in the last tick (N, N·m); zero for free limbs.
     limb_wrench: [Vector6<f64>; NUM_LIMBS],
@@ -122,22 +117,6 @@ pub struct BalanceData {
     tau: [f64; NUM_JOINTS],
     /// The joint positions held after [`BalanceController::enter_fallback`] (rad, m).
     fallback: Option<[f64; NUM_JOINTS]>,
-    /// The observer's estimate d̂ of the force on the CoM besides contacts and gravity (N).
-    disturbance: Vector3<f64>,
-    /// The measured CoM velocity of the last tick (m/s), `None` before the first tick.
-    last_com_velocity: Option<Vector3<f64>>,
-    /// The sum of the contact forces commanded in the last tick (N, world).
-    last_contact_force: Vector3<f64>,
-    /// The moment about the estimated CoM the contacts were asked for in the last tick (N·m,
-    /// world): the QP's achieved wrench.
-    last_contact_moment: Vector3<f64>,
-    /// The CoM-offset estimate and the reference shift ([`ComOffsetEstimate`]).
-    com_offset: ComOffsetEstimate,
-    /// The model's angular momentum about its CoM at the last tick (kg·m²/s, world).
-    last_angular_momentum: Vector3<f64>,
-    /// Extra horizontal DCM gain ΔK (1/s) on top of K_ξ, set per tick
-    /// ([`BalanceController::set_recovery_gain`]); 0 normally.
-    recovery_gain: f64,
 }
 
 /// The passivity-based whole-body balance controller of Henze, Roa and Ott (2016) with the DCM
@@ -160,20 +139,7 @@ impl BalanceController {
                 value: config.total_mass,
             }
         })?;
-        let mut solver = ActiveSetSolver::new();
-        solver.set_regularisation(gains.eps_rel);
-        let unused = WrenchContact {
-            position: Vector3::zeros(),
-            rotation: nalgebra::Matrix3::identity(),
-            limits: ContactLimits {
-                mu: 0.0,
-                fz_min: 0.0,
-                fz_max: 0.0,
-                tau_z_max: 0.0,
-                cop_min: [0.0; 2],
-                cop_max: [0.0; 2],
-            },
-        };
+        let unused = unused_contact();
         Ok(Self {
             model: BalanceModel {
                 config: config.clone(),
@@ -185,13 +151,11 @@ impl BalanceController {
                 q_max: [f64::INFINITY; NUM_JOINTS],
             },
             data: BalanceData {
-                solver,
+                law: CentroidalLaw::new(&gains),
                 tasks: [LimbTask::Posture; NUM_LIMBS],
                 contacts: [unused; MAX_CONTACTS],
                 contact_limb: [0; MAX_CONTACTS],
                 count: 0,
-                w_desired: Vector6::zeros(),
-                solution: None,
                 limb_wrench: [Vector6::zeros(); NUM_LIMBS],
                 kinematics: std::array::from_fn(|l| {
                     let mut q = [0.0; JOINTS_PER_LIMB];
@@ -207,13 +171,6 @@ impl BalanceController {
                 }),
                 tau: [0.0; NUM_JOINTS],
                 fallback: None,
-                disturbance: Vector3::zeros(),
-                last_com_velocity: None,
-                last_contact_force: Vector3::zeros(),
-                last_contact_moment: Vector3::zeros(),
-                com_offset: ComOffsetEstimate::default(),
-                last_angular_momentum: Vector3::zeros(),
-                recovery_gain: 0.0,
             },
         })
     }
@@ -302,36 +259,8 @@ impl BalanceController {
                 limbs: NUM_LIMBS,
             });
         }
-        let task = match task {
-            LimbTask::Posture => LimbTask::Posture,
-            LimbTask::Contact { limits, scale } => {
-                if !scale.is_finite() {
-                    return Err(ControlError::NonFiniteReference {
-                        what: "contact scale",
-                    });
-                }
-                let hand = self.model.config.limbs[limb].kind == LimbKind::Hand;
-                LimbTask::Contact {
-                    limits: conservative_limits(limits, &self.model.gains, hand),
-                    scale: scale.clamp(0.0, 1.0),
-                }
-            }
-            LimbTask::Track(r) => {
-                let finite = r
-                    .position
-                    .iter()
-                    .chain(r.velocity.iter())
-                    .chain(r.acceleration.iter())
-                    .chain(r.orientation.coords.iter())
-                    .all(|v| v.is_finite());
-                if !finite {
-                    return Err(ControlError::NonFiniteReference {
-                        what: "pose reference",
-                    });
-                }
-                LimbTask::Track(r)
-            }
-        };
+        let hand = self.model.config.limbs[limb].kind == LimbKind::Hand;
+        let task = checked_task(task, &self.model.gains, hand)?;
         self.data.tasks[limb] = task;
         Ok(())
     }
@@ -382,7 +311,7 @@ impl BalanceController {
     /// The observer's estimate d̂ of the force on the CoM besides the commanded contact forces
     /// and gravity after the last tick (N, world; [`BalanceGains::observer_rate`]).
     pub fn disturbance_estimate(&self) -> Vector3<f64> {
-        self.data.disturbance
+        self.data.law.disturbance
     }
 
     /// Sets an extra horizontal DCM gain ΔK ≥ 0 (1/s) for the next ticks: the force (13) gets
@@ -390,23 +319,23 @@ impl BalanceController {
     /// — used while the plan's clock waits for the DCM before a lift-off. 0 (the default)
     /// leaves (13) exactly as it is. A negative or non-finite gain is clamped to 0.
     pub fn set_recovery_gain(&mut self, gain: f64) {
-        self.data.recovery_gain = if gain.is_finite() { gain.max(0.0) } else { 0.0 };
+        self.data.law.recovery_gain = if gain.is_finite() { gain.max(0.0) } else { 0.0 };
     }
 
     /// The CoM-offset estimate δ̂ and the reference shift after the last tick
     /// ([`ComOffsetEstimate`], [`BalanceGains::com_offset_rate`]).
     pub fn com_offset_estimate(&self) -> &ComOffsetEstimate {
-        &self.data.com_offset
+        &self.data.law.com_offset
     }
 
     /// Desired wrench at the CoM W = (f − m g − d̂, τ_torso) of the last tick (N, N·m, world axes).
     pub fn desired_wrench(&self) -> Vector6<f64> {
-        self.data.w_desired
+        self.data.law.w_desired
     }
 
     /// The wrench QP's solution of the last tick (contact-frame wrenches, divergent wrench).
     pub fn last_solution(&self) -> Option<&WrenchSolution> {
-        self.data.solution.as_ref()
+        self.data.law.solution.as_ref()
     }
 
     /// The wrench (force (N), torque about the end-effector point (N·m), world axes) the ground
@@ -438,79 +367,21 @@ impl BalanceController {
         let gravity = model.config.gravity;
         let mass = model.config.total_mass;
 
-        // CoM-offset estimate from the last tick's contact moment about ĉ, and the shift of
-        // the reference that moves the model CoM by it.
-        if data.last_com_velocity.is_some() {
-            data.com_offset.update(
-                &data.last_contact_moment,
-                &(state.angular_momentum - data.last_angular_momentum),
-                data.last_contact_force.z,
-                mass * gravity,
-                &model.gains,
-            );
-        }
-        data.last_angular_momentum = state.angular_momentum;
-        let shift = data.com_offset;
-        let com_hat = state.com + shift.offset; // ĉ = x_m + δ̂
-
-        // 1. Desired CoM wrench: (13) on the model CoM with the reference shifted by s.
-        let x_ref = reference.position - shift.shift;
-        let v_ref = reference.velocity - shift.shift_velocity;
-        let mut f = model.dcm.force(
-            &state.com,
-            &state.com_velocity,
-            &x_ref,
-            &v_ref,
-            &(reference.acceleration - shift.shift_acceleration),
-        ); // (13)
-        if data.recovery_gain > 0.0 {
-            // (m/b) ΔK (ξ_d − ξ), horizontally: the DCM error decays at K_ξ + ΔK.
-            let b = model.gains.b;
-            let e = (x_ref + b * v_ref) - (state.com + b * state.com_velocity);
-            let k = mass / b * data.recovery_gain;
-            f.x += k * e.x;
-            f.y += k * e.y;
-        }
-        // Force-disturbance observer: what moved the CoM besides the commanded contact forces
-        // and gravity in the last tick.
-        let weight = Vector3::new(0.0, 0.0, mass * gravity);
-        if let Some(v_last) = data.last_com_velocity
-            && model.gains.observer_rate > 0.0
-        {
-            let dt = model.gains.dt;
-            let measured =
-                mass * (state.com_velocity - v_last) / dt - (data.last_contact_force - weight);
-            let alpha = (model.gains.observer_rate * dt).min(1.0);
-            let alpha_z = (model.gains.observer_rate_vertical * dt).min(1.0);
-            let step = measured - data.disturbance;
-            data.disturbance += Vector3::new(alpha * step.x, alpha * step.y, alpha_z * step.z);
-            // Horizontal and vertical channels bounded apart: a push or a contact-model force
-            // horizontally, the weight actually carried vertically (anti-windup: the state
-            // itself is clamped, so it leaves a saturation as soon as the input does).
-            let d = &mut data.disturbance;
-            let horizontal = d.xy().norm();
-            if horizontal > model.gains.observer_max_force {
-                let k = model.gains.observer_max_force / horizontal;
-                d.x *= k;
-                d.y *= k;
-            }
-            let d_z_max = model.gains.observer_max_vertical * mass * gravity;
-            d.z = d.z.clamp(-d_z_max, d_z_max);
-        }
-        data.last_com_velocity = Some(state.com_velocity);
-        let f_contacts = f + weight - data.disturbance; // f − m g − d̂
-        let error = (state.base.rotation * model.torso_ref.inverse()).scaled_axis();
-        let tau_torso =
-            -model.gains.k_torso * error - model.gains.d_torso * state.base_angular_velocity;
-        let w = Vector6::new(
-            f_contacts.x,
-            f_contacts.y,
-            f_contacts.z,
-            tau_torso.x,
-            tau_torso.y,
-            tau_torso.z,
+        let (w, com_hat) = data.law.desired_wrench(
+            &model.gains,
+            &model.dcm,
+            mass,
+            gravity,
+            &model.torso_ref,
+            CentroidalInput {
+                com: &state.com,
+                com_velocity: &state.com_velocity,
+                angular_momentum: &state.angular_momentum,
+                base_rotation: &state.base.rotation,
+                base_angular_velocity: &state.base_angular_velocity,
+            },
+            reference,
         );
-        data.w_desired = w;
 
         // Limb kinematics at the measured state.
         let mut count = 0;
@@ -540,32 +411,16 @@ impl BalanceController {
 
         // 2. Wrench distribution.
         data.limb_wrench = [Vector6::zeros(); NUM_LIMBS];
-        data.last_contact_force = Vector3::zeros();
-        if count > 0 {
-            let solution = data.solver.solve(&WrenchProblem {
-                contacts: &data.contacts[..count],
-                com: com_hat,
-                w_d: w,
-                q_diag: model.gains.q_diag,
-            });
-            for i in 0..count {
-                let r = data.contacts[i].rotation;
-                let wc = solution.wrenches[i];
-                let force = r * Vector3::new(wc[0], wc[1], wc[2]);
-                let torque = r * Vector3::new(wc[3], wc[4], wc[5]);
-                data.limb_wrench[data.contact_limb[i]] =
-                    Vector6::new(force.x, force.y, force.z, torque.x, torque.y, torque.z);
-                data.last_contact_force += force;
-            }
-            data.last_contact_moment = Vector3::new(
-                w[3] + solution.w_div[3],
-                w[4] + solution.w_div[4],
-                w[5] + solution.w_div[5],
-            );
-            data.solution = Some(solution);
-        } else {
-            data.last_contact_moment = Vector3::zeros();
-            data.solution = None;
+        let mut wrenches = [Vector6::zeros(); MAX_CONTACTS];
+        data.law.distribute(
+            &data.contacts[..count],
+            &com_hat,
+            &w,
+            model.gains.q_diag,
+            &mut wrenches,
+        );
+        for i in 0..count {
+            data.limb_wrench[data.contact_limb[i]] = wrenches[i];
         }
 
         // 3. Joint torques.
@@ -605,16 +460,8 @@ impl BalanceController {
                     -k.gravity - k.jacobian.transpose() * (data.limb_wrench[l] - push)
                 }
                 LimbTask::Track(r) => {
-                    // Cartesian impedance: F = K (p_d − p) + D (ṗ_d − v) + m_eff p̈_d,
-                    // M = −K_R log(R R_dᵀ) − D_R ω; τ = Jᵀ (F, M) − Q_g.
-                    let force = gains.k_linear * (r.position - ee.translation.vector)
-                        + gains.d_linear * (r.velocity - v)
-                        + gains.effective_mass * r.acceleration;
-                    let error = (ee.rotation * r.orientation.inverse()).scaled_axis();
-                    let moment = -gains.k_angular * error - gains.d_angular * w;
-                    let wrench =
-                        Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
-                    k.jacobian.transpose() * wrench - k.gravity
+                    // τ = Jᵀ (F, M) − Q_g with the impedance wrench.
+                    k.jacobian.transpose() * impedance_wrench(gains, r, &ee, &v, &w) - k.gravity
                 }
                 LimbTask::Posture => {
                     let mut pd = Vector6::zeros();
@@ -659,8 +506,7 @@ impl BalanceController {
     ) -> &[f64; NUM_JOINTS] {
         let model = &self.model;
         let data = &mut self.data;
-        data.w_desired = Vector6::zeros();
-        data.solution = None;
+        data.law.clear();
         data.count = 0;
         data.limb_wrench = [Vector6::zeros(); NUM_LIMBS];
         for (l, limb) in model.config.limbs.iter().enumerate() {
@@ -676,6 +522,78 @@ impl BalanceController {
         }
         &data.tau
     }
+}
+
+/// A placeholder for the unused entries of a fixed-size contact array.
+pub(crate) fn unused_contact() -> WrenchContact {
+    WrenchContact {
+        position: Vector3::zeros(),
+        rotation: nalgebra::Matrix3::identity(),
+        limits: ContactLimits {
+            mu: 0.0,
+            fz_min: 0.0,
+            fz_max: 0.0,
+            tau_z_max: 0.0,
+            cop_min: [0.0; 2],
+            cop_max: [0.0; 2],
+        },
+    }
+}
+
+/// The Cartesian impedance wrench on an end effector at `pose` moving with (`v`, `w`) towards
+/// `r`: F = K (p_d − p) + D (ṗ_d − v) + m_eff p̈_d, M = −K_R log(R R_dᵀ) − D_R ω (N, N·m,
+/// world axes).
+pub(crate) fn impedance_wrench(
+    gains: &LimbGains,
+    r: &PoseReference,
+    pose: &nalgebra::Isometry3<f64>,
+    v: &Vector3<f64>,
+    w: &Vector3<f64>,
+) -> Vector6<f64> {
+    let force = gains.k_linear * (r.position - pose.translation.vector)
+        + gains.d_linear * (r.velocity - v)
+        + gains.effective_mass * r.acceleration;
+    let error = (pose.rotation * r.orientation.inverse()).scaled_axis();
+    let moment = -gains.k_angular * error - gains.d_angular * w;
+    Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z)
+}
+
+/// `task` checked (finite references and scale) with a contact's limits made conservative
+/// ([`conservative_limits`]) and its scale clamped to [0, 1]; `hand` for a hand's limb.
+pub(crate) fn checked_task(
+    task: LimbTask,
+    gains: &BalanceGains,
+    hand: bool,
+) -> Result<LimbTask, ControlError> {
+    Ok(match task {
+        LimbTask::Posture => LimbTask::Posture,
+        LimbTask::Contact { limits, scale } => {
+            if !scale.is_finite() {
+                return Err(ControlError::NonFiniteReference {
+                    what: "contact scale",
+                });
+            }
+            LimbTask::Contact {
+                limits: conservative_limits(limits, gains, hand),
+                scale: scale.clamp(0.0, 1.0),
+            }
+        }
+        LimbTask::Track(r) => {
+            let finite = r
+                .position
+                .iter()
+                .chain(r.velocity.iter())
+                .chain(r.acceleration.iter())
+                .chain(r.orientation.coords.iter())
+                .all(|v| v.is_finite());
+            if !finite {
+                return Err(ControlError::NonFiniteReference {
+                    what: "pose reference",
+                });
+            }
+            LimbTask::Track(r)
+        }
+    })
 }
 
 /// `limits` made safe for the plant: μ and τ_z,max scaled by [`BalanceGains::friction_scale`]

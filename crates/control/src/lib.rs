@@ -63,12 +63,14 @@
 //! allocates nothing. Joint order and units are the plant's (`mcdcm_plant`): joint `6 l + k` is
 //! joint `k` ∈ (α, β, d, γ₁, γ₂, γ₃) of limb `l` ∈ (foot_r, foot_l, hand_r, hand_l); SI units.
 
+mod centroidal_law;
 mod com_offset;
 mod controller;
 mod error;
 mod gains;
 mod jacobian;
 mod state;
+mod tree_controller;
 mod whole_body_com;
 
 pub use com_offset::ComOffsetEstimate;
@@ -80,4 +82,7 @@ pub use error::ControlError;
 pub use gains::{BalanceGains, LimbGains};
 pub use jacobian::LimbKinematics;
 pub use state::RobotState;
+pub use tree_controller::{
+    TreeBalanceController, TreeJointGains, TreeLimb, TreeMeasured, TreeRobot,
+};
 pub use whole_body_com::{Centroidal, MeasuredState, WholeBodyCom};

@@ -47,6 +47,15 @@ impl Default for Environment {
 }
 
 impl Environment {
+    /// Nothing at all, not even the ground.
+    pub fn empty() -> Self {
+        Self {
+            ground_height: None,
+            boxes: Vec::new(),
+            spheres: Vec::new(),
+        }
+    }
+
     /// Checks every object: a finite ground height, boxes with positive sizes and finite centres
     /// and rotations, spheres with positive radii and finite centres. The first bad object is an
     /// [`PlantError::InvalidEnvironment`] naming its kind and index. The plant and the exported

@@ -41,5 +41,5 @@ pub use error::PlantError;
 pub use kinematics::{limb_inverse_kinematics, limb_link_frames};
 pub use model_error::{COM_OFFSET_MAX, FRICTION_RANGE, MASS_SCALE_RANGE, ModelError};
 pub use plant::{JointSpaceDynamics, Plant};
-pub use tree_plant::TreePlant;
+pub use tree_plant::{TreeContactBox, TreePlant, TreeWorldSettings};
 pub use wrench::ContactWrench;

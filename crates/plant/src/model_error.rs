@@ -98,4 +98,36 @@ impl ModelError {
         c.torso_com_offset += self.com_offset;
         Ok(c)
     }
+
+    /// The simulated tree: `nominal` with every body's mass and inertia times
+    /// [`Self::mass_scale`], and the base body's CoM moved by (M / m_base) · `com_offset` (base
+    /// frame), which moves the whole-body CoM by `com_offset` — the planner's and controller's
+    /// CoM error this error stands for, whatever the base weighs (TORO's plant moves its torso's
+    /// CoM by `com_offset` instead: the torso is most of TORO). Friction is the world's
+    /// ([`crate::TreeWorldSettings::friction`]). Checks the values first; a massless base with a
+    /// nonzero offset is [`PlantError::NoTorsoMass`].
+    pub fn apply_to_tree(
+        &self,
+        nominal: &mcdcm_urdf::Tree,
+    ) -> Result<mcdcm_urdf::Tree, PlantError> {
+        self.validate()?;
+        let mut tree = nominal.clone();
+        let total = tree.mass();
+        for body in &mut tree.bodies {
+            body.mass *= self.mass_scale;
+            body.inertia *= self.mass_scale;
+        }
+        if self.com_offset != Vector3::zeros() {
+            let base = &mut tree.bodies[0];
+            if base.mass <= 0.0 {
+                return Err(PlantError::NoTorsoMass {
+                    limbs: total,
+                    total,
+                });
+            }
+            let scale = total / nominal.bodies[0].mass;
+            base.com += scale * self.com_offset;
+        }
+        Ok(tree)
+    }
 }

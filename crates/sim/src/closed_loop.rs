@@ -352,13 +352,7 @@ impl ClosedLoop {
                 clearance = Some(clearance.map_or(d, |c: f64| c.min(d)));
             }
         }
-        let total_force: Vector3<f64> = s
-            .wrench
-            .iter()
-            .map(|w| w.fixed_rows::<3>(0).into_owned())
-            .sum();
-        let com_acc = total_force / self.mass - Vector3::new(0.0, 0.0, self.gravity);
-        s.vrp = s.com - self.b * self.b * com_acc;
+        s.set_measured_vrp(self.b, self.mass, self.gravity);
         self.metrics.add(s, &normals, &self.fz_max, clearance);
         if !was_fallen && let Some(at) = self.control.fell_at() {
             self.metrics.fell(at);

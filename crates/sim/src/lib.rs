@@ -36,6 +36,9 @@ mod retime;
 mod run;
 mod sample;
 mod schedule;
+mod tree_initial;
+mod tree_loop;
+mod tree_run;
 
 pub use checkpoint::Checkpoints;
 pub use closed_loop::{ClosedLoop, DEFAULT_K_XI, SimOptions, plant_config};
@@ -46,7 +49,7 @@ pub use metrics::{EVENT_MATCH_WINDOW, Metrics, PushRecord, RetimingSummary, Summ
 pub use plan::ExecutionPlan;
 pub use plan_controller::{ControllerMemory, PlanController};
 pub use push::Push;
-pub use record::{CsvRecorder, csv_columns};
+pub use record::{CsvRecorder, csv_columns, csv_columns_named};
 pub use retime::{
     GATE_DIRECTIONS, Gate, HOLD_CAPACITY_FRACTION, LATE_FACTOR, MAX_EVENTS, RESTART_DISTANCE,
     RESUME_FRACTION, REWIND_RATE, RetimeEvent, RetimeKind, RetimeOptions, Retimed, Retimer, gates,
@@ -56,3 +59,6 @@ pub use sample::Sample;
 pub use schedule::{
     LimbCommand, Phase, PhaseKind, PlannedEvent, Schedule, ScheduleOptions, ScheduledContact,
 };
+pub use tree_initial::tree_initial_posture;
+pub use tree_loop::{CONTACT_BOX_THICKNESS, TreeClosedLoop, measure, standing_base, tree_plant};
+pub use tree_run::{TreePlanLoop, run_tree, tree_contact_damping};

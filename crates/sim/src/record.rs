@@ -13,8 +13,30 @@ use crate::sample::Sample;
 
 const JOINT_NAMES: [&str; 6] = ["alpha", "beta", "d", "gamma1", "gamma2", "gamma3"];
 
-/// The column names of `trajectory.csv`, in order.
+/// The column names of `trajectory.csv`, in order (TORO's joints: `tau_<limb>_<joint>`, then
+/// `q_<limb>_<joint>`).
 pub fn csv_columns() -> Vec<String> {
+    let mut joints = Vec::new();
+    for prefix in ["tau", "q"] {
+        for limb in Limb::ALL {
+            for j in JOINT_NAMES {
+                joints.push(format!("{prefix}_{}_{j}", limb.name()));
+            }
+        }
+    }
+    columns_with(joints)
+}
+
+/// The column names of a URDF robot's `trajectory.csv`: TORO's but for the joint columns,
+/// `tau.<joint>` for each of `joints` (the URDF's names, tree order), then `q.<joint>`.
+pub fn csv_columns_named(joints: &[String]) -> Vec<String> {
+    let mut cols: Vec<String> = joints.iter().map(|j| format!("tau.{j}")).collect();
+    cols.extend(joints.iter().map(|j| format!("q.{j}")));
+    columns_with(cols)
+}
+
+/// Every column, `joints` where the joint columns go.
+fn columns_with(joints: Vec<String>) -> Vec<String> {
     let mut c: Vec<String> = vec!["t".into(), "stance".into()];
     for group in ["com_ref", "com", "dcm_ref", "dcm", "vrp_ref", "vrp"] {
         for axis in ["x", "y", "z"] {
@@ -41,16 +63,7 @@ pub fn csv_columns() -> Vec<String> {
         c.push(format!("{n}_planned_contact"));
         c.push(format!("{n}_measured_contact"));
     }
-    for limb in Limb::ALL {
-        for j in JOINT_NAMES {
-            c.push(format!("tau_{}_{j}", limb.name()));
-        }
-    }
-    for limb in Limb::ALL {
-        for j in JOINT_NAMES {
-            c.push(format!("q_{}_{j}", limb.name()));
-        }
-    }
+    c.extend(joints);
     for group in ESTIMATE_GROUPS {
         for axis in ["x", "y", "z"] {
             c.push(format!("{group}_{axis}"));
@@ -79,13 +92,23 @@ pub struct CsvRecorder {
 impl CsvRecorder {
     /// Creates (truncates) `path` and writes the header.
     pub fn create(path: &Path) -> Result<Self, SimError> {
+        Self::create_with(path, &csv_columns())
+    }
+
+    /// Creates `path` for a URDF robot with `joints` ([`csv_columns_named`]); rows are written
+    /// with [`Self::write_joints`].
+    pub fn create_named(path: &Path, joints: &[String]) -> Result<Self, SimError> {
+        Self::create_with(path, &csv_columns_named(joints))
+    }
+
+    fn create_with(path: &Path, columns: &[String]) -> Result<Self, SimError> {
         let io = |source| SimError::Io {
             path: path.display().to_string(),
             source,
         };
         let file = File::create(path).map_err(io)?;
         let mut out = BufWriter::new(file);
-        writeln!(out, "{}", csv_columns().join(",")).map_err(io)?;
+        writeln!(out, "{}", columns.join(",")).map_err(io)?;
         Ok(Self {
             out,
             path: path.to_path_buf(),
@@ -95,6 +118,17 @@ impl CsvRecorder {
 
     /// Appends one sample.
     pub fn write(&mut self, s: &Sample) -> Result<(), SimError> {
+        self.write_joints(s, &s.tau, &s.q)
+    }
+
+    /// Appends one sample with the joint torques `tau` and positions `q` in the joint columns
+    /// (a URDF robot's, as many as the header of [`Self::create_named`] names).
+    pub fn write_joints(
+        &mut self,
+        s: &Sample,
+        tau: &[f64],
+        joints: &[f64],
+    ) -> Result<(), SimError> {
         use std::fmt::Write as _;
         let line = &mut self.line;
         line.clear();
@@ -127,7 +161,7 @@ impl CsvRecorder {
                 u8::from(s.measured_contact[l])
             );
         }
-        for v in s.tau.iter().chain(s.q.iter()) {
+        for v in tau.iter().chain(joints.iter()) {
             let _ = write!(line, ",{v}");
         }
         for v in [

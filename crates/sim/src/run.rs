@@ -86,12 +86,17 @@ pub fn run_with(
     let summary = sim.summary(wall);
     if let (Some(dir), Some(csv)) = (output.dir, csv) {
         csv.finish()?;
-        let path = dir.join("summary.json");
-        let text = serde_json::to_string_pretty(&summary).expect("the summary serializes");
-        std::fs::write(&path, text + "\n").map_err(|source| SimError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
+        write_summary(dir, &summary)?;
     }
     Ok(RunResult { summary, samples })
+}
+
+/// Writes `summary` as DIR/summary.json.
+pub(crate) fn write_summary(dir: &std::path::Path, summary: &Summary) -> Result<(), SimError> {
+    let path = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(summary).expect("the summary serializes");
+    std::fs::write(&path, text + "\n").map_err(|source| SimError::Io {
+        path: path.display().to_string(),
+        source,
+    })
 }

@@ -106,3 +106,18 @@ impl Default for Sample {
         }
     }
 }
+
+impl Sample {
+    /// Sets [`Sample::vrp`] from the measured contact forces: with a = Σ f / m − g the CoM
+    /// acceleration they give, ν = x − b² a (the VRP of x's dynamics ẍ = (x − ν) / b²), for
+    /// time constant `b` (s), mass `mass` (kg) and gravity `gravity` (m/s², downwards).
+    pub fn set_measured_vrp(&mut self, b: f64, mass: f64, gravity: f64) {
+        let total_force: Vector3<f64> = self
+            .wrench
+            .iter()
+            .map(|w| w.fixed_rows::<3>(0).into_owned())
+            .sum();
+        let com_acc = total_force / mass - Vector3::new(0.0, 0.0, gravity);
+        self.vrp = self.com - b * b * com_acc;
+    }
+}

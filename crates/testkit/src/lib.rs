@@ -115,3 +115,20 @@ pub fn four_limb_urdf(second_axis: &str, tips: bool) -> String {
     }
     s + "</robot>"
 }
+
+/// A random floating-base pose from `rng`: the origin within ±1 m in x and y and 0.5-1.5 m
+/// high, roll and pitch within ±0.5 rad, yaw within ±3 rad (the URDF-tree tests' states).
+pub fn random_base_pose(rng: &mut mcdcm_robot::rng::SplitMix64) -> nalgebra::Isometry3<f64> {
+    nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(0.5, 1.5),
+        ),
+        nalgebra::UnitQuaternion::from_euler_angles(
+            rng.range(-0.5, 0.5),
+            rng.range(-0.5, 0.5),
+            rng.range(-3.0, 3.0),
+        ),
+    )
+}

@@ -53,16 +53,21 @@ impl Tree {
     /// Every body's pose in the world for base pose `base` and joint positions `q`
     /// (`q.len()` = [`Tree::joint_count`]).
     pub fn body_poses(&self, base: &Isometry3<f64>, q: &[f64]) -> Vec<Isometry3<f64>> {
+        let mut poses = vec![Isometry3::identity(); self.bodies.len()];
+        self.body_poses_into(base, q, &mut poses);
+        poses
+    }
+
+    /// [`Tree::body_poses`] into `poses` (one per body), allocating nothing.
+    pub fn body_poses_into(&self, base: &Isometry3<f64>, q: &[f64], poses: &mut [Isometry3<f64>]) {
         assert_eq!(q.len(), self.joint_count(), "one position per joint");
-        let mut poses: Vec<Isometry3<f64>> = Vec::with_capacity(self.bodies.len());
+        assert_eq!(poses.len(), self.bodies.len(), "one pose per body");
         for (k, body) in self.bodies.iter().enumerate() {
-            let pose = match (body.parent, &body.joint) {
+            poses[k] = match (body.parent, &body.joint) {
                 (Some(p), Some(j)) => poses[p] * j.origin * j.motion_at(q[k - 1]),
                 _ => *base,
             };
-            poses.push(pose);
         }
-        poses
     }
 
     /// Whole-body CoM in the world (m) at `poses` (from [`Tree::body_poses`]).
@@ -78,9 +83,32 @@ impl Tree {
     /// joints' N·m or N) at `poses` for gravity `gravity` (m/s², downwards).
     pub fn gravity(&self, poses: &[Isometry3<f64>], gravity: f64) -> DVector<f64> {
         let n = self.bodies.len();
-        // Subtree mass and first moment, leaves first (parents have smaller indices).
+        let mut g = DVector::zeros(BASE_DOF + n - 1);
         let mut mass = vec![0.0; n];
         let mut moment = vec![Vector3::zeros(); n];
+        self.gravity_into(poses, gravity, &mut g, &mut mass, &mut moment);
+        g
+    }
+
+    /// [`Tree::gravity`] into `g` (6 + n), with `mass` and `moment` (one per body) as scratch
+    /// for the subtree sums; allocates nothing.
+    pub fn gravity_into(
+        &self,
+        poses: &[Isometry3<f64>],
+        gravity: f64,
+        g: &mut DVector<f64>,
+        mass: &mut [f64],
+        moment: &mut [Vector3<f64>],
+    ) {
+        let n = self.bodies.len();
+        assert_eq!(g.len(), BASE_DOF + n - 1, "6 + one entry per joint");
+        assert!(
+            mass.len() == n && moment.len() == n,
+            "scratch: one entry per body"
+        );
+        // Subtree mass and first moment, leaves first (parents have smaller indices).
+        mass.fill(0.0);
+        moment.fill(Vector3::zeros());
         for k in (0..n).rev() {
             let b = &self.bodies[k];
             mass[k] += b.mass;
@@ -92,7 +120,6 @@ impl Tree {
             }
         }
         let up = Vector3::new(0.0, 0.0, gravity);
-        let mut g = DVector::zeros(BASE_DOF + n - 1);
         let rb = poses[0].rotation.to_rotation_matrix();
         let ob = poses[0].translation.vector;
         g.fixed_rows_mut::<3>(0)
@@ -111,7 +138,6 @@ impl Tree {
                 Motion::Prismatic => axis.dot(&(up * mass[k])),
             };
         }
-        g
     }
 
     /// The mass matrix M (6 + n square, symmetric) at `poses`, in the coordinates of the module

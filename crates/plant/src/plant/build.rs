@@ -207,7 +207,7 @@ impl Plant {
 }
 
 /// Inserts the ground, boxes and spheres as fixed colliders with friction `mu`.
-fn add_environment(
+pub(crate) fn add_environment(
     colliders: &mut ColliderSet,
     env: &Environment,
     mu: f64,

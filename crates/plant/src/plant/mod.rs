@@ -14,7 +14,7 @@ mod build;
 mod dynamics;
 mod loose_box;
 
-pub(crate) use build::GROUND_HALF;
+pub(crate) use build::{GROUND_HALF, add_environment};
 pub use dynamics::JointSpaceDynamics;
 pub(crate) use dynamics::assembled_mass;
 
@@ -363,32 +363,46 @@ impl Plant {
     /// the index of the nearest one; 0 when they touch or overlap. `None` when there are no such
     /// objects. Panics if `limb >= NUM_LIMBS`.
     pub fn end_effector_clearance(&self, limb: usize) -> Option<(f64, usize)> {
-        let ee = self.colliders.get(self.ee_colliders[limb])?;
         let skip = usize::from(self.has_ground);
-        let mut best: Option<(f64, usize)> = None;
-        for (i, h) in self.env_colliders.iter().enumerate().skip(skip) {
-            let Some(obj) = self.colliders.get(*h) else {
-                continue;
-            };
-            let Ok(d) = rapier3d_f64::parry::query::distance(
-                ee.position(),
-                ee.shape(),
-                obj.position(),
-                obj.shape(),
-            ) else {
-                continue;
-            };
-            if best.is_none_or(|(b, _)| d.distance < b) {
-                best = Some((d.distance, i - skip));
-            }
-        }
-        best
+        clearance(
+            &self.colliders,
+            self.ee_colliders[limb],
+            &self.env_colliders[skip..],
+        )
     }
 
     /// Number of fixed environment colliders (ground, boxes, spheres).
     pub fn num_environment_colliders(&self) -> usize {
         self.env_colliders.len()
     }
+}
+
+/// Smallest distance (m) between collider `ee` and the colliders `objects`, with the index of
+/// the nearest; 0 when they touch or overlap; `None` without objects.
+pub(crate) fn clearance(
+    colliders: &ColliderSet,
+    ee: ColliderHandle,
+    objects: &[ColliderHandle],
+) -> Option<(f64, usize)> {
+    let ee = colliders.get(ee)?;
+    let mut best: Option<(f64, usize)> = None;
+    for (i, h) in objects.iter().enumerate() {
+        let Some(obj) = colliders.get(*h) else {
+            continue;
+        };
+        let Ok(d) = rapier3d_f64::parry::query::distance(
+            ee.position(),
+            ee.shape(),
+            obj.position(),
+            obj.shape(),
+        ) else {
+            continue;
+        };
+        if best.is_none_or(|(b, _)| d.distance < b) {
+            best = Some((d.distance, i));
+        }
+    }
+    best
 }
 
 /// The generalized coordinate of one joint from rapier's 6-slot joint coordinates.

@@ -1,0 +1,391 @@
+//! A plan executed on a URDF robot: the schedule's limb tasks and the plan's CoM reference
+//! (with the re-timed clock) drive [`TreeBalanceController`] on the measured state of the
+//! robot's own rapier multibody ([`crate::tree_plant`]); fall detection, the fallback after a
+//! fall and the metrics are [`crate::ClosedLoop`]'s. The [`Sample`]s carry everything but the
+//! joint columns (`q`, `tau`: TORO's 24 joints), which stay zero.
+
+use mcdcm_control::{ComReference, TreeBalanceController, TreeJointGains, TreeMeasured, TreeRobot};
+use mcdcm_plant::{NUM_LIMBS, TreePlant, TreeWorldSettings};
+use mcdcm_robot::Limb;
+use mcdcm_urdf::UrdfRobot;
+use nalgebra::{Vector3, Vector6};
+
+use crate::closed_loop::SimOptions;
+use crate::environment::plant_environment;
+use crate::error::SimError;
+use crate::metrics::{Metrics, RetimingSummary, Summary};
+use crate::plan::ExecutionPlan;
+use crate::retime::{Retimer, gates};
+use crate::sample::Sample;
+use crate::schedule::{LimbCommand, Schedule};
+use crate::tree_initial::tree_initial_posture;
+use crate::tree_loop::{measure, tree_plant};
+
+/// The end-effector dampers of a supporting limb of a tree robot (N·s/m, N·m·s/rad), for a
+/// base of smallest principal moment `base_inertia` (kg·m²) at CoM height `height` (m) and
+/// control period `dt` (s): D_lin = min(500, 2.5 I / (Δt h²)), D_ang = D_lin / 50.
+///
+/// The dampers act on the end effectors' world twists, so through the legs they also damp the
+/// base: about D_lin h² on its rotation, applied explicitly once per tick, which a base of
+/// inertia I carries only while D Δt / I stays of order one. TORO's torso (I ≥ 1 kg·m²) takes
+/// the controller's 500 and 10 (the cap); a humanoid's pelvis is light (G1's 0.008 kg·m²,
+/// Talos's 0.04): measured, G1 diverged within 10 ms with 500/10 and within 1 s of step_over
+/// with 100/2, and stood with 50/1 (this rule gives G1 45/0.9, Talos 149/3).
+pub fn tree_contact_damping(base_inertia: f64, height: f64, dt: f64) -> (f64, f64) {
+    let linear = (2.5 * base_inertia / (dt * height * height)).min(500.0);
+    (linear, linear / 50.0)
+}
+
+/// A plan on a URDF robot, closed loop.
+pub struct TreePlanLoop {
+    plan: ExecutionPlan,
+    schedule: Schedule,
+    options: SimOptions,
+    controller: TreeBalanceController,
+    plant: TreePlant,
+    measured: TreeMeasured,
+    tau: Vec<f64>,
+    retimer: Retimer,
+    commands: [LimbCommand; NUM_LIMBS],
+    metrics: Metrics,
+    sample: Sample,
+    fz_max: [f64; NUM_LIMBS],
+    fell_at: Option<f64>,
+    b: f64,
+    k: u64,
+    last_tick: u64,
+    plant_seconds: f64,
+}
+
+impl TreePlanLoop {
+    /// The robot `robot` (its description; the plan's robot model is the one derived from it)
+    /// standing at the plan's start, the scenario's environment around it. The plant is built
+    /// with `options`' model error ([`mcdcm_plant::ModelError::apply_to_tree`]; its friction
+    /// replaces `settings.friction`) and pushed by `options.push`; the controller keeps the
+    /// nominal tree.
+    pub fn new(
+        plan: ExecutionPlan,
+        options: SimOptions,
+        robot: &UrdfRobot,
+        settings: TreeWorldSettings,
+    ) -> Result<Self, SimError> {
+        options.validate()?;
+        let env = plant_environment(&plan.scenario.environment)?;
+        let schedule = Schedule::new(&plan, options.schedule);
+        let (base, q) = tree_initial_posture(robot, &schedule, &plan.scenario.x0)?;
+        let model = &plan.scenario.robot;
+        let b = model.time_constant();
+        let mut gains = options.gains;
+        gains.b = b;
+        gains.dt = options.dt;
+        let base_inertia = robot.tree.bodies[0]
+            .inertia
+            .symmetric_eigen()
+            .eigenvalues
+            .min();
+        let (d_linear, d_angular) =
+            tree_contact_damping(base_inertia, b * b * model.gravity, options.dt);
+        (gains.d_contact_linear, gains.d_contact_angular) = (d_linear, d_angular);
+        // The CoP margin: at most a tenth of the narrowest sole's width (G1's is 5 cm wide; the
+        // controller's 1 cm on each side would leave it 3 cm).
+        let narrowest = robot
+            .end_effectors
+            .iter()
+            .filter(|ee| ee.limb.starts_with("foot"))
+            .map(|ee| (ee.cop_max[0] - ee.cop_min[0]).min(ee.cop_max[1] - ee.cop_min[1]))
+            .fold(f64::INFINITY, f64::min);
+        gains.cop_margin = gains.cop_margin.min(0.1 * narrowest);
+        // The swing impedances damp the end effectors' world twists too, so the same bound.
+        for limb_gains in [&mut gains.foot, &mut gains.hand] {
+            limb_gains.d_linear = limb_gains.d_linear.min(d_linear);
+            limb_gains.d_angular = limb_gains.d_angular.min(d_angular);
+        }
+        let mut controller = TreeBalanceController::new(
+            TreeRobot::from_urdf(robot),
+            gains,
+            TreeJointGains::default(),
+        )?;
+        controller.set_posture_reference(&q)?;
+        let simulated = UrdfRobot {
+            tree: options.model_error.apply_to_tree(&robot.tree)?,
+            ..robot.clone()
+        };
+        let settings = TreeWorldSettings {
+            friction: options.model_error.friction,
+            ..settings
+        };
+        let mut plant = tree_plant(&simulated, &env, settings)?;
+        plant.set_configuration(&base, &q)?;
+        let commands = Limb::ALL.map(|limb| schedule.command(limb, 0.0));
+        let gate_list = if options.retime.enabled {
+            gates(&plan, &schedule, &gains, &options.retime, &options.schedule)
+        } else {
+            Vec::new()
+        };
+        let retimer = Retimer::new(options.retime, gate_list);
+        let mut fz_max = [0.0; NUM_LIMBS];
+        for limb in Limb::ALL {
+            fz_max[limb.index()] = model.limb(limb).fz_max;
+        }
+        let last_tick = ((plan.total + options.settle_time) / options.dt).round() as u64;
+        let metrics = Metrics::new(commands.map(|c| c.holding));
+        Ok(Self {
+            tau: vec![0.0; q.len()],
+            measured: TreeMeasured::at_rest(base, q),
+            plan,
+            schedule,
+            options,
+            controller,
+            plant,
+            retimer,
+            commands,
+            metrics,
+            sample: Sample::default(),
+            fz_max,
+            fell_at: None,
+            b,
+            k: 0,
+            last_tick,
+            plant_seconds: 0.0,
+        })
+    }
+
+    /// The simulated robot.
+    pub fn plant(&self) -> &TreePlant {
+        &self.plant
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &TreeBalanceController {
+        &self.controller
+    }
+
+    /// Ticks a full run takes (the plan, the settling time, the re-timing's delay so far).
+    pub fn total_ticks(&self) -> u64 {
+        self.last_tick + (self.retimer.delay() / self.options.dt).ceil() as u64
+    }
+
+    /// Whether the run is over: every tick done, or fallen.
+    pub fn finished(&self) -> bool {
+        self.k >= self.total_ticks() || self.metrics.fallen()
+    }
+
+    /// Time of the next tick (s).
+    pub fn time(&self) -> f64 {
+        self.k as f64 * self.options.dt
+    }
+
+    /// Wall-clock time in the plant's steps so far (s).
+    pub fn plant_seconds(&self) -> f64 {
+        self.plant_seconds
+    }
+
+    /// One tick: measure, the limbs' tasks, the controller, the metrics, one plant step.
+    pub fn step(&mut self) -> Result<&Sample, SimError> {
+        let t = self.time();
+        measure(&self.plant, &mut self.measured);
+        let m = &self.measured;
+        let finite = m.q.iter().chain(&m.q_dot).all(|v| v.is_finite())
+            && m.base.translation.vector.iter().all(|v| v.is_finite());
+        if !finite {
+            return Err(SimError::NonFinite {
+                t,
+                what: "measured state",
+            });
+        }
+        let s = &mut self.sample;
+        for l in 0..NUM_LIMBS {
+            let w = self.plant.contact_wrench(l);
+            s.wrench[l] = Vector6::new(
+                w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
+            );
+            s.normal_force[l] = w.normal_force;
+            s.measured_contact[l] = w.normal_force > self.options.contact_threshold;
+            s.ee_position[l] = self.plant.contact_pose(l).translation.vector;
+        }
+        let was_fallen = self.fell_at.is_some();
+        if was_fallen && !self.controller.in_fallback() {
+            let q = self.measured.q.clone();
+            self.controller.enter_fallback(&q)?;
+        }
+        let plan = &self.plan;
+        let retimed = self
+            .retimer
+            .reference(t, self.b, |tau| plan.trajectory.eval(tau));
+        let (tau_plan, reference) = (retimed.tau, retimed.state);
+        let boost = self
+            .retimer
+            .recovery_gain(self.controller.gains().k_xi.x, self.b);
+        self.controller.set_recovery_gain(boost);
+        for limb in Limb::ALL {
+            let l = limb.index();
+            let command = self.schedule.command(limb, tau_plan);
+            self.controller.set_limb_task(l, command.task)?;
+            s.planned_contact[l] = command.holding;
+            self.commands[l] = command;
+        }
+        let tau = self
+            .controller
+            .tick(&self.measured, &ComReference::from_dcm_state(&reference));
+        self.tau.copy_from_slice(tau);
+        if self.tau.iter().any(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite {
+                t,
+                what: "joint torque command",
+            });
+        }
+        let c = &self.controller;
+        let (com, com_vel) = (c.com(), c.com_velocity());
+        let estimate = *c.com_offset_estimate();
+        s.t = t;
+        s.plan_time = tau_plan;
+        s.stance = self.plan.stance_at(tau_plan.min(self.plan.total));
+        s.com_ref = reference.com;
+        s.com_vel_ref = reference.com_vel;
+        s.com_acc_ref = reference.com_acc;
+        s.com = com;
+        s.com_vel = com_vel;
+        s.com_true = self.plant.com();
+        s.com_offset_estimate = estimate.offset;
+        s.com_shift = estimate.shift;
+        s.force_estimate = c.disturbance_estimate();
+        s.dcm_ref = reference.dcm;
+        s.dcm = com + self.b * com_vel; // (1)
+        s.vrp_ref = reference.vrp;
+        let base = self.measured.base;
+        s.base_position = base.translation.vector;
+        s.torso = base.rotation;
+        s.torso_tilt = (base.rotation * c.robot().upright.inverse() * Vector3::z())
+            .z
+            .clamp(-1.0, 1.0)
+            .acos();
+        for l in 0..NUM_LIMBS {
+            s.wrench_cmd[l] = c.commanded_limb_wrench(l);
+        }
+        s.w_div = c.last_solution().map_or(0.0, |sol| sol.w_div_norm());
+        if self.fell_at.is_none()
+            && (s.torso_tilt > self.options.fall_tilt
+                || (s.com + s.com_offset_estimate - s.com_ref).norm() > self.options.fall_com_error)
+        {
+            self.fell_at = Some(t);
+        }
+        if self.fell_at.is_none() {
+            let xi = com + estimate.shift + self.b * (com_vel + estimate.shift_velocity);
+            self.retimer
+                .advance(t, &(xi - reference.dcm), self.options.dt);
+        }
+        let mut normals = [None; NUM_LIMBS];
+        let mut clearance: Option<f64> = None;
+        for (l, command) in self.commands.iter().enumerate() {
+            normals[l] = command.contact_normal;
+            if command.swinging
+                && let Some((d, _)) = self.plant.contact_clearance(l)
+            {
+                clearance = Some(clearance.map_or(d, |c: f64| c.min(d)));
+            }
+        }
+        let model = &self.plan.scenario.robot;
+        s.set_measured_vrp(self.b, model.mass, model.gravity);
+        self.metrics.add(s, &normals, &self.fz_max, clearance);
+        if !was_fallen && let Some(at) = self.fell_at {
+            self.metrics.fell(at);
+        }
+        if let Some(push) = &self.options.push {
+            self.plant
+                .set_base_external_force(push.force_on_tick(self.k, self.options.dt));
+        }
+        let start = std::time::Instant::now();
+        self.plant.step(&self.tau, self.options.dt)?;
+        self.plant_seconds += start.elapsed().as_secs_f64();
+        self.k += 1;
+        Ok(&self.sample)
+    }
+
+    /// The metrics so far; `wall_s` the wall-clock time the run took (s).
+    pub fn summary(&self, wall_s: f64) -> Summary {
+        let summary = self.metrics.summary(
+            &self.plan.scenario.name,
+            self.plan.seed,
+            &self.schedule,
+            self.options.dt,
+            self.plan.total,
+            wall_s,
+            self.options.contact_threshold,
+        );
+        let e = self.options.model_error;
+        Summary {
+            push: self.options.push.map(|p| crate::metrics::PushRecord {
+                start_s: p.start,
+                force_n: p.force,
+                duration_s: p.duration,
+            }),
+            friction: e.friction,
+            mass_scale: e.mass_scale,
+            com_offset_m: [e.com_offset.x, e.com_offset.y, e.com_offset.z],
+            retiming: RetimingSummary::from_retimer(&self.retimer),
+            ..summary
+        }
+    }
+}
+
+/// Runs `plan` on `robot` closed loop ([`TreePlanLoop`]) and, with `output.dir`, writes
+/// `summary.json` and `trajectory.csv` there (TORO's columns, the joint columns named after the
+/// URDF's joints: `tau.<joint>`, `q.<joint>`, [`crate::csv_columns_named`]).
+/// `progress(t, t_end)` every 100 ticks and at the end. A fall ends the run early and is in
+/// the summary, not an error.
+pub fn run_tree(
+    plan: ExecutionPlan,
+    options: SimOptions,
+    robot: &UrdfRobot,
+    settings: TreeWorldSettings,
+    output: crate::RunOutput<'_>,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<crate::RunResult, SimError> {
+    let mut sim = TreePlanLoop::new(plan, options, robot, settings)?;
+    let mut csv = match output.dir {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|source| SimError::Io {
+                path: dir.display().to_string(),
+                source,
+            })?;
+            let names: Vec<String> = robot
+                .tree
+                .bodies
+                .iter()
+                .filter_map(|b| b.joint.as_ref().map(|j| j.name.clone()))
+                .collect();
+            Some(crate::CsvRecorder::create_named(
+                &dir.join("trajectory.csv"),
+                &names,
+            )?)
+        }
+        None => None,
+    };
+    let t_end = sim.total_ticks() as f64 * sim.options.dt;
+    let mut samples = Vec::new();
+    if output.keep_samples {
+        samples.reserve(sim.total_ticks() as usize);
+    }
+    let mut wall = 0.0;
+    while !sim.finished() {
+        let start = std::time::Instant::now();
+        let sample = *sim.step()?;
+        wall += start.elapsed().as_secs_f64();
+        if let Some(csv) = csv.as_mut() {
+            csv.write_joints(&sample, &sim.tau, &sim.measured.q)?;
+        }
+        if output.keep_samples {
+            samples.push(sample);
+        }
+        if sim.k % 100 == 0 {
+            progress(sim.time(), t_end);
+        }
+    }
+    progress(sim.time(), t_end);
+    let summary = sim.summary(wall);
+    if let (Some(dir), Some(csv)) = (output.dir, csv) {
+        csv.finish()?;
+        crate::run::write_summary(dir, &summary)?;
+    }
+    Ok(crate::RunResult { summary, samples })
+}
