@@ -299,21 +299,22 @@ pub fn run_scenario(
 
 /// `mcdcm bench --tree-step ROBOT.yaml…`: one rapier step of each robot's own tree, standing on
 /// its soles on flat ground at the nominal posture, no torques, 2000 steps of 1 ms from rest,
-/// best of 3 runs (µs per step).
+/// best of 3 runs (µs per step); then one tick of the tree balance controller (both feet
+/// supporting, the CoM held where it starts) on the states of 2000 steps of that controller
+/// standing the robot (µs per tick, best of 3 passes).
 pub fn bench_tree_step(robots: &[PathBuf], roots: &[PathBuf]) -> Result<(), String> {
+    use mcdcm_control::{ComReference, LimbTask, TreeBalanceController, TreeJointGains, TreeRobot};
     const STEPS: usize = 2000;
     let search = mcdcm_urdf::search_roots(roots);
     let mut lines = vec![format!(
-        "mcdcm bench --tree-step: {STEPS} steps of 1 ms from standing, no torques, best of 3 \
-         (load {})",
+        "mcdcm bench --tree-step: {STEPS} steps of 1 ms from standing, no torques, best of 3; \
+         the controller's tick standing (load {})",
         load_average().unwrap_or_else(|| "unknown".into())
     )];
     for path in robots {
         let robot = mcdcm_urdf::load_urdf_robot(path, &search).map_err(|e| e.to_string())?;
         let base = mcdcm_sim::standing_base(&robot, &robot.nominal, 0.0);
-        let tau = vec![0.0; robot.tree.joint_count()];
-        let mut best = f64::INFINITY;
-        for _ in 0..3 {
+        let new_plant = || -> Result<mcdcm_plant::TreePlant, String> {
             let mut plant = mcdcm_sim::tree_plant(
                 &robot,
                 &mcdcm_plant::Environment::default(),
@@ -323,18 +324,85 @@ pub fn bench_tree_step(robots: &[PathBuf], roots: &[PathBuf]) -> Result<(), Stri
             plant
                 .set_configuration(&base, &robot.nominal)
                 .map_err(|e| e.to_string())?;
+            Ok(plant)
+        };
+        let tau = vec![0.0; robot.tree.joint_count()];
+        let mut best = f64::INFINITY;
+        for _ in 0..3 {
+            let mut plant = new_plant()?;
             let start = std::time::Instant::now();
             for _ in 0..STEPS {
                 plant.step(&tau, 1e-3).map_err(|e| e.to_string())?;
             }
             best = best.min(start.elapsed().as_secs_f64() / STEPS as f64);
         }
+        // The controller standing the robot: record the states, then time the ticks alone.
+        let mut gains = BalanceGains::default();
+        let b = (robot
+            .tree
+            .com(&robot.tree.body_poses(&base, &robot.nominal))
+            .z
+            / robot.gravity)
+            .sqrt();
+        let inertia = robot.tree.bodies[0]
+            .inertia
+            .symmetric_eigen()
+            .eigenvalues
+            .min();
+        (gains.d_contact_linear, gains.d_contact_angular) =
+            mcdcm_sim::tree_contact_damping(inertia, b * b * robot.gravity, 1e-3);
+        gains.b = b;
+        let mut controller = TreeBalanceController::new(
+            TreeRobot::from_urdf(&robot),
+            gains,
+            TreeJointGains::default(),
+        )
+        .map_err(|e| e.to_string())?;
+        for (l, ee) in robot.end_effectors.iter().enumerate().take(2) {
+            let limits = mcdcm_wrench::ContactLimits {
+                mu: ee.mu,
+                fz_min: ee.fz_min,
+                fz_max: ee.fz_max,
+                tau_z_max: ee.tau_z_max,
+                cop_min: ee.cop_min,
+                cop_max: ee.cop_max,
+            };
+            controller
+                .set_limb_task(l, LimbTask::Contact { limits, scale: 1.0 })
+                .map_err(|e| e.to_string())?;
+        }
+        let reference = ComReference::constant(
+            robot
+                .tree
+                .com(&robot.tree.body_poses(&base, &robot.nominal)),
+        );
+        let mut plant = new_plant()?;
+        let mut measured = mcdcm_control::TreeMeasured::at_rest(base, robot.nominal.clone());
+        let mut states = Vec::with_capacity(STEPS);
+        for _ in 0..STEPS {
+            mcdcm_sim::measure(&plant, &mut measured);
+            let tau = controller.tick(&measured, &reference).to_vec();
+            plant.step(&tau, 1e-3).map_err(|e| e.to_string())?;
+            states.push(measured.clone());
+        }
+        let mut tick = f64::INFINITY;
+        let mut checksum = 0.0;
+        for _ in 0..3 {
+            let mut c = controller.clone();
+            let start = std::time::Instant::now();
+            for s in &states {
+                checksum += c.tick(s, &reference)[0];
+            }
+            tick = tick.min(start.elapsed().as_secs_f64() / STEPS as f64);
+        }
+        std::hint::black_box(checksum);
         lines.push(format!(
-            "tree step  {}: {} bodies, {} joints: {:.1} µs per step",
+            "tree step  {}: {} bodies, {} joints: {:.1} µs per step; controller tick {:.1} µs",
             robot.name,
             robot.tree.bodies.len(),
             robot.tree.joint_count(),
-            best * 1e6
+            best * 1e6,
+            tick * 1e6
         ));
     }
     print_lines(&lines);
