@@ -3,7 +3,8 @@
 # (../robots/talos_model.yaml, `mcdcm robot ../robots/talos.yaml --derive`). Scaled by hand to its
 # derived reach: feet at y = ±0.086 m (its hips), CoM at 0.82 m, a 0.41 m step over a sphere of
 # radius 0.09 m with the swing 0.14 m high, the hand on a 0.85 m table at its side; the front
-# contact is far enough that its 21 cm sole clears the sphere. Execute it on Talos's own tree:
+# contact is far enough that its 21 cm sole clears the sphere, and the swing rises almost
+# straight up and lands from 6 cm ahead of the sphere (rising diagonally, the toe struck it). Execute it on Talos's own tree:
 # `mcdcm run scenarios/talos/step_over.yaml --urdf-robot scenarios/robots/talos.yaml`
 # (docs/urdf-robots.md). SI units (m, s). Format: docs/scenario-format.md.
 name: step_over_talos
@@ -30,5 +31,5 @@ stances:
   - {contacts: [foot_r_back, foot_l], vrp: [0.0, 0.00, 0.82]}
 x0: [0.0, 0.00, 0.82]
 swings:
-  - {limb: foot_r, from: foot_r_back, to: foot_r_front, via: [[0.08, -0.086, 0.14], [0.33, -0.086, 0.14]]}
-  - {limb: foot_r, from: foot_r_front, to: foot_r_back, via: [[0.33, -0.086, 0.14], [0.08, -0.086, 0.14]]}
+  - {limb: foot_r, from: foot_r_back, to: foot_r_front, via: [[0.02, -0.086, 0.14], [0.35, -0.086, 0.14]]}
+  - {limb: foot_r, from: foot_r_front, to: foot_r_back, via: [[0.35, -0.086, 0.14], [0.02, -0.086, 0.14]]}
