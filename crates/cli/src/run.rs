@@ -412,6 +412,16 @@ pub fn bench_tree_step(robots: &[PathBuf], roots: &[PathBuf]) -> Result<(), Stri
 /// Loads the robot description of `--urdf-robot` and checks that `scenario`'s robot model is
 /// its derived one (the same total mass to 10⁻⁹ relative).
 fn load_tree_robot(u: &UrdfRun, scenario: &Scenario) -> Result<mcdcm_urdf::UrdfRobot, String> {
+    if u.description
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+    {
+        return Err(format!(
+            "--urdf-robot {}: needs a robot description (YAML with a `urdf` key naming this \
+             URDF, its base link and its four end effectors; docs/urdf-robots.md), not the URDF itself",
+            u.description.display()
+        ));
+    }
     let roots = mcdcm_urdf::search_roots(&u.roots);
     let robot = mcdcm_urdf::load_urdf_robot(&u.description, &roots).map_err(|e| e.to_string())?;
     let (tree_mass, model_mass) = (robot.tree.mass(), scenario.robot.mass);

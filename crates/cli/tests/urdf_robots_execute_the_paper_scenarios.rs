@@ -139,4 +139,18 @@ fn a_scenario_planned_for_another_robot_is_refused() {
         !out.join("summary.json").exists(),
         "nothing is written for a refused run"
     );
+    // A URDF in place of its description is named as such.
+    let output = mcdcm(&[
+        "run",
+        "scenarios/wall_lean.yaml",
+        "--urdf-robot",
+        "scenarios/robots/toro.urdf",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(err.contains("needs a robot description"), "{err}");
+    assert!(!out.join("plan.json").exists());
 }
