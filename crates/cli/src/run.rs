@@ -359,14 +359,7 @@ pub fn bench_tree_step(robots: &[PathBuf], roots: &[PathBuf]) -> Result<(), Stri
         )
         .map_err(|e| e.to_string())?;
         for (l, ee) in robot.end_effectors.iter().enumerate().take(2) {
-            let limits = mcdcm_wrench::ContactLimits {
-                mu: ee.mu,
-                fz_min: ee.fz_min,
-                fz_max: ee.fz_max,
-                tau_z_max: ee.tau_z_max,
-                cop_min: ee.cop_min,
-                cop_max: ee.cop_max,
-            };
+            let limits = mcdcm_control::end_effector_limits(ee);
             controller
                 .set_limb_task(l, LimbTask::Contact { limits, scale: 1.0 })
                 .map_err(|e| e.to_string())?;

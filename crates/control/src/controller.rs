@@ -392,16 +392,7 @@ impl BalanceController {
             if let LimbTask::Contact { limits, scale } = data.tasks[l]
                 && scale > 0.0
             {
-                let ee = k.end_effector();
-                let mut limits = limits;
-                limits.fz_min *= scale;
-                limits.fz_max *= scale;
-                limits.tau_z_max *= scale;
-                data.contacts[count] = WrenchContact {
-                    position: ee.translation.vector,
-                    rotation: ee.rotation.to_rotation_matrix().into_inner(),
-                    limits,
-                };
+                data.contacts[count] = ramped_contact(&k.end_effector(), limits, scale);
                 data.contact_limb[count] = l;
                 count += 1;
             }
@@ -521,6 +512,23 @@ impl BalanceController {
             }
         }
         &data.tau
+    }
+}
+
+/// The QP contact of an end effector at `pose` (its z axis the normal) with `limits`, the
+/// bounds on f_z and |τ_z| multiplied by the force-ramp factor `scale`.
+pub(crate) fn ramped_contact(
+    pose: &nalgebra::Isometry3<f64>,
+    mut limits: ContactLimits,
+    scale: f64,
+) -> WrenchContact {
+    limits.fz_min *= scale;
+    limits.fz_max *= scale;
+    limits.tau_z_max *= scale;
+    WrenchContact {
+        position: pose.translation.vector,
+        rotation: pose.rotation.to_rotation_matrix().into_inner(),
+        limits,
     }
 }
 

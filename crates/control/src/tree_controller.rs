@@ -32,7 +32,9 @@ use nalgebra::{DMatrix, DVector, Isometry3, Point3, UnitQuaternion, Vector3, Vec
 
 use crate::centroidal_law::{CentroidalInput, CentroidalLaw};
 use crate::com_offset::ComOffsetEstimate;
-use crate::controller::{ComReference, LimbTask, checked_task, impedance_wrench, unused_contact};
+use crate::controller::{
+    ComReference, LimbTask, checked_task, impedance_wrench, ramped_contact, unused_contact,
+};
 use crate::error::ControlError;
 use crate::gains::BalanceGains;
 
@@ -113,6 +115,19 @@ impl TreeRobot {
     /// Number of joints.
     pub fn joint_count(&self) -> usize {
         self.tree.joint_count()
+    }
+}
+
+/// The planner's contact limits of end effector `ee` (μ, f_z range, τ_z,max, its sole or palm
+/// rectangle), as a supporting task takes them.
+pub fn end_effector_limits(ee: &mcdcm_urdf::EndEffector) -> mcdcm_wrench::ContactLimits {
+    mcdcm_wrench::ContactLimits {
+        mu: ee.mu,
+        fz_min: ee.fz_min,
+        fz_max: ee.fz_max,
+        tau_z_max: ee.tau_z_max,
+        cop_min: ee.cop_min,
+        cop_max: ee.cop_max,
     }
 }
 
@@ -496,16 +511,7 @@ impl TreeBalanceController {
             if let LimbTask::Contact { limits, scale } = self.tasks[l]
                 && scale > 0.0
             {
-                let mut limits = limits;
-                limits.fz_min *= scale;
-                limits.fz_max *= scale;
-                limits.tau_z_max *= scale;
-                let ee = self.ee_pose[l];
-                self.contacts[count] = WrenchContact {
-                    position: ee.translation.vector,
-                    rotation: ee.rotation.to_rotation_matrix().into_inner(),
-                    limits,
-                };
+                self.contacts[count] = ramped_contact(&self.ee_pose[l], limits, scale);
                 self.contact_limb[count] = l;
                 count += 1;
             }

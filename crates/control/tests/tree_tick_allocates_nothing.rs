@@ -9,12 +9,11 @@ use std::path::Path;
 
 use mcdcm_control::{
     BalanceGains, ComReference, LimbTask, PoseReference, TreeBalanceController, TreeJointGains,
-    TreeMeasured, TreeRobot,
+    TreeMeasured, TreeRobot, end_effector_limits,
 };
 use mcdcm_plant::{Environment, TreeContactBox, TreePlant, TreeWorldSettings};
 use mcdcm_testkit::allocations;
 use mcdcm_urdf::load_urdf_robot;
-use mcdcm_wrench::ContactLimits;
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 
 #[global_allocator]
@@ -27,13 +26,7 @@ fn tree_ticks_allocate_nothing() {
     let boxes: Vec<TreeContactBox> = robot
         .end_effectors
         .iter()
-        .map(|ee| TreeContactBox {
-            body: ee.body,
-            placement: ee.placement,
-            min: ee.cop_min,
-            max: ee.cop_max,
-            thickness: 0.01,
-        })
+        .map(|ee| TreeContactBox::of(ee, 0.01))
         .collect();
     let mut plant = TreePlant::with_world(
         &robot.tree,
@@ -58,17 +51,7 @@ fn tree_ticks_allocate_nothing() {
         TreeJointGains::default(),
     )
     .unwrap();
-    let limits = |l: usize| {
-        let ee = &robot.end_effectors[l];
-        ContactLimits {
-            mu: ee.mu,
-            fz_min: ee.fz_min,
-            fz_max: ee.fz_max,
-            tau_z_max: ee.tau_z_max,
-            cop_min: ee.cop_min,
-            cop_max: ee.cop_max,
-        }
-    };
+    let limits = |l: usize| end_effector_limits(&robot.end_effectors[l]);
     for l in 0..2 {
         let task = LimbTask::Contact {
             limits: limits(l),

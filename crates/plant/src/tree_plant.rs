@@ -38,6 +38,19 @@ pub struct TreeContactBox {
     pub thickness: f64,
 }
 
+impl TreeContactBox {
+    /// The box of end effector `ee`: its sole or palm rectangle, `thickness` deep (m).
+    pub fn of(ee: &mcdcm_urdf::EndEffector, thickness: f64) -> Self {
+        Self {
+            body: ee.body,
+            placement: ee.placement,
+            min: ee.cop_min,
+            max: ee.cop_max,
+            thickness,
+        }
+    }
+}
+
 /// Joint and contact parameters of a simulated tree.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TreeWorldSettings {

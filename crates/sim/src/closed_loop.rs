@@ -5,7 +5,7 @@
 use mcdcm_control::{BalanceGains, MeasuredState, WholeBodyCom};
 use mcdcm_plant::{ModelError, NUM_LIMBS, Plant, PlantConfig};
 use mcdcm_robot::{Limb, RobotModel};
-use nalgebra::{Vector3, Vector6};
+use nalgebra::Vector3;
 
 use crate::environment::plant_environment;
 use crate::error::SimError;
@@ -331,13 +331,9 @@ impl ClosedLoop {
         let measured = MeasuredState::from_plant(&self.plant);
         let s = &mut self.sample;
         for l in 0..NUM_LIMBS {
-            let w = self.plant.contact_wrench(l);
-            s.wrench[l] = Vector6::new(
-                w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
-            );
-            s.normal_force[l] = w.normal_force;
-            s.measured_contact[l] = w.normal_force > self.control.options().contact_threshold;
-            s.ee_position[l] = self.plant.end_effector_pose(l).translation.vector;
+            let position = self.plant.end_effector_pose(l).translation.vector;
+            let threshold = self.control.options().contact_threshold;
+            s.set_measured_contact(l, &self.plant.contact_wrench(l), position, threshold);
         }
         let was_fallen = self.control.fell_at().is_some();
         let tau = self.control.tick(t, &measured, s)?;

@@ -108,6 +108,23 @@ impl Default for Sample {
 }
 
 impl Sample {
+    /// Records limb `l`'s measured contact: the wrench `w` (world; torque about the end-effector
+    /// point), its normal force, whether that exceeds `threshold` (N), and the point `position`.
+    pub fn set_measured_contact(
+        &mut self,
+        l: usize,
+        w: &mcdcm_plant::ContactWrench,
+        position: Vector3<f64>,
+        threshold: f64,
+    ) {
+        self.wrench[l] = Vector6::new(
+            w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
+        );
+        self.normal_force[l] = w.normal_force;
+        self.measured_contact[l] = w.normal_force > threshold;
+        self.ee_position[l] = position;
+    }
+
     /// Sets [`Sample::vrp`] from the measured contact forces: with a = Σ f / m − g the CoM
     /// acceleration they give, ν = x − b² a (the VRP of x's dynamics ẍ = (x − ν) / b²), for
     /// time constant `b` (s), mass `mass` (kg) and gravity `gravity` (m/s², downwards).

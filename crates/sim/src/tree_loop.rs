@@ -23,13 +23,7 @@ pub fn tree_plant(
     let boxes: Vec<TreeContactBox> = robot
         .end_effectors
         .iter()
-        .map(|ee| TreeContactBox {
-            body: ee.body,
-            placement: ee.placement,
-            min: ee.cop_min,
-            max: ee.cop_max,
-            thickness: CONTACT_BOX_THICKNESS,
-        })
+        .map(|ee| TreeContactBox::of(ee, CONTACT_BOX_THICKNESS))
         .collect();
     Ok(TreePlant::with_world(
         &robot.tree,

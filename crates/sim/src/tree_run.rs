@@ -8,7 +8,7 @@ use mcdcm_control::{ComReference, TreeBalanceController, TreeJointGains, TreeMea
 use mcdcm_plant::{NUM_LIMBS, TreePlant, TreeWorldSettings};
 use mcdcm_robot::Limb;
 use mcdcm_urdf::UrdfRobot;
-use nalgebra::{Vector3, Vector6};
+use nalgebra::Vector3;
 
 use crate::closed_loop::SimOptions;
 use crate::environment::plant_environment;
@@ -195,13 +195,9 @@ impl TreePlanLoop {
         }
         let s = &mut self.sample;
         for l in 0..NUM_LIMBS {
-            let w = self.plant.contact_wrench(l);
-            s.wrench[l] = Vector6::new(
-                w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z,
-            );
-            s.normal_force[l] = w.normal_force;
-            s.measured_contact[l] = w.normal_force > self.options.contact_threshold;
-            s.ee_position[l] = self.plant.contact_pose(l).translation.vector;
+            let position = self.plant.contact_pose(l).translation.vector;
+            let threshold = self.options.contact_threshold;
+            s.set_measured_contact(l, &self.plant.contact_wrench(l), position, threshold);
         }
         let was_fallen = self.fell_at.is_some();
         if was_fallen && !self.controller.in_fallback() {
