@@ -299,9 +299,9 @@ pub fn run_scenario(
 
 /// `mcdcm bench --tree-step ROBOT.yaml…`: one rapier step of each robot's own tree, standing on
 /// its soles on flat ground at the nominal posture, no torques, 2000 steps of 1 ms from rest,
-/// best of 3 runs (µs per step); then one tick of the tree balance controller (both feet
-/// supporting, the CoM held where it starts) on the states of 2000 steps of that controller
-/// standing the robot (µs per tick, best of 3 passes).
+/// best of 3 runs (µs per step); then one tick of the tree balance controller (a run's gains,
+/// `mcdcm_sim::tree_gains`; both feet supporting, the CoM held where it starts) on the states
+/// of 2000 steps of that controller standing the robot (µs per tick, best of 3 passes).
 pub fn bench_tree_step(robots: &[PathBuf], roots: &[PathBuf]) -> Result<(), String> {
     use mcdcm_control::{ComReference, LimbTask, TreeBalanceController, TreeJointGains, TreeRobot};
     const STEPS: usize = 2000;
@@ -337,21 +337,13 @@ pub fn bench_tree_step(robots: &[PathBuf], roots: &[PathBuf]) -> Result<(), Stri
             best = best.min(start.elapsed().as_secs_f64() / STEPS as f64);
         }
         // The controller standing the robot: record the states, then time the ticks alone.
-        let mut gains = BalanceGains::default();
         let b = (robot
             .tree
             .com(&robot.tree.body_poses(&base, &robot.nominal))
             .z
             / robot.gravity)
             .sqrt();
-        let inertia = robot.tree.bodies[0]
-            .inertia
-            .symmetric_eigen()
-            .eigenvalues
-            .min();
-        (gains.d_contact_linear, gains.d_contact_angular) =
-            mcdcm_sim::tree_contact_damping(inertia, b * b * robot.gravity, 1e-3);
-        gains.b = b;
+        let gains = mcdcm_sim::tree_gains(&robot, BalanceGains::default(), b, 1e-3);
         let mut controller = TreeBalanceController::new(
             TreeRobot::from_urdf(&robot),
             gains,

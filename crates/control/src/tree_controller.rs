@@ -211,6 +211,8 @@ pub struct TreeBalanceController {
     gains: BalanceGains,
     joint_gains: TreeJointGains,
     dcm: DcmController,
+    /// The tree's total mass (kg).
+    mass: f64,
     q_ref: Vec<f64>,
     torso_ref: UnitQuaternion<f64>,
     /// Limb owning each joint (its chain), if any.
@@ -284,6 +286,7 @@ impl TreeBalanceController {
             gains,
             joint_gains,
             dcm,
+            mass,
             chain_of,
             tasks: [LimbTask::Posture; NUM_LIMBS],
             contacts: [unused; MAX_CONTACTS],
@@ -437,7 +440,7 @@ impl TreeBalanceController {
                 mcdcm_urdf::Motion::Prismatic => (vp + wp.cross(&lever) + axis * rate, wp),
             };
         }
-        let mass = tree.mass();
+        let mass = self.mass;
         let mut h = Vector3::zeros();
         let mut p = Vector3::zeros();
         for (k, b) in tree.bodies.iter().enumerate() {
@@ -490,7 +493,7 @@ impl TreeBalanceController {
         if self.in_fallback {
             return self.fallback_tick(m);
         }
-        let mass = self.robot.tree.mass();
+        let mass = self.mass;
         let (w, com_hat) = self.law.desired_wrench(
             &self.gains,
             &self.dcm,

@@ -375,7 +375,6 @@ impl ClosedLoop {
     pub fn summary(&self, wall_s: f64) -> Summary {
         let plan = self.control.plan();
         let options = self.control.options();
-        let e = options.model_error;
         let summary = self.metrics.summary(
             &plan.scenario.name,
             plan.seed,
@@ -385,17 +384,28 @@ impl ClosedLoop {
             wall_s,
             self.control.options().contact_threshold,
         );
-        Summary {
-            push: options.push.map(|p| PushRecord {
-                start_s: p.start,
-                force_n: p.force,
-                duration_s: p.duration,
-            }),
-            friction: e.friction,
-            mass_scale: e.mass_scale,
-            com_offset_m: [e.com_offset.x, e.com_offset.y, e.com_offset.z],
-            retiming: RetimingSummary::from_retimer(self.control.retimer()),
-            ..summary
-        }
+        with_run_options(summary, options, self.control.retimer())
+    }
+}
+
+/// `summary` with the run's perturbations (push, friction, mass scale, CoM offset of `options`)
+/// and the re-timing of `retimer`: the part of summary.json the metrics do not know.
+pub(crate) fn with_run_options(
+    summary: Summary,
+    options: &SimOptions,
+    retimer: &crate::Retimer,
+) -> Summary {
+    let e = options.model_error;
+    Summary {
+        push: options.push.map(|p| PushRecord {
+            start_s: p.start,
+            force_n: p.force,
+            duration_s: p.duration,
+        }),
+        friction: e.friction,
+        mass_scale: e.mass_scale,
+        com_offset_m: [e.com_offset.x, e.com_offset.y, e.com_offset.z],
+        retiming: RetimingSummary::from_retimer(retimer),
+        ..summary
     }
 }

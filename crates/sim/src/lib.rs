@@ -60,5 +60,5 @@ pub use schedule::{
     LimbCommand, Phase, PhaseKind, PlannedEvent, Schedule, ScheduleOptions, ScheduledContact,
 };
 pub use tree_initial::tree_initial_posture;
-pub use tree_loop::{CONTACT_BOX_THICKNESS, TreeClosedLoop, measure, standing_base, tree_plant};
-pub use tree_run::{TreePlanLoop, run_tree, tree_contact_damping};
+pub use tree_loop::{CONTACT_BOX_THICKNESS, measure, standing_base, tree_plant};
+pub use tree_run::{TreePlanLoop, run_tree, tree_contact_damping, tree_gains};

@@ -53,10 +53,7 @@ pub fn run_with(
     let mut sim = ClosedLoop::new(plan, options)?;
     let mut csv = match output.dir {
         Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|source| SimError::Io {
-                path: dir.display().to_string(),
-                source,
-            })?;
+            create_dir(dir)?;
             Some(CsvRecorder::create(&dir.join("trajectory.csv"))?)
         }
         None => None,
@@ -89,6 +86,14 @@ pub fn run_with(
         write_summary(dir, &summary)?;
     }
     Ok(RunResult { summary, samples })
+}
+
+/// Creates the output folder `dir` (and its parents).
+pub(crate) fn create_dir(dir: &std::path::Path) -> Result<(), SimError> {
+    std::fs::create_dir_all(dir).map_err(|source| SimError::Io {
+        path: dir.display().to_string(),
+        source,
+    })
 }
 
 /// Writes `summary` as DIR/summary.json.

@@ -1,8 +1,8 @@
 //! A URDF robot in the closed loop: its rapier multibody ([`TreePlant::with_world`]) with the
 //! description's soles and palms as contact boxes, the tree balance controller
-//! ([`TreeBalanceController`]) reading the plant's measured base and joint state.
+//! ([`mcdcm_control::TreeBalanceController`]) reading the plant's measured base and joint state.
 
-use mcdcm_control::{TreeBalanceController, TreeMeasured};
+use mcdcm_control::TreeMeasured;
 use mcdcm_plant::{Environment, TreeContactBox, TreePlant, TreeWorldSettings};
 use mcdcm_urdf::UrdfRobot;
 use nalgebra::{Isometry3, Translation3};
@@ -57,26 +57,4 @@ pub fn measure(plant: &TreePlant, m: &mut TreeMeasured) {
     m.base_angular_velocity = w;
     plant.joint_positions_into(&mut m.q);
     plant.joint_velocities_into(&mut m.q_dot);
-}
-
-/// Controller and plant of a URDF robot, ticked together.
-pub struct TreeClosedLoop {
-    /// The simulated robot.
-    pub plant: TreePlant,
-    /// The controller.
-    pub controller: TreeBalanceController,
-    /// The last measured state.
-    pub measured: TreeMeasured,
-    /// Δt (s).
-    pub dt: f64,
-}
-
-impl TreeClosedLoop {
-    /// Measures, ticks the controller on `reference` and steps the plant by Δt.
-    pub fn step(&mut self, reference: &mcdcm_control::ComReference) -> Result<(), SimError> {
-        measure(&self.plant, &mut self.measured);
-        let tau = self.controller.tick(&self.measured, reference);
-        self.plant.step(tau, self.dt)?;
-        Ok(())
-    }
 }

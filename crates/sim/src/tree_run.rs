@@ -4,7 +4,9 @@
 //! fall and the metrics are [`crate::ClosedLoop`]'s. The [`Sample`]s carry everything but the
 //! joint columns (`q`, `tau`: TORO's 24 joints), which stay zero.
 
-use mcdcm_control::{ComReference, TreeBalanceController, TreeJointGains, TreeMeasured, TreeRobot};
+use mcdcm_control::{
+    BalanceGains, ComReference, TreeBalanceController, TreeJointGains, TreeMeasured, TreeRobot,
+};
 use mcdcm_plant::{NUM_LIMBS, TreePlant, TreeWorldSettings};
 use mcdcm_robot::Limb;
 use mcdcm_urdf::UrdfRobot;
@@ -13,7 +15,7 @@ use nalgebra::Vector3;
 use crate::closed_loop::SimOptions;
 use crate::environment::plant_environment;
 use crate::error::SimError;
-use crate::metrics::{Metrics, RetimingSummary, Summary};
+use crate::metrics::{Metrics, Summary};
 use crate::plan::ExecutionPlan;
 use crate::retime::{Retimer, gates};
 use crate::sample::Sample;
@@ -34,6 +36,36 @@ use crate::tree_loop::{measure, tree_plant};
 pub fn tree_contact_damping(base_inertia: f64, height: f64, dt: f64) -> (f64, f64) {
     let linear = (2.5 * base_inertia / (dt * height * height)).min(500.0);
     (linear, linear / 50.0)
+}
+
+/// `gains` adapted to the tree robot `robot` with time constant `b` (s) and control period
+/// `dt` (s): b and Δt set; the contact dampers from [`tree_contact_damping`] (the base's
+/// smallest principal moment, the CoM height b² g) and the swing impedances' damping capped by
+/// them; the CoP margin at most a tenth of the narrowest sole's width (G1's is 5 cm wide; the
+/// controller's 1 cm on each side would leave it 3 cm).
+pub fn tree_gains(robot: &UrdfRobot, mut gains: BalanceGains, b: f64, dt: f64) -> BalanceGains {
+    gains.b = b;
+    gains.dt = dt;
+    let base_inertia = robot.tree.bodies[0]
+        .inertia
+        .symmetric_eigen()
+        .eigenvalues
+        .min();
+    let (d_linear, d_angular) = tree_contact_damping(base_inertia, b * b * robot.gravity, dt);
+    (gains.d_contact_linear, gains.d_contact_angular) = (d_linear, d_angular);
+    let narrowest = robot
+        .end_effectors
+        .iter()
+        .filter(|ee| ee.limb.starts_with("foot"))
+        .map(|ee| (ee.cop_max[0] - ee.cop_min[0]).min(ee.cop_max[1] - ee.cop_min[1]))
+        .fold(f64::INFINITY, f64::min);
+    gains.cop_margin = gains.cop_margin.min(0.1 * narrowest);
+    // The swing impedances damp the end effectors' world twists too, so the same bound.
+    for limb_gains in [&mut gains.foot, &mut gains.hand] {
+        limb_gains.d_linear = limb_gains.d_linear.min(d_linear);
+        limb_gains.d_angular = limb_gains.d_angular.min(d_angular);
+    }
+    gains
 }
 
 /// A plan on a URDF robot, closed loop.
@@ -75,31 +107,7 @@ impl TreePlanLoop {
         let (base, q) = tree_initial_posture(robot, &schedule, &plan.scenario.x0)?;
         let model = &plan.scenario.robot;
         let b = model.time_constant();
-        let mut gains = options.gains;
-        gains.b = b;
-        gains.dt = options.dt;
-        let base_inertia = robot.tree.bodies[0]
-            .inertia
-            .symmetric_eigen()
-            .eigenvalues
-            .min();
-        let (d_linear, d_angular) =
-            tree_contact_damping(base_inertia, b * b * model.gravity, options.dt);
-        (gains.d_contact_linear, gains.d_contact_angular) = (d_linear, d_angular);
-        // The CoP margin: at most a tenth of the narrowest sole's width (G1's is 5 cm wide; the
-        // controller's 1 cm on each side would leave it 3 cm).
-        let narrowest = robot
-            .end_effectors
-            .iter()
-            .filter(|ee| ee.limb.starts_with("foot"))
-            .map(|ee| (ee.cop_max[0] - ee.cop_min[0]).min(ee.cop_max[1] - ee.cop_min[1]))
-            .fold(f64::INFINITY, f64::min);
-        gains.cop_margin = gains.cop_margin.min(0.1 * narrowest);
-        // The swing impedances damp the end effectors' world twists too, so the same bound.
-        for limb_gains in [&mut gains.foot, &mut gains.hand] {
-            limb_gains.d_linear = limb_gains.d_linear.min(d_linear);
-            limb_gains.d_angular = limb_gains.d_angular.min(d_angular);
-        }
+        let gains = tree_gains(robot, options.gains, b, options.dt);
         let mut controller = TreeBalanceController::new(
             TreeRobot::from_urdf(robot),
             gains,
@@ -201,8 +209,7 @@ impl TreePlanLoop {
         }
         let was_fallen = self.fell_at.is_some();
         if was_fallen && !self.controller.in_fallback() {
-            let q = self.measured.q.clone();
-            self.controller.enter_fallback(&q)?;
+            self.controller.enter_fallback(&self.measured.q)?;
         }
         let plan = &self.plan;
         let retimed = self
@@ -308,19 +315,7 @@ impl TreePlanLoop {
             wall_s,
             self.options.contact_threshold,
         );
-        let e = self.options.model_error;
-        Summary {
-            push: self.options.push.map(|p| crate::metrics::PushRecord {
-                start_s: p.start,
-                force_n: p.force,
-                duration_s: p.duration,
-            }),
-            friction: e.friction,
-            mass_scale: e.mass_scale,
-            com_offset_m: [e.com_offset.x, e.com_offset.y, e.com_offset.z],
-            retiming: RetimingSummary::from_retimer(&self.retimer),
-            ..summary
-        }
+        crate::closed_loop::with_run_options(summary, &self.options, &self.retimer)
     }
 }
 
@@ -340,10 +335,7 @@ pub fn run_tree(
     let mut sim = TreePlanLoop::new(plan, options, robot, settings)?;
     let mut csv = match output.dir {
         Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|source| SimError::Io {
-                path: dir.display().to_string(),
-                source,
-            })?;
+            crate::run::create_dir(dir)?;
             let names: Vec<String> = robot
                 .tree
                 .bodies
