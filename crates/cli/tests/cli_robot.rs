@@ -314,6 +314,34 @@ fn the_fitted_wall_lean_plans_for_every_robot() {
     );
 }
 
+/// scripts/step_over_fit.rhai fits the paper's step_over to whatever robot file it is given: it
+/// plans for TORO (its default), G1 and Talos with nothing else, and a robot whose legs leave no
+/// room for the sphere is an error saying so.
+#[test]
+fn the_fitted_step_over_plans_for_every_robot() {
+    for robot in [
+        "../scenarios/robots/toro.yaml",
+        "../scenarios/robots/g1_model.yaml",
+        "../scenarios/robots/talos_model.yaml",
+    ] {
+        let param = format!("robot={robot}");
+        let plan = plan_file(robot, &["scripts/step_over_fit.rhai", "--param", &param]);
+        assert_eq!(plan["feasible"], true, "{robot}: {}", plan["failure"]);
+        assert_eq!(plan["stances"].as_array().unwrap().len(), 7, "{robot}");
+    }
+    // A bound on the radius that leaves no sphere is refused, naming the robot.
+    let out = mcdcm(&[
+        "plan",
+        "scripts/step_over_fit.rhai",
+        "--param",
+        "radius_max=0.001",
+        "-q",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("TORO") && err.contains("no room"), "{err}");
+}
+
 /// The share root of example-robot-data 6.0.0 (its `cmeel.prefix/share`), or why there is none:
 /// first the folders of `MCDCM_ROBOT_PATH`, then what `importlib.metadata` of a Python says
 /// (tests/run's venv: `$MCDCM_CACHE/venv` or `~/.cache/mcdcm/venv`, then the clone's `.venv`,

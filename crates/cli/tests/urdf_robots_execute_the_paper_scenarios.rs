@@ -3,30 +3,48 @@
 //! default gains, meet the paper scenarios' tracking limits (`common::tracking_violations`):
 //! TORO from its exported URDF on `scenarios/{step_over,wall_lean}.yaml`, G1 and Talos (their
 //! URDFs from example-robot-data, found through `MCDCM_ROBOT_PATH`, which tests/run sets) on
-//! `scenarios/{g1,talos}/`. The largest normal force over f_z,max is printed, not bounded: the
-//! G1 hands' 40 N limit is hit harder at touch-down (docs/urdf-robots.md). A scenario planned
-//! for another robot's model is refused, naming both masses.
+//! `scenarios/{g1,talos}/`. The same for the scenarios fitted to each robot file by
+//! `scripts/step_over_fit.rhai` and `scripts/wall_lean_fit.rhai`, given nothing but the robot's
+//! derived planning model, on every robot's tree and on TORO's built-in plant. The largest
+//! normal force over f_z,max is printed, not bounded: the G1 hands' 40 N limit is hit harder at
+//! touch-down (docs/urdf-robots.md). A scenario planned for another robot's model is refused,
+//! naming both masses.
 
 mod common;
 
 use common::{mcdcm, scratch, tracking_violations};
 
-/// Runs `scenario` on `description` and returns its summary.json.
-fn run(scenario: &str, description: &str, roots: &[String]) -> serde_json::Value {
-    let out = scratch(&format!("urdf-{}", scenario.replace(['/', '.'], "_")));
+/// Runs `scenario` (with the script parameters `params`) on `description`'s tree, or on TORO's
+/// built-in plant for `None`, and returns its summary.json.
+fn run_with(
+    scenario: &str,
+    params: &[&str],
+    description: Option<&str>,
+    roots: &[String],
+) -> serde_json::Value {
+    let name = format!("{scenario}{params:?}{description:?}");
+    let out = scratch(&format!(
+        "urdf-{}",
+        name.replace(|c: char| !c.is_alphanumeric(), "_")
+    ));
     let mut args = vec![
         "run",
         scenario,
-        "--urdf-robot",
-        description,
         "--out",
         out.to_str().unwrap(),
         "--no-mcap",
         "-q",
     ];
+    for p in params {
+        args.extend_from_slice(&["--param", p]);
+    }
+    if let Some(d) = description {
+        args.extend_from_slice(&["--urdf-robot", d]);
+    }
     for r in roots {
         args.extend_from_slice(&["--robot-path", r]);
     }
+    let description = description.unwrap_or("the built-in plant");
     let output = mcdcm(&args);
     assert_eq!(
         output.status.code(),
@@ -38,7 +56,7 @@ fn run(scenario: &str, description: &str, roots: &[String]) -> serde_json::Value
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     eprintln!(
-        "{scenario} on {description}: CoM RMS {:.2} mm, max {:.2} mm, final {:.2} mm, tilt {:.2}°, slip feet {:.2} mm, hands {:.2} mm, timing {:.1} ms, clearance {:?}, max f/f_z,max {:.2}",
+        "{scenario} {params:?} on {description}: CoM RMS {:.2} mm, max {:.2} mm, final {:.2} mm, tilt {:.2}°, slip feet {:.2} mm, hands {:.2} mm, timing {:.1} ms, clearance {:?}, max f/f_z,max {:.2}",
         summary["com_rms_m"].as_f64().unwrap() * 1e3,
         summary["com_max_m"].as_f64().unwrap() * 1e3,
         summary["final_com_error_m"].as_f64().unwrap() * 1e3,
@@ -53,6 +71,11 @@ fn run(scenario: &str, description: &str, roots: &[String]) -> serde_json::Value
         summary["max_contact_force_ratio"].as_f64().unwrap(),
     );
     summary
+}
+
+/// Runs `scenario` on `description`'s tree and returns its summary.json.
+fn run(scenario: &str, description: &str, roots: &[String]) -> serde_json::Value {
+    run_with(scenario, &[], Some(description), roots)
 }
 
 fn both_scenarios(scenarios: [&str; 2], description: &str, roots: &[String]) {
@@ -115,6 +138,32 @@ fn talos_executes_both_paper_scenarios() {
             &roots,
         );
     }
+}
+
+/// The fitting scripts build the paper's scenarios from a robot file alone; each fitted
+/// scenario runs within the limits on each robot's tree, and TORO's also on its built-in plant.
+#[test]
+fn the_scenarios_fitted_to_each_robot_file_execute_on_it() {
+    let mut cases: Vec<(&str, Option<&str>)> = vec![
+        ("toro.yaml", None),
+        ("toro.yaml", Some("scenarios/robots/toro_urdf.yaml")),
+    ];
+    let roots = robot_data();
+    if roots.is_some() {
+        cases.push(("g1_model.yaml", Some("scenarios/robots/g1.yaml")));
+        cases.push(("talos_model.yaml", Some("scenarios/robots/talos.yaml")));
+    }
+    let roots = roots.unwrap_or_default();
+    let mut bad = Vec::new();
+    for (model, description) in cases {
+        let param = format!("robot=../scenarios/robots/{model}");
+        for script in ["scripts/step_over_fit.rhai", "scripts/wall_lean_fit.rhai"] {
+            let s = run_with(script, &[&param], description, &roots);
+            let case = format!("{script} for {model} on {description:?}");
+            bad.extend(tracking_violations(&case, &s, 0.01, None));
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 
 #[test]
