@@ -38,6 +38,7 @@ mod sample;
 mod schedule;
 mod tree_initial;
 mod tree_loop;
+mod tree_plan_controller;
 mod tree_run;
 
 pub use checkpoint::Checkpoints;
@@ -61,4 +62,5 @@ pub use schedule::{
 };
 pub use tree_initial::tree_initial_posture;
 pub use tree_loop::{CONTACT_BOX_THICKNESS, measure, standing_base, tree_plant};
+pub use tree_plan_controller::TreePlanController;
 pub use tree_run::{TreePlanLoop, run_tree, tree_contact_damping, tree_gains};

@@ -4,24 +4,18 @@
 //! fall and the metrics are [`crate::ClosedLoop`]'s. The [`Sample`]s carry everything but the
 //! joint columns (`q`, `tau`: TORO's 24 joints), which stay zero.
 
-use mcdcm_control::{
-    BalanceGains, ComReference, TreeBalanceController, TreeJointGains, TreeMeasured, TreeRobot,
-};
-use mcdcm_plant::{NUM_LIMBS, TreePlant, TreeWorldSettings};
-use mcdcm_robot::Limb;
-use mcdcm_urdf::UrdfRobot;
-use nalgebra::Vector3;
-
 use crate::closed_loop::SimOptions;
 use crate::environment::plant_environment;
 use crate::error::SimError;
 use crate::metrics::{Metrics, Summary};
 use crate::plan::ExecutionPlan;
-use crate::retime::{Retimer, gates};
 use crate::sample::Sample;
-use crate::schedule::{LimbCommand, Schedule};
-use crate::tree_initial::tree_initial_posture;
 use crate::tree_loop::{measure, tree_plant};
+use crate::tree_plan_controller::TreePlanController;
+use mcdcm_control::{BalanceGains, TreeBalanceController, TreeMeasured};
+use mcdcm_plant::{NUM_LIMBS, TreePlant, TreeWorldSettings};
+use mcdcm_robot::Limb;
+use mcdcm_urdf::UrdfRobot;
 
 /// The end-effector dampers of a supporting limb of a tree robot (N·s/m, N·m·s/rad), for a
 /// base of smallest principal moment `base_inertia` (kg·m²) at CoM height `height` (m) and
@@ -68,22 +62,15 @@ pub fn tree_gains(robot: &UrdfRobot, mut gains: BalanceGains, b: f64, dt: f64) -
     gains
 }
 
-/// A plan on a URDF robot, closed loop.
+/// A plan on a URDF robot, closed loop: [`TreePlanController`] on the measured state of the
+/// robot's rapier multibody.
 pub struct TreePlanLoop {
-    plan: ExecutionPlan,
-    schedule: Schedule,
-    options: SimOptions,
-    controller: TreeBalanceController,
+    control: TreePlanController,
     plant: TreePlant,
     measured: TreeMeasured,
-    tau: Vec<f64>,
-    retimer: Retimer,
-    commands: [LimbCommand; NUM_LIMBS],
     metrics: Metrics,
     sample: Sample,
     fz_max: [f64; NUM_LIMBS],
-    fell_at: Option<f64>,
-    b: f64,
     k: u64,
     last_tick: u64,
     plant_seconds: f64,
@@ -101,19 +88,10 @@ impl TreePlanLoop {
         robot: &UrdfRobot,
         settings: TreeWorldSettings,
     ) -> Result<Self, SimError> {
-        options.validate()?;
         let env = plant_environment(&plan.scenario.environment)?;
-        let schedule = Schedule::new(&plan, options.schedule);
-        let (base, q) = tree_initial_posture(robot, &schedule, &plan.scenario.x0)?;
-        let model = &plan.scenario.robot;
-        let b = model.time_constant();
-        let gains = tree_gains(robot, options.gains, b, options.dt);
-        let mut controller = TreeBalanceController::new(
-            TreeRobot::from_urdf(robot),
-            gains,
-            TreeJointGains::default(),
-        )?;
-        controller.set_posture_reference(&q)?;
+        let control = TreePlanController::new(plan, options.clone(), robot)?;
+        let (base, q) = control.initial_posture();
+        let (base, q) = (*base, q.to_vec());
         let simulated = UrdfRobot {
             tree: options.model_error.apply_to_tree(&robot.tree)?,
             ..robot.clone()
@@ -124,34 +102,20 @@ impl TreePlanLoop {
         };
         let mut plant = tree_plant(&simulated, &env, settings)?;
         plant.set_configuration(&base, &q)?;
-        let commands = Limb::ALL.map(|limb| schedule.command(limb, 0.0));
-        let gate_list = if options.retime.enabled {
-            gates(&plan, &schedule, &gains, &options.retime, &options.schedule)
-        } else {
-            Vec::new()
-        };
-        let retimer = Retimer::new(options.retime, gate_list);
+        let plan = control.plan();
         let mut fz_max = [0.0; NUM_LIMBS];
         for limb in Limb::ALL {
-            fz_max[limb.index()] = model.limb(limb).fz_max;
+            fz_max[limb.index()] = plan.scenario.robot.limb(limb).fz_max;
         }
         let last_tick = ((plan.total + options.settle_time) / options.dt).round() as u64;
-        let metrics = Metrics::new(commands.map(|c| c.holding));
+        let metrics = Metrics::new(control.commands().map(|c| c.holding));
         Ok(Self {
-            tau: vec![0.0; q.len()],
             measured: TreeMeasured::at_rest(base, q),
-            plan,
-            schedule,
-            options,
-            controller,
+            control,
             plant,
-            retimer,
-            commands,
             metrics,
             sample: Sample::default(),
             fz_max,
-            fell_at: None,
-            b,
             k: 0,
             last_tick,
             plant_seconds: 0.0,
@@ -163,14 +127,20 @@ impl TreePlanLoop {
         &self.plant
     }
 
-    /// The controller.
+    /// The controller half.
+    pub fn plan_controller(&self) -> &TreePlanController {
+        &self.control
+    }
+
+    /// The tree balance controller.
     pub fn controller(&self) -> &TreeBalanceController {
-        &self.controller
+        self.control.controller()
     }
 
     /// Ticks a full run takes (the plan, the settling time, the re-timing's delay so far).
     pub fn total_ticks(&self) -> u64 {
-        self.last_tick + (self.retimer.delay() / self.options.dt).ceil() as u64
+        let dt = self.control.options().dt;
+        self.last_tick + (self.control.retimer().delay() / dt).ceil() as u64
     }
 
     /// Whether the run is over: every tick done, or fallen.
@@ -180,7 +150,7 @@ impl TreePlanLoop {
 
     /// Time of the next tick (s).
     pub fn time(&self) -> f64 {
-        self.k as f64 * self.options.dt
+        self.k as f64 * self.control.options().dt
     }
 
     /// Wall-clock time in the plant's steps so far (s).
@@ -188,98 +158,25 @@ impl TreePlanLoop {
         self.plant_seconds
     }
 
-    /// One tick: measure, the limbs' tasks, the controller, the metrics, one plant step.
+    /// One tick: measure, the controller half, the metrics, one plant step.
     pub fn step(&mut self) -> Result<&Sample, SimError> {
         let t = self.time();
         measure(&self.plant, &mut self.measured);
-        let m = &self.measured;
-        let finite = m.q.iter().chain(&m.q_dot).all(|v| v.is_finite())
-            && m.base.translation.vector.iter().all(|v| v.is_finite());
-        if !finite {
-            return Err(SimError::NonFinite {
-                t,
-                what: "measured state",
-            });
-        }
+        let (threshold, dt) = {
+            let o = self.control.options();
+            (o.contact_threshold, o.dt)
+        };
         let s = &mut self.sample;
         for l in 0..NUM_LIMBS {
             let position = self.plant.contact_pose(l).translation.vector;
-            let threshold = self.options.contact_threshold;
             s.set_measured_contact(l, &self.plant.contact_wrench(l), position, threshold);
         }
-        let was_fallen = self.fell_at.is_some();
-        if was_fallen && !self.controller.in_fallback() {
-            self.controller.enter_fallback(&self.measured.q)?;
-        }
-        let plan = &self.plan;
-        let retimed = self
-            .retimer
-            .reference(t, self.b, |tau| plan.trajectory.eval(tau));
-        let (tau_plan, reference) = (retimed.tau, retimed.state);
-        let boost = self
-            .retimer
-            .recovery_gain(self.controller.gains().k_xi.x, self.b);
-        self.controller.set_recovery_gain(boost);
-        for limb in Limb::ALL {
-            let l = limb.index();
-            let command = self.schedule.command(limb, tau_plan);
-            self.controller.set_limb_task(l, command.task)?;
-            s.planned_contact[l] = command.holding;
-            self.commands[l] = command;
-        }
-        let tau = self
-            .controller
-            .tick(&self.measured, &ComReference::from_dcm_state(&reference));
-        self.tau.copy_from_slice(tau);
-        if self.tau.iter().any(|v| !v.is_finite()) {
-            return Err(SimError::NonFinite {
-                t,
-                what: "joint torque command",
-            });
-        }
-        let c = &self.controller;
-        let (com, com_vel) = (c.com(), c.com_velocity());
-        let estimate = *c.com_offset_estimate();
-        s.t = t;
-        s.plan_time = tau_plan;
-        s.stance = self.plan.stance_at(tau_plan.min(self.plan.total));
-        s.com_ref = reference.com;
-        s.com_vel_ref = reference.com_vel;
-        s.com_acc_ref = reference.com_acc;
-        s.com = com;
-        s.com_vel = com_vel;
+        let was_fallen = self.control.fell_at().is_some();
+        self.control.tick(t, &self.measured, s)?;
         s.com_true = self.plant.com();
-        s.com_offset_estimate = estimate.offset;
-        s.com_shift = estimate.shift;
-        s.force_estimate = c.disturbance_estimate();
-        s.dcm_ref = reference.dcm;
-        s.dcm = com + self.b * com_vel; // (1)
-        s.vrp_ref = reference.vrp;
-        let base = self.measured.base;
-        s.base_position = base.translation.vector;
-        s.torso = base.rotation;
-        s.torso_tilt = (base.rotation * c.robot().upright.inverse() * Vector3::z())
-            .z
-            .clamp(-1.0, 1.0)
-            .acos();
-        for l in 0..NUM_LIMBS {
-            s.wrench_cmd[l] = c.commanded_limb_wrench(l);
-        }
-        s.w_div = c.last_solution().map_or(0.0, |sol| sol.w_div_norm());
-        if self.fell_at.is_none()
-            && (s.torso_tilt > self.options.fall_tilt
-                || (s.com + s.com_offset_estimate - s.com_ref).norm() > self.options.fall_com_error)
-        {
-            self.fell_at = Some(t);
-        }
-        if self.fell_at.is_none() {
-            let xi = com + estimate.shift + self.b * (com_vel + estimate.shift_velocity);
-            self.retimer
-                .advance(t, &(xi - reference.dcm), self.options.dt);
-        }
         let mut normals = [None; NUM_LIMBS];
         let mut clearance: Option<f64> = None;
-        for (l, command) in self.commands.iter().enumerate() {
+        for (l, command) in self.control.commands().iter().enumerate() {
             normals[l] = command.contact_normal;
             if command.swinging
                 && let Some((d, _)) = self.plant.contact_clearance(l)
@@ -287,18 +184,18 @@ impl TreePlanLoop {
                 clearance = Some(clearance.map_or(d, |c: f64| c.min(d)));
             }
         }
-        let model = &self.plan.scenario.robot;
-        s.set_measured_vrp(self.b, model.mass, model.gravity);
+        let model = &self.control.plan().scenario.robot;
+        s.set_measured_vrp(self.control.time_constant(), model.mass, model.gravity);
         self.metrics.add(s, &normals, &self.fz_max, clearance);
-        if !was_fallen && let Some(at) = self.fell_at {
+        if !was_fallen && let Some(at) = self.control.fell_at() {
             self.metrics.fell(at);
         }
-        if let Some(push) = &self.options.push {
+        if let Some(push) = &self.control.options().push {
             self.plant
-                .set_base_external_force(push.force_on_tick(self.k, self.options.dt));
+                .set_base_external_force(push.force_on_tick(self.k, dt));
         }
         let start = std::time::Instant::now();
-        self.plant.step(&self.tau, self.options.dt)?;
+        self.plant.step(self.control.torques(), dt)?;
         self.plant_seconds += start.elapsed().as_secs_f64();
         self.k += 1;
         Ok(&self.sample)
@@ -306,16 +203,18 @@ impl TreePlanLoop {
 
     /// The metrics so far; `wall_s` the wall-clock time the run took (s).
     pub fn summary(&self, wall_s: f64) -> Summary {
+        let plan = self.control.plan();
+        let options = self.control.options();
         let summary = self.metrics.summary(
-            &self.plan.scenario.name,
-            self.plan.seed,
-            &self.schedule,
-            self.options.dt,
-            self.plan.total,
+            &plan.scenario.name,
+            plan.seed,
+            self.control.schedule(),
+            options.dt,
+            plan.total,
             wall_s,
-            self.options.contact_threshold,
+            options.contact_threshold,
         );
-        crate::closed_loop::with_run_options(summary, &self.options, &self.retimer)
+        crate::closed_loop::with_run_options(summary, options, self.control.retimer())
     }
 }
 
@@ -349,7 +248,7 @@ pub fn run_tree(
         }
         None => None,
     };
-    let t_end = sim.total_ticks() as f64 * sim.options.dt;
+    let t_end = sim.total_ticks() as f64 * sim.control.options().dt;
     let mut samples = Vec::new();
     if output.keep_samples {
         samples.reserve(sim.total_ticks() as usize);
@@ -360,7 +259,7 @@ pub fn run_tree(
         let sample = *sim.step()?;
         wall += start.elapsed().as_secs_f64();
         if let Some(csv) = csv.as_mut() {
-            csv.write_joints(&sample, &sim.tau, &sim.measured.q)?;
+            csv.write_joints(&sample, sim.control.torques(), &sim.measured.q)?;
         }
         if output.keep_samples {
             samples.push(sample);
