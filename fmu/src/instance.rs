@@ -51,7 +51,7 @@ use mcdcm_dcm::Trajectory;
 use nalgebra::Vector3;
 
 use crate::controller::{ControllerData, Outputs};
-use crate::fmi2_types::{Status, status_kind};
+use crate::fmi2_types::Status;
 use crate::internal_plant::{InternalPlant, PushLog};
 use crate::joints_plant::JointsPlant;
 use crate::logger::{Category, Logger};
@@ -66,7 +66,7 @@ use crate::variables::{
 use mcdcm_fmi2::Guarded as _;
 /// The co-simulation state machine's states and masks, shared with ToroPlant.
 pub use mcdcm_fmi2::state::State;
-use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM};
+use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP};
 use mcdcm_plant::ModelError;
 
 /// The parameter values.
@@ -952,13 +952,7 @@ impl Instance {
 
     /// fmi2GetRealStatus.
     pub fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status {
-        self.call("fmi2GetRealStatus", STEP | TERM, |s| {
-            if kind != status_kind::LAST_SUCCESSFUL_TIME {
-                return Ok(Status::Discard);
-            }
-            *value = s.clock.time;
-            Ok(Status::Ok)
-        })
+        self.last_successful_time(kind, value, |s| s.clock.time)
     }
 
     /// fmi2GetFMUstate: `reuse` is a snapshot to overwrite.
@@ -966,23 +960,12 @@ impl Instance {
         &mut self,
         reuse: Option<&mut Snapshot>,
     ) -> Result<Option<Snapshot>, Status> {
-        let mut made = None;
-        let status = self.call("fmi2GetFMUstate", ANY_BUT_FATAL, |s| {
+        self.snapshot_into(reuse, |s| {
             if let Some(p) = s.plant.as_mut() {
                 p.checkpoint();
             }
-            let snap = Snapshot::of(s);
-            match reuse {
-                Some(r) => *r = snap,
-                None => made = Some(snap),
-            }
-            Ok(Status::Ok)
-        });
-        if status == Status::Ok {
-            Ok(made)
-        } else {
-            Err(status)
-        }
+            Snapshot::of(s)
+        })
     }
 
     /// fmi2SetFMUstate.
@@ -1081,8 +1064,8 @@ impl mcdcm_fmi2::Model for Instance {
     type Snapshot = Snapshot;
     const MODEL_IDENTIFIER: &'static str = crate::model_description::MODEL_IDENTIFIER;
 
-    fn guid() -> &'static str {
-        crate::model_description::guid()
+    fn check_guid(given: Option<&str>, _resources: Option<&std::path::Path>) -> Result<(), String> {
+        mcdcm_fmi2::model::same_guid(given, crate::model_description::guid())
     }
     fn new(log: Logger, resources: Option<PathBuf>) -> Self {
         Instance::new(log, resources)

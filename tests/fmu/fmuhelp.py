@@ -70,7 +70,8 @@ class Slave:
         self.log = Log()
         self.callbacks = make_callbacks(self.log)
         self.fmu = FMU2Slave(guid=model.guid, unzipDirectory=str(unzipped),
-                             modelIdentifier="MultiContactDcm", instanceName=name)
+                             modelIdentifier=model.coSimulation.modelIdentifier,
+                             instanceName=name)
         self.freed = False
         if instantiate:
             self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging)

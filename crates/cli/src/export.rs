@@ -27,6 +27,9 @@ pub struct ExportRequest {
     pub samples: usize,
     /// Seed of those configurations.
     pub sample_seed: u64,
+    /// Export this URDF robot (its description; the scenario planned on its derived model)
+    /// instead of TORO: the MJCF of its tree with the scenario's environment.
+    pub urdf_robot: Option<crate::run::UrdfRun>,
 }
 
 /// How an export ended.
@@ -53,6 +56,18 @@ pub fn run_export(
         ));
     }
     let (scenario, inputs) = crate::outputs::load_input(path, params)?;
+    // A URDF robot is checked before planning: its tree must be the scenario's robot model.
+    let tree_robot = match &request.urdf_robot {
+        Some(u) => {
+            if request.urdf.is_some() || request.dynamics.is_some() {
+                return Err(
+                    "--urdf and --dynamics-json export TORO; with --urdf-robot only --mjcf".into(),
+                );
+            }
+            Some(crate::run::load_tree_robot(u, &scenario)?)
+        }
+        None => None,
+    };
     let outputs: Vec<&PathBuf> = std::iter::once(&request.mjcf)
         .chain(request.urdf.iter())
         .chain(request.dynamics.iter())
@@ -79,8 +94,13 @@ pub fn run_export(
         let why = outcome.failure.map(|f| f.to_string()).unwrap_or_default();
         return Ok(ExportStatus::Infeasible(why));
     }
-    let config = plant_config(&scenario.robot);
     let environment = plant_environment(&scenario.environment).map_err(|e| e.to_string())?;
+    if let Some(robot) = &tree_robot {
+        let text = tree_mjcf(robot, scenario, &outcome, &environment)?;
+        write_all(&[(&request.mjcf, text)])?;
+        return Ok(ExportStatus::Written);
+    }
+    let config = plant_config(&scenario.robot);
     let mut ranges = JointRanges::default();
     for limb in Limb::ALL {
         let p = scenario.robot.limb(limb);
@@ -116,6 +136,41 @@ pub fn run_export(
     }
     write_all(&files)?;
     Ok(ExportStatus::Written)
+}
+
+/// The MJCF of `robot`'s tree for a closed loop on `scenario`: the scenario's environment, the
+/// soles and palms as the only geoms touching it, the rapier tree plant's joint armature and
+/// damping ([`mcdcm_plant::TreeWorldSettings`]), keyframe `init` at the posture the plan starts
+/// from ([`mcdcm_sim::TreePlanController::initial_posture`]).
+fn tree_mjcf(
+    robot: &mcdcm_urdf::UrdfRobot,
+    scenario: mcdcm_planner::Scenario,
+    outcome: &mcdcm_planner::PlanOutcome,
+    environment: &Environment,
+) -> Result<String, String> {
+    let exec = ExecutionPlan::from_outcome(scenario, outcome).map_err(|e| e.to_string())?;
+    let control = mcdcm_sim::TreePlanController::new(exec, SimOptions::default(), robot)
+        .map_err(|e| e.to_string())?;
+    let (base, q) = control.initial_posture();
+    let urdf = mcdcm_urdf::read_urdf(&robot.urdf).map_err(|e| e.to_string())?;
+    let settings = mcdcm_plant::TreeWorldSettings::default();
+    let options = mcdcm_plant::export::TreeMjcfOptions {
+        environment: Some(environment),
+        armature: settings.armature,
+        damping: settings.damping,
+        urdf_collisions: false,
+    };
+    let soles = crate::robot::contact_boxes(Some(robot));
+    mcdcm_plant::export::tree_to_mjcf(
+        &robot.tree,
+        &urdf,
+        &robot.name,
+        robot.gravity,
+        &soles,
+        Some((base, q)),
+        &options,
+    )
+    .map_err(|e| format!("MJCF: {e}"))
 }
 
 /// Whether two output paths name the same file.

@@ -199,6 +199,15 @@ enum Command {
         /// Tests: seed of the configurations in --dynamics-json.
         #[arg(long, default_value_t = 1, hide = true)]
         dynamics_seed: u64,
+        /// Export this humanoid's own URDF tree instead of TORO (a robot description whose
+        /// derived planning model the scenario uses): its MJCF with the scenario's environment,
+        /// only the soles and palms touching it, keyframe `init` where the plan starts
+        /// (docs/urdf-robots.md)
+        #[arg(long, value_name = "FILE")]
+        urdf_robot: Option<PathBuf>,
+        /// A folder to look for that robot's URDF in (repeatable; before MCDCM_ROBOT_PATH)
+        #[arg(long = "robot-path", value_name = "DIR")]
+        robot_path: Vec<PathBuf>,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -483,6 +492,8 @@ fn main() -> ExitCode {
             dynamics_json,
             dynamics_samples,
             dynamics_seed,
+            urdf_robot,
+            robot_path,
             quiet,
         } => {
             let params: Params = params.into_iter().collect();
@@ -492,6 +503,10 @@ fn main() -> ExitCode {
                 dynamics: dynamics_json,
                 samples: dynamics_samples,
                 sample_seed: dynamics_seed,
+                urdf_robot: urdf_robot.map(|description| run::UrdfRun {
+                    description,
+                    roots: robot_path,
+                }),
             };
             match export::run_export(&scenario, &params, seed, &request, quiet) {
                 Ok(export::ExportStatus::Written) => ExitCode::SUCCESS,

@@ -154,31 +154,12 @@ pub fn run_robot(request: &RobotRequest) -> Result<String, String> {
             (Isometry3::translation(0.0, 0.0, -lowest), r.nominal.clone())
         });
         let posture = init.as_ref().map(|(b, q)| (b, q.as_slice()));
-        // Each end effector's sole or palm as a 1 cm box standing on its contact plane.
-        let soles: Vec<_> = robot
-            .iter()
-            .flat_map(|r| &r.end_effectors)
-            .map(|e| {
-                let h = SOLE_THICKNESS;
-                let centre = Vector3::new(
-                    0.5 * (e.cop_min[0] + e.cop_max[0]),
-                    0.5 * (e.cop_min[1] + e.cop_max[1]),
-                    0.5 * h,
-                );
-                mcdcm_plant::export::ContactBox {
-                    name: format!("{}_contact", e.limb),
-                    body: e.body,
-                    pose: e.placement * Isometry3::translation(centre.x, centre.y, centre.z),
-                    half: [
-                        0.5 * (e.cop_max[0] - e.cop_min[0]),
-                        0.5 * (e.cop_max[1] - e.cop_min[1]),
-                        0.5 * h,
-                    ],
-                }
-            })
-            .collect();
-        let text = mcdcm_plant::export::tree_to_mjcf(&tree, &urdf, name, gravity, &soles, posture)
-            .map_err(|e| format!("MJCF: {e}"))?;
+        let soles = contact_boxes(robot.as_ref());
+        let options = mcdcm_plant::export::TreeMjcfOptions::default();
+        let text = mcdcm_plant::export::tree_to_mjcf(
+            &tree, &urdf, name, gravity, &soles, posture, &options,
+        )
+        .map_err(|e| format!("MJCF: {e}"))?;
         files.push((out, text));
     }
     if let Some(out) = &request.dynamics {
@@ -192,6 +173,33 @@ pub fn run_robot(request: &RobotRequest) -> Result<String, String> {
     let refs: Vec<(&PathBuf, String)> = files.into_iter().collect();
     write_all(&refs)?;
     Ok(text)
+}
+
+/// Each end effector's sole or palm of `robot` as a 1 cm box standing on its contact plane
+/// (the MJCF's `<limb>_contact` geoms).
+pub(crate) fn contact_boxes(robot: Option<&UrdfRobot>) -> Vec<mcdcm_plant::export::ContactBox> {
+    robot
+        .iter()
+        .flat_map(|r| &r.end_effectors)
+        .map(|e| {
+            let h = SOLE_THICKNESS;
+            let centre = Vector3::new(
+                0.5 * (e.cop_min[0] + e.cop_max[0]),
+                0.5 * (e.cop_min[1] + e.cop_max[1]),
+                0.5 * h,
+            );
+            mcdcm_plant::export::ContactBox {
+                name: format!("{}_contact", e.limb),
+                body: e.body,
+                pose: e.placement * Isometry3::translation(centre.x, centre.y, centre.z),
+                half: [
+                    0.5 * (e.cop_max[0] - e.cop_min[0]),
+                    0.5 * (e.cop_max[1] - e.cop_min[1]),
+                    0.5 * h,
+                ],
+            }
+        })
+        .collect()
 }
 
 /// The derived planning model beside Table I's form.

@@ -396,7 +396,10 @@ pub fn bench_tree_step(robots: &[PathBuf], roots: &[PathBuf]) -> Result<(), Stri
 
 /// Loads the robot description of `--urdf-robot` and checks that `scenario`'s robot model is
 /// its derived one (the same total mass to 10⁻⁹ relative).
-fn load_tree_robot(u: &UrdfRun, scenario: &Scenario) -> Result<mcdcm_urdf::UrdfRobot, String> {
+pub(crate) fn load_tree_robot(
+    u: &UrdfRun,
+    scenario: &Scenario,
+) -> Result<mcdcm_urdf::UrdfRobot, String> {
     if u.description
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))

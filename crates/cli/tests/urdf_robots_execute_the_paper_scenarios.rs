@@ -202,4 +202,40 @@ fn a_scenario_planned_for_another_robot_is_refused() {
     let err = String::from_utf8_lossy(&output.stderr);
     assert!(err.contains("needs a robot description"), "{err}");
     assert!(!out.join("plan.json").exists());
+    // `mcdcm export --urdf-robot` refuses the same mismatch, and TORO's other exports beside
+    // it, writing nothing.
+    let mjcf = out.join("robot.xml");
+    for extra in [&[][..], &["--urdf", "x.urdf"][..]] {
+        let (scenario, description) = if extra.is_empty() {
+            (
+                "scenarios/g1/wall_lean.yaml",
+                "scenarios/robots/toro_urdf.yaml",
+            )
+        } else {
+            (
+                "scenarios/wall_lean.yaml",
+                "scenarios/robots/toro_urdf.yaml",
+            )
+        };
+        let mut args = vec![
+            "export",
+            scenario,
+            "--urdf-robot",
+            description,
+            "--mjcf",
+            mjcf.to_str().unwrap(),
+            "-q",
+        ];
+        args.extend_from_slice(extra);
+        let output = mcdcm(&args);
+        assert_eq!(output.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&output.stderr);
+        let expected = if extra.is_empty() {
+            "weighs"
+        } else {
+            "only --mjcf"
+        };
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(!mjcf.exists(), "{args:?} wrote the MJCF");
+    }
 }

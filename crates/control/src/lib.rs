@@ -83,6 +83,7 @@ pub use gains::{BalanceGains, LimbGains};
 pub use jacobian::LimbKinematics;
 pub use state::RobotState;
 pub use tree_controller::{
-    TreeBalanceController, TreeJointGains, TreeLimb, TreeMeasured, TreeRobot, end_effector_limits,
+    TreeBalanceController, TreeControllerMemory, TreeJointGains, TreeLimb, TreeMeasured, TreeRobot,
+    end_effector_limits,
 };
 pub use whole_body_com::{Centroidal, MeasuredState, WholeBodyCom};

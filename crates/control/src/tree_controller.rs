@@ -204,6 +204,16 @@ enum Owner {
     Task,
 }
 
+/// What a [`TreeBalanceController`] carries from one tick to the next
+/// ([`TreeBalanceController::memory`]); everything else a tick computes afresh.
+#[derive(Debug, Clone)]
+pub struct TreeControllerMemory {
+    law: CentroidalLaw,
+    tasks: [LimbTask; NUM_LIMBS],
+    fallback: Vec<f64>,
+    in_fallback: bool,
+}
+
 /// The balance controller on a tree. See the module docs for the law.
 #[derive(Debug, Clone)]
 pub struct TreeBalanceController {
@@ -371,6 +381,35 @@ impl TreeBalanceController {
     /// Whether the fallback runs.
     pub fn in_fallback(&self) -> bool {
         self.in_fallback
+    }
+
+    /// A copy of what carries over from tick to tick (the centroidal law's observer, estimates
+    /// and QP warm start, the limb tasks, the fallback), for [`Self::restore`].
+    pub fn memory(&self) -> TreeControllerMemory {
+        TreeControllerMemory {
+            law: self.law.clone(),
+            tasks: self.tasks,
+            fallback: self.fallback.clone(),
+            in_fallback: self.in_fallback,
+        }
+    }
+
+    /// Copies what carries over into `memory` (a [`Self::memory`] of this controller or of a
+    /// clone of it), reusing its storage: allocates nothing.
+    pub fn memory_into(&self, memory: &mut TreeControllerMemory) {
+        memory.law.clone_from(&self.law);
+        memory.tasks = self.tasks;
+        memory.fallback.clone_from(&self.fallback);
+        memory.in_fallback = self.in_fallback;
+    }
+
+    /// Goes back to a [`Self::memory`] of this controller: the next tick is then the one that
+    /// followed the copy. Allocates nothing.
+    pub fn restore(&mut self, memory: &TreeControllerMemory) {
+        self.law.clone_from(&memory.law);
+        self.tasks = memory.tasks;
+        self.fallback.clone_from(&memory.fallback);
+        self.in_fallback = memory.in_fallback;
     }
 
     /// The whole-body CoM of the last tick (m, world).

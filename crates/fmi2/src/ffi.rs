@@ -136,27 +136,23 @@ pub unsafe fn fmi2Instantiate<M: Model>(
                 M::MODEL_IDENTIFIER
             ));
         }
-        let g = unsafe { opt_str(fmu_guid) }.map(|s| s.to_string_lossy().into_owned());
-        if g.as_deref() != Some(M::guid()) {
-            return reject(format!(
-                "GUID {} does not match this binary's {}",
-                g.as_deref().unwrap_or("NULL"),
-                M::guid()
-            ));
-        }
         let loc =
             unsafe { opt_str(fmu_resource_location) }.map(|s| s.to_string_lossy().into_owned());
-        let resources = match resource_dir(loc.as_deref()) {
-            Ok(r) => r,
-            Err(why) => {
-                log.log(
-                    Status::Warning,
-                    <M::Category as LogCategory>::WARNING,
-                    &format!("fmi2Instantiate: {why}; only absolute scenario paths will work"),
-                );
-                None
-            }
+        let (resources, location_problem) = match resource_dir(loc.as_deref()) {
+            Ok(r) => (r, None),
+            Err(why) => (None, Some(why)),
         };
+        let g = unsafe { opt_str(fmu_guid) }.map(|s| s.to_string_lossy().into_owned());
+        if let Err(why) = M::check_guid(g.as_deref(), resources.as_deref()) {
+            return reject(why);
+        }
+        if let Some(why) = location_problem {
+            log.log(
+                Status::Warning,
+                <M::Category as LogCategory>::WARNING,
+                &format!("fmi2Instantiate: {why}; only absolute scenario paths will work"),
+            );
+        }
         let inst = Box::new(M::new(log, resources));
         Box::into_raw(inst) as Fmi2Component
     }));

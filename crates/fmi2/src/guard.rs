@@ -62,6 +62,50 @@ pub trait Guarded: Sized {
         }
     }
 
+    /// fmi2GetFMUstate of any model: `take` makes the snapshot inside the checked call (any
+    /// state but Fatal); it overwrites `reuse` when the importer gave one (then `Ok(None)`).
+    fn snapshot_into<S>(
+        &mut self,
+        reuse: Option<&mut S>,
+        take: impl FnOnce(&mut Self) -> S,
+    ) -> Result<Option<S>, Status> {
+        let mut made = None;
+        let status = self.call("fmi2GetFMUstate", crate::state::ANY_BUT_FATAL, |s| {
+            let snap = take(s);
+            match reuse {
+                Some(r) => *r = snap,
+                None => made = Some(snap),
+            }
+            Ok(Status::Ok)
+        });
+        if status == Status::Ok {
+            Ok(made)
+        } else {
+            Err(status)
+        }
+    }
+
+    /// fmi2GetRealStatus of any model: `fmi2LastSuccessfulTime` is `time` (s), every other
+    /// kind is fmi2Discard.
+    fn last_successful_time(
+        &mut self,
+        kind: i32,
+        value: &mut f64,
+        time: impl FnOnce(&Self) -> f64,
+    ) -> Status {
+        self.call(
+            "fmi2GetRealStatus",
+            crate::state::STEP | crate::state::TERM,
+            |s| {
+                if kind != crate::types::status_kind::LAST_SUCCESSFUL_TIME {
+                    return Ok(Status::Discard);
+                }
+                *value = time(s);
+                Ok(Status::Ok)
+            },
+        )
+    }
+
     /// After a panic caught at the FMI boundary: the Fatal state and a log line.
     fn panicked(&mut self, function: &str, message: &str) {
         *self.state_mut() = State::Fatal;

@@ -34,8 +34,11 @@ pub trait Model: Guarded {
     /// The modelIdentifier (the shared library's name), named in fmi2Instantiate's errors.
     const MODEL_IDENTIFIER: &'static str;
 
-    /// The GUID fmi2Instantiate accepts.
-    fn guid() -> &'static str;
+    /// Whether fmi2Instantiate accepts `guid` (NULL as `None`), given the unpacked resources/
+    /// folder: `Err` says why not. A model with one interface compares with its own GUID
+    /// ([`same_guid`]); one whose interface comes from its resources (a robot's joints) reads
+    /// them.
+    fn check_guid(guid: Option<&str>, resources: Option<&std::path::Path>) -> Result<(), String>;
     /// A new instance in the Instantiated state; `resources` is the unpacked resources/ folder
     /// when the importer gave one.
     fn new(log: Logger<Self::Category>, resources: Option<PathBuf>) -> Self;
@@ -127,5 +130,17 @@ pub trait Model: Guarded {
         body: impl FnOnce() -> Result<(), String>,
     ) -> Status {
         self.call(function, ANY_BUT_FATAL, |_| body().map(|_| Status::Ok))
+    }
+}
+
+/// The check of [`Model::check_guid`] for a model whose GUID is `own`.
+pub fn same_guid(given: Option<&str>, own: &str) -> Result<(), String> {
+    if given == Some(own) {
+        Ok(())
+    } else {
+        Err(format!(
+            "GUID {} does not match this binary's {own}",
+            given.unwrap_or("NULL")
+        ))
     }
 }

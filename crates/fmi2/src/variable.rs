@@ -92,6 +92,61 @@ impl<S, D> Table<S, D> {
     }
 }
 
+impl<S, D: Default> Table<S, D> {
+    /// Appends a variable with the next value reference, no `min` or `max` and the default
+    /// `deps`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add(
+        &mut self,
+        name: String,
+        ty: VarType,
+        causality: &'static str,
+        variability: &'static str,
+        initial: Option<&'static str>,
+        start: Option<String>,
+        unit: Option<&'static str>,
+        description: String,
+        slot: S,
+    ) {
+        self.push(Var {
+            name,
+            vr: 0,
+            ty,
+            causality,
+            variability,
+            initial,
+            start,
+            unit,
+            min: None,
+            max: None,
+            description,
+            slot,
+            deps: D::default(),
+        });
+    }
+
+    /// Appends a continuous Real output, calculated.
+    pub fn real_output(
+        &mut self,
+        name: String,
+        unit: Option<&'static str>,
+        description: String,
+        slot: S,
+    ) {
+        self.add(
+            name,
+            VarType::Real,
+            "output",
+            "continuous",
+            Some("calculated"),
+            None,
+            unit,
+            description,
+            slot,
+        );
+    }
+}
+
 /// The variable of value reference `vr` in `table`.
 pub fn by_vr<S, D>(table: &[Var<S, D>], vr: u32) -> Option<&Var<S, D>> {
     table.get(vr as usize)

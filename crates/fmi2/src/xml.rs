@@ -109,6 +109,26 @@ pub fn header(
     description: &str,
     generation_tool: &str,
 ) {
+    header_with(
+        x,
+        model_identifier,
+        guid,
+        description,
+        generation_tool,
+        true,
+    );
+}
+
+/// [`header`] for a model that gets and sets FMU states but serializes them only when
+/// `can_serialize` (the `canSerializeFMUstate` flag).
+pub fn header_with(
+    x: &mut String,
+    model_identifier: &str,
+    guid: &str,
+    description: &str,
+    generation_tool: &str,
+    can_serialize: bool,
+) {
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
@@ -117,7 +137,7 @@ pub fn header(
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{model_identifier}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
+        r#"  <CoSimulation modelIdentifier="{model_identifier}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="{can_serialize}" providesDirectionalDerivative="false"/>"#
     );
 }
 

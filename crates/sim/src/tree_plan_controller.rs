@@ -5,7 +5,10 @@
 //! reads nothing from a simulator: [`crate::TreePlanLoop`] is this plus the robot's rapier
 //! multibody, and the robot FMU (`fmu/robot/`) is this alone on an external simulator's state.
 
-use mcdcm_control::{ComReference, TreeBalanceController, TreeJointGains, TreeMeasured, TreeRobot};
+use mcdcm_control::{
+    ComReference, TreeBalanceController, TreeControllerMemory, TreeJointGains, TreeMeasured,
+    TreeRobot,
+};
 use mcdcm_plant::NUM_LIMBS;
 use mcdcm_robot::Limb;
 use mcdcm_urdf::UrdfRobot;
@@ -19,6 +22,15 @@ use crate::sample::Sample;
 use crate::schedule::{LimbCommand, Schedule};
 use crate::tree_initial::tree_initial_posture;
 use crate::tree_run::tree_gains;
+
+/// What a [`TreePlanController`] carries from tick to tick: the balance controller's memory,
+/// the plan's clock and when the robot was found fallen.
+#[derive(Debug, Clone)]
+pub struct TreePlanMemory {
+    controller: TreeControllerMemory,
+    fell_at: Option<f64>,
+    retimer: Retimer,
+}
 
 /// The plan's controller for a URDF robot on a measured state. A clone continues
 /// bit-identically.
@@ -123,6 +135,31 @@ impl TreePlanController {
     /// Plan time at which a tick first found the robot fallen, if one did.
     pub fn fell_at(&self) -> Option<f64> {
         self.fell_at
+    }
+
+    /// A copy of what carries over to the next tick.
+    pub fn memory(&self) -> TreePlanMemory {
+        TreePlanMemory {
+            controller: self.controller.memory(),
+            fell_at: self.fell_at,
+            retimer: self.retimer.snapshot(),
+        }
+    }
+
+    /// Copies what carries over to the next tick into `memory` (a [`Self::memory`] of this
+    /// controller or of a clone of it), reusing its storage: allocates nothing.
+    pub fn memory_into(&self, memory: &mut TreePlanMemory) {
+        self.controller.memory_into(&mut memory.controller);
+        memory.fell_at = self.fell_at;
+        memory.retimer.restore_from(&self.retimer);
+    }
+
+    /// Goes back to a [`Self::memory`] of this controller: the next tick is then the one that
+    /// followed the copy. Allocates nothing.
+    pub fn restore(&mut self, memory: &TreePlanMemory) {
+        self.controller.restore(&memory.controller);
+        self.fell_at = memory.fell_at;
+        self.retimer.restore_from(&memory.retimer);
     }
 
     /// The torques of the last tick (N·m; N for prismatic joints), tree order.

@@ -1,9 +1,18 @@
 //! `mcdcm-fmu-package`: builds `MultiContactDcm.fmu`, `ToroPlant.fmu` and the closed loop of
-//! the two, `closed_loop.ssp`, from the libraries built beside this program.
+//! the two, `closed_loop.ssp`, from the libraries built beside this program; or, with
+//! `--robot`, the `RobotDcm` FMU of one URDF robot.
 //!
 //! ```text
 //! mcdcm-fmu-package [--out PATH] [--plant-out PATH] [--ssp-out PATH] [--scenario SCENARIO]
+//! mcdcm-fmu-package --robot DESCRIPTION [--robot-scenario SCENARIO] [--robot-path DIR]… [--robot-out PATH]
 //! ```
+//!
+//! `--robot` (a robot description relative to the workspace, e.g. `scenarios/robots/g1.yaml`)
+//! writes `--robot-out` (default `$CARGO_TARGET_DIR/fmu/RobotDcm_<stem>.fmu`) alone: the
+//! robot's URDF is found as `mcdcm run --urdf-robot` finds it (`--robot-path`, then
+//! `MCDCM_ROBOT_PATH`) and packed; `--robot-scenario` (default `scenarios/<stem>/step_over.yaml`,
+//! `<stem>` the description's file stem) is the default of its `scenario` parameter, and its
+//! plan's duration + 1 s the DefaultExperiment's stopTime.
 //!
 //! Without an output flag all three are written to `$CARGO_TARGET_DIR/fmu/` (else
 //! `target/fmu/` in the workspace): `MultiContactDcm.fmu`, `ToroPlant.fmu` and
@@ -20,7 +29,7 @@ use MultiContactDcm::package::{entries, experiment_of, system_entries};
 use MultiContactDcm::variables::DEFAULT_SCENARIO;
 use mcdcm_fmi2::archive::write_zip;
 
-const USAGE: &str = "usage: mcdcm-fmu-package [--out PATH] [--plant-out PATH] [--ssp-out PATH] [--scenario SCENARIO]";
+const USAGE: &str = "usage: mcdcm-fmu-package [--out PATH] [--plant-out PATH] [--ssp-out PATH] [--scenario SCENARIO]\n       mcdcm-fmu-package --robot DESCRIPTION [--robot-scenario SCENARIO] [--robot-path DIR]... [--robot-out PATH]";
 
 #[derive(Default)]
 struct Args {
@@ -28,6 +37,10 @@ struct Args {
     plant: Option<PathBuf>,
     ssp: Option<PathBuf>,
     scenario: Option<String>,
+    robot: Option<String>,
+    robot_scenario: Option<String>,
+    robot_paths: Vec<PathBuf>,
+    robot_out: Option<PathBuf>,
 }
 
 fn parse(args: &[String]) -> Result<Args, String> {
@@ -45,6 +58,19 @@ fn parse(args: &[String]) -> Result<Args, String> {
                 a.scenario = Some(value.clone());
                 continue;
             }
+            "--robot" => {
+                a.robot = Some(value.clone());
+                continue;
+            }
+            "--robot-scenario" => {
+                a.robot_scenario = Some(value.clone());
+                continue;
+            }
+            "--robot-path" => {
+                a.robot_paths.push(PathBuf::from(value));
+                continue;
+            }
+            "--robot-out" => &mut a.robot_out,
             _ => return Err(format!("unknown argument '{flag}'\n{USAGE}")),
         };
         *slot = Some(PathBuf::from(value));
@@ -71,15 +97,20 @@ fn run() -> Result<(), String> {
     let workspace = workspace.canonicalize().unwrap_or(workspace);
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut a = parse(&args)?;
+    if a.robot.is_some() {
+        return package_robot(&a, &workspace);
+    }
+    if a.robot_scenario.is_some() || !a.robot_paths.is_empty() || a.robot_out.is_some() {
+        return Err(format!(
+            "--robot-scenario, --robot-path and --robot-out need --robot\n{USAGE}"
+        ));
+    }
     let scenario = a
         .scenario
         .clone()
         .unwrap_or_else(|| DEFAULT_SCENARIO.to_string());
     if a.controller.is_none() && a.plant.is_none() && a.ssp.is_none() {
-        let dir = std::env::var_os("CARGO_TARGET_DIR")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| workspace.join("target"))
-            .join("fmu");
+        let dir = fmu_dir(&workspace);
         let ssp = match Path::new(&scenario).file_stem() {
             Some(stem) if scenario != DEFAULT_SCENARIO => {
                 format!("closed_loop_{}.ssp", stem.to_string_lossy())
@@ -136,6 +167,59 @@ fn run() -> Result<(), String> {
             experiment.step_size
         );
     }
+    Ok(())
+}
+
+/// The directory the FMUs go to by default: `$CARGO_TARGET_DIR/fmu`, else `target/fmu`.
+fn fmu_dir(workspace: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace.join("target"))
+        .join("fmu")
+}
+
+/// `--robot`: the RobotDcm FMU of one robot description.
+fn package_robot(a: &Args, workspace: &Path) -> Result<(), String> {
+    let description = a.robot.as_deref().expect("called with --robot");
+    let stem = Path::new(description)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "robot".into());
+    let scenario = a
+        .robot_scenario
+        .clone()
+        .unwrap_or_else(|| format!("scenarios/{stem}/step_over.yaml"));
+    if !workspace.join(&scenario).is_file() {
+        return Err(format!(
+            "--robot {description}: no scenario {scenario} in the workspace; name one with --robot-scenario\n{USAGE}"
+        ));
+    }
+    let roots = mcdcm_robot_dcm::robot::search_roots(&a.robot_paths);
+    let robot = mcdcm_robot_dcm::robot::load(workspace, description, &scenario, &roots)?;
+    let experiment = mcdcm_robot_dcm::package::experiment_of(&robot, workspace)?;
+    let exe = std::env::current_exe().map_err(|e| format!("own path: {e}"))?;
+    let dir = exe.parent().ok_or("the program has no folder")?;
+    let entries = mcdcm_robot_dcm::package::entries(
+        &library(dir, "RobotDcm"),
+        workspace,
+        &robot,
+        &experiment,
+    )?;
+    let out = a
+        .robot_out
+        .clone()
+        .unwrap_or_else(|| fmu_dir(workspace).join(format!("RobotDcm_{stem}.fmu")));
+    let files = write_zip(&out, &entries)?;
+    let out = out.canonicalize().unwrap_or(out);
+    eprintln!(
+        "wrote {} ({} files; {} with {} joints, scenario {scenario}, DefaultExperiment stopTime {:?} s, stepSize {:?} s)",
+        out.display(),
+        files.len(),
+        robot.robot.name,
+        robot.joints.len(),
+        experiment.stop_time,
+        experiment.step_size
+    );
     Ok(())
 }
 

@@ -51,50 +51,7 @@ pub fn to_mjcf(export: &RobotExport<'_>) -> Result<String, PlantError> {
     write_settings(&mut w, c.gravity, mu);
 
     w.open("worldbody", &[]);
-    let env = export.environment;
-    let env_geom = |w: &mut XmlWriter, mut attrs: Vec<(&str, String)>| {
-        attrs.push(("contype", ENV_BITS.0.into()));
-        attrs.push(("conaffinity", ENV_BITS.1.into()));
-        attrs.push(("rgba", "0.75 0.75 0.7 1".into()));
-        w.empty("geom", &attrs);
-    };
-    if let Some(h) = env.ground_height {
-        let [hx, hy, hz] = GROUND_HALF;
-        env_geom(
-            &mut w,
-            vec![
-                ("name", "ground".into()),
-                ("type", "box".into()),
-                ("size", nums(&[hx, hy, hz])),
-                ("pos", nums(&[0.0, 0.0, h - hz])),
-            ],
-        );
-    }
-    for (i, b) in env.boxes.iter().enumerate() {
-        let q = b.rotation.quaternion();
-        let half = 0.5 * b.size;
-        env_geom(
-            &mut w,
-            vec![
-                ("name", format!("box_{i}")),
-                ("type", "box".into()),
-                ("size", nums(half.as_slice())),
-                ("pos", nums(b.center.as_slice())),
-                ("quat", nums(&[q.w, q.i, q.j, q.k])),
-            ],
-        );
-    }
-    for (i, s) in env.spheres.iter().enumerate() {
-        env_geom(
-            &mut w,
-            vec![
-                ("name", format!("sphere_{i}")),
-                ("type", "sphere".into()),
-                ("size", nums(&[s.radius])),
-                ("pos", nums(s.center.as_slice())),
-            ],
-        );
-    }
+    write_environment(&mut w, export.environment);
 
     let base = &export.posture.base;
     let bq = base.rotation.quaternion();
@@ -201,6 +158,54 @@ pub fn to_mjcf(export: &RobotExport<'_>) -> Result<String, PlantError> {
     w.close();
     debug_assert_eq!(JOINT_NAMES.len(), JOINTS_PER_LIMB);
     Ok(w.finish())
+}
+
+/// The environment's geoms (colliding with the robot's only): the ground as rapier's cuboid,
+/// the boxes and the spheres.
+pub(crate) fn write_environment(w: &mut XmlWriter, env: &crate::Environment) {
+    let env_geom = |w: &mut XmlWriter, mut attrs: Vec<(&str, String)>| {
+        attrs.push(("contype", ENV_BITS.0.into()));
+        attrs.push(("conaffinity", ENV_BITS.1.into()));
+        attrs.push(("rgba", "0.75 0.75 0.7 1".into()));
+        w.empty("geom", &attrs);
+    };
+    if let Some(h) = env.ground_height {
+        let [hx, hy, hz] = GROUND_HALF;
+        env_geom(
+            w,
+            vec![
+                ("name", "ground".into()),
+                ("type", "box".into()),
+                ("size", nums(&[hx, hy, hz])),
+                ("pos", nums(&[0.0, 0.0, h - hz])),
+            ],
+        );
+    }
+    for (i, b) in env.boxes.iter().enumerate() {
+        let q = b.rotation.quaternion();
+        let half = 0.5 * b.size;
+        env_geom(
+            w,
+            vec![
+                ("name", format!("box_{i}")),
+                ("type", "box".into()),
+                ("size", nums(half.as_slice())),
+                ("pos", nums(b.center.as_slice())),
+                ("quat", nums(&[q.w, q.i, q.j, q.k])),
+            ],
+        );
+    }
+    for (i, s) in env.spheres.iter().enumerate() {
+        env_geom(
+            w,
+            vec![
+                ("name", format!("sphere_{i}")),
+                ("type", "sphere".into()),
+                ("size", nums(&[s.radius])),
+                ("pos", nums(s.center.as_slice())),
+            ],
+        );
+    }
 }
 
 /// `compiler`, `option` and the geom `default` every exported MJCF shares: radians,

@@ -20,7 +20,7 @@ mod urdf;
 mod xml;
 
 pub use mjcf::to_mjcf;
-pub use tree_mjcf::{ContactBox, tree_to_mjcf};
+pub use tree_mjcf::{ContactBox, TreeMjcfOptions, tree_to_mjcf};
 pub use urdf::{EFFORT_LIMIT, VELOCITY_LIMIT, to_urdf};
 
 use nalgebra::Vector3;

@@ -20,8 +20,7 @@ use std::ffi::{CString, c_char};
 use std::path::PathBuf;
 use std::time::Instant;
 
-use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP, TERM};
-use mcdcm_fmi2::types::status_kind;
+use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP};
 use mcdcm_fmi2::{Guarded, Model, State, Status};
 use mcdcm_plant::NUM_JOINTS;
 
@@ -224,8 +223,8 @@ impl Model for Instance {
     type Snapshot = Snapshot;
     const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
 
-    fn guid() -> &'static str {
-        guid()
+    fn check_guid(given: Option<&str>, _resources: Option<&std::path::Path>) -> Result<(), String> {
+        mcdcm_fmi2::model::same_guid(given, guid())
     }
 
     fn new(log: Logger, resources: Option<PathBuf>) -> Self {
@@ -406,30 +405,11 @@ impl Model for Instance {
     }
 
     fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status {
-        self.call("fmi2GetRealStatus", STEP | TERM, |s| {
-            if kind != status_kind::LAST_SUCCESSFUL_TIME {
-                return Ok(Status::Discard);
-            }
-            *value = s.clock.time;
-            Ok(Status::Ok)
-        })
+        self.last_successful_time(kind, value, |s| s.clock.time)
     }
 
     fn get_fmu_state(&mut self, reuse: Option<&mut Snapshot>) -> Result<Option<Snapshot>, Status> {
-        let mut made = None;
-        let status = self.call("fmi2GetFMUstate", ANY_BUT_FATAL, |s| {
-            let snap = Snapshot::of(s);
-            match reuse {
-                Some(r) => *r = snap,
-                None => made = Some(snap),
-            }
-            Ok(Status::Ok)
-        });
-        if status == Status::Ok {
-            Ok(made)
-        } else {
-            Err(status)
-        }
+        self.snapshot_into(reuse, |s| Snapshot::of(s))
     }
 
     fn set_fmu_state(&mut self, snap: &mut Snapshot) -> Status {

@@ -115,57 +115,9 @@ fn joint_units(j: &str) -> (&'static str, &'static str, &'static str) {
     }
 }
 
-struct Builder(Table<Slot>);
-
-impl Builder {
-    #[allow(clippy::too_many_arguments)]
-    fn push(
-        &mut self,
-        name: String,
-        ty: VarType,
-        causality: &'static str,
-        variability: &'static str,
-        initial: Option<&'static str>,
-        start: Option<String>,
-        unit: Option<&'static str>,
-        description: String,
-        slot: Slot,
-    ) {
-        self.0.push(Var {
-            name,
-            vr: 0,
-            ty,
-            causality,
-            variability,
-            initial,
-            start,
-            unit,
-            min: None,
-            max: None,
-            description,
-            slot,
-            deps: (),
-        });
-    }
-
-    fn output(&mut self, name: String, unit: Option<&'static str>, d: String, i: usize) {
-        self.push(
-            name,
-            VarType::Real,
-            "output",
-            "continuous",
-            Some("calculated"),
-            None,
-            unit,
-            d,
-            Slot::Real(i),
-        );
-    }
-}
-
 fn build() -> Vec<Var> {
-    let mut b = Builder(Table::new());
-    b.push(
+    let mut b: Table<Slot> = Table::new();
+    b.add(
         "scenario".into(),
         VarType::String,
         "parameter",
@@ -176,7 +128,7 @@ fn build() -> Vec<Var> {
         "Scenario file (.yaml or .rhai), relative to the FMU's resources/ or absolute: the environment and the initial posture (MultiContactDcm's init.* for the same scenario, planned with the scenario's seed and margin)".into(),
         Slot::Scenario,
     );
-    b.push(
+    b.add(
         "step".into(),
         VarType::Real,
         "parameter",
@@ -191,7 +143,7 @@ fn build() -> Vec<Var> {
         let l = limb.name();
         for (k, j) in JOINT_NAMES.iter().enumerate() {
             let unit = joint_units(j).2;
-            b.push(
+            b.add(
                 format!("tau.{l}.{j}"),
                 VarType::Real,
                 "input",
@@ -205,35 +157,35 @@ fn build() -> Vec<Var> {
         }
     }
     for (i, ax) in AXES.iter().enumerate() {
-        b.output(
+        b.real_output(
             format!("sensor.base.p.{ax}"),
             Some("m"),
             format!("Position of the torso (base) frame origin, {ax}, world frame"),
-            out::BASE_P + i,
+            Slot::Real(out::BASE_P + i),
         );
     }
     for (i, c) in ["w", "x", "y", "z"].iter().enumerate() {
-        b.output(
+        b.real_output(
             format!("sensor.base.q.{c}"),
             None,
             format!("Torso orientation in the world, unit quaternion, {c}"),
-            out::BASE_Q + i,
+            Slot::Real(out::BASE_Q + i),
         );
     }
     for (i, ax) in AXES.iter().enumerate() {
-        b.output(
+        b.real_output(
             format!("sensor.base.v.{ax}"),
             Some("m/s"),
             format!("Velocity of the torso frame origin, {ax}, world axes"),
-            out::BASE_V + i,
+            Slot::Real(out::BASE_V + i),
         );
     }
     for (i, ax) in AXES.iter().enumerate() {
-        b.output(
+        b.real_output(
             format!("sensor.base.omega.{ax}"),
             Some("rad/s"),
             format!("Torso angular velocity, {ax}, world axes"),
-            out::BASE_OMEGA + i,
+            Slot::Real(out::BASE_OMEGA + i),
         );
     }
     for (kind, at, what) in [("q", out::Q, "position"), ("qd", out::QD, "velocity")] {
@@ -241,29 +193,29 @@ fn build() -> Vec<Var> {
             let l = limb.name();
             for (k, j) in JOINT_NAMES.iter().enumerate() {
                 let (p, v, _) = joint_units(j);
-                b.output(
+                b.real_output(
                     format!("sensor.{kind}.{l}.{j}"),
                     Some(if kind == "q" { p } else { v }),
                     format!("Joint {what} {j} of {l}"),
-                    at + 6 * limb.index() + k,
+                    Slot::Real(at + 6 * limb.index() + k),
                 );
             }
         }
     }
     for (i, ax) in AXES.iter().enumerate() {
-        b.output(
+        b.real_output(
             format!("com.{ax}"),
             Some("m"),
             format!("Whole-body CoM, {ax}, world frame (the controller's WholeBodyCom of the state above)"),
-            out::COM + i,
+            Slot::Real(out::COM + i),
         );
     }
     for (i, ax) in AXES.iter().enumerate() {
-        b.output(
+        b.real_output(
             format!("comdot.{ax}"),
             Some("m/s"),
             format!("Whole-body CoM velocity, {ax}, world axes"),
-            out::COMDOT + i,
+            Slot::Real(out::COMDOT + i),
         );
     }
     for limb in Limb::ALL {
@@ -275,28 +227,28 @@ fn build() -> Vec<Var> {
             } else {
                 ("N.m", "torque about the end-effector point")
             };
-            b.output(
+            b.real_output(
                 format!("{l}.measured.{c}"),
                 Some(unit),
                 format!("Contact wrench on {l} over the last plant step, {what}, world axes (0 before the first step)"),
-                base + k,
+                Slot::Real(base + k),
             );
         }
-        b.output(
+        b.real_output(
             format!("{l}.measured.fn"),
             Some("N"),
             format!("Normal contact force on {l} over the last plant step"),
-            base + 6,
+            Slot::Real(base + 6),
         );
     }
-    b.output(
+    b.real_output(
         "torso.tilt".into(),
         Some("rad"),
         "Angle between the torso's z axis and the world's".into(),
-        out::TILT,
+        Slot::Real(out::TILT),
     );
     let tilt = mcdcm_sim::SimOptions::default().fall_tilt;
-    b.push(
+    b.add(
         "fallen".into(),
         VarType::Boolean,
         "output",
@@ -308,7 +260,7 @@ fn build() -> Vec<Var> {
         Slot::Fallen,
     );
     debug_assert_eq!(NUM_JOINTS, 24);
-    b.0.0
+    b.0
 }
 
 #[cfg(test)]

@@ -1,0 +1,678 @@
+//! One RobotDcm instance: the checked state machine of [`mcdcm_fmi2::state`] around a
+//! [`TreePlanController`].
+//!
+//! **When the plan is made.** At fmi2ExitInitializationMode, or at the first getter of an
+//! output in initialization mode: the `scenario` (with `scriptParams`) is loaded and planned on
+//! the robot's derived model, which must weigh what the robot's tree weighs; the controller is
+//! built with `K_xi` and `controlPeriod`. Changing a parameter in initialization mode plans
+//! again at the next need. An infeasible plan is an error naming its first failure.
+//!
+//! **Ticks.** Tick k runs at time k Δt from the start (Δt = `controlPeriod`) on the inputs set
+//! at the communication point t_0 + k Δt, when an output is first read there or at the doStep
+//! that leaves it; fmi2DoStep(t, Δt) commits it. Setting an input again at the same point
+//! computes the tick again from the state the previous doStep committed, so only the inputs
+//! present at doStep enter the future. A doStep's h must equal `controlPeriod` within 1e-9
+//! relative and t be the current communication point. Inputs are checked when set (a NaN or
+//! infinite value is fmi2Error naming the variable and changes nothing) and at the tick (the
+//! base quaternion must be unit within [`QUATERNION_TOLERANCE`]).
+//!
+//! **Errors** put the instance in the Error state (Reset or SetFMUstate lead on); a failing
+//! call changes nothing before it fails.
+
+use std::ffi::{CString, c_char};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use mcdcm_control::{BalanceGains, TreeMeasured};
+use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP};
+use mcdcm_fmi2::{Guarded, Model, State, Status};
+use mcdcm_robot::Limb;
+use mcdcm_sim::{ExecutionPlan, Sample, SimOptions, TreePlanController, TreePlanMemory};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+
+use crate::logger::{Category, Logger};
+use crate::model_description::MODEL_IDENTIFIER;
+use crate::robot::{RobotInfo, from_resources};
+use crate::snapshot::Snapshot;
+use crate::variables::{DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, Layout, Slot, VECTORS, Var, VarType};
+
+pub use mcdcm_fmi2::clock::Clock;
+use mcdcm_fmi2::clock::TIME_EPS;
+
+/// Largest |‖q‖ − 1| accepted for `sensor.base.q` (−).
+pub const QUATERNION_TOLERANCE: f64 = 1e-6;
+
+/// Largest `controlPeriod` accepted (s).
+pub const MAX_CONTROL_PERIOD: f64 = 0.01;
+
+type Res = Result<Status, String>;
+
+/// The parameter values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Params {
+    /// `scenario` (a C string, so fmi2GetString can hand out a pointer into it).
+    pub scenario: CString,
+    /// `scriptParams`.
+    pub script_params: CString,
+    /// `K_xi` (1/s).
+    pub k_xi: f64,
+    /// `controlPeriod` (s).
+    pub control_period: f64,
+}
+
+impl Params {
+    /// The start values of `robot`'s FMU.
+    pub fn defaults(robot: &RobotInfo) -> Params {
+        Params {
+            scenario: CString::new(robot.scenario.as_str()).unwrap_or_default(),
+            script_params: CString::default(),
+            k_xi: DEFAULT_K_XI,
+            control_period: DEFAULT_CONTROL_PERIOD,
+        }
+    }
+}
+
+/// The plan and the controller of a set of parameters.
+#[derive(Clone)]
+pub struct Built {
+    /// The parameters it was made from.
+    pub params: Params,
+    /// The controller, after the tick computed last.
+    pub control: TreePlanController,
+    /// The controller's state after the last committed tick.
+    pub committed: TreePlanMemory,
+    /// The measured state of the tick (scratch).
+    pub measured: TreeMeasured,
+    /// The tick's sample (scratch).
+    pub sample: Sample,
+    /// Whether the robot was found fallen by a committed tick.
+    pub fallen: bool,
+}
+
+/// One FMU instance.
+pub struct Instance {
+    pub(crate) log: Logger,
+    resources: Option<PathBuf>,
+    /// The robot, or why the resources do not give one.
+    robot: Result<Arc<RobotInfo>, String>,
+    pub(crate) state: State,
+    pub(crate) params: Params,
+    pub(crate) inputs: Vec<f64>,
+    pub(crate) clock: Clock,
+    /// Ticks committed (the pending tick's index).
+    pub(crate) ticks: u64,
+    pub(crate) built: Option<Box<Built>>,
+    pub(crate) outputs: Vec<f64>,
+    pub(crate) outputs_valid: bool,
+    pub(crate) active: [bool; 4],
+    pub(crate) stance: i32,
+}
+
+fn default_inputs(layout: &Layout) -> Vec<f64> {
+    let mut v = vec![0.0; layout.inputs()];
+    v[Layout::BASE_Q] = 1.0;
+    v
+}
+
+impl Instance {
+    /// A new instance in the Instantiated state, its robot read from `resources`.
+    pub fn new(log: Logger, resources: Option<PathBuf>) -> Instance {
+        let robot = match resources.as_deref() {
+            Some(r) => from_resources(r).map(Arc::new),
+            None => Err("no resources folder: a RobotDcm FMU reads its robot from it".into()),
+        };
+        let (params, inputs, outputs) = match &robot {
+            Ok(r) => (
+                Params::defaults(r),
+                default_inputs(&r.layout),
+                vec![0.0; r.layout.outputs()],
+            ),
+            Err(_) => (
+                Params {
+                    scenario: CString::default(),
+                    script_params: CString::default(),
+                    k_xi: DEFAULT_K_XI,
+                    control_period: DEFAULT_CONTROL_PERIOD,
+                },
+                Vec::new(),
+                Vec::new(),
+            ),
+        };
+        Instance {
+            log,
+            resources,
+            robot,
+            state: State::Instantiated,
+            params,
+            inputs,
+            clock: Clock::default(),
+            ticks: 0,
+            built: None,
+            outputs,
+            outputs_valid: false,
+            active: [false; 4],
+            stance: 0,
+        }
+    }
+
+    /// The state.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> Result<&Arc<RobotInfo>, String> {
+        self.robot.as_ref().map_err(|e| e.clone())
+    }
+
+    fn var(&self, vr: u32, ty: VarType) -> Result<&Var, String> {
+        let robot = self.robot.as_ref().map_err(|e| e.clone())?;
+        let v = mcdcm_fmi2::variable::by_vr(&robot.table, vr)
+            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+        if v.ty != ty {
+            return Err(format!(
+                "'{}' (value reference {vr}) is a {}, not a {}",
+                v.name,
+                v.ty.name(),
+                ty.name()
+            ));
+        }
+        Ok(v)
+    }
+
+    fn settable(&self, v: &Var) -> Result<(), String> {
+        match v.slot {
+            Slot::Scenario | Slot::ScriptParams | Slot::KXi | Slot::ControlPeriod
+                if self.state == State::StepComplete =>
+            {
+                Err(format!(
+                    "parameter '{}' is fixed after initialization; set it before \
+                     fmi2ExitInitializationMode",
+                    v.name
+                ))
+            }
+            Slot::Scenario | Slot::ScriptParams | Slot::KXi | Slot::ControlPeriod => Ok(()),
+            Slot::Input(_) => Ok(()),
+            _ => Err(format!("'{}' is an output; outputs cannot be set", v.name)),
+        }
+    }
+
+    /// The plan and controller of the current parameters, made when missing or made from
+    /// other values.
+    fn ensure_built(&mut self) -> Result<&mut Built, String> {
+        let fits = matches!(&self.built, Some(b) if b.params == self.params);
+        if !fits {
+            let start = Instant::now();
+            let (built, line) = build(
+                self.robot.as_ref().map_err(|e| e.clone())?,
+                &self.params,
+                self.resources.as_deref(),
+            )?;
+            if self.log.enabled(Status::Ok, Category::Planner) {
+                let msg = format!(
+                    "{line}; controller built in {:.3} s",
+                    start.elapsed().as_secs_f64()
+                );
+                self.log.log(Status::Ok, Category::Planner, &msg);
+            }
+            self.built = Some(Box::new(built));
+            self.ticks = 0;
+            self.outputs_valid = false;
+        }
+        Ok(self.built.as_mut().expect("built above"))
+    }
+
+    /// Computes the pending tick's outputs when they are not current.
+    fn ensure_outputs(&mut self) -> Result<(), String> {
+        if self.outputs_valid {
+            return Ok(());
+        }
+        if self.state == State::InitializationMode {
+            self.ensure_built()?;
+        }
+        let robot = Arc::clone(self.robot.as_ref().map_err(|e| e.clone())?);
+        let l = robot.layout;
+        let t = self.ticks as f64 * self.params.control_period;
+        let b = self
+            .built
+            .as_mut()
+            .ok_or("the plan is not made yet (no communication point)")?;
+        measured_state(&robot, &self.inputs, &mut b.measured)?;
+        b.control.restore(&b.committed);
+        if let Err(e) = b.control.tick(t, &b.measured, &mut b.sample) {
+            b.control.restore(&b.committed);
+            return Err(format!("tick at t = {t} s: {e}"));
+        }
+        let o = &mut self.outputs;
+        o[l.tau()..l.tau() + l.joints].copy_from_slice(b.control.torques());
+        let (base, q0) = b.control.initial_posture();
+        put(o, l.init_p(), &base.translation.vector);
+        let r = base.rotation.quaternion();
+        o[l.init_q_base()..l.init_q_base() + 4].copy_from_slice(&[r.w, r.i, r.j, r.k]);
+        o[l.init_q()..l.init_q() + l.joints].copy_from_slice(q0);
+        let s = &b.sample;
+        let vectors = [
+            s.com,
+            s.com_vel,
+            s.com_ref,
+            s.dcm,
+            s.dcm_ref,
+            s.vrp_ref,
+            s.com_offset_estimate,
+            s.force_estimate,
+        ];
+        debug_assert_eq!(vectors.len(), VECTORS.len());
+        for (k, v) in vectors.iter().enumerate() {
+            put(o, l.vector(k), v);
+        }
+        o[l.tilt()] = s.torso_tilt;
+        o[l.plan_time()] = s.plan_time;
+        o[l.total()] = b.control.plan().total;
+        self.active = s.planned_contact;
+        self.stance = s.stance as i32;
+        self.outputs_valid = true;
+        Ok(())
+    }
+
+    fn experiment_step(&mut self, t: f64, h: f64) -> Res {
+        let end = self.clock.check_step(t, h)?;
+        let dt = self.params.control_period;
+        if (h - dt).abs() > TIME_EPS * dt {
+            return Err(format!(
+                "communication step size h = {h} s is not controlPeriod = {dt} s: RobotDcm ticks once per doStep"
+            ));
+        }
+        self.ensure_outputs()?;
+        let b = self.built.as_mut().expect("ensure_outputs needs the plan");
+        b.control.memory_into(&mut b.committed);
+        if !b.fallen && b.control.fell_at().is_some() {
+            b.fallen = true;
+            if self.log.enabled(Status::Ok, Category::Events) {
+                let msg = format!(
+                    "the robot fell at t = {t} s (plan time {:.3} s): the controller holds the posture it fell in",
+                    b.sample.plan_time
+                );
+                self.log.log(Status::Ok, Category::Events, &msg);
+            }
+        }
+        self.ticks += 1;
+        self.clock.time = end;
+        self.outputs_valid = false;
+        Ok(Status::Ok)
+    }
+}
+
+fn put(out: &mut [f64], at: usize, v: &Vector3<f64>) {
+    out[at] = v.x;
+    out[at + 1] = v.y;
+    out[at + 2] = v.z;
+}
+
+/// The plan of `params` on `robot` and its controller, and the planner's log line.
+fn build(
+    robot: &RobotInfo,
+    params: &Params,
+    resources: Option<&Path>,
+) -> Result<(Built, String), String> {
+    let text = params.scenario.to_string_lossy().into_owned();
+    let path = mcdcm_fmi2::resource::resource_path("scenario", &text, resources)?;
+    let mut script = mcdcm_script::Params::new();
+    let spec = params.script_params.to_string_lossy();
+    for (i, entry) in spec.split(';').enumerate() {
+        if entry.trim().is_empty() {
+            continue;
+        }
+        let (name, value) = mcdcm_script::parse_param(entry)
+            .map_err(|e| format!("scriptParams entry {} '{}': {e}", i + 1, entry.trim()))?;
+        script.insert(name, value);
+    }
+    let scenario =
+        mcdcm_script::load_any(&path, &script).map_err(|e| format!("scenario error: {e}"))?;
+    let (tree_mass, model_mass) = (robot.robot.tree.mass(), scenario.robot.mass);
+    if ((tree_mass - model_mass) / tree_mass).abs() > 1e-9 {
+        return Err(format!(
+            "scenario '{}' ({}) is planned on a robot model of {model_mass} kg, but {}'s tree weighs {tree_mass} kg: use a scenario on its derived model ({})",
+            scenario.name,
+            path.display(),
+            robot.robot.name,
+            robot.description
+        ));
+    }
+    let outcome = mcdcm_planner::plan(
+        &scenario,
+        &mcdcm_planner::PlanOptions::default(),
+        &mut |_| {},
+    );
+    if !outcome.feasible {
+        let why = outcome
+            .failure
+            .map(|f| f.to_string())
+            .unwrap_or_else(|| "no failure recorded".into());
+        return Err(format!(
+            "scenario '{}' ({}) is infeasible: {why}",
+            scenario.name,
+            path.display()
+        ));
+    }
+    let line = format!(
+        "planned scenario '{}' ({}) for {}, seed {}: total {:.4} s over {} stances in {:.3} s",
+        scenario.name,
+        path.display(),
+        robot.robot.name,
+        outcome.seed,
+        outcome.total,
+        scenario.stance_count(),
+        outcome.wall_s
+    );
+    let plan = ExecutionPlan::from_outcome(scenario, &outcome).map_err(|e| e.to_string())?;
+    let options = SimOptions {
+        dt: params.control_period,
+        gains: BalanceGains::with_k_xi(params.k_xi),
+        ..SimOptions::default()
+    };
+    let control = TreePlanController::new(plan, options, &robot.robot)
+        .map_err(|e| format!("controller: {e}"))?;
+    let (base, q) = control.initial_posture();
+    let measured = TreeMeasured::at_rest(*base, q.to_vec());
+    let committed = control.memory();
+    Ok((
+        Built {
+            params: params.clone(),
+            control,
+            committed,
+            measured,
+            sample: Sample::default(),
+            fallen: false,
+        },
+        line,
+    ))
+}
+
+/// The duration (s) of the plan of `params` on `robot`, scenario paths relative to `root`.
+pub fn plan_total(robot: &RobotInfo, params: &Params, root: &Path) -> Result<f64, String> {
+    Ok(build(robot, params, Some(root))?.0.control.plan().total)
+}
+
+/// The measured state the inputs give, into `m`; a quaternion that is not unit is an error
+/// naming the variable. Allocates nothing.
+fn measured_state(robot: &RobotInfo, inputs: &[f64], m: &mut TreeMeasured) -> Result<(), String> {
+    let l = robot.layout;
+    let v3 = |at: usize| Vector3::new(inputs[at], inputs[at + 1], inputs[at + 2]);
+    let q = &inputs[Layout::BASE_Q..Layout::BASE_Q + 4];
+    let quat = Quaternion::new(q[0], q[1], q[2], q[3]);
+    if (quat.norm() - 1.0).abs() > QUATERNION_TOLERANCE {
+        return Err(format!(
+            "sensor.base.q = ({}, {}, {}, {}) is not a unit quaternion (|q| = {}; tolerance {QUATERNION_TOLERANCE})",
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+            quat.norm()
+        ));
+    }
+    m.base = Isometry3::from_parts(
+        Translation3::from(v3(Layout::BASE_P)),
+        UnitQuaternion::new_normalize(quat),
+    );
+    m.base_linear_velocity = v3(Layout::BASE_V);
+    m.base_angular_velocity = v3(Layout::BASE_OMEGA);
+    m.q.copy_from_slice(&inputs[l.q()..l.q() + l.joints]);
+    m.q_dot.copy_from_slice(&inputs[l.qd()..l.qd() + l.joints]);
+    Ok(())
+}
+
+impl Guarded for Instance {
+    type Category = Category;
+
+    fn state_mut(&mut self) -> &mut State {
+        &mut self.state
+    }
+
+    fn logger(&self) -> &Logger {
+        &self.log
+    }
+}
+
+impl Model for Instance {
+    type Snapshot = Snapshot;
+    const MODEL_IDENTIFIER: &'static str = MODEL_IDENTIFIER;
+
+    fn check_guid(given: Option<&str>, resources: Option<&Path>) -> Result<(), String> {
+        let resources = resources.ok_or(
+            "no resources folder: a RobotDcm FMU reads its robot (and the GUID of its interface) from it",
+        )?;
+        let robot = from_resources(resources)?;
+        mcdcm_fmi2::model::same_guid(given, &robot.guid).map_err(|e| {
+            format!(
+                "{e} (the interface of {} from {})",
+                robot.robot.name,
+                resources.display()
+            )
+        })
+    }
+
+    fn new(log: Logger, resources: Option<PathBuf>) -> Self {
+        Instance::new(log, resources)
+    }
+
+    fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
+        self.call("fmi2SetDebugLogging", ANY_BUT_FATAL, |s| {
+            s.log.set_debug_logging(on, categories).map(|_| Status::Ok)
+        })
+    }
+
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
+        self.call("fmi2SetupExperiment", INST, |s| {
+            s.clock = Clock::setup(start_time, stop_time)?;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn enter_initialization_mode(&mut self) -> Status {
+        self.call("fmi2EnterInitializationMode", INST, |s| {
+            s.robot()?;
+            s.state = State::InitializationMode;
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn exit_initialization_mode(&mut self) -> Status {
+        self.call("fmi2ExitInitializationMode", INIT, |s| {
+            s.ensure_built()?;
+            s.state = State::StepComplete;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn terminate(&mut self) -> Status {
+        self.call("fmi2Terminate", STEP, |s| {
+            s.state = State::Terminated;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn reset(&mut self) -> Status {
+        self.call("fmi2Reset", ANY_BUT_FATAL, |s| {
+            s.state = State::Instantiated;
+            if let Ok(r) = &s.robot {
+                s.params = Params::defaults(r);
+                s.inputs = default_inputs(&r.layout);
+            }
+            s.clock = Clock::default();
+            s.ticks = 0;
+            s.built = None;
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        self.call("fmi2GetReal", GETTERS, |s| {
+            for &vr in vrs {
+                if let Slot::Real(_) = s.var(vr, VarType::Real)?.slot {
+                    s.ensure_outputs()?;
+                    break;
+                }
+            }
+            for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
+                *o = match s.var(vr, VarType::Real)?.slot {
+                    Slot::KXi => s.params.k_xi,
+                    Slot::ControlPeriod => s.params.control_period,
+                    Slot::Input(i) => s.inputs[i],
+                    Slot::Real(i) => s.outputs[i],
+                    _ => unreachable!("the table gives Real variables only these slots"),
+                };
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Status {
+        self.call("fmi2GetInteger", GETTERS, |s| {
+            for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
+                s.var(vr, VarType::Integer)?;
+                s.ensure_outputs()?;
+                *o = s.stance;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Status {
+        self.call("fmi2GetBoolean", GETTERS, |s| {
+            for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
+                let slot = s.var(vr, VarType::Boolean)?.slot;
+                s.ensure_outputs()?;
+                *o = match slot {
+                    Slot::Active(l) => s.active[l],
+                    Slot::Fallen => s
+                        .built
+                        .as_ref()
+                        .is_some_and(|b| b.control.fell_at().is_some()),
+                    _ => unreachable!("the table gives Boolean variables only these slots"),
+                };
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_string(&mut self, vrs: &[u32], values: &mut [*const c_char]) -> Status {
+        self.call("fmi2GetString", GETTERS, |s| {
+            for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
+                *o = match s.var(vr, VarType::String)?.slot {
+                    Slot::Scenario => s.params.scenario.as_ptr(),
+                    Slot::ScriptParams => s.params.script_params.as_ptr(),
+                    _ => unreachable!("the table gives String variables only these slots"),
+                };
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        self.call("fmi2SetReal", SETTERS, |s| {
+            // Every value is checked before any is set: a rejected call changes nothing.
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = s.var(vr, VarType::Real)?;
+                s.settable(v)?;
+                if !x.is_finite() {
+                    return Err(format!("'{}' = {x} is not finite", v.name));
+                }
+                match v.slot {
+                    Slot::KXi if x <= 0.0 => {
+                        return Err(format!("K_xi = {x} 1/s must be positive"));
+                    }
+                    Slot::ControlPeriod if !(x > 0.0 && x <= MAX_CONTROL_PERIOD) => {
+                        return Err(format!(
+                            "controlPeriod = {x} s must be in (0, {MAX_CONTROL_PERIOD}]"
+                        ));
+                    }
+                    _ => {}
+                }
+            }
+            for (&vr, &x) in vrs.iter().zip(values) {
+                match s.var(vr, VarType::Real)?.slot {
+                    Slot::KXi => s.params.k_xi = x,
+                    Slot::ControlPeriod => s.params.control_period = x,
+                    Slot::Input(i) => s.inputs[i] = x,
+                    _ => unreachable!("settable() admits only these slots"),
+                }
+            }
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], _values: &[i32]) -> Status {
+        self.call("fmi2SetInteger", SETTERS, |s| {
+            for &vr in vrs {
+                let v = s.var(vr, VarType::Integer)?;
+                s.settable(v)?;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_boolean(&mut self, vrs: &[u32], _values: &[bool]) -> Status {
+        self.call("fmi2SetBoolean", SETTERS, |s| {
+            for &vr in vrs {
+                let v = s.var(vr, VarType::Boolean)?;
+                s.settable(v)?;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_string(&mut self, vrs: &[u32], values: &[Option<&[u8]>]) -> Status {
+        self.call("fmi2SetString", SETTERS, |s| {
+            let mut new = Vec::new();
+            for (&vr, x) in vrs.iter().zip(values) {
+                let v = s.var(vr, VarType::String)?;
+                s.settable(v)?;
+                let bytes = x.ok_or_else(|| format!("'{}' set to a NULL string", v.name))?;
+                std::str::from_utf8(bytes).map_err(|_| format!("'{}' is not UTF-8", v.name))?;
+                if bytes.is_empty() && v.slot == Slot::Scenario {
+                    return Err(format!("'{}' set to an empty string", v.name));
+                }
+                new.push((
+                    v.slot,
+                    CString::new(bytes).map_err(|_| format!("'{}' holds a NUL", v.name))?,
+                ));
+            }
+            for (slot, value) in new {
+                match slot {
+                    Slot::Scenario => s.params.scenario = value,
+                    Slot::ScriptParams => s.params.script_params = value,
+                    _ => unreachable!("the table gives String variables only these slots"),
+                }
+            }
+            s.outputs_valid = false;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Status {
+        self.call("fmi2DoStep", STEP, |s| s.experiment_step(t, h))
+    }
+
+    fn get_real_status(&mut self, kind: i32, value: &mut f64) -> Status {
+        self.last_successful_time(kind, value, |s| s.clock.time)
+    }
+
+    fn get_fmu_state(&mut self, reuse: Option<&mut Snapshot>) -> Result<Option<Snapshot>, Status> {
+        self.snapshot_into(reuse, |s| Snapshot::of(s))
+    }
+
+    fn set_fmu_state(&mut self, snap: &mut Snapshot) -> Status {
+        self.call("fmi2SetFMUstate", ANY_BUT_FATAL, |s| {
+            snap.restore_into(s);
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// Unused limb names are a compile-time check that the table's four `active` flags are
+/// [`Limb::ALL`]'s.
+const _: () = assert!(Limb::ALL.len() == 4);

@@ -1,0 +1,465 @@
+//! The variable table of a RobotDcm FMU, built from the robot's joints (tree order). The value
+//! reference of a variable is its position in the table; its ModelStructure index that plus one.
+//!
+//! Names: `sensor.base.{p,q,v,omega}.*` as MultiContactDcm's joint mode (the base link's frame
+//! instead of TORO's torso), then per URDF joint `sensor.q.<joint>`, `sensor.qd.<joint>`
+//! (inputs), `tau.<joint>`, `init.q.<joint>` (outputs).
+
+use mcdcm_fmi2::variable::Table;
+pub use mcdcm_fmi2::variable::VarType;
+use mcdcm_robot::Limb;
+use mcdcm_urdf::Motion;
+
+/// Where a variable's value lives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Slot {
+    /// `scenario`: the scenario file or script.
+    Scenario,
+    /// `scriptParams`: the script's parameters, `name=value;…`.
+    ScriptParams,
+    /// `K_xi` (1/s).
+    KXi,
+    /// `controlPeriod` (s).
+    ControlPeriod,
+    /// Real input `i`, laid out as in [`Layout`] (`sensor.*`).
+    Input(usize),
+    /// Real output `i`, laid out as in [`Layout`].
+    Real(usize),
+    /// `<limb>.active`, by limb index.
+    Active(usize),
+    /// `stance`.
+    Stance,
+    /// `fallen`.
+    Fallen,
+}
+
+/// One model variable.
+pub type Var = mcdcm_fmi2::variable::Var<Slot>;
+
+/// Units with their SI base-unit exponents (kg, m, s, rad).
+pub const UNITS: [(&str, [i32; 4]); 10] = [
+    ("m", [0, 1, 0, 0]),
+    ("m/s", [0, 1, -1, 0]),
+    ("m/s2", [0, 1, -2, 0]),
+    ("N", [1, 1, -2, 0]),
+    ("N.m", [1, 2, -2, 0]),
+    ("s", [0, 0, 1, 0]),
+    ("1/s", [0, 0, -1, 0]),
+    ("rad", [0, 0, 0, 1]),
+    ("rad/s", [0, 0, -1, 1]),
+    ("kg", [1, 0, 0, 0]),
+];
+
+/// Default of `K_xi` (1/s): the paper's.
+pub const DEFAULT_K_XI: f64 = 0.3;
+/// Default of `controlPeriod` (s): 1 kHz.
+pub const DEFAULT_CONTROL_PERIOD: f64 = 0.001;
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+const QUAT: [&str; 4] = ["w", "x", "y", "z"];
+
+/// Where each Real input and output of a robot with `joints` joints is (offsets into the
+/// instance's input and output arrays).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    /// Number of joints n.
+    pub joints: usize,
+}
+
+impl Layout {
+    /// Input `sensor.base.p.{x,y,z}` (m).
+    pub const BASE_P: usize = 0;
+    /// Input `sensor.base.q.{w,x,y,z}`.
+    pub const BASE_Q: usize = 3;
+    /// Input `sensor.base.v.{x,y,z}` (m/s).
+    pub const BASE_V: usize = 7;
+    /// Input `sensor.base.omega.{x,y,z}` (rad/s).
+    pub const BASE_OMEGA: usize = 10;
+
+    /// Input `sensor.q.<joint>`, n of them.
+    pub fn q(&self) -> usize {
+        13
+    }
+    /// Input `sensor.qd.<joint>`, n of them.
+    pub fn qd(&self) -> usize {
+        13 + self.joints
+    }
+    /// Number of Real inputs.
+    pub fn inputs(&self) -> usize {
+        13 + 2 * self.joints
+    }
+
+    /// Output `tau.<joint>`, n of them.
+    pub fn tau(&self) -> usize {
+        0
+    }
+    /// Output `init.base.p.{x,y,z}`.
+    pub fn init_p(&self) -> usize {
+        self.joints
+    }
+    /// Output `init.base.q.{w,x,y,z}`.
+    pub fn init_q_base(&self) -> usize {
+        self.joints + 3
+    }
+    /// Output `init.q.<joint>`, n of them.
+    pub fn init_q(&self) -> usize {
+        self.joints + 7
+    }
+    /// Output `x.{x,y,z}` and the 3-vectors after it, in [`VECTORS`] order.
+    pub fn vector(&self, k: usize) -> usize {
+        2 * self.joints + 7 + 3 * k
+    }
+    /// Output `torso.tilt` (rad).
+    pub fn tilt(&self) -> usize {
+        self.vector(VECTORS.len())
+    }
+    /// Output `t_plan` (s).
+    pub fn plan_time(&self) -> usize {
+        self.tilt() + 1
+    }
+    /// Output `total` (s).
+    pub fn total(&self) -> usize {
+        self.tilt() + 2
+    }
+    /// Number of Real outputs.
+    pub fn outputs(&self) -> usize {
+        self.tilt() + 3
+    }
+}
+
+/// The 3-vector outputs after `init.*`: name, unit, description.
+pub const VECTORS: [(&str, &str, &str); 8] = [
+    (
+        "x",
+        "m",
+        "Whole-body CoM of the controller's model of the measured state, world frame",
+    ),
+    ("xdot", "m/s", "Its velocity"),
+    (
+        "x_d",
+        "m",
+        "Desired CoM x_d(t) of the plan on the re-timed clock",
+    ),
+    ("xi", "m", "Measured DCM xi = x + b xdot (1)"),
+    ("xi_d", "m", "Desired DCM xi_d(t)"),
+    ("nu_d", "m", "Desired VRP nu_d(t)"),
+    (
+        "estimate.com_offset",
+        "m",
+        "Estimated offset of the CoM gravity acts on from the model's (horizontal; z = 0)",
+    ),
+    (
+        "estimate.force",
+        "N",
+        "Force observer: force on the CoM besides the commanded contact forces and gravity",
+    ),
+];
+
+/// `name` as a part of a structured FMI name: itself when it is an identifier
+/// (letter or `_`, then letters, digits, `_`), else quoted. A name with a quote, a backslash
+/// or a control character is an error naming it.
+pub fn name_part(name: &str) -> Result<String, String> {
+    let mut chars = name.chars();
+    let identifier = matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if identifier {
+        return Ok(name.to_string());
+    }
+    if name.is_empty()
+        || name
+            .chars()
+            .any(|c| c == '\'' || c == '\\' || c.is_control())
+    {
+        return Err(format!(
+            "joint name {name:?} cannot be an FMI variable name (empty, or with a quote, a backslash or a control character)"
+        ));
+    }
+    Ok(format!("'{name}'"))
+}
+
+fn joint_units(m: Motion) -> (&'static str, &'static str, &'static str) {
+    match m {
+        Motion::Revolute => ("rad", "rad/s", "N.m"),
+        Motion::Prismatic => ("m", "m/s", "N"),
+    }
+}
+
+/// Appends the Real input `sensor.*` number `i`, continuous, starting at `start`.
+fn input(
+    b: &mut Table<Slot>,
+    name: String,
+    start: f64,
+    unit: Option<&'static str>,
+    d: String,
+    i: usize,
+) {
+    let start = Some(format!("{start:?}"));
+    b.add(
+        name,
+        VarType::Real,
+        "input",
+        "continuous",
+        None,
+        start,
+        unit,
+        d,
+        Slot::Input(i),
+    );
+}
+
+/// The table of a robot named `robot` with `joints` (URDF name and motion, tree order);
+/// `scenario` is the default of the `scenario` parameter.
+pub fn build(robot: &str, joints: &[(String, Motion)], scenario: &str) -> Result<Vec<Var>, String> {
+    let n = joints.len();
+    let l = Layout { joints: n };
+    let parts: Vec<String> = joints
+        .iter()
+        .map(|(name, _)| name_part(name))
+        .collect::<Result<_, _>>()?;
+    let mut b: Table<Slot> = Table::new();
+    b.add(
+        "scenario".into(),
+        VarType::String,
+        "parameter",
+        "fixed",
+        Some("exact"),
+        Some(scenario.into()),
+        None,
+        format!("Scenario (.yaml) or script (.rhai), relative to the FMU's resources/ or absolute, planned on {robot}'s derived model at initialization"),
+        Slot::Scenario,
+    );
+    b.add(
+        "scriptParams".into(),
+        VarType::String,
+        "parameter",
+        "fixed",
+        Some("exact"),
+        Some(String::new()),
+        None,
+        "Parameters of a script scenario, name=value entries separated by ';' (as mcdcm plan --param)".into(),
+        Slot::ScriptParams,
+    );
+    b.add(
+        "K_xi".into(),
+        VarType::Real,
+        "parameter",
+        "fixed",
+        Some("exact"),
+        Some(format!("{DEFAULT_K_XI:?}")),
+        Some("1/s"),
+        "DCM gain K_xi of (13), (14), > 0".into(),
+        Slot::KXi,
+    );
+    b.add(
+        "controlPeriod".into(),
+        VarType::Real,
+        "parameter",
+        "fixed",
+        Some("exact"),
+        Some(format!("{DEFAULT_CONTROL_PERIOD:?}")),
+        Some("s"),
+        "Control period: every doStep is one tick of this length, h = controlPeriod (within 1e-9 relative), in (0, 0.01]".into(),
+        Slot::ControlPeriod,
+    );
+    for (i, ax) in AXES.iter().enumerate() {
+        input(
+            &mut b,
+            format!("sensor.base.p.{ax}"),
+            0.0,
+            Some("m"),
+            format!("Measured position of the base link's frame origin, {ax}, world frame (Z up)"),
+            Layout::BASE_P + i,
+        );
+    }
+    for (i, c) in QUAT.iter().enumerate() {
+        input(
+            &mut b,
+            format!("sensor.base.q.{c}"),
+            if i == 0 { 1.0 } else { 0.0 },
+            None,
+            format!("Measured orientation of the base link in the world, unit quaternion, {c}"),
+            Layout::BASE_Q + i,
+        );
+    }
+    for (i, ax) in AXES.iter().enumerate() {
+        input(
+            &mut b,
+            format!("sensor.base.v.{ax}"),
+            0.0,
+            Some("m/s"),
+            format!("Measured velocity of the base frame origin, {ax}, world axes"),
+            Layout::BASE_V + i,
+        );
+    }
+    for (i, ax) in AXES.iter().enumerate() {
+        input(
+            &mut b,
+            format!("sensor.base.omega.{ax}"),
+            0.0,
+            Some("rad/s"),
+            format!("Measured angular velocity of the base link, {ax}, world axes"),
+            Layout::BASE_OMEGA + i,
+        );
+    }
+    for (kind, at, what) in [("q", l.q(), "position"), ("qd", l.qd(), "velocity")] {
+        for (k, ((name, motion), part)) in joints.iter().zip(&parts).enumerate() {
+            let (p, v, _) = joint_units(*motion);
+            input(
+                &mut b,
+                format!("sensor.{kind}.{part}"),
+                0.0,
+                Some(if kind == "q" { p } else { v }),
+                format!("Measured {what} of joint {name}"),
+                at + k,
+            );
+        }
+    }
+    for (k, ((name, motion), part)) in joints.iter().zip(&parts).enumerate() {
+        b.real_output(
+            format!("tau.{part}"),
+            Some(joint_units(*motion).2),
+            format!("Torque (force for a prismatic joint) commanded on joint {name} for the next control period"),
+            Slot::Real(l.tau() + k),
+        );
+    }
+    for (i, ax) in AXES.iter().enumerate() {
+        b.real_output(
+            format!("init.base.p.{ax}"),
+            Some("m"),
+            format!("Initial base position, {ax}: the robot at rest where the plan starts (set the plant's state to init.*)"),
+            Slot::Real(l.init_p() + i),
+        );
+    }
+    for (i, c) in QUAT.iter().enumerate() {
+        b.real_output(
+            format!("init.base.q.{c}"),
+            None,
+            format!("Initial base orientation, unit quaternion, {c}"),
+            Slot::Real(l.init_q_base() + i),
+        );
+    }
+    for (k, ((name, motion), part)) in joints.iter().zip(&parts).enumerate() {
+        b.real_output(
+            format!("init.q.{part}"),
+            Some(joint_units(*motion).0),
+            format!("Initial position of joint {name}"),
+            Slot::Real(l.init_q() + k),
+        );
+    }
+    for (k, (name, unit, what)) in VECTORS.iter().enumerate() {
+        for (i, ax) in AXES.iter().enumerate() {
+            b.real_output(
+                format!("{name}.{ax}"),
+                Some(unit),
+                format!("{what}, {ax}"),
+                Slot::Real(l.vector(k) + i),
+            );
+        }
+    }
+    b.real_output(
+        "torso.tilt".into(),
+        Some("rad"),
+        "Angle between the base link's upright z axis and the world's".into(),
+        Slot::Real(l.tilt()),
+    );
+    b.real_output(
+        "t_plan".into(),
+        Some("s"),
+        "Plan time of the reference: the communication point's time since the start, less the re-timing's waits".into(),
+        Slot::Real(l.plan_time()),
+    );
+    b.real_output(
+        "total".into(),
+        Some("s"),
+        "Total duration of the plan".into(),
+        Slot::Real(l.total()),
+    );
+    for limb in Limb::ALL {
+        b.add(
+            format!("{}.active", limb.name()),
+            VarType::Boolean,
+            "output",
+            "discrete",
+            Some("calculated"),
+            None,
+            None,
+            format!(
+                "Whether the schedule has {} in contact (loaded or ramping) now",
+                limb.name()
+            ),
+            Slot::Active(limb.index()),
+        );
+    }
+    b.add(
+        "stance".into(),
+        VarType::Integer,
+        "output",
+        "discrete",
+        Some("calculated"),
+        None,
+        None,
+        "Index of the active stance (0-based) at the plan time t_plan".into(),
+        Slot::Stance,
+    );
+    let o = mcdcm_sim::SimOptions::default();
+    b.add(
+        "fallen".into(),
+        VarType::Boolean,
+        "output",
+        "discrete",
+        Some("calculated"),
+        None,
+        None,
+        format!(
+            "Whether the controller found the robot fallen (tilt above {:.0} deg or CoM farther than {} m from x_d); it stays true and the controller holds the posture it fell in",
+            o.fall_tilt.to_degrees(),
+            o.fall_com_error
+        ),
+        Slot::Fallen,
+    );
+    Ok(b.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_that_are_not_identifiers_are_quoted_and_bad_ones_refused() {
+        assert_eq!(name_part("leg_left_1_joint").unwrap(), "leg_left_1_joint");
+        assert_eq!(name_part("r-hip 1").unwrap(), "'r-hip 1'");
+        assert_eq!(name_part("1st").unwrap(), "'1st'");
+        assert!(name_part("a'b").unwrap_err().contains("a'b"));
+        assert!(name_part("").is_err());
+    }
+
+    #[test]
+    fn every_slot_is_used_once_and_vr_is_the_position() {
+        let joints = vec![
+            ("hip".to_string(), Motion::Revolute),
+            ("knee-1".to_string(), Motion::Prismatic),
+        ];
+        let t = build("R", &joints, "scenarios/x.yaml").unwrap();
+        let l = Layout { joints: 2 };
+        let mut inputs = vec![0; l.inputs()];
+        let mut reals = vec![0; l.outputs()];
+        for (i, v) in t.iter().enumerate() {
+            assert_eq!(v.vr as usize, i);
+            match v.slot {
+                Slot::Input(k) => inputs[k] += 1,
+                Slot::Real(k) => reals[k] += 1,
+                _ => {}
+            }
+        }
+        assert!(inputs.iter().all(|&n| n == 1), "{inputs:?}");
+        assert!(reals.iter().all(|&n| n == 1), "{reals:?}");
+        let find = |n: &str| t.iter().find(|v| v.name == n).map(|v| (v.slot, v.unit));
+        assert_eq!(
+            find("sensor.qd.'knee-1'"),
+            Some((Slot::Input(l.qd() + 1), Some("m/s")))
+        );
+        assert_eq!(find("tau.hip"), Some((Slot::Real(0), Some("N.m"))));
+        assert_eq!(find("tau.'knee-1'"), Some((Slot::Real(1), Some("N"))));
+        assert_eq!(find("total"), Some((Slot::Real(l.total()), Some("s"))));
+    }
+}
