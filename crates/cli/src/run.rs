@@ -210,8 +210,24 @@ pub fn run_scenario(
             reporter.say(&simulate_line(t, t_end, 40));
         }
     };
+    let mcap_path = dir.join("run.mcap");
     if let Some(robot) = &tree_robot {
-        let result = mcdcm_sim::run_tree(
+        let mut recorder = match mcap {
+            Some(scene_rate) => {
+                let plan_value = serde_json::to_value(&plan_json).map_err(|e| e.to_string())?;
+                let record = RecordOptions {
+                    scene_rate,
+                    ..RecordOptions::default()
+                };
+                let shape = mcdcm_record::TreeShape::of(robot);
+                Some(
+                    McapRecorder::create_tree(&mcap_path, &exec, &plan_value, shape, &record)
+                        .map_err(|e| e.to_string())?,
+                )
+            }
+            None => None,
+        };
+        let result = mcdcm_sim::run_tree_with(
             exec,
             options,
             robot,
@@ -221,8 +237,23 @@ pub fn run_scenario(
                 keep_samples: true,
             },
             &mut on_step,
+            &mut |sample, q| match recorder.as_mut() {
+                Some(r) => r.write_tree(sample, q).map_err(|e| e.to_string()),
+                None => Ok(()),
+            },
         )
         .map_err(|e| e.to_string())?;
+        let mcap_line = match recorder {
+            Some(r) => {
+                let stats = r.finish().map_err(|e| e.to_string())?;
+                format!(
+                    "recording  {} ({:.1} MB, open it in Foxglove; the robot drawn as its bodies' inertia boxes)",
+                    mcap_path.display(),
+                    stats.file_bytes as f64 / 1e6
+                )
+            }
+            None => "recording  none (--no-mcap)".to_string(),
+        };
         reporter.finish_line();
         let pngs = draw_plots(&plan_json, &result, &dir)?;
         let s = &result.summary;
@@ -236,7 +267,7 @@ pub fn run_scenario(
             ),
         );
         lines.push(format!("plots      {}", pngs.join(", ")));
-        lines.push("recording  none (no MCAP for a URDF robot yet)".to_string());
+        lines.push(mcap_line);
         print_lines(&lines);
         return Ok(if s.fallen {
             RunStatus::Fell
@@ -244,7 +275,6 @@ pub fn run_scenario(
             RunStatus::Completed
         });
     }
-    let mcap_path = dir.join("run.mcap");
     let mut recorder = if let Some(scene_rate) = mcap {
         let config = plant_config(&exec.scenario.robot);
         let plan_value = serde_json::to_value(&plan_json).map_err(|e| e.to_string())?;

@@ -166,6 +166,45 @@ fn the_scenarios_fitted_to_each_robot_file_execute_on_it() {
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 
+/// Without `--no-mcap` the run also writes run.mcap, the robot drawn from its tree's bodies
+/// (its content is checked in `crates/record/tests/a_tree_robot_is_drawn_from_its_bodies.rs`),
+/// and the trajectory is the same as without it.
+#[test]
+fn a_tree_run_is_recorded_for_foxglove() {
+    let mut csvs = Vec::new();
+    for mcap in [true, false] {
+        let out = scratch(&format!("urdf-mcap-{mcap}"));
+        let mut args = vec![
+            "run",
+            "scenarios/wall_lean.yaml",
+            "--urdf-robot",
+            "scenarios/robots/toro_urdf.yaml",
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ];
+        if !mcap {
+            args.push("--no-mcap");
+        }
+        let output = mcdcm(&args);
+        assert_eq!(
+            output.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let file = out.join("run.mcap");
+        assert_eq!(file.exists(), mcap, "{}", file.display());
+        if mcap {
+            let bytes = std::fs::read(&file).unwrap();
+            assert!(bytes.starts_with(b"\x89MCAP0\r\n"), "an MCAP file");
+            assert!(bytes.len() > 1_000_000, "{} bytes", bytes.len());
+        }
+        csvs.push(std::fs::read(out.join("trajectory.csv")).unwrap());
+    }
+    assert!(csvs[0] == csvs[1], "recording changes the run");
+}
+
 #[test]
 fn a_scenario_planned_for_another_robot_is_refused() {
     let out = scratch("urdf-mismatch");

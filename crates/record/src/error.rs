@@ -23,6 +23,17 @@ pub enum RecordError {
         /// Its value.
         value: f64,
     },
+    /// [`crate::McapRecorder::write_tree`] was given a wrong number of joint positions (or
+    /// called on a recording of TORO's plant, which has no tree: `expected` 0); nothing written.
+    #[error("{path}: {got} joint positions for a recording of a tree of {expected} joints")]
+    JointCount {
+        /// The MCAP file.
+        path: String,
+        /// Joints of the recording's tree.
+        expected: usize,
+        /// Positions given.
+        got: usize,
+    },
     /// The MCAP writer refused a record (not an I/O failure).
     #[error("{path}: MCAP: {source}")]
     Mcap {

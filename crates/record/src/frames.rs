@@ -32,7 +32,7 @@ pub(crate) fn link_frame_ids(config: &PlantConfig) -> Vec<[String; JOINTS_PER_LI
         .collect()
 }
 
-fn transform(
+pub(crate) fn transform(
     out: &mut String,
     time: &str,
     parent: &str,

@@ -5,7 +5,10 @@
 //! robot (links on a `/tf` tree from `world` through `base` to every link frame), the
 //! environment, the contact points and force arrows f_k (1 mm/N), the reference and measured
 //! CoM x, DCM ξ = x + b ẋ (1) and VRP ν with their trails and planned paths (15-21), and plot
-//! channels of the `trajectory.csv` signal groups.
+//! channels of the `trajectory.csv` signal groups. A run on a URDF robot's own tree is recorded
+//! the same way by [`McapRecorder::create_tree`] and [`McapRecorder::write_tree`]: the robot is
+//! then its tree ([`TreeShape`]: a frame per body, named after its URDF link; each body drawn
+//! as its inertia box), and `/joints` stays empty.
 //!
 //! Encoding: the signal channels are protobuf (MCAP schema encoding `protobuf`, a
 //! `FileDescriptorSet` of `mcdcm/signals.proto` built by hand, [`SIGNALS_PROTO`]), one message
@@ -45,9 +48,11 @@ mod recorder;
 mod scene;
 mod schemas;
 mod signals;
+mod tree;
 
 pub use background::{BATCH_SAMPLES, BackgroundRecorder, QUEUE_SAMPLES};
 pub use descriptor::SIGNALS_PROTO;
 pub use error::RecordError;
 pub use frames::{BASE_FRAME, JOINT_NAMES, WORLD_FRAME, link_frame_id};
 pub use recorder::{Compression, DEFAULT_SCENE_RATE, McapRecorder, RecordOptions, RecordStats};
+pub use tree::TreeShape;

@@ -14,9 +14,10 @@ use crate::descriptor::file_descriptor_set;
 use crate::error::RecordError;
 use crate::frames::{link_frame_ids, write_tf};
 use crate::json::nanos;
-use crate::scene::{DynamicScene, Trails, static_scene};
+use crate::scene::{DynamicScene, Trails, static_scene, tree_static_scene};
 use crate::schemas;
 use crate::signals;
+use crate::tree::{TreeShape, write_tree_tf};
 
 /// Chunk compression of the MCAP file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -176,6 +177,17 @@ fn channel_specs() -> [(&'static str, &'static str, Encoding); ch::COUNT] {
     ]
 }
 
+/// The robot drawn on `/tf` and `/scene/static`.
+enum Robot {
+    /// TORO's plant (the 24 joints of every sample).
+    Toro {
+        config: Box<PlantConfig>,
+        frame_ids: Vec<[String; JOINTS_PER_LIMB]>,
+    },
+    /// A URDF robot and its joint positions of the sample being written.
+    Tree { shape: TreeShape, q: Vec<f64> },
+}
+
 #[derive(Debug)]
 struct Channel {
     id: u16,
@@ -208,8 +220,7 @@ pub struct McapRecorder {
     writer: Writer<BufWriter<File>>,
     path: String,
     channels: Vec<Channel>,
-    config: PlantConfig,
-    frame_ids: Vec<[String; JOINTS_PER_LIMB]>,
+    robot: Robot,
     scene: DynamicScene,
     trails: Trails,
     /// JSON messages.
@@ -243,6 +254,35 @@ impl McapRecorder {
         config: &PlantConfig,
         options: &RecordOptions,
     ) -> Result<Self, RecordError> {
+        let robot = Robot::Toro {
+            config: Box::new(config.clone()),
+            frame_ids: link_frame_ids(config),
+        };
+        Self::open(path, plan, plan_json, robot, options)
+    }
+
+    /// A recording of a run on a URDF robot's own tree ([`TreeShape::of`]): as
+    /// [`Self::create_with`], the robot drawn from its bodies; write its samples with
+    /// [`Self::write_tree`]. The `/joints` channel stays empty (its schema holds TORO's 24
+    /// joints; the tree's joints are in `trajectory.csv`).
+    pub fn create_tree(
+        path: &Path,
+        plan: &ExecutionPlan,
+        plan_json: &serde_json::Value,
+        shape: TreeShape,
+        options: &RecordOptions,
+    ) -> Result<Self, RecordError> {
+        let q = vec![0.0; shape.joint_count()];
+        Self::open(path, plan, plan_json, Robot::Tree { shape, q }, options)
+    }
+
+    fn open(
+        path: &Path,
+        plan: &ExecutionPlan,
+        plan_json: &serde_json::Value,
+        robot: Robot,
+        options: &RecordOptions,
+    ) -> Result<Self, RecordError> {
         let name = path.display().to_string();
         for (option, value) in [
             ("scene_rate", options.scene_rate),
@@ -274,7 +314,10 @@ impl McapRecorder {
             .library(format!("mcdcm-record/{}", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::new(file))
             .map_err(|e| RecordError::mcap(&name, e))?;
-        let limb_names: Vec<&str> = config.limbs.iter().map(|l| l.name.as_str()).collect();
+        let limb_names: Vec<&str> = match &robot {
+            Robot::Toro { config, .. } => config.limbs.iter().map(|l| l.name.as_str()).collect(),
+            Robot::Tree { shape, .. } => shape.limbs.clone(),
+        };
         let descriptors = file_descriptor_set(&limb_names);
         let mut channels = Vec::with_capacity(ch::COUNT);
         for (topic, schema_name, encoding) in channel_specs() {
@@ -316,12 +359,15 @@ impl McapRecorder {
         writer
             .write_metadata(&metadata)
             .map_err(|e| RecordError::mcap(&name, e))?;
-        let frame_ids = link_frame_ids(config);
+        let scene = match &robot {
+            Robot::Toro { config, frame_ids } => static_scene(plan, config, frame_ids),
+            Robot::Tree { shape, .. } => tree_static_scene(plan, shape),
+        };
         let mut recorder = Self {
             writer,
             path: name,
             channels,
-            config: config.clone(),
+            robot,
             scene: DynamicScene::new(options.force_scale),
             trails: Trails::new(options.trail_len),
             buf: String::with_capacity(16 * 1024),
@@ -329,11 +375,9 @@ impl McapRecorder {
             time: String::with_capacity(32),
             scene_due: Every::new(options.scene_rate),
             trails_due: Every::new(options.trail_rate),
-            frame_ids,
         };
         let plan_text = serde_json::to_string(plan_json).expect("a JSON value serializes");
         recorder.publish(ch::PLAN, 0, plan_text.as_bytes())?;
-        let scene = static_scene(plan, config, &recorder.frame_ids);
         recorder.publish(ch::SCENE_STATIC, 0, scene.as_bytes())?;
         Ok(recorder)
     }
@@ -367,6 +411,30 @@ impl McapRecorder {
         result
     }
 
+    /// [`Self::write`] for a recording made by [`Self::create_tree`], with the tree's joint
+    /// positions `q` (tree order; the sample's own `q` is TORO's). Allocates nothing. A `q` of
+    /// another length, or a recording of TORO's plant, is [`RecordError::JointCount`].
+    pub fn write_tree(&mut self, sample: &Sample, q: &[f64]) -> Result<(), RecordError> {
+        match &mut self.robot {
+            Robot::Tree { q: own, .. } if own.len() == q.len() => own.copy_from_slice(q),
+            Robot::Tree { q: own, .. } => {
+                return Err(RecordError::JointCount {
+                    path: self.path.clone(),
+                    expected: own.len(),
+                    got: q.len(),
+                });
+            }
+            Robot::Toro { .. } => {
+                return Err(RecordError::JointCount {
+                    path: self.path.clone(),
+                    expected: 0,
+                    got: q.len(),
+                });
+            }
+        }
+        self.write(sample)
+    }
+
     fn write_scene(&mut self, buf: &mut String, ns: u64, s: &Sample) -> Result<(), RecordError> {
         let scene = self.scene_due.due(ns);
         let trails = self.trails_due.due(ns);
@@ -377,7 +445,12 @@ impl McapRecorder {
         crate::json::time(&mut self.time, ns);
         if scene {
             buf.clear();
-            write_tf(buf, &self.time, s, &self.config, &self.frame_ids);
+            match &self.robot {
+                Robot::Toro { config, frame_ids } => {
+                    write_tf(buf, &self.time, s, config, frame_ids)
+                }
+                Robot::Tree { shape, q } => write_tree_tf(buf, &self.time, s, shape, q),
+            }
             self.publish(ch::TF, ns, buf.as_bytes())?;
             buf.clear();
             self.scene.write(buf, &self.time, s);
@@ -401,7 +474,11 @@ impl McapRecorder {
             (ch::STANCE, signals::write_stance),
             (ch::ESTIMATE, signals::write_estimate),
         ];
+        let tree = matches!(self.robot, Robot::Tree { .. });
         for (channel, encode) in encoders {
+            if tree && channel == ch::JOINTS {
+                continue;
+            }
             bin.clear();
             encode(bin, s);
             self.publish(channel, ns, bin)?;

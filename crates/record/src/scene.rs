@@ -16,6 +16,7 @@ use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::frames::{BASE_FRAME, WORLD_FRAME};
 use crate::json::{self, Color, fixed};
+use crate::tree::TreeShape;
 
 const TORSO: Color = r#"{"r":0.55,"g":0.6,"b":0.72,"a":1}"#;
 const LINK: Color = r#"{"r":0.78,"g":0.78,"b":0.82,"a":1}"#;
@@ -295,46 +296,7 @@ pub(crate) fn static_scene(
     let out = &mut out;
     let identity = UnitQuaternion::identity();
     let mut scene = SceneWriter::begin(out);
-    for (n, obj) in plan.scenario.environment.iter().enumerate() {
-        match obj {
-            EnvObject::Ground { height } => {
-                let id = format!("env/{n}/ground");
-                let mut e = scene.entity(out, TIME_ZERO, WORLD_FRAME, &id, false);
-                e.cube(
-                    out,
-                    &Vector3::new(0.0, 0.0, height - 0.005),
-                    &identity,
-                    &Vector3::new(8.0, 8.0, 0.01),
-                    GROUND,
-                );
-                e.end(out);
-            }
-            EnvObject::Box {
-                name,
-                center,
-                size,
-                rotation,
-            } => {
-                let id = format!("env/{n}/{name}");
-                let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(
-                    &orthonormal(rotation),
-                ));
-                let mut e = scene.entity(out, TIME_ZERO, WORLD_FRAME, &id, false);
-                e.cube(out, center, &q, size, OBJECT);
-                e.end(out);
-            }
-            EnvObject::Sphere {
-                name,
-                center,
-                radius,
-            } => {
-                let id = format!("env/{n}/{name}");
-                let mut e = scene.entity(out, TIME_ZERO, WORLD_FRAME, &id, false);
-                e.sphere(out, center, 2.0 * radius, OBJECT);
-                e.end(out);
-            }
-        }
-    }
+    environment(&mut scene, out, plan);
     let mut e = scene.entity(out, TIME_ZERO, BASE_FRAME, "robot/torso", true);
     e.cube(
         out,
@@ -385,6 +347,59 @@ pub(crate) fn static_scene(
             e.end(out);
         }
     }
+    planned_paths(&mut scene, out, plan);
+    scene.end(out);
+    std::mem::take(out)
+}
+
+/// The environment in `world`: the ground as an 8 m × 8 m slab whose top is the plane, boxes,
+/// spheres.
+fn environment(scene: &mut SceneWriter, out: &mut String, plan: &ExecutionPlan) {
+    let identity = UnitQuaternion::identity();
+    for (n, obj) in plan.scenario.environment.iter().enumerate() {
+        match obj {
+            EnvObject::Ground { height } => {
+                let id = format!("env/{n}/ground");
+                let mut e = scene.entity(out, TIME_ZERO, WORLD_FRAME, &id, false);
+                e.cube(
+                    out,
+                    &Vector3::new(0.0, 0.0, height - 0.005),
+                    &identity,
+                    &Vector3::new(8.0, 8.0, 0.01),
+                    GROUND,
+                );
+                e.end(out);
+            }
+            EnvObject::Box {
+                name,
+                center,
+                size,
+                rotation,
+            } => {
+                let id = format!("env/{n}/{name}");
+                let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(
+                    &orthonormal(rotation),
+                ));
+                let mut e = scene.entity(out, TIME_ZERO, WORLD_FRAME, &id, false);
+                e.cube(out, center, &q, size, OBJECT);
+                e.end(out);
+            }
+            EnvObject::Sphere {
+                name,
+                center,
+                radius,
+            } => {
+                let id = format!("env/{n}/{name}");
+                let mut e = scene.entity(out, TIME_ZERO, WORLD_FRAME, &id, false);
+                e.sphere(out, center, 2.0 * radius, OBJECT);
+                e.end(out);
+            }
+        }
+    }
+}
+
+/// The planned x_d, ξ_d, ν_d (15-21) over the plan, every 10 ms, in `world`.
+fn planned_paths(scene: &mut SceneWriter, out: &mut String, plan: &ExecutionPlan) {
     let n = (plan.total / 0.01).ceil().max(1.0) as usize;
     let states: Vec<_> = (0..=n)
         .map(|i| plan.trajectory.eval(plan.total * i as f64 / n as f64))
@@ -397,6 +412,38 @@ pub(crate) fn static_scene(
     e.line_strip(out, dcm.iter(), 0.004, DCM_PATH);
     e.line_strip(out, vrp.iter(), 0.004, VRP_PATH);
     e.end(out);
+}
+
+/// The `/scene/static` message at t = 0 of a URDF robot ([`TreeShape`]): the environment, each
+/// body's inertia box and each sole or palm box frame-locked in the body's frame, the planned
+/// paths.
+pub(crate) fn tree_static_scene(plan: &ExecutionPlan, shape: &TreeShape) -> String {
+    let mut out = String::new();
+    let out = &mut out;
+    let mut scene = SceneWriter::begin(out);
+    environment(&mut scene, out, plan);
+    for b in &shape.bodies {
+        let frame = &shape.frame_ids[b.body];
+        let id = format!("robot/{frame}");
+        let mut e = scene.entity(out, TIME_ZERO, frame, &id, true);
+        e.cube(
+            out,
+            &b.centre,
+            &b.rotation,
+            &b.size,
+            if b.body == 0 { TORSO } else { LINK },
+        );
+        e.sphere(out, &Vector3::zeros(), 0.025, JOINT);
+        e.end(out);
+    }
+    for (k, (body, pose, size)) in shape.contacts.iter().enumerate() {
+        let frame = &shape.frame_ids[*body];
+        let id = format!("robot/contact_{k}");
+        let mut e = scene.entity(out, TIME_ZERO, frame, &id, true);
+        e.cube(out, &pose.translation.vector, &pose.rotation, size, SOLE);
+        e.end(out);
+    }
+    planned_paths(&mut scene, out, plan);
     scene.end(out);
     std::mem::take(out)
 }

@@ -231,6 +231,32 @@ pub fn run_tree(
     output: crate::RunOutput<'_>,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<crate::RunResult, SimError> {
+    run_tree_with(
+        plan,
+        options,
+        robot,
+        settings,
+        output,
+        progress,
+        &mut |_, _| Ok(()),
+    )
+}
+
+/// What [`run_tree_with`] hands every tick's sample and joint positions (tree order) to; an
+/// `Err` ends the run.
+pub type TreeSampleSink<'a> = dyn FnMut(&Sample, &[f64]) -> Result<(), String> + 'a;
+
+/// [`run_tree`] that also hands every sample and the tree's measured joint positions (tree
+/// order) to `on_sample` (a recorder); its error ends the run as [`SimError::Sink`].
+pub fn run_tree_with(
+    plan: ExecutionPlan,
+    options: SimOptions,
+    robot: &UrdfRobot,
+    settings: TreeWorldSettings,
+    output: crate::RunOutput<'_>,
+    progress: &mut dyn FnMut(f64, f64),
+    on_sample: &mut TreeSampleSink<'_>,
+) -> Result<crate::RunResult, SimError> {
     let mut sim = TreePlanLoop::new(plan, options, robot, settings)?;
     let mut csv = match output.dir {
         Some(dir) => {
@@ -261,6 +287,7 @@ pub fn run_tree(
         if let Some(csv) = csv.as_mut() {
             csv.write_joints(&sample, sim.control.torques(), &sim.measured.q)?;
         }
+        on_sample(&sample, &sim.measured.q).map_err(SimError::Sink)?;
         if output.keep_samples {
             samples.push(sample);
         }
