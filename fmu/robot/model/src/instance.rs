@@ -411,9 +411,11 @@ fn measured_state(robot: &RobotInfo, inputs: &[f64], m: &mut TreeMeasured) -> Re
             quat.norm()
         ));
     }
+    // As given (within the tolerance): normalizing again would change the last bits of a
+    // simulator's own unit quaternion, and the tick with them.
     m.base = Isometry3::from_parts(
         Translation3::from(v3(Layout::BASE_P)),
-        UnitQuaternion::new_normalize(quat),
+        UnitQuaternion::new_unchecked(quat),
     );
     m.base_linear_velocity = v3(Layout::BASE_V);
     m.base_angular_velocity = v3(Layout::BASE_OMEGA);

@@ -1,0 +1,155 @@
+//! RobotDcm fed with the rapier tree plant's own measured state (base pose and twist, joint
+//! positions and velocities, read before each tick) gives the torques of `mcdcm run
+//! --urdf-robot`'s loop (`mcdcm_sim::TreePlanLoop`) bit for bit over the whole of TORO's
+//! step_over on its own URDF (the plan and 1 s of settling), and `init.*` is the posture that
+//! loop starts from. Resources: a folder holding `robot.txt` and the repository's `scenarios/`
+//! and `scripts/` (links), as the packager lays them out.
+
+use std::ffi::CString;
+use std::path::{Path, PathBuf};
+
+use mcdcm_control::TreeMeasured;
+use mcdcm_fmi2::Model;
+use mcdcm_fmi2::types::{Fmi2CallbackFunctions, Status};
+use mcdcm_robot_dcm::instance::Instance;
+use mcdcm_robot_dcm::logger::Logger;
+use mcdcm_robot_dcm::robot::{ROBOT_FILE, robot_file};
+use mcdcm_sim::{ExecutionPlan, SimOptions, TreePlanLoop, measure};
+
+fn resources() -> PathBuf {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../..");
+    let repo = repo.canonicalize().unwrap();
+    let dir = std::env::temp_dir().join(format!("mcdcm-robot-fmu-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for d in ["scenarios", "scripts"] {
+        std::os::unix::fs::symlink(repo.join(d), dir.join(d)).unwrap();
+    }
+    std::fs::write(
+        dir.join(ROBOT_FILE),
+        robot_file(
+            "scenarios/robots/toro_urdf.yaml",
+            "scenarios/step_over.yaml",
+        ),
+    )
+    .unwrap();
+    dir
+}
+
+#[test]
+fn the_fmu_on_the_rapier_state_is_the_tree_loop_bit_for_bit() {
+    let dir = resources();
+    let log = Logger::new(
+        Fmi2CallbackFunctions::with_logger(None),
+        CString::new("t").unwrap(),
+        false,
+    );
+    let mut fmu = Instance::new(log, Some(dir.clone()));
+    let info = fmu.robot().unwrap().clone();
+    let vr = |name: &str| {
+        info.table
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("{name}"))
+            .vr
+    };
+    assert_eq!(fmu.setup_experiment(0.0, None), Status::Ok);
+    assert_eq!(fmu.enter_initialization_mode(), Status::Ok);
+    assert_eq!(fmu.exit_initialization_mode(), Status::Ok);
+
+    // The loop of `mcdcm run scenarios/step_over.yaml --urdf-robot toro_urdf.yaml`.
+    let scenario = mcdcm_script::load_any(
+        &dir.join("scenarios/step_over.yaml"),
+        &mcdcm_script::Params::new(),
+    )
+    .unwrap();
+    let outcome = mcdcm_planner::plan(
+        &scenario,
+        &mcdcm_planner::PlanOptions::default(),
+        &mut |_| {},
+    );
+    let plan = ExecutionPlan::from_outcome(scenario, &outcome).unwrap();
+    let robot = &info.robot;
+    let mut sim = TreePlanLoop::new(
+        plan,
+        SimOptions::default(),
+        robot,
+        mcdcm_plant::TreeWorldSettings::default(),
+    )
+    .unwrap();
+
+    let joints: Vec<&str> = info.joints.iter().map(|(n, _)| n.as_str()).collect();
+    let n = joints.len();
+    // init.*: the loop's starting posture.
+    let init: Vec<u32> = ["x", "y", "z"]
+        .iter()
+        .map(|a| vr(&format!("init.base.p.{a}")))
+        .chain(
+            ["w", "x", "y", "z"]
+                .iter()
+                .map(|c| vr(&format!("init.base.q.{c}"))),
+        )
+        .chain(joints.iter().map(|j| vr(&format!("init.q.{j}"))))
+        .collect();
+    let mut got = vec![0.0; init.len()];
+    assert_eq!(fmu.get_real(&init, &mut got), Status::Ok);
+    let (base0, q0) = sim.plan_controller().initial_posture();
+    let r = base0.rotation.quaternion();
+    let mut want = base0.translation.vector.as_slice().to_vec();
+    want.extend([r.w, r.i, r.j, r.k]);
+    want.extend_from_slice(q0);
+    assert!(got == want, "init.* is not the loop's start");
+
+    let sensors: Vec<u32> = ["x", "y", "z"]
+        .iter()
+        .map(|a| vr(&format!("sensor.base.p.{a}")))
+        .chain(
+            ["w", "x", "y", "z"]
+                .iter()
+                .map(|c| vr(&format!("sensor.base.q.{c}"))),
+        )
+        .chain(
+            ["x", "y", "z"]
+                .iter()
+                .map(|a| vr(&format!("sensor.base.v.{a}"))),
+        )
+        .chain(
+            ["x", "y", "z"]
+                .iter()
+                .map(|a| vr(&format!("sensor.base.omega.{a}"))),
+        )
+        .chain(joints.iter().map(|j| vr(&format!("sensor.q.{j}"))))
+        .chain(joints.iter().map(|j| vr(&format!("sensor.qd.{j}"))))
+        .collect();
+    let taus: Vec<u32> = joints.iter().map(|j| vr(&format!("tau.{j}"))).collect();
+    let mut m = TreeMeasured::at_rest(*base0, q0.to_vec());
+    let (mut values, mut tau) = (vec![0.0; sensors.len()], vec![0.0; n]);
+    let mut ticks = 0;
+    while !sim.finished() {
+        measure(sim.plant(), &mut m);
+        let q = m.base.rotation.quaternion();
+        values.clear();
+        values.extend(m.base.translation.vector.iter());
+        values.extend([q.w, q.i, q.j, q.k]);
+        values.extend(m.base_linear_velocity.iter());
+        values.extend(m.base_angular_velocity.iter());
+        values.extend(m.q.iter());
+        values.extend(m.q_dot.iter());
+        assert_eq!(fmu.set_real(&sensors, &values), Status::Ok);
+        assert_eq!(fmu.get_real(&taus, &mut tau), Status::Ok);
+        sim.step().unwrap();
+        let from_loop = sim.plan_controller().torques();
+        assert!(
+            tau == from_loop,
+            "tick {ticks}: the FMU's torques differ from the loop's"
+        );
+        let t = ticks as f64 * 1e-3;
+        assert_eq!(fmu.do_step(t, 1e-3), Status::Ok, "doStep at {t}");
+        ticks += 1;
+    }
+    assert!(ticks > 8000, "{ticks} ticks");
+    let mut fallen = [true];
+    assert_eq!(fmu.get_boolean(&[vr("fallen")], &mut fallen), Status::Ok);
+    assert!(!fallen[0]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
