@@ -1,7 +1,9 @@
 //! # mcdcm-fmi2: the FMI 2.0 co-simulation plumbing of the project's FMUs
 //!
-//! `MultiContactDcm` (the planner and whole-body controller, `fmu/`) and `ToroPlant` (the
-//! rapier plant, `fmu/plant/`) share everything that is FMI rather than model:
+//! `MultiContactDcm` (the planner and whole-body controller, `fmu/`), `ToroPlant` (the
+//! rapier plant, `fmu/plant/`) and `RobotDcm` (a URDF robot's planner and controller,
+//! `fmu/robot/`; its interface read from its resources at instantiation,
+//! [`Model::check_guid`]) share everything that is FMI rather than model:
 //!
 //! - [`types`]: the C types of the standard headers;
 //! - [`model::Model`]: one safe method per FMI function, which a model implements, and
