@@ -1,7 +1,7 @@
 """MuJoCo as a URDF humanoid, the RobotDcm FMU as its planner and whole-body controller.
 
 The robot FMU (`mcdcm-fmu-package --robot scenarios/robots/g1.yaml` writes
-`RobotDcm_g1.fmu`) plans its `scenario` at initialization; MuJoCo steps the robot's tree as
+`RobotDcm_g1.fmu`), with `plant = joints`, plans its `scenario` at initialization; MuJoCo steps the robot's tree as
 `mcdcm export SCENARIO --urdf-robot DESCRIPTION --mjcf` writes it (the scenario's environment,
 only the soles and palms touching it, the rapier tree plant's joint armature and damping) at
 1 kHz from its keyframe `init`, which is the FMU's `init.*`. Each millisecond:
@@ -49,6 +49,7 @@ REPO = toro_loop.REPO
 LIMBS = toro_loop.LIMBS
 AXES = toro_loop.AXES
 DT = 1e-3
+PLANT_JOINTS = 3  # RobotDcm's PlantInterface: 1 internal (its own rapier tree), 3 joints
 
 
 def robot_path_env():
@@ -89,6 +90,7 @@ class RobotFmu:
         self.fmu.enterInitializationMode()
         self.fmu.setString([self.vr["scenario"], self.vr["scriptParams"]],
                            [self.scenario, script_params])
+        self.fmu.setInteger([self.vr["plant"]], [PLANT_JOINTS])
         self.fmu.exitInitializationMode()
         j = self.joints
         self.sensor_vr = ([self.vr[f"sensor.base.p.{a}"] for a in AXES]

@@ -9,6 +9,8 @@ from example-robot-data through MCDCM_ROBOT_PATH, which tests/run sets).
   scenarios within the acceptance limits but slip (issue 24: not fallen, CoM RMS <= 20 mm,
   max <= 50 mm, final <= 20 mm, tilt <= 5 deg, every planned contact event within 50 ms), from the
   FMU's init.* posture; so do the scenarios fitted to G1 and Talos by scripts/*_fit.rhai.
+- With `plant = internal` (the default) the FMU alone runs the robot's rapier tree: its run
+  matches the MuJoCo loop's plan and stays within the limits.
 - Behaviour: another robot's GUID is refused; bad inputs and parameters are errors naming the
   variable; a tick is computed again from the committed state when an input changes; FMU states
   continue bit-identically and are not serialized; a scenario planned for another robot is
@@ -161,9 +163,10 @@ def g1(robot_fmus, tmp_path):
 
 
 def started(make):
-    """A G1 instance initialised on its default scenario, its sensors at init.*."""
+    """A G1 instance with `plant = joints` initialised on its default scenario, its sensors at
+    init.*."""
     s = make()
-    s.init()
+    s.init(plant="joints")
     joints = [v.name[len("tau."):] for v in s.model.modelVariables if v.name.startswith("tau.")]
     init = s.reals([f"init.base.p.{a}" for a in "xyz"] + [f"init.base.q.{c}" for c in "wxyz"]
                    + [f"init.q.{j}" for j in joints])
@@ -212,6 +215,37 @@ def test_bad_inputs_and_parameters_are_errors_naming_them(g1):
     assert s5.status("exitInitializationMode") == fmuhelp.ERROR
     text = s5.log.text()
     assert "weighs" in text and "90.27" in text and "33.34" in text, text
+
+
+@needs_robot_data
+def test_the_internal_plant_runs_the_robot_alone(g1):
+    """plant = internal (the default): no inputs are set; the FMU's own tree follows x_d as
+    `mcdcm run --urdf-robot` does (summary.json's CoM error is the plant's CoM; here the model
+    CoM of the FMU's x output, which equals it on the nominal tree)."""
+    import math
+    make, _, md = g1
+    s = make()
+    s.init()
+    assert s.integer("plant") == 1
+    total = s.real("total")
+    n = int(round((total + 1.0) / 1e-3))
+    errors = []
+    for k in range(n):
+        x = s.reals([f"x.{a}" for a in "xyz"])
+        x_d = s.reals([f"x_d.{a}" for a in "xyz"])
+        errors.append(math.dist(x, x_d))
+        s.fmu.doStep(k * 1e-3, 1e-3)
+    assert not s.boolean("fallen")
+    rms = math.sqrt(sum(e * e for e in errors) / len(errors))
+    print("G1 internal: CoM RMS", rms, "max", max(errors), "final", errors[-1])
+    assert rms <= 0.02 and max(errors) <= 0.05 and errors[-1] <= 0.02
+    assert s.real("torso.tilt") < math.radians(5)
+    # An unknown plant value is refused, naming the choices.
+    t = make("t")
+    t.fmu.setupExperiment(startTime=0.0)
+    t.fmu.enterInitializationMode()
+    assert t.status("setInteger", [t.vr["plant"]], [2]) == fmuhelp.ERROR
+    assert "internal" in t.log.text() and "joints" in t.log.text()
 
 
 @needs_robot_data

@@ -16,8 +16,17 @@
 //! infinite value is fmi2Error naming the variable and changes nothing) and at the tick (the
 //! base quaternion must be unit within [`QUATERNION_TOLERANCE`]).
 //!
+//! **`plant`.** With `joints` (3) the tick reads the `sensor.*` inputs; with `internal` (1, the
+//! default, as MultiContactDcm's) it reads the robot's own rapier tree inside the FMU
+//! (`mcdcm_sim::tree_plant`, started at `init.*`), which each doStep advances by
+//! `controlPeriod` under the tick's torques: the loop of `mcdcm run --urdf-robot`, bit for bit
+//! (`tests/the_fmu_tick_is_the_tree_loop.rs`); the inputs are then not read. No model errors or
+//! pushes act on the internal tree.
+//!
 //! **Errors** put the instance in the Error state (Reset or SetFMUstate lead on); a failing
-//! call changes nothing before it fails.
+//! call changes nothing before it fails, except an internal plant step that fails inside
+//! fmi2DoStep (a non-finite state), which leaves the tick committed and the plant where it
+//! failed.
 
 use std::ffi::{CString, c_char};
 use std::path::{Path, PathBuf};
@@ -27,15 +36,22 @@ use std::time::Instant;
 use mcdcm_control::{BalanceGains, TreeMeasured};
 use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP};
 use mcdcm_fmi2::{Guarded, Model, State, Status};
+use mcdcm_plant::{TreePlant, TreeWorldSettings};
 use mcdcm_robot::Limb;
-use mcdcm_sim::{ExecutionPlan, Sample, SimOptions, TreePlanController, TreePlanMemory};
+use mcdcm_sim::{
+    ExecutionPlan, Sample, SimOptions, TreePlanController, TreePlanMemory, measure,
+    plant_environment, tree_plant,
+};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use crate::logger::{Category, Logger};
 use crate::model_description::MODEL_IDENTIFIER;
 use crate::robot::{RobotInfo, from_resources};
 use crate::snapshot::Snapshot;
-use crate::variables::{DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, Layout, Slot, VECTORS, Var, VarType};
+use crate::variables::{
+    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, Layout, PLANT_INTERNAL, PLANT_ITEMS, Slot, VECTORS, Var,
+    VarType,
+};
 
 pub use mcdcm_fmi2::clock::Clock;
 use mcdcm_fmi2::clock::TIME_EPS;
@@ -59,6 +75,8 @@ pub struct Params {
     pub k_xi: f64,
     /// `controlPeriod` (s).
     pub control_period: f64,
+    /// `plant`: [`PLANT_INTERNAL`] or [`crate::variables::PLANT_JOINTS`].
+    pub plant: i32,
 }
 
 impl Params {
@@ -69,6 +87,7 @@ impl Params {
             script_params: CString::default(),
             k_xi: DEFAULT_K_XI,
             control_period: DEFAULT_CONTROL_PERIOD,
+            plant: PLANT_INTERNAL,
         }
     }
 }
@@ -88,6 +107,8 @@ pub struct Built {
     pub sample: Sample,
     /// Whether the robot was found fallen by a committed tick.
     pub fallen: bool,
+    /// `plant = internal`: the robot's rapier tree, at the pending tick's state.
+    pub plant: Option<Box<TreePlant>>,
 }
 
 /// One FMU instance.
@@ -134,6 +155,7 @@ impl Instance {
                     script_params: CString::default(),
                     k_xi: DEFAULT_K_XI,
                     control_period: DEFAULT_CONTROL_PERIOD,
+                    plant: PLANT_INTERNAL,
                 },
                 Vec::new(),
                 Vec::new(),
@@ -181,9 +203,17 @@ impl Instance {
         Ok(v)
     }
 
+    /// The Integer or Enumeration variable of `vr` (both set and got as fmi2Integer).
+    fn integer_var(&self, vr: u32) -> Result<&Var, String> {
+        match self.var(vr, VarType::Enumeration) {
+            Ok(v) => Ok(v),
+            Err(_) => self.var(vr, VarType::Integer),
+        }
+    }
+
     fn settable(&self, v: &Var) -> Result<(), String> {
         match v.slot {
-            Slot::Scenario | Slot::ScriptParams | Slot::KXi | Slot::ControlPeriod
+            Slot::Scenario | Slot::ScriptParams | Slot::KXi | Slot::ControlPeriod | Slot::Plant
                 if self.state == State::StepComplete =>
             {
                 Err(format!(
@@ -192,7 +222,9 @@ impl Instance {
                     v.name
                 ))
             }
-            Slot::Scenario | Slot::ScriptParams | Slot::KXi | Slot::ControlPeriod => Ok(()),
+            Slot::Scenario | Slot::ScriptParams | Slot::KXi | Slot::ControlPeriod | Slot::Plant => {
+                Ok(())
+            }
             Slot::Input(_) => Ok(()),
             _ => Err(format!("'{}' is an output; outputs cannot be set", v.name)),
         }
@@ -238,7 +270,10 @@ impl Instance {
             .built
             .as_mut()
             .ok_or("the plan is not made yet (no communication point)")?;
-        measured_state(&robot, &self.inputs, &mut b.measured)?;
+        match &b.plant {
+            Some(plant) => measure(plant, &mut b.measured),
+            None => measured_state(&robot, &self.inputs, &mut b.measured)?,
+        }
         b.control.restore(&b.committed);
         if let Err(e) = b.control.tick(t, &b.measured, &mut b.sample) {
             b.control.restore(&b.committed);
@@ -286,6 +321,12 @@ impl Instance {
         self.ensure_outputs()?;
         let b = self.built.as_mut().expect("ensure_outputs needs the plan");
         b.control.memory_into(&mut b.committed);
+        if let Some(plant) = b.plant.as_mut() {
+            // The tick's torques held over the step, as the loop of `mcdcm run --urdf-robot`.
+            plant
+                .step(b.control.torques(), dt)
+                .map_err(|e| format!("plant = internal: step at t = {t} s: {e}"))?;
+        }
         if !b.fallen && b.control.fell_at().is_some() {
             b.fallen = true;
             if self.log.enabled(Status::Ok, Category::Events) {
@@ -375,6 +416,18 @@ fn build(
         .map_err(|e| format!("controller: {e}"))?;
     let (base, q) = control.initial_posture();
     let measured = TreeMeasured::at_rest(*base, q.to_vec());
+    let plant = if params.plant == PLANT_INTERNAL {
+        let env = plant_environment(&control.plan().scenario.environment)
+            .map_err(|e| format!("plant = internal: {e}"))?;
+        let mut plant = tree_plant(&robot.robot, &env, TreeWorldSettings::default())
+            .map_err(|e| format!("plant = internal: {e}"))?;
+        plant
+            .set_configuration(base, q)
+            .map_err(|e| format!("plant = internal: {e}"))?;
+        Some(Box::new(plant))
+    } else {
+        None
+    };
     let committed = control.memory();
     Ok((
         Built {
@@ -384,6 +437,7 @@ fn build(
             measured,
             sample: Sample::default(),
             fallen: false,
+            plant,
         },
         line,
     ))
@@ -534,9 +588,14 @@ impl Model for Instance {
     fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Status {
         self.call("fmi2GetInteger", GETTERS, |s| {
             for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
-                s.var(vr, VarType::Integer)?;
-                s.ensure_outputs()?;
-                *o = s.stance;
+                *o = match s.integer_var(vr)?.slot {
+                    Slot::Plant => s.params.plant,
+                    Slot::Stance => {
+                        s.ensure_outputs()?;
+                        s.stance
+                    }
+                    _ => unreachable!("the table gives Integer variables only these slots"),
+                };
             }
             Ok(Status::Ok)
         })
@@ -607,12 +666,24 @@ impl Model for Instance {
         })
     }
 
-    fn set_integer(&mut self, vrs: &[u32], _values: &[i32]) -> Status {
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         self.call("fmi2SetInteger", SETTERS, |s| {
-            for &vr in vrs {
-                let v = s.var(vr, VarType::Integer)?;
+            // Every value is checked before any is set: a rejected call changes nothing.
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = s.integer_var(vr)?;
                 s.settable(v)?;
+                if !PLANT_ITEMS.iter().any(|(_, value, _)| *value == x) {
+                    return Err(format!(
+                        "plant = {x}: RobotDcm has 1 (internal, its rapier tree) and 3 (joints, an external plant); 2 (com) is MultiContactDcm's"
+                    ));
+                }
             }
+            for (&vr, &x) in vrs.iter().zip(values) {
+                if s.integer_var(vr)?.slot == Slot::Plant {
+                    s.params.plant = x;
+                }
+            }
+            s.outputs_valid = false;
             Ok(Status::Ok)
         })
     }

@@ -13,7 +13,7 @@ use mcdcm_fmi2::xml::{
 
 use crate::logger::LOG_CATEGORIES;
 use crate::robot::RobotInfo;
-use crate::variables::{Slot, UNITS};
+use crate::variables::{PLANT_ITEMS, PLANT_TYPE, Slot, UNITS};
 
 /// The model identifier (and the shared library's name).
 pub const MODEL_IDENTIFIER: &str = "RobotDcm";
@@ -50,9 +50,22 @@ pub(crate) fn write(
         false,
     );
     unit_definitions(&mut x, &UNITS);
+    x.push_str("  <TypeDefinitions>\n");
+    x.push_str(&format!(
+        "    <SimpleType name=\"{PLANT_TYPE}\" description=\"The plant the FMU closes the loop with\">\n      <Enumeration>\n"
+    ));
+    for (name, value, d) in PLANT_ITEMS {
+        x.push_str(&format!(
+            "        <Item name=\"{name}\" value=\"{value}\" description=\"{}\"/>\n",
+            mcdcm_fmi2::xml::esc(d)
+        ));
+    }
+    x.push_str("      </Enumeration>\n    </SimpleType>\n  </TypeDefinitions>\n");
     log_categories(&mut x, &LOG_CATEGORIES);
     default_experiment(&mut x, experiment);
-    model_variables(&mut x, &robot.table, |_| None);
+    model_variables(&mut x, &robot.table, |v| {
+        (v.slot == Slot::Plant).then_some(PLANT_TYPE)
+    });
     let t = &robot.table;
     let params: Vec<usize> = t
         .iter()

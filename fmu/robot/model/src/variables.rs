@@ -21,6 +21,8 @@ pub enum Slot {
     KXi,
     /// `controlPeriod` (s).
     ControlPeriod,
+    /// `plant`: [`PLANT_INTERNAL`] or [`PLANT_JOINTS`].
+    Plant,
     /// Real input `i`, laid out as in [`Layout`] (`sensor.*`).
     Input(usize),
     /// Real output `i`, laid out as in [`Layout`].
@@ -48,6 +50,27 @@ pub const UNITS: [(&str, [i32; 4]); 10] = [
     ("rad", [0, 0, 0, 1]),
     ("rad/s", [0, 0, -1, 1]),
     ("kg", [1, 0, 0, 0]),
+];
+
+/// The `plant` Enumeration's type name (MultiContactDcm's, with the same values).
+pub const PLANT_TYPE: &str = "PlantInterface";
+/// `plant` = internal: the robot's own rapier tree is the plant (`mcdcm run --urdf-robot`'s
+/// loop), the `sensor.*` inputs are not read.
+pub const PLANT_INTERNAL: i32 = 1;
+/// `plant` = joints: an external simulator's measured state in (`sensor.*`), torques out.
+pub const PLANT_JOINTS: i32 = 3;
+/// The items of [`PLANT_TYPE`]: name, value, description.
+pub const PLANT_ITEMS: [(&str, i32, &str); 2] = [
+    (
+        "internal",
+        PLANT_INTERNAL,
+        "the robot's own URDF tree simulated by rapier inside the FMU (the loop of mcdcm run --urdf-robot); sensor.* are not read",
+    ),
+    (
+        "joints",
+        PLANT_JOINTS,
+        "an external plant: its measured base and joint state in as sensor.*, the joint torques tau.* out",
+    ),
 ];
 
 /// Default of `K_xi` (1/s): the paper's.
@@ -238,6 +261,17 @@ pub fn build(robot: &str, joints: &[(String, Motion)], scenario: &str) -> Result
         None,
         "Parameters of a script scenario, name=value entries separated by ';' (as mcdcm plan --param)".into(),
         Slot::ScriptParams,
+    );
+    b.add(
+        "plant".into(),
+        VarType::Enumeration,
+        "parameter",
+        "fixed",
+        Some("exact"),
+        Some(PLANT_INTERNAL.to_string()),
+        None,
+        "The plant the controller closes the loop with: 1 internal (the robot's rapier tree), 3 joints (an external simulator's state in sensor.*)".into(),
+        Slot::Plant,
     );
     b.add(
         "K_xi".into(),

@@ -1,5 +1,6 @@
-//! RobotDcm fed with the rapier tree plant's own measured state (base pose and twist, joint
-//! positions and velocities, read before each tick) gives the torques of `mcdcm run
+//! RobotDcm with `plant = joints` fed with the rapier tree plant's own measured state (base
+//! pose and twist, joint positions and velocities, read before each tick), and with
+//! `plant = internal` (its own tree, no inputs), gives the torques of `mcdcm run
 //! --urdf-robot`'s loop (`mcdcm_sim::TreePlanLoop`) bit for bit over the whole of TORO's
 //! step_over on its own URDF (the plan and 1 s of settling), and `init.*` is the posture that
 //! loop starts from. Resources: a folder holding `robot.txt` and the repository's `scenarios/`
@@ -16,10 +17,10 @@ use mcdcm_robot_dcm::logger::Logger;
 use mcdcm_robot_dcm::robot::{ROBOT_FILE, robot_file};
 use mcdcm_sim::{ExecutionPlan, SimOptions, TreePlanLoop, measure};
 
-fn resources() -> PathBuf {
+fn resources(tag: &str) -> PathBuf {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../..");
     let repo = repo.canonicalize().unwrap();
-    let dir = std::env::temp_dir().join(format!("mcdcm-robot-fmu-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("mcdcm-robot-fmu-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     for d in ["scenarios", "scripts"] {
@@ -38,7 +39,17 @@ fn resources() -> PathBuf {
 
 #[test]
 fn the_fmu_on_the_rapier_state_is_the_tree_loop_bit_for_bit() {
-    let dir = resources();
+    same_torques_as_the_loop(3, "joints");
+}
+
+#[test]
+fn the_fmus_internal_tree_is_the_tree_loop_bit_for_bit() {
+    same_torques_as_the_loop(1, "internal");
+}
+
+/// Runs the FMU with `plant` beside the loop and compares every tick's torques.
+fn same_torques_as_the_loop(plant: i32, tag: &str) {
+    let dir = resources(tag);
     let log = Logger::new(
         Fmi2CallbackFunctions::with_logger(None),
         CString::new("t").unwrap(),
@@ -55,6 +66,7 @@ fn the_fmu_on_the_rapier_state_is_the_tree_loop_bit_for_bit() {
     };
     assert_eq!(fmu.setup_experiment(0.0, None), Status::Ok);
     assert_eq!(fmu.enter_initialization_mode(), Status::Ok);
+    assert_eq!(fmu.set_integer(&[vr("plant")], &[plant]), Status::Ok);
     assert_eq!(fmu.exit_initialization_mode(), Status::Ok);
 
     // The loop of `mcdcm run scenarios/step_over.yaml --urdf-robot toro_urdf.yaml`.
@@ -135,13 +147,15 @@ fn the_fmu_on_the_rapier_state_is_the_tree_loop_bit_for_bit() {
         values.extend(m.base_angular_velocity.iter());
         values.extend(m.q.iter());
         values.extend(m.q_dot.iter());
-        assert_eq!(fmu.set_real(&sensors, &values), Status::Ok);
+        if plant == 3 {
+            assert_eq!(fmu.set_real(&sensors, &values), Status::Ok);
+        }
         assert_eq!(fmu.get_real(&taus, &mut tau), Status::Ok);
         sim.step().unwrap();
         let from_loop = sim.plan_controller().torques();
         assert!(
             tau == from_loop,
-            "tick {ticks}: the FMU's torques differ from the loop's"
+            "{tag}, tick {ticks}: the FMU's torques differ from the loop's"
         );
         let t = ticks as f64 * 1e-3;
         assert_eq!(fmu.do_step(t, 1e-3), Status::Ok, "doStep at {t}");
