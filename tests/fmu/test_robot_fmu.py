@@ -208,6 +208,16 @@ def test_bad_inputs_and_parameters_are_errors_naming_them(g1):
     s4.fmu.enterInitializationMode()
     assert s4.status("setReal", [s4.vr["K_xi"]], [-1.0]) == fmuhelp.ERROR
     assert "K_xi" in s4.log.text()
+    s4b = make("d2")
+    s4b.fmu.setupExperiment(startTime=0.0)
+    s4b.fmu.enterInitializationMode()
+    assert s4b.status("setReal", [s4b.vr["plant.massScale"]], [3.0]) == fmuhelp.ERROR
+    assert "plant.massScale" in s4b.log.text()
+    s4c = make("d3")
+    s4c.fmu.setupExperiment(startTime=0.0)
+    s4c.fmu.enterInitializationMode()
+    assert s4c.status("setReal", [s4c.vr["push.fx"]], [2e4]) == fmuhelp.ERROR
+    assert "push.fx" in s4c.log.text()
     s5 = make("e")
     s5.fmu.setupExperiment(startTime=0.0)
     s5.fmu.enterInitializationMode()

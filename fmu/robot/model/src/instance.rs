@@ -20,8 +20,10 @@
 //! default, as MultiContactDcm's) it reads the robot's own rapier tree inside the FMU
 //! (`mcdcm_sim::tree_plant`, started at `init.*`), which each doStep advances by
 //! `controlPeriod` under the tick's torques: the loop of `mcdcm run --urdf-robot`, bit for bit
-//! (`tests/the_fmu_tick_is_the_tree_loop.rs`); the inputs are then not read. No model errors or
-//! pushes act on the internal tree.
+//! (`tests/the_fmu_tick_is_the_tree_loop.rs`); the `sensor.*` inputs are then not read. The
+//! model error `plant.*` (`mcdcm_plant::ModelError::apply_to_tree`, its friction) builds the
+//! internal tree, and the `push.*` set before a doStep pushes its base body over that step, as
+//! `mcdcm run --urdf-robot --mass-scale … --push …` does; the controller is not told.
 //!
 //! **Errors** put the instance in the Error state (Reset or SetFMUstate lead on); a failing
 //! call changes nothing before it fails, except an internal plant step that fails inside
@@ -36,7 +38,7 @@ use std::time::Instant;
 use mcdcm_control::{BalanceGains, TreeMeasured};
 use mcdcm_fmi2::state::{ANY_BUT_FATAL, GETTERS, INIT, INST, SETTERS, STEP};
 use mcdcm_fmi2::{Guarded, Model, State, Status};
-use mcdcm_plant::{TreePlant, TreeWorldSettings};
+use mcdcm_plant::{ModelError, TreePlant, TreeWorldSettings};
 use mcdcm_robot::Limb;
 use mcdcm_sim::{
     ExecutionPlan, Sample, SimOptions, TreePlanController, TreePlanMemory, measure,
@@ -49,8 +51,8 @@ use crate::model_description::MODEL_IDENTIFIER;
 use crate::robot::{RobotInfo, from_resources};
 use crate::snapshot::Snapshot;
 use crate::variables::{
-    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, Layout, PLANT_INTERNAL, PLANT_ITEMS, Slot, VECTORS, Var,
-    VarType,
+    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, Layout, MAX_PUSH, PLANT_INTERNAL, PLANT_ITEMS, Slot,
+    VECTORS, Var, VarType,
 };
 
 pub use mcdcm_fmi2::clock::Clock;
@@ -77,6 +79,9 @@ pub struct Params {
     pub control_period: f64,
     /// `plant`: [`PLANT_INTERNAL`] or [`crate::variables::PLANT_JOINTS`].
     pub plant: i32,
+    /// `plant.friction`, `plant.massScale`, `plant.comOffset.*`: the internal plant's model
+    /// error.
+    pub model_error: ModelError,
 }
 
 impl Params {
@@ -88,6 +93,7 @@ impl Params {
             k_xi: DEFAULT_K_XI,
             control_period: DEFAULT_CONTROL_PERIOD,
             plant: PLANT_INTERNAL,
+            model_error: ModelError::default(),
         }
     }
 }
@@ -156,6 +162,7 @@ impl Instance {
                     k_xi: DEFAULT_K_XI,
                     control_period: DEFAULT_CONTROL_PERIOD,
                     plant: PLANT_INTERNAL,
+                    model_error: ModelError::default(),
                 },
                 Vec::new(),
                 Vec::new(),
@@ -213,20 +220,16 @@ impl Instance {
 
     fn settable(&self, v: &Var) -> Result<(), String> {
         match v.slot {
-            Slot::Scenario | Slot::ScriptParams | Slot::KXi | Slot::ControlPeriod | Slot::Plant
-                if self.state == State::StepComplete =>
-            {
-                Err(format!(
-                    "parameter '{}' is fixed after initialization; set it before \
-                     fmi2ExitInitializationMode",
-                    v.name
-                ))
-            }
-            Slot::Scenario | Slot::ScriptParams | Slot::KXi | Slot::ControlPeriod | Slot::Plant => {
-                Ok(())
-            }
             Slot::Input(_) => Ok(()),
-            _ => Err(format!("'{}' is an output; outputs cannot be set", v.name)),
+            _ if v.causality == "output" => {
+                Err(format!("'{}' is an output; outputs cannot be set", v.name))
+            }
+            _ if self.state == State::StepComplete => Err(format!(
+                "parameter '{}' is fixed after initialization; set it before \
+                 fmi2ExitInitializationMode",
+                v.name
+            )),
+            _ => Ok(()),
         }
     }
 
@@ -322,7 +325,11 @@ impl Instance {
         let b = self.built.as_mut().expect("ensure_outputs needs the plan");
         b.control.memory_into(&mut b.committed);
         if let Some(plant) = b.plant.as_mut() {
-            // The tick's torques held over the step, as the loop of `mcdcm run --urdf-robot`.
+            // The tick's torques held over the step, as the loop of `mcdcm run --urdf-robot`,
+            // and the push set before it.
+            let at = self.robot.as_ref().map_err(|e| e.clone())?.layout.push();
+            let i = &self.inputs;
+            plant.set_base_external_force(Vector3::new(i[at], i[at + 1], i[at + 2]));
             plant
                 .step(b.control.torques(), dt)
                 .map_err(|e| format!("plant = internal: step at t = {t} s: {e}"))?;
@@ -341,6 +348,16 @@ impl Instance {
         self.clock.time = end;
         self.outputs_valid = false;
         Ok(Status::Ok)
+    }
+}
+
+/// Sets the model-error field of `slot` to `x`.
+fn set_model_error(e: &mut ModelError, slot: Slot, x: f64) {
+    match slot {
+        Slot::Friction => e.friction = x,
+        Slot::MassScale => e.mass_scale = x,
+        Slot::ComOffset(i) => e.com_offset[i] = x,
+        _ => unreachable!("called for the model-error slots only"),
     }
 }
 
@@ -419,8 +436,19 @@ fn build(
     let plant = if params.plant == PLANT_INTERNAL {
         let env = plant_environment(&control.plan().scenario.environment)
             .map_err(|e| format!("plant = internal: {e}"))?;
-        let mut plant = tree_plant(&robot.robot, &env, TreeWorldSettings::default())
-            .map_err(|e| format!("plant = internal: {e}"))?;
+        let e = &params.model_error;
+        let simulated = mcdcm_urdf::UrdfRobot {
+            tree: e
+                .apply_to_tree(&robot.robot.tree)
+                .map_err(|e| format!("plant = internal: {e}"))?,
+            ..robot.robot.clone()
+        };
+        let settings = TreeWorldSettings {
+            friction: e.friction,
+            ..TreeWorldSettings::default()
+        };
+        let mut plant =
+            tree_plant(&simulated, &env, settings).map_err(|e| format!("plant = internal: {e}"))?;
         plant
             .set_configuration(base, q)
             .map_err(|e| format!("plant = internal: {e}"))?;
@@ -574,6 +602,9 @@ impl Model for Instance {
             }
             for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
                 *o = match s.var(vr, VarType::Real)?.slot {
+                    Slot::Friction => s.params.model_error.friction,
+                    Slot::MassScale => s.params.model_error.mass_scale,
+                    Slot::ComOffset(i) => s.params.model_error.com_offset[i],
                     Slot::KXi => s.params.k_xi,
                     Slot::ControlPeriod => s.params.control_period,
                     Slot::Input(i) => s.inputs[i],
@@ -642,6 +673,18 @@ impl Model for Instance {
                     return Err(format!("'{}' = {x} is not finite", v.name));
                 }
                 match v.slot {
+                    Slot::Friction | Slot::MassScale | Slot::ComOffset(_) => {
+                        let mut e = s.params.model_error;
+                        set_model_error(&mut e, v.slot, x);
+                        e.validate()
+                            .map_err(|err| format!("'{}' = {x}: {err}", v.name))?;
+                    }
+                    Slot::Input(i) if i >= s.robot()?.layout.push() && x.abs() > MAX_PUSH => {
+                        return Err(format!(
+                            "'{}' = {x} N: |value| must be <= {MAX_PUSH} N",
+                            v.name
+                        ));
+                    }
                     Slot::KXi if x <= 0.0 => {
                         return Err(format!("K_xi = {x} 1/s must be positive"));
                     }
@@ -657,6 +700,9 @@ impl Model for Instance {
                 match s.var(vr, VarType::Real)?.slot {
                     Slot::KXi => s.params.k_xi = x,
                     Slot::ControlPeriod => s.params.control_period = x,
+                    slot @ (Slot::Friction | Slot::MassScale | Slot::ComOffset(_)) => {
+                        set_model_error(&mut s.params.model_error, slot, x)
+                    }
                     Slot::Input(i) => s.inputs[i] = x,
                     _ => unreachable!("settable() admits only these slots"),
                 }

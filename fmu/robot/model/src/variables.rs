@@ -23,6 +23,12 @@ pub enum Slot {
     ControlPeriod,
     /// `plant`: [`PLANT_INTERNAL`] or [`PLANT_JOINTS`].
     Plant,
+    /// `plant.friction` (−).
+    Friction,
+    /// `plant.massScale` (−).
+    MassScale,
+    /// `plant.comOffset.{x,y,z}` (m), by axis.
+    ComOffset(usize),
     /// Real input `i`, laid out as in [`Layout`] (`sensor.*`).
     Input(usize),
     /// Real output `i`, laid out as in [`Layout`].
@@ -73,6 +79,9 @@ pub const PLANT_ITEMS: [(&str, i32, &str); 2] = [
     ),
 ];
 
+/// Largest magnitude of a `push.*` component (N), as MultiContactDcm's.
+pub const MAX_PUSH: f64 = 1e4;
+
 /// Default of `K_xi` (1/s): the paper's.
 pub const DEFAULT_K_XI: f64 = 0.3;
 /// Default of `controlPeriod` (s): 1 kHz.
@@ -107,9 +116,13 @@ impl Layout {
     pub fn qd(&self) -> usize {
         13 + self.joints
     }
+    /// Input `push.{fx,fy,fz}` (N).
+    pub fn push(&self) -> usize {
+        13 + 2 * self.joints
+    }
     /// Number of Real inputs.
     pub fn inputs(&self) -> usize {
-        13 + 2 * self.joints
+        16 + 2 * self.joints
     }
 
     /// Output `tau.<joint>`, n of them.
@@ -451,7 +464,85 @@ pub fn build(robot: &str, joints: &[(String, Motion)], scenario: &str) -> Result
         ),
         Slot::Fallen,
     );
+    perturbations(&mut b, &l);
     Ok(b.0)
+}
+
+/// The internal plant's model errors (`plant.*`, MultiContactDcm's names) and the `push.*`
+/// inputs, last in the table.
+fn perturbations(b: &mut Table<Slot>, l: &Layout) {
+    let d = mcdcm_plant::ModelError::default();
+    let (mu, scale) = (mcdcm_plant::FRICTION_RANGE, mcdcm_plant::MASS_SCALE_RANGE);
+    let mut param =
+        |name: String, start: f64, unit, what: String, slot, range: (Option<f64>, Option<f64>)| {
+            let start = Some(format!("{start:?}"));
+            b.add(
+                name,
+                VarType::Real,
+                "parameter",
+                "fixed",
+                Some("exact"),
+                start,
+                unit,
+                what,
+                slot,
+            );
+            let v = b.0.last_mut().expect("just added");
+            (v.min, v.max) = range;
+        };
+    param(
+        "plant.friction".into(),
+        d.friction,
+        None,
+        format!(
+            "Coulomb friction coefficient mu of every contact of the internal plant, in ({}, {}]; a plant-only model error: the planner and controller keep their nominal model (plant = internal)",
+            mu.0, mu.1
+        ),
+        Slot::Friction,
+        (None, Some(mu.1)),
+    );
+    param(
+        "plant.massScale".into(),
+        d.mass_scale,
+        None,
+        format!(
+            "Factor on every body's mass and inertia of the internal plant, in [{}, {}]; the controller keeps its model (plant = internal)",
+            scale.0, scale.1
+        ),
+        Slot::MassScale,
+        (Some(scale.0), Some(scale.1)),
+    );
+    for (i, ax) in AXES.iter().enumerate() {
+        param(
+            format!("plant.comOffset.{ax}"),
+            0.0,
+            Some("m"),
+            format!(
+                "Shift of the internal plant's whole-body CoM, {ax}, in the base frame (the base body's CoM moved by M / m_base times it), within +-{} m; the controller keeps its model (plant = internal)",
+                mcdcm_plant::COM_OFFSET_MAX
+            ),
+            Slot::ComOffset(i),
+            (
+                Some(-mcdcm_plant::COM_OFFSET_MAX),
+                Some(mcdcm_plant::COM_OFFSET_MAX),
+            ),
+        );
+    }
+    for (i, c) in ["fx", "fy", "fz"].iter().enumerate() {
+        input(
+            b,
+            format!("push.{c}"),
+            0.0,
+            Some("N"),
+            format!(
+                "Force on the internal plant's base body at its CoM, {}, world frame: the value set before a doStep acts over that step; |value| <= 1e4 N (plant = internal; not read otherwise)",
+                &c[1..]
+            ),
+            l.push() + i,
+        );
+        let v = b.0.last_mut().expect("just added");
+        (v.min, v.max) = (Some(-MAX_PUSH), Some(MAX_PUSH));
+    }
 }
 
 #[cfg(test)]

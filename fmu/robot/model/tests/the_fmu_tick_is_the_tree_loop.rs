@@ -3,7 +3,9 @@
 //! `plant = internal` (its own tree, no inputs), gives the torques of `mcdcm run
 //! --urdf-robot`'s loop (`mcdcm_sim::TreePlanLoop`) bit for bit over the whole of TORO's
 //! step_over on its own URDF (the plan and 1 s of settling), and `init.*` is the posture that
-//! loop starts from. Resources: a folder holding `robot.txt` and the repository's `scenarios/`
+//! loop starts from. With a model error (`plant.massScale`, `plant.comOffset.*`,
+//! `plant.friction`) and a push (`push.*` set before the doSteps it acts over) on the internal
+//! tree, the same as the loop with `SimOptions::model_error` and `push`. Resources: a folder holding `robot.txt` and the repository's `scenarios/`
 //! and `scripts/` (links), as the packager lays them out.
 
 use std::ffi::CString;
@@ -39,16 +41,35 @@ fn resources(tag: &str) -> PathBuf {
 
 #[test]
 fn the_fmu_on_the_rapier_state_is_the_tree_loop_bit_for_bit() {
-    same_torques_as_the_loop(3, "joints");
+    same_torques_as_the_loop(3, "joints", SimOptions::default());
 }
 
 #[test]
 fn the_fmus_internal_tree_is_the_tree_loop_bit_for_bit() {
-    same_torques_as_the_loop(1, "internal");
+    same_torques_as_the_loop(1, "internal", SimOptions::default());
 }
 
-/// Runs the FMU with `plant` beside the loop and compares every tick's torques.
-fn same_torques_as_the_loop(plant: i32, tag: &str) {
+#[test]
+fn model_errors_and_pushes_act_on_the_internal_tree_as_in_the_loop() {
+    let options = SimOptions {
+        model_error: mcdcm_plant::ModelError {
+            friction: 0.6,
+            mass_scale: 1.07,
+            com_offset: nalgebra::Vector3::new(0.004, -0.003, 0.002),
+        },
+        push: Some(mcdcm_sim::Push {
+            start: 2.0,
+            force: [30.0, -20.0, 5.0],
+            duration: 0.1,
+        }),
+        ..SimOptions::default()
+    };
+    same_torques_as_the_loop(1, "perturbed", options);
+}
+
+/// Runs the FMU with `plant` beside the loop with `options` (its model error and push given to
+/// the FMU as `plant.*` and `push.*`) and compares every tick's torques.
+fn same_torques_as_the_loop(plant: i32, tag: &str, options: SimOptions) {
     let dir = resources(tag);
     let log = Logger::new(
         Fmi2CallbackFunctions::with_logger(None),
@@ -67,6 +88,17 @@ fn same_torques_as_the_loop(plant: i32, tag: &str) {
     assert_eq!(fmu.setup_experiment(0.0, None), Status::Ok);
     assert_eq!(fmu.enter_initialization_mode(), Status::Ok);
     assert_eq!(fmu.set_integer(&[vr("plant")], &[plant]), Status::Ok);
+    let e = options.model_error;
+    let errors = [
+        ("plant.friction", e.friction),
+        ("plant.massScale", e.mass_scale),
+        ("plant.comOffset.x", e.com_offset.x),
+        ("plant.comOffset.y", e.com_offset.y),
+        ("plant.comOffset.z", e.com_offset.z),
+    ];
+    for (name, value) in errors {
+        assert_eq!(fmu.set_real(&[vr(name)], &[value]), Status::Ok, "{name}");
+    }
     assert_eq!(fmu.exit_initialization_mode(), Status::Ok);
 
     // The loop of `mcdcm run scenarios/step_over.yaml --urdf-robot toro_urdf.yaml`.
@@ -82,9 +114,10 @@ fn same_torques_as_the_loop(plant: i32, tag: &str) {
     );
     let plan = ExecutionPlan::from_outcome(scenario, &outcome).unwrap();
     let robot = &info.robot;
+    let push = options.push;
     let mut sim = TreePlanLoop::new(
         plan,
-        SimOptions::default(),
+        options,
         robot,
         mcdcm_plant::TreeWorldSettings::default(),
     )
@@ -149,6 +182,11 @@ fn same_torques_as_the_loop(plant: i32, tag: &str) {
         values.extend(m.q_dot.iter());
         if plant == 3 {
             assert_eq!(fmu.set_real(&sensors, &values), Status::Ok);
+        }
+        if let Some(p) = &push {
+            let f = p.force_on_tick(ticks, 1e-3);
+            let push_vr = [vr("push.fx"), vr("push.fy"), vr("push.fz")];
+            assert_eq!(fmu.set_real(&push_vr, f.as_slice()), Status::Ok);
         }
         assert_eq!(fmu.get_real(&taus, &mut tau), Status::Ok);
         sim.step().unwrap();
