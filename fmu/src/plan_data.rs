@@ -37,26 +37,11 @@ impl PlanKey {
 }
 
 /// Parses the `scriptParams` parameter: `name=value` entries separated by `;` (empty entries
-/// and surrounding spaces ignored), each as `mcdcm plan --param name=value`. A malformed entry
-/// or a name given twice is the error message.
+/// and surrounding spaces ignored), each as `mcdcm plan --param name=value`
+/// ([`mcdcm_script::parse_param_list`]). A malformed entry or a name given twice is the error
+/// message.
 pub fn parse_script_params(text: &str) -> Result<mcdcm_script::Params, String> {
-    let mut params = mcdcm_script::Params::new();
-    for (i, entry) in text.split(';').enumerate() {
-        if entry.trim().is_empty() {
-            continue;
-        }
-        let (name, value) = mcdcm_script::parse_param(entry)
-            .map_err(|e| format!("scriptParams entry {} '{}': {e}", i + 1, entry.trim()))?;
-        if params.contains_key(&name) {
-            return Err(format!(
-                "scriptParams entry {} '{}': parameter '{name}' given twice",
-                i + 1,
-                entry.trim()
-            ));
-        }
-        params.insert(name, value);
-    }
-    Ok(params)
+    mcdcm_script::parse_param_list(text)
 }
 
 /// A built plan: the executable plan of `mcdcm-sim` (scenario, durations, transitions,

@@ -29,7 +29,7 @@ pub use error::{ErrorKind, Frame, ScriptError};
 pub use limits::Limits;
 pub use load::{
     Params, PrintSink, ScriptOptions, load_any, load_any_with, load_any_with_inputs, parse_param,
-    run_script, run_script_text,
+    parse_param_list, run_script, run_script_text,
 };
 pub use plan_result::PlanResult;
 

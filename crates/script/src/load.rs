@@ -77,6 +77,29 @@ pub fn parse_param(text: &str) -> Result<(String, String), ScriptError> {
     Ok((name.to_string(), value.trim().to_string()))
 }
 
+/// Parses a list of `NAME=VALUE` entries separated by `;` (the FMUs' `scriptParams`; empty
+/// entries and surrounding spaces ignored), each as [`parse_param`]. A malformed entry or a
+/// name given twice is the error message, naming the entry by its 1-based position.
+pub fn parse_param_list(text: &str) -> Result<Params, String> {
+    let mut params = Params::new();
+    for (i, entry) in text.split(';').enumerate() {
+        if entry.trim().is_empty() {
+            continue;
+        }
+        let (name, value) = parse_param(entry)
+            .map_err(|e| format!("scriptParams entry {} '{}': {e}", i + 1, entry.trim()))?;
+        if params.contains_key(&name) {
+            return Err(format!(
+                "scriptParams entry {} '{}': parameter '{name}' given twice",
+                i + 1,
+                entry.trim()
+            ));
+        }
+        params.insert(name, value);
+    }
+    Ok(params)
+}
+
 /// Loads a scenario from any entry point, with the default limits and `print` discarded:
 /// a `.rhai` script, a YAML file with a `script:` key (its path relative to the YAML, its
 /// optional `params:` overridden by `params`), or a plain scenario YAML. This is the function

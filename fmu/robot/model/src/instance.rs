@@ -375,16 +375,7 @@ fn build(
 ) -> Result<(Built, String), String> {
     let text = params.scenario.to_string_lossy().into_owned();
     let path = mcdcm_fmi2::resource::resource_path("scenario", &text, resources)?;
-    let mut script = mcdcm_script::Params::new();
-    let spec = params.script_params.to_string_lossy();
-    for (i, entry) in spec.split(';').enumerate() {
-        if entry.trim().is_empty() {
-            continue;
-        }
-        let (name, value) = mcdcm_script::parse_param(entry)
-            .map_err(|e| format!("scriptParams entry {} '{}': {e}", i + 1, entry.trim()))?;
-        script.insert(name, value);
-    }
+    let script = mcdcm_script::parse_param_list(&params.script_params.to_string_lossy())?;
     let scenario =
         mcdcm_script::load_any(&path, &script).map_err(|e| format!("scenario error: {e}"))?;
     let (tree_mass, model_mass) = (robot.robot.tree.mass(), scenario.robot.mass);
