@@ -109,20 +109,26 @@ class Fmu:
             shutil.rmtree(self.dir, ignore_errors=True)
 
 
+def load_model(mjcf, mass_scale=1.0):
+    """The MuJoCo model of `mjcf` and its data, every body's mass and inertia times
+    `mass_scale`: a model error MuJoCo's robot has and the controller is not told of (the world
+    body has none)."""
+    m = mujoco.MjModel.from_xml_path(str(mjcf))
+    if mass_scale != 1.0:
+        m.body_mass[:] *= mass_scale
+        m.body_inertia[:] *= mass_scale
+    d = mujoco.MjData(m)
+    if mass_scale != 1.0:
+        mujoco.mj_setConst(m, d)
+    return m, d
+
+
 class Robot:
     """The MuJoCo model and the addresses the loop needs."""
 
     def __init__(self, mjcf, mass_scale=1.0):
-        self.m = mujoco.MjModel.from_xml_path(str(mjcf))
-        if mass_scale != 1.0:
-            # A model error MuJoCo's robot has and the controller is not told of: every body's
-            # mass and inertia times mass_scale (the world body has none).
-            self.m.body_mass[:] *= mass_scale
-            self.m.body_inertia[:] *= mass_scale
-        self.d = mujoco.MjData(self.m)
+        self.m, self.d = load_model(mjcf, mass_scale)
         m = self.m
-        if mass_scale != 1.0:
-            mujoco.mj_setConst(m, self.d)
         jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in JOINT_NAMES]
         self.qadr = np.array([m.jnt_qposadr[i] for i in jid])
         self.dadr = np.array([m.jnt_dofadr[i] for i in jid])

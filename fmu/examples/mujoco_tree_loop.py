@@ -120,14 +120,8 @@ class TreeRobot(toro_loop.Robot):
     and normal_forces() are the TORO loop's."""
 
     def __init__(self, mjcf, joints, mass_scale=1.0):
-        self.m = mujoco.MjModel.from_xml_path(str(mjcf))
-        if mass_scale != 1.0:
-            self.m.body_mass[:] *= mass_scale
-            self.m.body_inertia[:] *= mass_scale
-        self.d = mujoco.MjData(self.m)
+        self.m, self.d = toro_loop.load_model(mjcf, mass_scale)
         m = self.m
-        if mass_scale != 1.0:
-            mujoco.mj_setConst(m, self.d)
         # A quoted FMI name part ('a-b') is the URDF joint a-b.
         names = [n[1:-1] if n.startswith("'") else n for n in joints]
         jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in names]

@@ -243,17 +243,12 @@ pub fn run_scenario(
             },
         )
         .map_err(|e| e.to_string())?;
-        let mcap_line = match recorder {
-            Some(r) => {
-                let stats = r.finish().map_err(|e| e.to_string())?;
-                format!(
-                    "recording  {} ({:.1} MB, open it in Foxglove; the robot drawn as its bodies' inertia boxes)",
-                    mcap_path.display(),
-                    stats.file_bytes as f64 / 1e6
-                )
-            }
-            None => "recording  none (--no-mcap)".to_string(),
-        };
+        let stats = recorder.map(|r| r.finish()).transpose();
+        let mcap_line = recording_line(
+            stats.map_err(|e| e.to_string())?,
+            &mcap_path,
+            "; the robot drawn as its bodies' inertia boxes",
+        );
         reporter.finish_line();
         let pngs = draw_plots(&plan_json, &result, &dir)?;
         let s = &result.summary;
@@ -302,17 +297,8 @@ pub fn run_scenario(
         },
     )
     .map_err(|e| e.to_string())?;
-    let mcap_line = match recorder {
-        Some(r) => {
-            let stats = r.finish().map_err(|e| e.to_string())?;
-            format!(
-                "recording  {} ({:.1} MB, open it in Foxglove)",
-                mcap_path.display(),
-                stats.file_bytes as f64 / 1e6
-            )
-        }
-        None => "recording  none (--no-mcap)".to_string(),
-    };
+    let stats = recorder.map(|r| r.finish()).transpose();
+    let mcap_line = recording_line(stats.map_err(|e| e.to_string())?, &mcap_path, "");
     reporter.finish_line();
     let pngs = draw_plots(&plan_json, &result, &dir)?;
     let s = &result.summary;
@@ -452,6 +438,19 @@ pub(crate) fn load_tree_robot(
         ));
     }
     Ok(robot)
+}
+
+/// The summary's `recording` line: the MCAP file and its size (`drawn` appended to the
+/// Foxglove hint), or that none was written.
+fn recording_line(stats: Option<mcdcm_record::RecordStats>, path: &Path, drawn: &str) -> String {
+    match stats {
+        Some(stats) => format!(
+            "recording  {} ({:.1} MB, open it in Foxglove{drawn})",
+            path.display(),
+            stats.file_bytes as f64 / 1e6
+        ),
+        None => "recording  none (--no-mcap)".to_string(),
+    }
 }
 
 fn opt(v: Option<f64>, scale: f64, unit: &str) -> String {

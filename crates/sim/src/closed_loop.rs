@@ -82,6 +82,14 @@ impl Default for SimOptions {
 }
 
 impl SimOptions {
+    /// Whether the controller's part of a tick's sample `s` finds the robot fallen: the torso
+    /// tilted more than `fall_tilt`, or the CoM gravity is estimated to act on
+    /// (x + δ̂) farther than `fall_com_error` from x_d.
+    pub fn finds_fallen(&self, s: &Sample) -> bool {
+        s.torso_tilt > self.fall_tilt
+            || (s.com + s.com_offset_estimate - s.com_ref).norm() > self.fall_com_error
+    }
+
     pub(crate) fn validate(&self) -> Result<(), SimError> {
         if let Some(push) = &self.push {
             push.validate()?;
@@ -373,28 +381,38 @@ impl ClosedLoop {
 
     /// The metrics of the run so far; `wall_s` is the wall-clock time it took (s).
     pub fn summary(&self, wall_s: f64) -> Summary {
-        let plan = self.control.plan();
-        let options = self.control.options();
-        let summary = self.metrics.summary(
-            &plan.scenario.name,
-            plan.seed,
-            self.control.schedule(),
-            self.control.options().dt,
-            plan.total,
+        let c = &self.control;
+        run_summary(
+            &self.metrics,
+            c.plan(),
+            c.schedule(),
+            c.options(),
+            c.retimer(),
             wall_s,
-            self.control.options().contact_threshold,
-        );
-        with_run_options(summary, options, self.control.retimer())
+        )
     }
 }
 
-/// `summary` with the run's perturbations (push, friction, mass scale, CoM offset of `options`)
-/// and the re-timing of `retimer`: the part of summary.json the metrics do not know.
-pub(crate) fn with_run_options(
-    summary: Summary,
+/// summary.json of a run (TORO's loop or a tree's): `metrics` over `plan` and `schedule`, with
+/// the run's perturbations (push, friction, mass scale, CoM offset of `options`) and the
+/// re-timing of `retimer`, the part the metrics do not know; `wall_s` the run's wall clock (s).
+pub(crate) fn run_summary(
+    metrics: &crate::Metrics,
+    plan: &ExecutionPlan,
+    schedule: &crate::Schedule,
     options: &SimOptions,
     retimer: &crate::Retimer,
+    wall_s: f64,
 ) -> Summary {
+    let summary = metrics.summary(
+        &plan.scenario.name,
+        plan.seed,
+        schedule,
+        options.dt,
+        plan.total,
+        wall_s,
+        options.contact_threshold,
+    );
     let e = options.model_error;
     Summary {
         push: options.push.map(|p| PushRecord {

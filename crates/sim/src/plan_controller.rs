@@ -256,10 +256,7 @@ impl PlanController {
             .controller
             .last_solution()
             .map_or(0.0, |sol| sol.w_div_norm());
-        if self.fell_at.is_none()
-            && (s.torso_tilt > self.options.fall_tilt
-                || (s.com + s.com_offset_estimate - s.com_ref).norm() > self.options.fall_com_error)
-        {
+        if self.fell_at.is_none() && self.options.finds_fallen(s) {
             self.fell_at = Some(t);
         }
         if self.fell_at.is_none() {

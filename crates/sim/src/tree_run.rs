@@ -203,18 +203,15 @@ impl TreePlanLoop {
 
     /// The metrics so far; `wall_s` the wall-clock time the run took (s).
     pub fn summary(&self, wall_s: f64) -> Summary {
-        let plan = self.control.plan();
-        let options = self.control.options();
-        let summary = self.metrics.summary(
-            &plan.scenario.name,
-            plan.seed,
-            self.control.schedule(),
-            options.dt,
-            plan.total,
+        let c = &self.control;
+        crate::closed_loop::run_summary(
+            &self.metrics,
+            c.plan(),
+            c.schedule(),
+            c.options(),
+            c.retimer(),
             wall_s,
-            options.contact_threshold,
-        );
-        crate::closed_loop::with_run_options(summary, options, self.control.retimer())
+        )
     }
 }
 
