@@ -8,8 +8,11 @@ mod common;
 use common::{mcdcm, scratch};
 
 /// `mcdcm plan ARGS --json DIR/plan.json -q`: the plan file, after checking the command succeeded.
+/// Each call has its own folder: the tests run in parallel.
 fn plan_file(what: &str, args: &[&str]) -> serde_json::Value {
-    let dir = scratch("robot-plan");
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = scratch(&format!("robot-plan-{n}"));
     let json = dir.join("plan.json");
     let mut all = vec!["plan"];
     all.extend_from_slice(args);
