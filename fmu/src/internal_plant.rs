@@ -275,17 +275,8 @@ impl InternalPlant {
         );
         fill_initial_posture(self.sim.controller().initial_posture(), out);
         fill_retiming(self.sim.controller(), self.sim.last_sample(), out);
-        let m = self.sim.metrics();
         let r = &mut out.reals[real_out::METRICS..real_out::METRICS + real_out::METRICS_COUNT];
-        r.copy_from_slice(&[
-            m.com_rms(),
-            m.com_max(),
-            m.final_com_error(),
-            m.max_tilt(),
-            m.foot_slip(),
-            m.hand_slip(),
-            m.fall_time().unwrap_or(-1.0),
-        ]);
+        r.copy_from_slice(&self.sim.metrics().fmu_outputs());
     }
 }
 

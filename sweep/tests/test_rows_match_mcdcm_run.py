@@ -67,8 +67,9 @@ def cli() -> Path:
     return Path(p)
 
 
-def mcdcm_run(cli: Path, out: Path, case) -> dict:
-    args = [str(cli), "run", str(REPO / case.scenario), "--out", str(out), "-q", "--no-mcap"]
+def mcdcm_run(cli: Path, out: Path, case, extra=()) -> dict:
+    """summary.json of `mcdcm run` of the case; `extra` more arguments (`--urdf-robot …`)."""
+    args = [str(cli), "run", str(REPO / case.scenario), "--out", str(out), "-q", "--no-mcap", *extra]
     if case.has_push():
         mag = case.push_impulse_Ns / case.push_duration_s
         # The sweep's force, to the bit: repr of a float reads back as the same float.
@@ -84,6 +85,23 @@ def mcdcm_run(cli: Path, out: Path, case) -> dict:
     done = subprocess.run(args, cwd=REPO, capture_output=True, text=True)
     assert done.returncode in (0, 3), done.stderr
     return json.loads((out / "summary.json").read_text())
+
+
+def assert_row_is_summary(name: str, row: dict, summary: dict) -> bool:
+    """Asserts that the sweep row `row` of case `name` is `mcdcm run`'s summary.json: the fall,
+    the ticks, the clock's delay to the bit, the metrics to 1e-12 relative, the fall time
+    exactly. Returns whether the case fell."""
+    assert row["fallen"] == summary["fallen"], name
+    assert round(row["sim_time_s"] / H) == summary["ticks"], (name, row["sim_time_s"], summary["ticks"])
+    assert row["retiming_delay_s"] == summary["retiming"]["delay_s"], name
+    assert row["sim_time_s"] == pytest.approx(summary["simulated_s"], rel=1e-12), name
+    for col, (key, factor) in METRICS.items():
+        assert row[col] == pytest.approx(summary[key] * factor, rel=1e-12, abs=0.0), (name, col)
+    if summary["fallen"]:
+        assert row["fall_time_s"] == summary["fall_time_s"], name
+    else:
+        assert math.isnan(row["fall_time_s"]) and summary["fall_time_s"] is None, name
+    return bool(summary["fallen"])
 
 
 def test_push_ticks_are_the_runs_ticks():
@@ -118,17 +136,8 @@ def test_a_sweep_row_is_mcdcm_run(fmu, cli, tmp_path):
         summary = mcdcm_run(cli, tmp_path / f"case{i}", case)
         assert math.isnan(row["stop_time_s"]), "the case sets no stop time"
         assert row["run_stop_time_s"] == pytest.approx(summary["plan_total_s"] + 1.0, abs=1e-12), name
-        assert row["fallen"] == summary["fallen"], name
-        assert round(row["sim_time_s"] / H) == summary["ticks"], (name, row["sim_time_s"], summary["ticks"])
-        assert row["retiming_delay_s"] == summary["retiming"]["delay_s"], name
-        assert row["sim_time_s"] == pytest.approx(summary["simulated_s"], rel=1e-12), name
-        for col, (key, factor) in METRICS.items():
-            assert row[col] == pytest.approx(summary[key] * factor, rel=1e-12, abs=0.0), (name, col)
-        if summary["fallen"]:
+        if assert_row_is_summary(name, row, summary):
             fell.append(name)
-            assert row["fall_time_s"] == summary["fall_time_s"], name
-        else:
-            assert math.isnan(row["fall_time_s"]) and summary["fall_time_s"] is None, name
         print(f"\n{name}: {summary['ticks']} ticks, stop {row['run_stop_time_s']:.3f} s, "
               f"fallen {row['fallen']}, com_rms {row['com_rms_m']:.6e} m")
     on_time, one_late = rows[1]["com_rms_m"], rows[len(cases)]["com_rms_m"]

@@ -52,6 +52,8 @@ def write(tmp_path: Path, text: str) -> Path:
         ("  friction: {uniform: [0.3, 0.8]}", "  friction: {uniform: [0.8, 0.3]}", 9, "model.friction.uniform", "lo 0.8 > hi 0.3"),
         ("sample_seed: 7\n", "", 8, "sample_seed", "missing"),
         ("scenario: scenarios/step_over.yaml\n", "", 1, "scenario", "missing"),
+        ("stop_time_s: 0.5\n", "robot: [g1]\nstop_time_s: 0.5\n", 2, "robot", "expected a single value"),
+        ("stop_time_s: 0.5\n", "robot: ''\nstop_time_s: 0.5\n", 2, "robot", "expected a non-empty string"),
     ],
 )
 def test_bad_file_names_file_line_and_field_and_writes_nothing(tmp_path, capsys, old, new, line, field, words):
@@ -111,3 +113,9 @@ def test_shipped_sweeps_are_valid():
     assert len(mc) == 500 and not any(c.has_push() for c in mc)
     assert all(0.3 <= c.friction <= 0.8 and 0.9 <= c.mass_scale <= 1.1 for c in mc)
     assert all(max(abs(c.com_offset_x_m), abs(c.com_offset_y_m), abs(c.com_offset_z_m)) <= 0.02 for c in mc)
+    for name, count in [("g1_step_over_montecarlo.yaml", 500), ("g1_step_over_push.yaml", 256)]:
+        sweep = load_sweep(root / name)
+        assert (sweep.robot, sweep.robot_line) == ("scenarios/robots/g1.yaml", 16 if "push" in name else 8), name
+        assert len(expand(sweep)) == count and sweep.scenario == "scenarios/g1/step_over.yaml"
+    assert load_sweep(root / "step_over_montecarlo.yaml").robot is None  # TORO's
+

@@ -284,3 +284,39 @@ def test_a_tick_is_recomputed_from_the_committed_state_and_fmu_states_continue(g
     assert runs[0] == runs[1]
     assert s.status("serializeFMUstate", state) == fmuhelp.ERROR
     assert "in memory only" in s.log.text()
+
+
+@needs_robot_data
+def test_reset_keeps_the_plan_and_only_scenario_params_or_seed_plan_again(g1):
+    """fmi2Reset keeps the plan (a sweep resets between cases): the run after it, with another
+    model error, plans nothing and equals a fresh instance's run with that error bit for bit;
+    another `seed` plans again. metrics.* follow the internal tree's run."""
+    make, _, _ = g1
+    s = make()
+    names = ["metrics.comRms", "metrics.comMax", "metrics.finalComError", "metrics.maxTilt",
+             "metrics.fallTime", "retiming.delay"]
+
+    def run(inst, **params):
+        inst.log.clear()
+        inst.init(**params)
+        tau_vr = [v.valueReference for v in inst.model.modelVariables if v.name.startswith("tau.")]
+        taus = []
+        for k in range(300):
+            taus.append(inst.fmu.getReal(tau_vr))
+            inst.fmu.doStep(k * 1e-3, 1e-3)
+        metrics = inst.reals(names)
+        inst.fmu.terminate()
+        inst.fmu.reset()
+        return taus, metrics, inst.log.text()
+
+    _, nominal, log = run(s)
+    assert "planned scenario" in log and "reused" not in log, log
+    assert 0 < nominal[0] < 0.01 and nominal[4] == -1.0 and nominal[5] == 0.0, nominal
+    taus, metrics, log = run(s, **{"plant.massScale": 1.05})
+    assert "reused the plan made before" in log, log
+    fresh = make("fresh")
+    want_taus, want_metrics, _ = run(fresh, **{"plant.massScale": 1.05})
+    assert taus == want_taus and metrics == want_metrics
+    assert metrics != nominal, "the heavier tree's run is another run"
+    _, _, log = run(s, seed=3)
+    assert "seed 3" in log and "reused" not in log, log

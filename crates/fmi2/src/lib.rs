@@ -43,6 +43,7 @@ pub mod ffi;
 pub mod guard;
 pub mod logger;
 pub mod model;
+pub mod outputs;
 pub mod resource;
 pub mod state;
 pub mod types;

@@ -64,5 +64,6 @@ pub use tree_initial::tree_initial_posture;
 pub use tree_loop::{CONTACT_BOX_THICKNESS, measure, standing_base, tree_plant};
 pub use tree_plan_controller::{TreePlanController, TreePlanMemory};
 pub use tree_run::{
-    TreePlanLoop, TreeSampleSink, run_tree, run_tree_with, tree_contact_damping, tree_gains,
+    TreePlanLoop, TreeSampleSink, TreeTickAccount, run_tree, run_tree_with, tree_contact_damping,
+    tree_gains,
 };

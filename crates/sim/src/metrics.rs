@@ -193,6 +193,32 @@ impl Metrics {
         }
     }
 
+    /// Makes `self` equal to `other`, reusing its allocation (an FMU copies its committed
+    /// metrics every tick; a derived `clone_from` would allocate).
+    pub fn copy_from(&mut self, other: &Metrics) {
+        let Metrics {
+            ticks,
+            sum_sq,
+            com_max,
+            last_error,
+            tilt_max,
+            foot_slip,
+            hand_slip,
+            clearance,
+            force_ratio,
+            anchor,
+            in_contact,
+            measured,
+            fall_time,
+        } = other;
+        (self.ticks, self.sum_sq, self.com_max, self.last_error) =
+            (*ticks, *sum_sq, *com_max, *last_error);
+        (self.tilt_max, self.foot_slip, self.hand_slip) = (*tilt_max, *foot_slip, *hand_slip);
+        (self.clearance, self.force_ratio) = (*clearance, *force_ratio);
+        (self.anchor, self.in_contact, self.fall_time) = (*anchor, *in_contact, *fall_time);
+        self.measured.clone_from(measured);
+    }
+
     /// Records a fall at `t` (s).
     pub fn fell(&mut self, t: f64) {
         self.fall_time.get_or_insert(t);
@@ -240,6 +266,21 @@ impl Metrics {
     /// Largest hand slip so far (m), as `max_hand_slip_m`.
     pub fn hand_slip(&self) -> f64 {
         self.hand_slip
+    }
+
+    /// The values of the FMUs' `metrics.*` outputs (`mcdcm_fmi2::outputs::METRICS_NAMES`'s
+    /// order): CoM RMS, max and final error (m), largest tilt (rad), foot and hand slip (m),
+    /// the fall time (s; −1 while standing).
+    pub fn fmu_outputs(&self) -> [f64; 7] {
+        [
+            self.com_rms(),
+            self.com_max(),
+            self.final_com_error(),
+            self.max_tilt(),
+            self.foot_slip(),
+            self.hand_slip(),
+            self.fall_time().unwrap_or(-1.0),
+        ]
     }
 
     /// Largest timing error over the planned events, and how many found no measured match.

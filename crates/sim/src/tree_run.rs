@@ -62,6 +62,71 @@ pub fn tree_gains(robot: &UrdfRobot, mut gains: BalanceGains, b: f64, dt: f64) -
     gains
 }
 
+/// What one tick on a tree plant adds to its [`Sample`] and to the run's [`Metrics`] around
+/// the controller's tick, written once for [`TreePlanLoop`] and the RobotDcm FMU's internal
+/// plant: before it, the plant's measured contact wrenches and end-effector positions; after
+/// it, the plant's own CoM (`com_true`), the VRP the measured forces give, the tick's
+/// metrics (the swing clearance of the limbs in flight) and a fall the tick found.
+#[derive(Debug, Clone, Copy)]
+pub struct TreeTickAccount {
+    fz_max: [f64; NUM_LIMBS],
+    threshold: f64,
+}
+
+impl TreeTickAccount {
+    /// The account of `control`'s plan, and the empty metrics of its run (the contacts the
+    /// plan starts in are no events).
+    pub fn new(control: &TreePlanController) -> (Self, Metrics) {
+        let model = &control.plan().scenario.robot;
+        let mut fz_max = [0.0; NUM_LIMBS];
+        for limb in Limb::ALL {
+            fz_max[limb.index()] = model.limb(limb).fz_max;
+        }
+        let account = Self {
+            fz_max,
+            threshold: control.options().contact_threshold,
+        };
+        (account, Metrics::new(control.commands().map(|c| c.holding)))
+    }
+
+    /// Before the tick: `plant`'s contact wrenches and contact frames into `s`.
+    pub fn before(&self, plant: &TreePlant, s: &mut Sample) {
+        for l in 0..NUM_LIMBS {
+            let position = plant.contact_pose(l).translation.vector;
+            s.set_measured_contact(l, &plant.contact_wrench(l), position, self.threshold);
+        }
+    }
+
+    /// After `control`'s tick (`was_fallen`: whether it had found a fall before it): the
+    /// plant's CoM and the measured VRP into `s`, and the tick into `metrics`.
+    pub fn after(
+        &self,
+        plant: &TreePlant,
+        control: &TreePlanController,
+        was_fallen: bool,
+        s: &mut Sample,
+        metrics: &mut Metrics,
+    ) {
+        s.com_true = plant.com();
+        let mut normals = [None; NUM_LIMBS];
+        let mut clearance: Option<f64> = None;
+        for (l, command) in control.commands().iter().enumerate() {
+            normals[l] = command.contact_normal;
+            if command.swinging
+                && let Some((d, _)) = plant.contact_clearance(l)
+            {
+                clearance = Some(clearance.map_or(d, |c: f64| c.min(d)));
+            }
+        }
+        let model = &control.plan().scenario.robot;
+        s.set_measured_vrp(control.time_constant(), model.mass, model.gravity);
+        metrics.add(s, &normals, &self.fz_max, clearance);
+        if !was_fallen && let Some(at) = control.fell_at() {
+            metrics.fell(at);
+        }
+    }
+}
+
 /// A plan on a URDF robot, closed loop: [`TreePlanController`] on the measured state of the
 /// robot's rapier multibody.
 pub struct TreePlanLoop {
@@ -70,7 +135,7 @@ pub struct TreePlanLoop {
     measured: TreeMeasured,
     metrics: Metrics,
     sample: Sample,
-    fz_max: [f64; NUM_LIMBS],
+    account: TreeTickAccount,
     k: u64,
     last_tick: u64,
     plant_seconds: f64,
@@ -102,20 +167,15 @@ impl TreePlanLoop {
         };
         let mut plant = tree_plant(&simulated, &env, settings)?;
         plant.set_configuration(&base, &q)?;
-        let plan = control.plan();
-        let mut fz_max = [0.0; NUM_LIMBS];
-        for limb in Limb::ALL {
-            fz_max[limb.index()] = plan.scenario.robot.limb(limb).fz_max;
-        }
-        let last_tick = ((plan.total + options.settle_time) / options.dt).round() as u64;
-        let metrics = Metrics::new(control.commands().map(|c| c.holding));
+        let last_tick = ((control.plan().total + options.settle_time) / options.dt).round() as u64;
+        let (account, metrics) = TreeTickAccount::new(&control);
         Ok(Self {
             measured: TreeMeasured::at_rest(base, q),
             control,
             plant,
             metrics,
             sample: Sample::default(),
-            fz_max,
+            account,
             k: 0,
             last_tick,
             plant_seconds: 0.0,
@@ -162,34 +222,13 @@ impl TreePlanLoop {
     pub fn step(&mut self) -> Result<&Sample, SimError> {
         let t = self.time();
         measure(&self.plant, &mut self.measured);
-        let (threshold, dt) = {
-            let o = self.control.options();
-            (o.contact_threshold, o.dt)
-        };
+        let dt = self.control.options().dt;
         let s = &mut self.sample;
-        for l in 0..NUM_LIMBS {
-            let position = self.plant.contact_pose(l).translation.vector;
-            s.set_measured_contact(l, &self.plant.contact_wrench(l), position, threshold);
-        }
+        self.account.before(&self.plant, s);
         let was_fallen = self.control.fell_at().is_some();
         self.control.tick(t, &self.measured, s)?;
-        s.com_true = self.plant.com();
-        let mut normals = [None; NUM_LIMBS];
-        let mut clearance: Option<f64> = None;
-        for (l, command) in self.control.commands().iter().enumerate() {
-            normals[l] = command.contact_normal;
-            if command.swinging
-                && let Some((d, _)) = self.plant.contact_clearance(l)
-            {
-                clearance = Some(clearance.map_or(d, |c: f64| c.min(d)));
-            }
-        }
-        let model = &self.control.plan().scenario.robot;
-        s.set_measured_vrp(self.control.time_constant(), model.mass, model.gravity);
-        self.metrics.add(s, &normals, &self.fz_max, clearance);
-        if !was_fallen && let Some(at) = self.control.fell_at() {
-            self.metrics.fell(at);
-        }
+        self.account
+            .after(&self.plant, &self.control, was_fallen, s, &mut self.metrics);
         if let Some(push) = &self.control.options().push {
             self.plant
                 .set_base_external_force(push.force_on_tick(self.k, dt));

@@ -1,6 +1,6 @@
 """mcdcm-sweep: push-recovery maps and Monte-Carlo sweeps over model errors of the multi-contact
-DCM controller (Mesesan et al., ICRA 2017) as ``MultiContactDcm.fmu`` with its internal plant,
-each case one FMU simulation on a Dask worker.
+DCM controller (Mesesan et al., ICRA 2017) as ``MultiContactDcm.fmu`` (TORO) or a URDF robot's
+``RobotDcm`` FMU, with its internal plant, each case one FMU simulation on a Dask worker.
 
 Modules, one concept each: ``sweepfile`` (YAML → a validated Sweep, errors with file, line and
 field), ``cases`` (the grid × seeded draws → Case with a stable case_id), ``fmu_case`` (one case

@@ -13,7 +13,8 @@ from typing import List, Optional
 FMU_HELP = (
     "the FMU: --fmu PATH or the environment variable MCDCM_FMU; build it with "
     "`cargo run --release -p mcdcm-fmu --bin mcdcm-fmu-package` "
-    "(writes target/fmu/MultiContactDcm.fmu, or $CARGO_TARGET_DIR/fmu/)"
+    "(writes target/fmu/MultiContactDcm.fmu, or $CARGO_TARGET_DIR/fmu/; for a sweep file with "
+    "`robot: R`, add `-- --robot R`, which writes RobotDcm_<name>.fmu)"
 )
 
 
@@ -60,7 +61,7 @@ def _security(a):
 
 
 def cmd_run(a) -> int:
-    from .fmu_case import check_variables
+    from .fmu_case import check_robot, check_variables
     from .runner import fall_rate, run_dask, run_serial
     from .table import write_table
 
@@ -70,6 +71,7 @@ def cmd_run(a) -> int:
         raise CliError(f"--workers {a.workers}: expected >= 0 (0: in this process)")
     security = _security(a)
     check_variables(fmu, cases)
+    check_robot(fmu, sweep)
     where = a.scheduler or (f"a LocalCluster of {a.workers} workers" if a.workers else "this process")
     print(f"{len(cases)} cases of {sweep.path} on {where}", file=sys.stderr)
     if a.workers == 0 and not a.scheduler:
@@ -133,9 +135,9 @@ def cmd_table(a) -> int:
 
 def cmd_bench(a) -> int:
     from .bench import bench
-    from .fmu_case import check_variables
+    from .fmu_case import check_robot, check_variables
 
-    _, cases = _cases(a.sweep, None)
+    sweep, cases = _cases(a.sweep, None)
     if a.cases < 1:
         raise CliError(f"--cases {a.cases}: expected >= 1")
     cases = cases[: a.cases]
@@ -150,13 +152,14 @@ def cmd_bench(a) -> int:
         ]
     fmu = _fmu(a.fmu)
     check_variables(fmu, cases)
+    check_robot(fmu, sweep)
     out = bench(cases, fmu)
     print(json.dumps(out, indent=2))
     return 0
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="mcdcm-sweep", description="Push-recovery and Monte-Carlo sweeps of MultiContactDcm.fmu on Dask")
+    p = argparse.ArgumentParser(prog="mcdcm-sweep", description="Push-recovery and Monte-Carlo sweeps of MultiContactDcm.fmu (TORO) or a URDF robot's RobotDcm FMU on Dask")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run a sweep file's cases; write DIR/results.parquet")
     r.add_argument("sweep", metavar="SWEEP.yaml")
@@ -175,7 +178,7 @@ def parser() -> argparse.ArgumentParser:
         "--connect-timeout", type=float, metavar="S",
         help="seconds to reach the scheduler (default: Dask's distributed.comm.timeouts.connect, 30 s)",
     )
-    r.add_argument("--fmu", metavar="PATH", help="MultiContactDcm.fmu (default: $MCDCM_FMU)")
+    r.add_argument("--fmu", metavar="PATH", help="MultiContactDcm.fmu, or the RobotDcm FMU of the sweep file's robot (default: $MCDCM_FMU)")
     r.add_argument("--limit", type=int, metavar="N", help="only the first N cases")
     r.add_argument("--retries", type=int, default=2, help="retries of a failed task (default 2)")
     r.set_defaults(fn=cmd_run)
@@ -196,13 +199,13 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: Optional[List[str]] = None) -> int:
     from .cluster import ConnectError, SchedulerError
-    from .fmu_case import MissingVariables
+    from .fmu_case import MissingVariables, WrongFmu
     from .sweepfile import SweepError
 
     a = parser().parse_args(argv)
     try:
         return a.fn(a)
-    except (CliError, SweepError, MissingVariables, SchedulerError, FileNotFoundError) as e:
+    except (CliError, SweepError, MissingVariables, WrongFmu, SchedulerError, FileNotFoundError) as e:
         print(f"mcdcm-sweep: error: {e}", file=sys.stderr)
         return 2
     except ConnectError as e:

@@ -1,4 +1,8 @@
-"""One case on an fmpy ``FMU2Slave`` of ``MultiContactDcm.fmu`` (``plant = internal``).
+"""One case on an fmpy ``FMU2Slave`` of ``MultiContactDcm.fmu`` (TORO) or of a robot's
+``RobotDcm`` FMU (a URDF robot, packed by ``mcdcm-fmu-package --robot``), ``plant = internal``.
+Both give the variables below with the same names and meaning (``metrics.*`` and
+``retiming.*`` are one table, ``mcdcm_fmi2::outputs``), and both compute the tick at a
+communication point k h from the state the doSteps before it left, so the loop is one.
 
 Each process keeps one instance per unpacked FMU, created on its first case and reused with
 fmi2Reset between cases (the FMU keeps its plan across Reset, so a worker plans once). A case:
@@ -17,8 +21,10 @@ fmi2Reset between cases (the FMU keeps its plan across Reset, so a worker plans 
    (k − 1) h to k h runs tick k, so n − 1 doSteps. The push of impulse J (N·s), direction θ
    (rad) and duration T (s) is the force F = J / T (cos θ, sin θ, 0) (N) on ``push.fx``,
    ``push.fy``, ``push.fz`` on the ticks of :func:`push_ticks` (`mcdcm run --push`'s ticks), set
-   before the doStep that runs the push's first tick (before fmi2ExitInitializationMode for
-   tick 0) and reset to 0 before the one after its last; the run stops after the first tick at
+   before the doStep that runs the plant step of the push's first tick and reset to 0 before
+   the one of the tick after its last: for MultiContactDcm the doStep into k h, which runs tick
+   k whole (before fmi2ExitInitializationMode for tick 0); for RobotDcm the doStep from k h on,
+   which steps its tree after the tick computed at k h; the run stops after the first tick at
    which ``fallen`` is true;
 3. the ``metrics.*`` outputs are read (the same numbers as `mcdcm run`'s summary.json), then
    fmi2Terminate and, before the next case, fmi2Reset.
@@ -136,10 +142,11 @@ class MissingVariables(Exception):
         self.missing = missing
         super().__init__(
             f"{fmu} lacks the variable(s) {', '.join(missing)} that this sweep needs: it is an "
-            "FMU from before them (the perturbation inputs and metrics outputs came with issue "
-            "15, retiming.delay with issue 23); build the "
-            "current one with `cargo run --release -p mcdcm-fmu --bin mcdcm-fmu-package` "
-            "(target/fmu/MultiContactDcm.fmu)"
+            "FMU from before them (MultiContactDcm's perturbation inputs and metrics outputs "
+            "came with issue 15, retiming.delay with issue 23; RobotDcm's seed, metrics and "
+            "retiming with issue 24); build the current one with `cargo run --release -p "
+            "mcdcm-fmu --bin mcdcm-fmu-package` (target/fmu/MultiContactDcm.fmu; add "
+            "`-- --robot scenarios/robots/<name>.yaml` for a URDF robot's RobotDcm_<name>.fmu)"
         )
 
 
@@ -153,6 +160,65 @@ def check_variables(fmu: str, cases: List[Case]) -> None:
     missing = [v for v in required_variables(cases) if v not in names]
     if missing:
         raise MissingVariables(str(fmu), missing)
+
+
+TORO_FMU = "MultiContactDcm"  # modelIdentifier of TORO's FMU
+ROBOT_FMU = "RobotDcm"  # modelIdentifier of a URDF robot's FMU
+
+
+class WrongFmu(Exception):
+    """The FMU is neither MultiContactDcm nor a RobotDcm with its robot file."""
+
+
+def fmu_robot(fmu) -> Optional[str]:
+    """The robot description a RobotDcm FMU (a .fmu file or an unpacked folder) was packed for,
+    as its resources/robot.txt names it (``scenarios/robots/g1.yaml``); None for
+    MultiContactDcm, whose robot is TORO. Another FMU is WrongFmu."""
+    from fmpy import read_model_description
+
+    ident = read_model_description(str(fmu)).coSimulation.modelIdentifier
+    if ident == TORO_FMU:
+        return None
+    if ident != ROBOT_FMU:
+        raise WrongFmu(f"{fmu} is the FMU {ident!r}: the sweeps run {TORO_FMU} or {ROBOT_FMU}")
+    p = Path(fmu)
+    try:
+        if p.is_dir():
+            text = (p / "resources" / "robot.txt").read_text(encoding="utf-8")
+        else:
+            with zipfile.ZipFile(p) as z:
+                text = z.read("resources/robot.txt").decode("utf-8")
+    except (OSError, KeyError) as e:
+        raise WrongFmu(f"{fmu} is {ROBOT_FMU} without resources/robot.txt: {e}") from None
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() == "description":
+            return value.strip()
+    raise WrongFmu(f"{fmu}: resources/robot.txt names no description")
+
+
+def _same_path(a: str, b: str) -> bool:
+    return os.path.normpath(a) == os.path.normpath(b)
+
+
+def check_robot(fmu, sweep) -> None:
+    """Raises SweepError (the sweep file's `robot` line) when the FMU is not the one of the
+    sweep's robot: RobotDcm packed for that description, or MultiContactDcm when the file names
+    no robot. A G1 scenario on TORO's FMU would plan G1's model and run TORO's plant."""
+    from .sweepfile import SweepError
+
+    packed = fmu_robot(fmu)
+    if sweep.robot is None and packed is not None:
+        raise SweepError(
+            sweep.path, 1, "robot",
+            f"missing: the FMU {fmu} is {ROBOT_FMU} packed for {packed}; a sweep of that robot "
+            f"says so with `robot: {packed}` (without it the sweep is TORO's, {TORO_FMU}.fmu)")
+    if sweep.robot is not None and (packed is None or not _same_path(packed, sweep.robot)):
+        what = f"{TORO_FMU} (TORO)" if packed is None else f"{ROBOT_FMU} packed for {packed}"
+        raise SweepError(
+            sweep.path, sweep.robot_line, "robot",
+            f"the FMU {fmu} is {what}, not {sweep.robot}'s: pack it with `cargo run --release "
+            f"-p mcdcm-fmu --bin mcdcm-fmu-package -- --robot {sweep.robot}`")
 
 
 def sha256_bytes(data: bytes) -> str:
@@ -236,7 +302,7 @@ def _callbacks(log: _Log):
 
 
 class FmuInstance:
-    """One FMU2Slave of an unpacked MultiContactDcm.fmu and the value references it needs."""
+    """One FMU2Slave of an unpacked MultiContactDcm.fmu or RobotDcm FMU and the value references it needs."""
 
     def __init__(self, unzipped: Path):
         from fmpy import read_model_description
@@ -247,6 +313,11 @@ class FmuInstance:
         self.vars = {v.name: v for v in md.modelVariables}
         self.vr = {n: v.valueReference for n, v in self.vars.items()}
         self.default_h = float(self.vars["controlPeriod"].start)
+        # Which doStep carries tick k's plant step, and so the push of tick k: MultiContactDcm's
+        # doStep from (k - 1) h to k h runs tick k whole (controller and plant), RobotDcm
+        # computes tick k's controller at the point k h and steps its tree in the doStep from
+        # k h on. The force is set before that doStep.
+        self.push_lead = 1 if md.coSimulation.modelIdentifier == TORO_FMU else 0
         self.log = _Log()
         self._key, self._cb = _callbacks(self.log)
         self.fmu = FMU2Slave(
@@ -294,7 +365,8 @@ class FmuInstance:
             v = getattr(case, field)
             if math.isfinite(v):
                 f.setReal([self.vr[var]], [v])
-        if ticks is not None and ticks.start == 0:
+        lead = self.push_lead
+        if ticks is not None and ticks.start == 0 and lead:
             f.setReal(push_vr, list(force))  # tick 0 runs in fmi2ExitInitializationMode
         f.exitInitializationMode()
         explicit = math.isfinite(case.stop_time_s)
@@ -310,9 +382,9 @@ class FmuInstance:
         delay = f.getReal(delay_vr)[0]
         k = 0  # the last tick run
         while k + 1 < n + (0 if explicit else extra_ticks(delay, h)) and not fallen:
-            if ticks is not None and k + 1 == ticks.start:
+            if ticks is not None and k + lead == ticks.start:
                 f.setReal(push_vr, list(force))
-            elif ticks is not None and k + 1 == ticks.stop:
+            elif ticks is not None and k + lead == ticks.stop:
                 f.setReal(push_vr, [0.0, 0.0, 0.0])
             f.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
             k += 1

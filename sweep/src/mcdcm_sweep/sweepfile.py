@@ -8,6 +8,8 @@ a person types them), converted to radians here.
 Format (every key optional but ``scenario``)::
 
     scenario: scenarios/step_over.yaml  # relative to the FMU's resources/, or absolute
+    robot: scenarios/robots/g1.yaml     # a URDF robot: the FMU must be its RobotDcm (absent:
+                                        # TORO, MultiContactDcm.fmu)
     planner_seed: -1                    # the FMU's `seed`; -1: the scenario's own
     stop_time_s: 8.5                    # default: each case's plan + 1 s, as `mcdcm run`
     control_period_s: 0.001             # default: the FMU's `controlPeriod` start value
@@ -84,6 +86,8 @@ class Sweep:
     path: str
     text: str
     scenario: str
+    robot: Optional[str]
+    robot_line: int
     planner_seed: Optional[int]
     stop_time_s: Optional[float]
     control_period_s: Optional[float]
@@ -101,6 +105,7 @@ class Sweep:
 
 _TOP_KEYS = (
     "scenario",
+    "robot",
     "planner_seed",
     "stop_time_s",
     "control_period_s",
@@ -231,6 +236,10 @@ def parse_sweep(text: str, file: str = "<sweep>") -> Sweep:
     if "scenario" not in top:
         raise r.fail(root, "scenario", "missing (the scenario file, relative to the FMU's resources/)")
     scenario = r.string(top["scenario"][1], "scenario")
+    robot, robot_line = None, 0
+    if "robot" in top:
+        robot = r.string(top["robot"][1], "robot")
+        robot_line = top["robot"][1].start_mark.line + 1
 
     planner_seed = None
     if "planner_seed" in top:
@@ -334,6 +343,8 @@ def parse_sweep(text: str, file: str = "<sweep>") -> Sweep:
         path=file,
         text=text,
         scenario=scenario,
+        robot=robot,
+        robot_line=robot_line,
         planner_seed=planner_seed,
         stop_time_s=stop_time_s,
         control_period_s=control_period_s,

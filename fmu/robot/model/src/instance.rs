@@ -4,8 +4,11 @@
 //! **When the plan is made.** At fmi2ExitInitializationMode, or at the first getter of an
 //! output in initialization mode: the `scenario` (with `scriptParams`) is loaded and planned on
 //! the robot's derived model, which must weigh what the robot's tree weighs; the controller is
-//! built with `K_xi` and `controlPeriod`. Changing a parameter in initialization mode plans
-//! again at the next need. An infeasible plan is an error naming its first failure.
+//! built with `K_xi` and `controlPeriod`. Changing a parameter in initialization mode builds
+//! again at the next need. The plan depends on `scenario`, `scriptParams` and `seed` only and
+//! is made again only when one of them changed, also across fmi2Reset (a sweep resets between
+//! cases and plans once; the other parameters rebuild the controller and the internal tree
+//! from it). An infeasible plan is an error naming its first failure.
 //!
 //! **Ticks.** Tick k runs at time k Δt from the start (Δt = `controlPeriod`) on the inputs set
 //! at the communication point t_0 + k Δt, when an output is first read there or at the doStep
@@ -41,8 +44,8 @@ use mcdcm_fmi2::{Guarded, Model, State, Status};
 use mcdcm_plant::{ModelError, TreePlant, TreeWorldSettings};
 use mcdcm_robot::Limb;
 use mcdcm_sim::{
-    ExecutionPlan, Sample, SimOptions, TreePlanController, TreePlanMemory, measure,
-    plant_environment, tree_plant,
+    ExecutionPlan, Metrics, Sample, SimOptions, TreePlanController, TreePlanMemory,
+    TreeTickAccount, measure, plant_environment, tree_plant,
 };
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
@@ -51,8 +54,8 @@ use crate::model_description::MODEL_IDENTIFIER;
 use crate::robot::{RobotInfo, from_resources};
 use crate::snapshot::Snapshot;
 use crate::variables::{
-    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, Layout, MAX_PUSH, PLANT_INTERNAL, PLANT_ITEMS, Slot,
-    VECTORS, Var, VarType,
+    DEFAULT_CONTROL_PERIOD, DEFAULT_K_XI, DEFAULT_SEED, Layout, MAX_PUSH, METRICS_NAMES,
+    PLANT_INTERNAL, PLANT_ITEMS, Slot, VECTORS, Var, VarType,
 };
 
 pub use mcdcm_fmi2::clock::Clock;
@@ -73,6 +76,8 @@ pub struct Params {
     pub scenario: CString,
     /// `scriptParams`.
     pub script_params: CString,
+    /// `seed`: −1 for the scenario's own.
+    pub seed: i32,
     /// `K_xi` (1/s).
     pub k_xi: f64,
     /// `controlPeriod` (s).
@@ -90,6 +95,7 @@ impl Params {
         Params {
             scenario: CString::new(robot.scenario.as_str()).unwrap_or_default(),
             script_params: CString::default(),
+            seed: DEFAULT_SEED,
             k_xi: DEFAULT_K_XI,
             control_period: DEFAULT_CONTROL_PERIOD,
             plant: PLANT_INTERNAL,
@@ -115,6 +121,22 @@ pub struct Built {
     pub fallen: bool,
     /// `plant = internal`: the robot's rapier tree, at the pending tick's state.
     pub plant: Option<Box<TreePlant>>,
+    /// `plant = internal`: what a tick adds to the sample and the metrics.
+    pub account: TreeTickAccount,
+    /// The run's metrics over the committed ticks and the pending one (`plant = internal`).
+    pub metrics: Metrics,
+    /// The run's metrics over the committed ticks.
+    pub committed_metrics: Metrics,
+}
+
+/// A plan kept across fmi2Reset (a sweep resets between cases and plans once): the
+/// `scenario`, `scriptParams` and `seed` it was made from, the plan and the planner's log line.
+/// The planner is deterministic, so a plan made again from the same three is this one.
+#[derive(Clone)]
+pub struct CachedPlan {
+    key: (CString, CString, i32),
+    plan: ExecutionPlan,
+    line: String,
 }
 
 /// One FMU instance.
@@ -134,6 +156,8 @@ pub struct Instance {
     pub(crate) outputs_valid: bool,
     pub(crate) active: [bool; 4],
     pub(crate) stance: i32,
+    /// The last plan made, kept across fmi2Reset (not part of an FMU state: a cache).
+    plan_cache: Option<Box<CachedPlan>>,
 }
 
 fn default_inputs(layout: &Layout) -> Vec<f64> {
@@ -159,6 +183,7 @@ impl Instance {
                 Params {
                     scenario: CString::default(),
                     script_params: CString::default(),
+                    seed: DEFAULT_SEED,
                     k_xi: DEFAULT_K_XI,
                     control_period: DEFAULT_CONTROL_PERIOD,
                     plant: PLANT_INTERNAL,
@@ -182,6 +207,7 @@ impl Instance {
             outputs_valid: false,
             active: [false; 4],
             stance: 0,
+            plan_cache: None,
         }
     }
 
@@ -243,6 +269,7 @@ impl Instance {
                 self.robot.as_ref().map_err(|e| e.clone())?,
                 &self.params,
                 self.resources.as_deref(),
+                &mut self.plan_cache,
             )?;
             if self.log.enabled(Status::Ok, Category::Planner) {
                 let msg = format!(
@@ -274,15 +301,33 @@ impl Instance {
             .as_mut()
             .ok_or("the plan is not made yet (no communication point)")?;
         match &b.plant {
-            Some(plant) => measure(plant, &mut b.measured),
+            Some(plant) => {
+                measure(plant, &mut b.measured);
+                b.account.before(plant, &mut b.sample);
+            }
             None => measured_state(&robot, &self.inputs, &mut b.measured)?,
         }
         b.control.restore(&b.committed);
+        let was_fallen = b.control.fell_at().is_some();
         if let Err(e) = b.control.tick(t, &b.measured, &mut b.sample) {
             b.control.restore(&b.committed);
             return Err(format!("tick at t = {t} s: {e}"));
         }
         let o = &mut self.outputs;
+        if let Some(plant) = &b.plant {
+            // The metrics of the committed ticks and this one: `mcdcm run`'s summary.json
+            // after the same ticks.
+            b.metrics.copy_from(&b.committed_metrics);
+            b.account
+                .after(plant, &b.control, was_fallen, &mut b.sample, &mut b.metrics);
+            o[l.metrics()..l.metrics() + METRICS_NAMES.len()]
+                .copy_from_slice(&b.metrics.fmu_outputs());
+        } else {
+            o[l.metrics()..l.metrics() + METRICS_NAMES.len()].fill(0.0);
+            o[l.metrics() + METRICS_NAMES.len() - 1] = -1.0;
+        }
+        o[l.retiming()] = b.sample.plan_time;
+        o[l.retiming() + 1] = b.control.retimer().delay();
         o[l.tau()..l.tau() + l.joints].copy_from_slice(b.control.torques());
         let (base, q0) = b.control.initial_posture();
         put(o, l.init_p(), &base.translation.vector);
@@ -324,6 +369,7 @@ impl Instance {
         self.ensure_outputs()?;
         let b = self.built.as_mut().expect("ensure_outputs needs the plan");
         b.control.memory_into(&mut b.committed);
+        std::mem::swap(&mut b.metrics, &mut b.committed_metrics);
         if let Some(plant) = b.plant.as_mut() {
             // The tick's torques held over the step, as the loop of `mcdcm run --urdf-robot`,
             // and the push set before it.
@@ -367,12 +413,44 @@ fn put(out: &mut [f64], at: usize, v: &Vector3<f64>) {
     out[at + 2] = v.z;
 }
 
-/// The plan of `params` on `robot` and its controller, and the planner's log line.
+/// The plan of `params` on `robot` and its controller, and the planner's log line; the plan
+/// is `cache`'s when that was made from the same scenario, scriptParams and seed, and is kept
+/// there otherwise.
 fn build(
     robot: &RobotInfo,
     params: &Params,
     resources: Option<&Path>,
+    cache: &mut Option<Box<CachedPlan>>,
 ) -> Result<(Built, String), String> {
+    let key = (
+        params.scenario.clone(),
+        params.script_params.clone(),
+        params.seed,
+    );
+    let (plan, line) = match cache.as_deref() {
+        Some(c) if c.key == key => (
+            c.plan.clone(),
+            format!("reused the plan made before ({}): no planning", c.line),
+        ),
+        _ => {
+            let (plan, line) = plan_scenario(robot, params, resources)?;
+            *cache = Some(Box::new(CachedPlan {
+                key,
+                plan: plan.clone(),
+                line: line.clone(),
+            }));
+            (plan, line)
+        }
+    };
+    Ok((controller(robot, params, plan)?, line))
+}
+
+/// The plan of `params`' scenario on `robot`'s derived model, and the planner's log line.
+fn plan_scenario(
+    robot: &RobotInfo,
+    params: &Params,
+    resources: Option<&Path>,
+) -> Result<(ExecutionPlan, String), String> {
     let text = params.scenario.to_string_lossy().into_owned();
     let path = mcdcm_fmi2::resource::resource_path("scenario", &text, resources)?;
     let script = mcdcm_script::parse_param_list(&params.script_params.to_string_lossy())?;
@@ -388,11 +466,11 @@ fn build(
             robot.description
         ));
     }
-    let outcome = mcdcm_planner::plan(
-        &scenario,
-        &mcdcm_planner::PlanOptions::default(),
-        &mut |_| {},
-    );
+    let options = mcdcm_planner::PlanOptions {
+        seed: u64::try_from(params.seed).ok(),
+        ..mcdcm_planner::PlanOptions::default()
+    };
+    let outcome = mcdcm_planner::plan(&scenario, &options, &mut |_| {});
     if !outcome.feasible {
         let why = outcome
             .failure
@@ -415,6 +493,12 @@ fn build(
         outcome.wall_s
     );
     let plan = ExecutionPlan::from_outcome(scenario, &outcome).map_err(|e| e.to_string())?;
+    Ok((plan, line))
+}
+
+/// The controller of `plan` on `robot` with `params`' gains and period, and with
+/// `plant = internal` the robot's tree (with `params`' model error) at the plan's start.
+fn controller(robot: &RobotInfo, params: &Params, plan: ExecutionPlan) -> Result<Built, String> {
     let options = SimOptions {
         dt: params.control_period,
         gains: BalanceGains::with_k_xi(params.k_xi),
@@ -448,23 +532,28 @@ fn build(
         None
     };
     let committed = control.memory();
-    Ok((
-        Built {
-            params: params.clone(),
-            control,
-            committed,
-            measured,
-            sample: Sample::default(),
-            fallen: false,
-            plant,
-        },
-        line,
-    ))
+    let (account, metrics) = TreeTickAccount::new(&control);
+    Ok(Built {
+        params: params.clone(),
+        control,
+        committed,
+        measured,
+        sample: Sample::default(),
+        fallen: false,
+        plant,
+        account,
+        committed_metrics: metrics.clone(),
+        metrics,
+    })
 }
 
 /// The duration (s) of the plan of `params` on `robot`, scenario paths relative to `root`.
 pub fn plan_total(robot: &RobotInfo, params: &Params, root: &Path) -> Result<f64, String> {
-    Ok(build(robot, params, Some(root))?.0.control.plan().total)
+    Ok(build(robot, params, Some(root), &mut None)?
+        .0
+        .control
+        .plan()
+        .total)
 }
 
 /// The measured state the inputs give, into `m`; a quaternion that is not unit is an error
@@ -612,6 +701,7 @@ impl Model for Instance {
             for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
                 *o = match s.integer_var(vr)?.slot {
                     Slot::Plant => s.params.plant,
+                    Slot::Seed => s.params.seed,
                     Slot::Stance => {
                         s.ensure_outputs()?;
                         s.stance
@@ -709,15 +799,23 @@ impl Model for Instance {
             for (&vr, &x) in vrs.iter().zip(values) {
                 let v = s.integer_var(vr)?;
                 s.settable(v)?;
-                if !PLANT_ITEMS.iter().any(|(_, value, _)| *value == x) {
+                if v.slot == Slot::Seed {
+                    if x < -1 {
+                        return Err(format!(
+                            "seed = {x} must be -1 (the scenario's) or >= 0"
+                        ));
+                    }
+                } else if !PLANT_ITEMS.iter().any(|(_, value, _)| *value == x) {
                     return Err(format!(
                         "plant = {x}: RobotDcm has 1 (internal, its rapier tree) and 3 (joints, an external plant); 2 (com) is MultiContactDcm's"
                     ));
                 }
             }
             for (&vr, &x) in vrs.iter().zip(values) {
-                if s.integer_var(vr)?.slot == Slot::Plant {
-                    s.params.plant = x;
+                match s.integer_var(vr)?.slot {
+                    Slot::Plant => s.params.plant = x,
+                    Slot::Seed => s.params.seed = x,
+                    _ => {}
                 }
             }
             s.outputs_valid = false;

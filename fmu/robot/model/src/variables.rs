@@ -5,6 +5,7 @@
 //! instead of TORO's torso), then per URDF joint `sensor.q.<joint>`, `sensor.qd.<joint>`
 //! (inputs), `tau.<joint>`, `init.q.<joint>` (outputs).
 
+pub use mcdcm_fmi2::outputs::{METRICS_NAMES, RETIMING_NAMES};
 use mcdcm_fmi2::variable::Table;
 pub use mcdcm_fmi2::variable::VarType;
 use mcdcm_robot::Limb;
@@ -17,6 +18,8 @@ pub enum Slot {
     Scenario,
     /// `scriptParams`: the script's parameters, `name=value;…`.
     ScriptParams,
+    /// `seed`: the planner's seed, −1 for the scenario's.
+    Seed,
     /// `K_xi` (1/s).
     KXi,
     /// `controlPeriod` (s).
@@ -86,6 +89,8 @@ pub const MAX_PUSH: f64 = 1e4;
 pub const DEFAULT_K_XI: f64 = 0.3;
 /// Default of `controlPeriod` (s): 1 kHz.
 pub const DEFAULT_CONTROL_PERIOD: f64 = 0.001;
+/// Default of `seed`: the scenario's own (as MultiContactDcm's).
+pub const DEFAULT_SEED: i32 = -1;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 const QUAT: [&str; 4] = ["w", "x", "y", "z"];
@@ -157,9 +162,17 @@ impl Layout {
     pub fn total(&self) -> usize {
         self.tilt() + 2
     }
+    /// Output `metrics.*`, in [`METRICS_NAMES`] order (the internal plant's run).
+    pub fn metrics(&self) -> usize {
+        self.tilt() + 3
+    }
+    /// Output `retiming.*`, in [`RETIMING_NAMES`] order.
+    pub fn retiming(&self) -> usize {
+        self.metrics() + METRICS_NAMES.len()
+    }
     /// Number of Real outputs.
     pub fn outputs(&self) -> usize {
-        self.tilt() + 3
+        self.retiming() + RETIMING_NAMES.len()
     }
 }
 
@@ -274,6 +287,17 @@ pub fn build(robot: &str, joints: &[(String, Motion)], scenario: &str) -> Result
         None,
         "Parameters of a script scenario, name=value entries separated by ';' (as mcdcm plan --param)".into(),
         Slot::ScriptParams,
+    );
+    b.add(
+        "seed".into(),
+        VarType::Integer,
+        "parameter",
+        "fixed",
+        Some("exact"),
+        Some(DEFAULT_SEED.to_string()),
+        None,
+        "Seed of the planner's randomized search; -1 takes the scenario's own seed (as mcdcm run without --seed)".into(),
+        Slot::Seed,
     );
     b.add(
         "plant".into(),
@@ -421,6 +445,22 @@ pub fn build(robot: &str, joints: &[(String, Motion)], scenario: &str) -> Result
         "Total duration of the plan".into(),
         Slot::Real(l.total()),
     );
+    for (k, (name, unit, d)) in METRICS_NAMES.iter().enumerate() {
+        b.real_output(
+            format!("metrics.{name}"),
+            Some(unit),
+            format!("{d}; here tick k is the one of the current communication point (plant = internal; 0, and fallTime -1, with plant = joints)"),
+            Slot::Real(l.metrics() + k),
+        );
+    }
+    for (k, (name, unit, d)) in RETIMING_NAMES.iter().enumerate() {
+        b.real_output(
+            format!("retiming.{name}"),
+            Some(unit),
+            (*d).into(),
+            Slot::Real(l.retiming() + k),
+        );
+    }
     for limb in Limb::ALL {
         b.add(
             format!("{}.active", limb.name()),

@@ -19,6 +19,18 @@ use mcdcm_robot_dcm::logger::Logger;
 use mcdcm_robot_dcm::robot::{ROBOT_FILE, robot_file};
 use mcdcm_sim::{ExecutionPlan, SimOptions, TreePlanLoop, measure};
 
+/// The outputs compared with the loop's summary.json, and its keys.
+const METRICS: [(&str, &str); 8] = [
+    ("metrics.comRms", "com_rms_m"),
+    ("metrics.comMax", "com_max_m"),
+    ("metrics.finalComError", "final_com_error_m"),
+    ("metrics.maxTilt", "max_torso_tilt_deg"),
+    ("metrics.footSlip", "max_foot_slip_m"),
+    ("metrics.handSlip", "max_hand_slip_m"),
+    ("metrics.fallTime", "fall_time_s"),
+    ("retiming.delay", "retiming.delay_s"),
+];
+
 fn resources(tag: &str) -> PathBuf {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../..");
     let repo = repo.canonicalize().unwrap();
@@ -195,6 +207,36 @@ fn same_torques_as_the_loop(plant: i32, tag: &str, options: SimOptions) {
             tau == from_loop,
             "{tag}, tick {ticks}: the FMU's torques differ from the loop's"
         );
+        if plant == 1 && (ticks % 997 == 0 || sim.finished()) {
+            // metrics.* and retiming.delay at this point: the loop's summary after the same
+            // ticks, bit for bit.
+            let names = METRICS.iter().map(|(n, _)| vr(n)).collect::<Vec<_>>();
+            let mut got = vec![0.0; names.len()];
+            assert_eq!(fmu.get_real(&names, &mut got), Status::Ok);
+            let s = sim.summary(0.0);
+            let want = [
+                s.com_rms_m,
+                s.com_max_m,
+                s.final_com_error_m,
+                s.max_torso_tilt_deg.to_radians(),
+                s.max_foot_slip_m,
+                s.max_hand_slip_m,
+                s.fall_time_s.unwrap_or(-1.0),
+                s.retiming.delay_s,
+            ];
+            for (k, ((name, _), (g, w))) in METRICS.iter().zip(got.iter().zip(want)).enumerate() {
+                // max_torso_tilt_deg went through degrees and back: one rounding each way.
+                let tol = if k == 3 {
+                    4.0 * f64::EPSILON * w.abs()
+                } else {
+                    0.0
+                };
+                assert!(
+                    (g - w).abs() <= tol,
+                    "{tag}, tick {ticks}: {name} = {g}, the loop's summary {w}"
+                );
+            }
+        }
         let t = ticks as f64 * 1e-3;
         assert_eq!(fmu.do_step(t, 1e-3), Status::Ok, "doStep at {t}");
         ticks += 1;
