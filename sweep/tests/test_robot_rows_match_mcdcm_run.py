@@ -3,7 +3,7 @@ a push and model errors, and one that falls, give summary.json's metrics (relati
 <= 1e-12, tilt converted from degrees; the fall time exactly), the same ticks and the same
 stop time (the plan + 1 s, or 5 s after the push, longer by the clock's wait). The sweep file
 names its robot, and a sweep refuses an FMU packed for another robot (or TORO's), naming the
-file's line.
+file's line; the table's J_max is under that robot's own controller margins.
 
 Needs the packager (MCDCM_PACKAGER), the CLI (MCDCM_CLI) and example-robot-data
 (MCDCM_ROBOT_PATH), which tests/run gives; skips, saying so, without them."""
@@ -15,10 +15,12 @@ from pathlib import Path
 
 import pytest
 
+from mcdcm_sweep.capture import limits
 from mcdcm_sweep.cases import make_case
 from mcdcm_sweep.cli import main
 from mcdcm_sweep.fmu_case import fmu_robot
 from mcdcm_sweep.runner import run_serial
+from mcdcm_sweep.table import read_table
 
 from conftest import SWEEP_DIR
 from test_rows_match_mcdcm_run import assert_row_is_summary, mcdcm_run
@@ -110,6 +112,12 @@ def test_a_sweep_refuses_the_fmu_of_another_robot(g1_fmu, fmu, tmp_path, capsys)
     assert main(["run", str(talos), "--fmu", str(g1_fmu), "--out", out, "--workers", "0"]) == 2
     assert "is RobotDcm packed for scenarios/robots/g1.yaml, not scenarios/robots/talos.yaml's" in capsys.readouterr().err
     assert not Path(out).exists(), "nothing written"
-    # The right pair runs.
-    g1 = sweep_file(tmp_path, f"robot: ./{ROBOT}\n")
+    # The right pair runs, and its J_max is under G1's own controller margins (CoP 5 mm in,
+    # a tenth of its sole's width; TORO's controller keeps 10 mm).
+    g1 = sweep_file(tmp_path, f"robot: ./{ROBOT}\npush: {{impulse_Ns: 1, direction_deg: 0, "
+                              "onset_s: 0.01, duration_s: 0.01}\n")
     assert main(["run", str(g1), "--fmu", str(g1_fmu), "--out", out, "--workers", "0"]) == 0
+    env_path("MCDCM_CLI")
+    rows, meta = read_table(out)
+    got = limits(rows, meta)
+    assert len(got.values) == 1 and "CoP boxes 5 mm in" in got.note, got.note

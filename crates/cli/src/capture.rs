@@ -1,8 +1,10 @@
 //! `mcdcm capture`: the largest push impulse J_max(t, u) = (m / b) s_max that each planned
 //! stance absorbs without a new contact (`mcdcm_planner::capture`), under the contact limits
 //! the whole-body controller uses (`mcdcm_control::conservative_limits` with the default
-//! gains). Plans the scenario as `mcdcm plan` does, prints a table on stdout and writes the
-//! capture file (`docs/capture-format.md`).
+//! gains, or with `--urdf-robot` the gains `mcdcm run --urdf-robot` gives that robot's tree
+//! controller, `mcdcm_sim::tree_gains`: a narrow sole keeps a smaller CoP margin). Plans the
+//! scenario as `mcdcm plan` does, prints a table on stdout and writes the capture file
+//! (`docs/capture-format.md`).
 
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -36,6 +38,8 @@ pub struct CaptureRequest {
     pub times: Vec<f64>,
     /// Number of directions, 2π k / n (checked here: 1 … [`MAX_DIRECTIONS`]).
     pub directions: i64,
+    /// The URDF robot whose tree controller's margins to use (`None`: TORO's controller).
+    pub urdf_robot: Option<crate::run::UrdfRun>,
     /// Where to write the capture file (default out/NAME.capture.json).
     pub json: Option<PathBuf>,
     /// No progress messages.
@@ -82,8 +86,16 @@ pub fn run_capture(req: &CaptureRequest) -> Result<CaptureStatus, String> {
         solver,
         ..PlanOptions::default()
     };
+    let gains = match &req.urdf_robot {
+        // The tree controller's gains at `mcdcm run`'s 1 kHz (only the CoP margin changes).
+        Some(u) => {
+            let robot = crate::run::load_tree_robot(u, &scenario)?;
+            let b = scenario.robot.time_constant();
+            mcdcm_sim::tree_gains(&robot, BalanceGains::default(), b, 1e-3)
+        }
+        None => BalanceGains::default(),
+    };
     let outcome = progress::plan_reported(&scenario, options, req.quiet);
-    let gains = BalanceGains::default();
     let mut file = CaptureJson {
         format: "mcdcm-capture".into(),
         version: CAPTURE_FORMAT_VERSION,

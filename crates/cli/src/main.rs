@@ -158,6 +158,14 @@ enum Command {
         /// Where to write the capture JSON (default: out/NAME.capture.json).
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Use the contact margins of this URDF robot's tree controller (`mcdcm run
+        /// --urdf-robot`'s; its CoP margin is at most a tenth of its narrowest sole): a robot
+        /// description whose derived model the scenario uses (its mass must match).
+        #[arg(long, value_name = "FILE")]
+        urdf_robot: Option<PathBuf>,
+        /// A folder to look for that robot's URDF in (repeatable; before MCDCM_ROBOT_PATH).
+        #[arg(long = "robot-path", value_name = "DIR")]
+        robot_path: Vec<PathBuf>,
         /// No progress messages.
         #[arg(long, short)]
         quiet: bool,
@@ -456,14 +464,24 @@ fn main() -> ExitCode {
             times,
             directions,
             json,
+            urdf_robot,
+            robot_path,
             quiet,
         } => {
+            if urdf_robot.is_none() && !robot_path.is_empty() {
+                eprintln!("error: --robot-path needs --urdf-robot");
+                return ExitCode::from(1);
+            }
             let request = capture::CaptureRequest {
                 scenario,
                 params: params.into_iter().collect(),
                 seed,
                 times,
                 directions,
+                urdf_robot: urdf_robot.map(|description| run::UrdfRun {
+                    description,
+                    roots: robot_path,
+                }),
                 json,
                 quiet,
             };

@@ -205,3 +205,80 @@ fn infeasible_plan_is_exit_2_with_the_failure() {
     assert!(c["failure"].as_str().unwrap().contains("σ1"), "{c}");
     assert!(c["records"].as_array().unwrap().is_empty());
 }
+
+/// The records' J_max of a capture of G1's step_over at 0.15 s and 1.35 s, 8 directions, and
+/// its CoP margin; `extra` more arguments.
+fn g1_capture(dir: &std::path::Path, name: &str, extra: &[&str]) -> (Vec<f64>, f64) {
+    let json = dir.join(name);
+    let mut args = vec![
+        "capture",
+        "scenarios/g1/step_over.yaml",
+        "--t",
+        "0.15,1.35",
+        "--directions",
+        "8",
+        "--json",
+        json.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend_from_slice(extra);
+    let out = mcdcm(&args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let c: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let j = c["records"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["j_max"].as_f64().unwrap())
+        .collect();
+    (j, c["margins"]["cop_margin"].as_f64().unwrap())
+}
+
+#[test]
+fn a_urdf_robot_takes_its_tree_controllers_margins() {
+    if std::env::var_os("MCDCM_ROBOT_PATH").is_none() {
+        eprintln!("skipped: MCDCM_ROBOT_PATH is not set (tests/run sets it to example-robot-data)");
+        return;
+    }
+    let dir = scratch("capture-urdf-robot");
+    let (toro_margins, m10) = g1_capture(&dir, "default.json", &[]);
+    let tree = ["--urdf-robot", "scenarios/robots/g1.yaml"];
+    let (g1_margins, m5) = g1_capture(&dir, "tree.json", &tree);
+    // G1's soles are 5 cm wide: its controller keeps a tenth of that (mcdcm_sim::tree_gains).
+    assert_eq!(m10, 0.01);
+    assert!((m5 - 0.005).abs() < 1e-15, "{m5}");
+    assert_eq!(toro_margins.len(), 16);
+    // A smaller margin is a larger CoP box, so every s_max is at least as large (to the
+    // bisection's 0.1 mm: (m / b) 1e-4 = 0.0125 N·s for G1), and some are larger.
+    for (k, (a, b)) in toro_margins.iter().zip(&g1_margins).enumerate() {
+        assert!(
+            b + 0.0125 >= *a,
+            "record {k}: {b} N·s with 5 mm < {a} N·s with 10 mm"
+        );
+    }
+    assert!(
+        toro_margins
+            .iter()
+            .zip(&g1_margins)
+            .any(|(a, b)| b > &(a + 0.1)),
+        "{toro_margins:?} {g1_margins:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    // Another robot's description: exit 1 naming both masses, nothing written.
+    let dir = scratch("capture-urdf-refused");
+    let json = dir.join("c.json");
+    let json = json.to_str().unwrap();
+    let g1 = "scenarios/g1/step_over.yaml";
+    let talos = "scenarios/robots/talos.yaml";
+    refused(
+        &["capture", g1, "--urdf-robot", talos, "--json", json],
+        &dir,
+        "weighs",
+    );
+    refused(
+        &["capture", g1, "--robot-path", "x", "--json", json],
+        &dir,
+        "--robot-path needs --urdf-robot",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -11,7 +11,9 @@ T0,… --directions N --json …`` call; N is the smallest count of evenly space
 
 The ``mcdcm`` binary is ``$MCDCM_CLI``, else ``mcdcm`` on PATH. The scenario is the row's
 ``scenario``: absolute, or relative to the FMU's ``resources/`` (the FMU named in the table's
-metadata, unpacked to a temporary folder), else relative to the current folder. When any of
+metadata, unpacked to a temporary folder), else relative to the current folder. When that FMU is a
+URDF robot's RobotDcm, the call adds ``--urdf-robot`` with the robot it carries, so the limits
+are that robot's tree controller's (a narrow sole keeps a smaller CoP margin). When any of
 this is missing (no CLI, no scenario file, directions that are not evenly spaced, the command
 failing), :func:`limits` returns no values and a note saying why, and the table and the map
 say so instead of failing.
@@ -73,20 +75,38 @@ def uniform_count(directions: List[float]) -> Optional[int]:
     return None
 
 
-def _scenario_file(scenario: str, meta: dict, tmp: Path) -> Optional[Path]:
+def _unpack_resources(meta: dict, tmp: Path) -> Optional[Path]:
+    """The resources/ of the FMU named in the table's metadata, unpacked under `tmp`; None
+    without that FMU."""
+    fmu = meta.get("fmu")
+    if not (fmu and Path(fmu).is_file()):
+        return None
+    with zipfile.ZipFile(fmu) as z:
+        for name in z.namelist():
+            if name.startswith("resources/") and not name.endswith("/"):
+                z.extract(name, tmp)
+    return tmp / "resources"
+
+
+def _scenario_file(scenario: str, resources: Optional[Path]) -> Optional[Path]:
     p = Path(scenario)
     if p.is_absolute():
         return p if p.is_file() else None
-    fmu = meta.get("fmu")
-    if fmu and Path(fmu).is_file():
-        with zipfile.ZipFile(fmu) as z:
-            for name in z.namelist():
-                if name.startswith("resources/") and not name.endswith("/"):
-                    z.extract(name, tmp)
-        candidate = tmp / "resources" / scenario
-        if candidate.is_file():
-            return candidate
+    if resources is not None and (resources / scenario).is_file():
+        return resources / scenario
     return p if p.is_file() else None
+
+
+def _robot_args(resources: Optional[Path]) -> List[str]:
+    """For a RobotDcm FMU's resources (its robot.txt), `--urdf-robot DESCRIPTION --robot-path
+    robot-data`: J_max under that robot's tree-controller margins, as the FMU runs it."""
+    if resources is None or not (resources / "robot.txt").is_file():
+        return []
+    for line in (resources / "robot.txt").read_text(encoding="utf-8").splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() == "description":
+            return ["--urdf-robot", str(resources / value.strip()), "--robot-path", str(resources / "robot-data")]
+    return []
 
 
 def limits(rows: List[dict], meta: dict) -> Limits:
@@ -108,13 +128,15 @@ def limits(rows: List[dict], meta: dict) -> Limits:
         return Limits(note="J_max not computed: the push directions are not evenly spaced (mcdcm capture --directions N)")
     with tempfile.TemporaryDirectory(prefix="mcdcm-sweep-capture-") as d:
         tmp = Path(d)
-        scenario = _scenario_file(scenarios[0], meta, tmp)
+        resources = _unpack_resources(meta, tmp)
+        scenario = _scenario_file(scenarios[0], resources)
         if scenario is None:
             return Limits(note=f"J_max not computed: {scenarios[0]} not found (in the FMU's resources/ or the current folder)")
         out = tmp / "capture.json"
         args = [cli, "capture", str(scenario), "--t", ",".join(repr(float(t)) for t in onsets), "--directions", str(n), "--json", str(out), "-q"]
         if seeds[0] >= 0:
             args += ["--seed", str(seeds[0])]
+        args += _robot_args(resources)
         try:
             done = subprocess.run(args, capture_output=True, text=True, timeout=TIMEOUT_S)
         except (OSError, subprocess.TimeoutExpired) as e:
