@@ -113,9 +113,11 @@ def test_shipped_sweeps_are_valid():
     assert len(mc) == 500 and not any(c.has_push() for c in mc)
     assert all(0.3 <= c.friction <= 0.8 and 0.9 <= c.mass_scale <= 1.1 for c in mc)
     assert all(max(abs(c.com_offset_x_m), abs(c.com_offset_y_m), abs(c.com_offset_z_m)) <= 0.02 for c in mc)
-    for name, count in [("g1_step_over_montecarlo.yaml", 500), ("g1_step_over_push.yaml", 256)]:
+    for robot, name, count, line in [("g1", "g1_step_over_montecarlo.yaml", 500, 8),
+                                     ("g1", "g1_step_over_push.yaml", 256, 16),
+                                     ("talos", "talos_step_over_montecarlo.yaml", 500, 8)]:
         sweep = load_sweep(root / name)
-        assert (sweep.robot, sweep.robot_line) == ("scenarios/robots/g1.yaml", 16 if "push" in name else 8), name
-        assert len(expand(sweep)) == count and sweep.scenario == "scenarios/g1/step_over.yaml"
+        assert (sweep.robot, sweep.robot_line) == (f"scenarios/robots/{robot}.yaml", line), name
+        assert len(expand(sweep)) == count and sweep.scenario == f"scenarios/{robot}/step_over.yaml"
     assert load_sweep(root / "step_over_montecarlo.yaml").robot is None  # TORO's
 
