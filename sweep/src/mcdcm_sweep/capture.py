@@ -100,13 +100,14 @@ def _scenario_file(scenario: str, resources: Optional[Path]) -> Optional[Path]:
 def _robot_args(resources: Optional[Path]) -> List[str]:
     """For a RobotDcm FMU's resources (its robot.txt), `--urdf-robot DESCRIPTION --robot-path
     robot-data`: J_max under that robot's tree-controller margins, as the FMU runs it."""
+    from .fmu_case import robot_txt_description
+
     if resources is None or not (resources / "robot.txt").is_file():
         return []
-    for line in (resources / "robot.txt").read_text(encoding="utf-8").splitlines():
-        key, _, value = line.partition(":")
-        if key.strip() == "description":
-            return ["--urdf-robot", str(resources / value.strip()), "--robot-path", str(resources / "robot-data")]
-    return []
+    description = robot_txt_description((resources / "robot.txt").read_text(encoding="utf-8"))
+    if description is None:
+        return []
+    return ["--urdf-robot", str(resources / description), "--robot-path", str(resources / "robot-data")]
 
 
 def limits(rows: List[dict], meta: dict) -> Limits:

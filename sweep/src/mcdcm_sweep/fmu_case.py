@@ -170,6 +170,16 @@ class WrongFmu(Exception):
     """The FMU is neither MultiContactDcm nor a RobotDcm with its robot file."""
 
 
+def robot_txt_description(text: str) -> Optional[str]:
+    """The `description:` of a RobotDcm FMU's resources/robot.txt text (the robot description
+    it was packed for, relative to resources/), or None when it names none."""
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() == "description":
+            return value.strip()
+    return None
+
+
 def fmu_robot(fmu) -> Optional[str]:
     """The robot description a RobotDcm FMU (a .fmu file or an unpacked folder) was packed for,
     as its resources/robot.txt names it (``scenarios/robots/g1.yaml``); None for
@@ -190,11 +200,10 @@ def fmu_robot(fmu) -> Optional[str]:
                 text = z.read("resources/robot.txt").decode("utf-8")
     except (OSError, KeyError) as e:
         raise WrongFmu(f"{fmu} is {ROBOT_FMU} without resources/robot.txt: {e}") from None
-    for line in text.splitlines():
-        key, _, value = line.partition(":")
-        if key.strip() == "description":
-            return value.strip()
-    raise WrongFmu(f"{fmu}: resources/robot.txt names no description")
+    description = robot_txt_description(text)
+    if description is None:
+        raise WrongFmu(f"{fmu}: resources/robot.txt names no description")
+    return description
 
 
 def _same_path(a: str, b: str) -> bool:

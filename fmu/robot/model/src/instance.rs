@@ -92,8 +92,13 @@ pub struct Params {
 impl Params {
     /// The start values of `robot`'s FMU.
     pub fn defaults(robot: &RobotInfo) -> Params {
+        Params::with_scenario(CString::new(robot.scenario.as_str()).unwrap_or_default())
+    }
+
+    /// The start values with `scenario` (empty for an instance whose resources give no robot).
+    fn with_scenario(scenario: CString) -> Params {
         Params {
-            scenario: CString::new(robot.scenario.as_str()).unwrap_or_default(),
+            scenario,
             script_params: CString::default(),
             seed: DEFAULT_SEED,
             k_xi: DEFAULT_K_XI,
@@ -180,15 +185,7 @@ impl Instance {
                 vec![0.0; r.layout.outputs()],
             ),
             Err(_) => (
-                Params {
-                    scenario: CString::default(),
-                    script_params: CString::default(),
-                    seed: DEFAULT_SEED,
-                    k_xi: DEFAULT_K_XI,
-                    control_period: DEFAULT_CONTROL_PERIOD,
-                    plant: PLANT_INTERNAL,
-                    model_error: ModelError::default(),
-                },
+                Params::with_scenario(CString::default()),
                 Vec::new(),
                 Vec::new(),
             ),
