@@ -91,6 +91,8 @@ pub struct Params {
     /// `plant.friction`, `plant.massScale`, `plant.comOffset.*`: the internal plant's model
     /// error.
     pub model_error: ModelError,
+    /// `calibrate`: the standing calibration before the plan.
+    pub calibrate: bool,
 }
 
 impl Default for Params {
@@ -105,6 +107,7 @@ impl Default for Params {
             script_params: CString::default(),
             margin: DEFAULT_MARGIN,
             model_error: ModelError::default(),
+            calibrate: false,
         }
     }
 }
@@ -454,7 +457,7 @@ impl Instance {
         let fits = self
             .plant
             .as_ref()
-            .is_some_and(|p| p.fits(&plan, k_xi, dt, &model_error));
+            .is_some_and(|p| p.fits(&plan, k_xi, dt, &model_error, self.params.calibrate));
         let mut reusable = fits && self.plant.as_ref().is_some_and(|p| p.last_tick() <= k);
         if fits && !reusable {
             let recording = self.plant.as_ref().is_some_and(InternalPlant::recording);
@@ -483,6 +486,7 @@ impl Instance {
                 k_xi,
                 dt,
                 model_error,
+                self.params.calibrate,
                 self.push(),
                 restored,
             )?);
@@ -538,9 +542,9 @@ impl Instance {
         if !self
             .joints
             .as_ref()
-            .is_some_and(|j| j.fits(&plan, k_xi, dt))
+            .is_some_and(|j| j.fits(&plan, k_xi, dt, self.params.calibrate))
         {
-            self.joints = Some(JointsPlant::new(plan, k_xi, dt)?);
+            self.joints = Some(JointsPlant::new(plan, k_xi, dt, self.params.calibrate)?);
             self.outputs_valid = false;
         }
         Ok(())
@@ -702,6 +706,7 @@ impl Instance {
             for (vr, out) in vrs.iter().zip(values.iter_mut()) {
                 let v = Self::var_checked(*vr, VarType::Boolean)?;
                 *out = match v.slot {
+                    Slot::Param(Param::Calibrate) => s.params.calibrate,
                     Slot::BoolOut(i) => s.outputs.bools[i],
                     _ => unreachable!("the table gives Boolean variables only these slots"),
                 };
@@ -860,10 +865,17 @@ impl Instance {
     /// fmi2SetBoolean.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
         self.call("fmi2SetBoolean", SETTERS, |s| {
-            // Every Boolean variable is an output: settable() refuses each.
+            // The one Boolean parameter is `calibrate`; settable() refuses the outputs.
             for &vr in vrs.iter().take(values.len()) {
                 let v = Self::var_checked(vr, VarType::Boolean)?;
                 s.settable(v)?;
+            }
+            for (&vr, &x) in vrs.iter().zip(values) {
+                let v = Self::var_checked(vr, VarType::Boolean)?;
+                if v.slot == Slot::Param(Param::Calibrate) {
+                    s.params.calibrate = x;
+                    s.outputs_valid = false;
+                }
             }
             Ok(Status::Ok)
         })

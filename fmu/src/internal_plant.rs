@@ -22,7 +22,7 @@ use mcdcm_planner::PlanOutcome;
 use mcdcm_plant::{ModelError, Posture};
 use mcdcm_record::{BackgroundRecorder, McapRecorder, RecordStats};
 use mcdcm_robot::Limb;
-use mcdcm_sim::{Checkpoints, ClosedLoop, PlanController, Sample, SimOptions};
+use mcdcm_sim::{CalibrationOptions, Checkpoints, ClosedLoop, PlanController, Sample, SimOptions};
 use nalgebra::Vector3;
 
 use crate::controller::Outputs;
@@ -67,6 +67,7 @@ impl InternalPlant {
         k_xi: f64,
         dt: f64,
         model_error: ModelError,
+        calibrate: bool,
         push: [f64; 3],
         restored: Option<(PushLog, u64)>,
     ) -> Result<InternalPlant, String> {
@@ -76,6 +77,10 @@ impl InternalPlant {
             dt,
             gains: BalanceGains::with_k_xi(k_xi),
             model_error,
+            calibration: CalibrationOptions {
+                enabled: calibrate,
+                ..CalibrationOptions::default()
+            },
             ..SimOptions::default()
         };
         let sim = ClosedLoop::new(exec, options).map_err(err)?;
@@ -183,7 +188,14 @@ impl InternalPlant {
 
     /// Whether this loop belongs to `plan` (the same one, or one with the same scenario, seed,
     /// durations and transitions, as a deserialized state rebuilds) with these parameters.
-    pub fn fits(&self, plan: &Arc<PlanData>, k_xi: f64, dt: f64, model_error: &ModelError) -> bool {
+    pub fn fits(
+        &self,
+        plan: &Arc<PlanData>,
+        k_xi: f64,
+        dt: f64,
+        model_error: &ModelError,
+        calibrate: bool,
+    ) -> bool {
         let same_error = self.model_error.friction.to_bits() == model_error.friction.to_bits()
             && self.model_error.mass_scale.to_bits() == model_error.mass_scale.to_bits()
             && (0..3).all(|i| {
@@ -196,6 +208,7 @@ impl InternalPlant {
                 && self.plan.total.to_bits() == plan.total.to_bits());
         same_plan
             && same_error
+            && self.sim.options().calibration.enabled == calibrate
             && self.k_xi.to_bits() == k_xi.to_bits()
             && self.dt.to_bits() == dt.to_bits()
     }

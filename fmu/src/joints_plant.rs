@@ -50,10 +50,19 @@ pub struct JointsState {
 impl JointsPlant {
     /// The controller of `plan` with control period `dt` (s) and DCM gain `k_xi` (1/s), before
     /// tick 0.
-    pub fn new(plan: Arc<PlanData>, k_xi: f64, dt: f64) -> Result<JointsPlant, String> {
+    pub fn new(
+        plan: Arc<PlanData>,
+        k_xi: f64,
+        dt: f64,
+        calibrate: bool,
+    ) -> Result<JointsPlant, String> {
         let options = SimOptions {
             dt,
             gains: BalanceGains::with_k_xi(k_xi),
+            calibration: mcdcm_sim::CalibrationOptions {
+                enabled: calibrate,
+                ..mcdcm_sim::CalibrationOptions::default()
+            },
             ..SimOptions::default()
         };
         let control = PlanController::new(plan.exec.clone(), options)
@@ -71,8 +80,9 @@ impl JointsPlant {
     }
 
     /// Whether this controller belongs to `plan` with these parameters.
-    pub fn fits(&self, plan: &Arc<PlanData>, k_xi: f64, dt: f64) -> bool {
+    pub fn fits(&self, plan: &Arc<PlanData>, k_xi: f64, dt: f64, calibrate: bool) -> bool {
         Arc::ptr_eq(&self.plan, plan)
+            && self.control.options().calibration.enabled == calibrate
             && self.k_xi.to_bits() == k_xi.to_bits()
             && self.dt.to_bits() == dt.to_bits()
     }

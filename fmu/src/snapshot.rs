@@ -177,6 +177,7 @@ impl Snapshot {
         ] {
             w.f64(x);
         }
+        w.0.push(self.params.calibrate as u8);
         for x in self.inputs {
             w.f64(x);
         }
@@ -261,6 +262,7 @@ impl Snapshot {
                 mass_scale: r.f64()?,
                 com_offset: nalgebra::Vector3::new(r.f64()?, r.f64()?, r.f64()?),
             },
+            calibrate: r.u8()? != 0,
         };
         let mut inputs = [0.0; INPUT_COUNT];
         for x in &mut inputs {

@@ -34,6 +34,9 @@ pub enum Param {
     MassScale,
     /// `plant.comOffset.{x,y,z}` (m): shift of the internal plant's torso CoM, torso frame.
     ComOffset(usize),
+    /// `calibrate` (Boolean): the standing calibration before the plan
+    /// (`mcdcm_sim::CalibrationOptions`).
+    Calibrate,
 }
 
 /// The values of the `plant` parameter (Enumeration type `PlantInterface`).
@@ -708,6 +711,15 @@ fn build() -> Vec<Var> {
     sensor_inputs(&mut b);
     init_outputs(&mut b);
     perturbations(&mut b);
+    // Added last so the value references of the variables before it stay.
+    b.param(
+        "calibrate",
+        VarType::Boolean,
+        "false".into(),
+        None,
+        "Start with the standing calibration (plant = internal or joints): for 4 s the robot stands on the plan's first stance and bows its torso 4 degrees forward and back, which makes a CoM offset along the torso's z axis observable (estimate.comOffset.z); the plan then starts at 4 s, so every plan-time output is 4 s later and the run needs a stopTime 4 s longer (mcdcm run --calibrate). false (default): the plan starts at once",
+        Param::Calibrate,
+    );
     declare_ranges(&mut b);
     debug_assert_eq!(LIMB_COUNT, 4);
     b.0.0

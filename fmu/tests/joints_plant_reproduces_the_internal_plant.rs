@@ -30,9 +30,42 @@ fn measured_only(name: &str) -> bool {
 
 #[test]
 fn joints_mode_on_the_rapier_state_is_the_internal_plant_bit_for_bit() {
-    let mut sim = ClosedLoop::new(common::executed_plan(), SimOptions::default()).unwrap();
-    let mut internal = common::initialized(1);
-    let mut joints = common::initialized(3);
+    joints_mode_reproduces_the_internal_plant(false);
+}
+
+/// The same with `calibrate` (the standing calibration, 4 s before the plan) in both modes and
+/// in the loop: the bow, the vertical estimate and the later plan are the same in all three.
+#[test]
+fn with_the_calibration_too() {
+    joints_mode_reproduces_the_internal_plant(true);
+}
+
+fn joints_mode_reproduces_the_internal_plant(calibrate: bool) {
+    let options = SimOptions {
+        calibration: mcdcm_sim::CalibrationOptions {
+            enabled: calibrate,
+            ..Default::default()
+        },
+        ..SimOptions::default()
+    };
+    let mut sim = ClosedLoop::new(common::executed_plan(), options).unwrap();
+    let init = |plant: i32| {
+        let mut inst = common::instance();
+        assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
+        assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+        assert_eq!(
+            inst.set_integer(&[common::vr("plant")], &[plant]),
+            Status::Ok
+        );
+        assert_eq!(
+            inst.set_boolean(&[common::vr("calibrate")], &[calibrate]),
+            Status::Ok
+        );
+        assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+        inst
+    };
+    let mut internal = init(1);
+    let mut joints = init(3);
     let sensors = common::sensor_names();
     let (reals, bools, ints) = (
         outputs(VarType::Real),
@@ -109,7 +142,13 @@ fn joints_mode_on_the_rapier_state_is_the_internal_plant_bit_for_bit() {
         ticks += 1;
     }
     eprintln!("{ticks} ticks identical, largest |tau| {tau_max:.1} N.m / N");
-    assert!(ticks > 8000 && !sim.fallen(), "the whole run");
+    let whole = if calibrate { 12000 } else { 8000 };
+    assert!(ticks > whole && !sim.fallen(), "the whole run");
+    assert_eq!(
+        sim.controller().calibration().result().is_some(),
+        calibrate,
+        "the calibration ran exactly when asked for"
+    );
     assert!(tau_max > 10.0, "the torques are not trivial");
     let mut fallen = [true];
     assert_eq!(

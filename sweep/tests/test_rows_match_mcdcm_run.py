@@ -148,3 +148,28 @@ def test_a_sweep_row_is_mcdcm_run(fmu, cli, tmp_path):
     waited = rows[3]
     assert waited["retiming_delay_s"] > 1.0, "the clock waited"
     assert waited["sim_time_s"] > waited["run_stop_time_s"] + 1.0, "and the run went on by it"
+
+
+def test_a_calibrated_row_is_mcdcm_run_calibrate(fmu, cli, tmp_path):
+    """`calibrate: true` (the FMU's `calibrate`, 4 s of standing calibration before the plan):
+    the row is `mcdcm run --calibrate`'s summary.json, the run 4 s longer, the push's onset a run
+    time (4.15 s: 0.15 s into the plan, double support). Without it, a case's id is the one it had before the
+    field existed."""
+    case = make_case(0, scenario="scenarios/step_over.yaml", push_impulse_Ns=6.0,
+                     push_direction_rad=0.0, push_onset_s=4.15, push_duration_s=0.1,
+                     com_offset_z_m=0.03, calibrate=True)
+    res = run_serial([case], fmu)
+    assert res.complete
+    row = res.rows[0]
+    assert row["error"] == "", row["error"]
+    assert row["calibrate"] is True
+    summary = mcdcm_run(cli, tmp_path / "calibrated", case, extra=("--calibrate",))
+    assert summary["calibration"]["plan_start_s"] == 4.0
+    assert not assert_row_is_summary("calibrated", row, summary)
+    assert row["run_stop_time_s"] == pytest.approx(summary["plan_total_s"] + 1.0 + 4.0, abs=1e-12)
+    assert row["com_rms_m"] <= 0.02, "the vertical offset is carried"
+    plain = make_case(0, scenario="scenarios/step_over.yaml", com_offset_z_m=0.03)
+    assert plain.case_id == make_case(0, scenario="scenarios/step_over.yaml",
+                                      com_offset_z_m=0.03, calibrate=False).case_id
+    assert plain.case_id != make_case(0, scenario="scenarios/step_over.yaml",
+                                      com_offset_z_m=0.03, calibrate=True).case_id

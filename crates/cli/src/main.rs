@@ -107,6 +107,13 @@ enum Command {
         /// (the re-timing of docs/run-format.md is on by default).
         #[arg(long)]
         no_retime: bool,
+        /// Start with the standing calibration: 4 s in which the torso bows 4° forward and back
+        /// while the robot stands, so that a CoM offset along the torso's z axis (which no
+        /// moment of an upright robot reveals) is estimated and carried; the plan then starts
+        /// at 4 s, and --push times count from the start of the run (docs/run-format.md).
+        /// Built-in TORO plant only.
+        #[arg(long)]
+        calibrate: bool,
         /// Do not write DIR/run.mcap (the Foxglove recording).
         #[arg(long)]
         no_mcap: bool,
@@ -419,6 +426,7 @@ fn main() -> ExitCode {
             mass_scale,
             com_offset,
             no_retime,
+            calibrate,
             no_mcap,
             scene_rate,
             urdf_robot,
@@ -444,6 +452,7 @@ fn main() -> ExitCode {
                 push,
                 model_error,
                 !no_retime,
+                calibrate,
                 (!no_mcap).then_some(scene_rate),
                 urdf.as_ref(),
                 quiet,

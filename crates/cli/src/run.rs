@@ -134,10 +134,18 @@ pub fn run_scenario(
     push: Option<Push>,
     model_error: ModelError,
     retime: bool,
+    calibrate: bool,
     mcap: Option<f64>,
     urdf: Option<&UrdfRun>,
     quiet: bool,
 ) -> Result<RunStatus, String> {
+    if calibrate && urdf.is_some() {
+        return Err(
+            "--calibrate: the standing calibration runs on the built-in TORO plant only, not \
+             with --urdf-robot"
+                .to_string(),
+        );
+    }
     if !(k_xi.is_finite() && k_xi > 0.0) {
         return Err(format!("--k-xi {k_xi}: must be a positive number (1/s)"));
     }
@@ -188,8 +196,15 @@ pub fn run_scenario(
     );
     let exec = ExecutionPlan::from_outcome(scenario, &outcome).map_err(|e| e.to_string())?;
     let defaults = SimOptions::default();
+    let calibration = mcdcm_sim::CalibrationOptions {
+        enabled: calibrate,
+        ..defaults.calibration
+    };
+    // A push's times are run times: with the calibration the plan ends its duration later.
     let settle_time = push.map_or(defaults.settle_time, |p| {
-        defaults.settle_time.max(p.end() + AFTER_PUSH - exec.total)
+        defaults
+            .settle_time
+            .max(p.end() + AFTER_PUSH - exec.total - calibration.duration())
     });
     let options = SimOptions {
         gains: BalanceGains::with_k_xi(k_xi),
@@ -200,6 +215,7 @@ pub fn run_scenario(
             enabled: retime,
             ..defaults.retime
         },
+        calibration,
         ..defaults
     };
     let tty = reporter.is_terminal();

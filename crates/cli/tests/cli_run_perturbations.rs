@@ -74,6 +74,10 @@ fn perturbations_are_run_and_recorded() {
     assert_eq!(d["friction"], 0.4);
     assert_eq!(d["mass_scale"], 1.0);
     assert_eq!(d["com_offset_m"], serde_json::json!([0.0, 0.0, 0.0]));
+    assert!(
+        d.get("calibration").is_none(),
+        "no calibration record without --calibrate"
+    );
     // The model errors changed the run: another fall time or trajectory.
     assert_ne!(
         std::fs::read(dir.join("trajectory.csv")).unwrap(),
@@ -105,4 +109,27 @@ fn bad_perturbations_are_errors_and_write_nothing() {
         );
         assert!(!dir.exists(), "{option} {value}: nothing is written");
     }
+}
+
+/// The standing calibration is TORO's: with `--urdf-robot` it is refused before anything is
+/// planned or written, naming both options.
+#[test]
+fn calibrate_with_a_urdf_robot_is_an_error_and_writes_nothing() {
+    let dir = scratch("calibrate-urdf").join("out");
+    let out = run_step_over(
+        &dir,
+        &[
+            "--calibrate",
+            "--urdf-robot",
+            "scenarios/robots/g1.yaml",
+            "-q",
+        ],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("--calibrate") && err.contains("--urdf-robot"),
+        "{err}"
+    );
+    assert!(!dir.exists(), "nothing is written");
 }

@@ -31,9 +31,12 @@
 //! was 1.9 mm (1.53; 1.45 with the estimator off), and a 2.1 N·s push in σ3 fell (it stands).
 //! The update runs only while the contacts carry at least half the model's weight
 //! (F_z ≥ m g / 2): in the air, or touching down, the moment says nothing about δ. The vertical
-//! component of δ changes no moment of an upright robot and is not estimated (δ̂_z = 0): a CoM
-//! higher or lower than the model's changes the DCM time constant b slightly, which the DCM law
-//! (13) absorbs.
+//! component of δ changes no moment of an upright robot and the update leaves δ̂_z alone (0
+//! unless set): it is found only by bowing the torso, which turns part of it horizontal
+//! ([`crate::VerticalOffsetFit`], the standing calibration of `mcdcm_sim`), and then set with
+//! [`ComOffsetEstimate::set_vertical`]; the shift below carries it like the horizontal part.
+//! Left unknown, the true CoM runs δ_z above or below the plan (the DCM time constant b changes
+//! slightly, which the DCM law (13) absorbs).
 //!
 //! **Moving the CoM.** Knowing δ̂, the controller wants the true CoM on the plan, i.e. the model
 //! CoM at x_d − δ̂. Fed into the DCM error, the correction would decay at K_ξ only (0.3 1/s:
@@ -56,7 +59,8 @@ use crate::gains::BalanceGains;
 /// The estimate δ̂ and the reference shift s of the CoM-offset estimator (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ComOffsetEstimate {
-    /// Estimated offset δ̂ of the CoM gravity acts on from the model's CoM (m, world; z = 0).
+    /// Estimated offset δ̂ of the CoM gravity acts on from the model's CoM (m, world; z only as
+    /// set by [`Self::set_vertical`], else 0).
     pub offset: Vector3<f64>,
     /// Reference shift s, the filtered δ̂ (m).
     pub shift: Vector3<f64>,
@@ -64,6 +68,11 @@ pub struct ComOffsetEstimate {
     pub shift_velocity: Vector3<f64>,
     /// Its acceleration s̈ (m/s²) in the last tick.
     pub shift_acceleration: Vector3<f64>,
+    /// The offset the last update measured, δ̂ + e (m, world; z = 0), before the gain and the
+    /// clamp: the instantaneous measurement the vertical fit uses
+    /// ([`crate::VerticalOffsetFit`]). `None` when the last update measured nothing (in the
+    /// air, touching down, λ = 0).
+    pub measured: Option<Vector3<f64>>,
 }
 
 impl ComOffsetEstimate {
@@ -81,12 +90,20 @@ impl ComOffsetEstimate {
         gains: &BalanceGains,
     ) {
         let dt = gains.dt;
+        self.measured = None;
         if gains.com_offset_rate > 0.0 && f_z >= 0.5 * weight && f_z.is_finite() {
             // e = ((L̇_y − M_y) / F_z, (M_x − L̇_x) / F_z), L̇ = ΔL / Δt.
             let l_dot = momentum_change / dt;
             let error = Vector3::new((l_dot.y - moment.y) / f_z, (moment.x - l_dot.x) / f_z, 0.0);
             let step = gains.com_offset_rate * dt;
             let max = gains.com_offset_max;
+            if error.x.is_finite() && error.y.is_finite() {
+                self.measured = Some(Vector3::new(
+                    self.offset.x + error.x,
+                    self.offset.y + error.y,
+                    0.0,
+                ));
+            }
             for i in 0..2 {
                 if error[i].is_finite() {
                     self.offset[i] = (self.offset[i] + step * error[i]).clamp(-max, max);
@@ -101,6 +118,17 @@ impl ComOffsetEstimate {
             self.shift_acceleration = acc;
         } else {
             self.shift_acceleration = Vector3::zeros();
+        }
+    }
+}
+
+impl ComOffsetEstimate {
+    /// Sets the vertical offset δ̂_z (m), clamped to ±`gains.com_offset_max`; the update never
+    /// changes it, the shift follows it through its filter. Found by the calibration's bow
+    /// ([`crate::VerticalOffsetFit`]); a non-finite value leaves δ̂_z as it is.
+    pub fn set_vertical(&mut self, z: f64, gains: &BalanceGains) {
+        if z.is_finite() {
+            self.offset.z = z.clamp(-gains.com_offset_max, gains.com_offset_max);
         }
     }
 }
@@ -192,7 +220,15 @@ mod tests {
         for _ in 0..1000 {
             est.update(&Vector3::zeros(), &Vector3::zeros(), 750.0, 750.0, &gains);
         }
-        assert_eq!(est, ComOffsetEstimate::default());
+        // It measured a zero offset every tick and moved nothing.
+        assert_eq!(est.measured, Some(Vector3::zeros()));
+        assert_eq!(
+            ComOffsetEstimate {
+                measured: None,
+                ..est
+            },
+            ComOffsetEstimate::default()
+        );
         for _ in 0..1000 {
             est.update(
                 &Vector3::new(50.0, 50.0, 0.0),
@@ -203,6 +239,7 @@ mod tests {
             );
         }
         assert_eq!(est.offset, Vector3::zeros());
+        assert_eq!(est.measured, None);
     }
 
     /// The shift filter for a step of δ̂ against the closed-form step response of a critically

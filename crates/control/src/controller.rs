@@ -328,6 +328,15 @@ impl BalanceController {
         &self.data.law.com_offset
     }
 
+    /// Sets the CoM-offset estimate's vertical part δ̂_z (m, clamped to ±
+    /// [`BalanceGains::com_offset_max`]; [`ComOffsetEstimate::set_vertical`]), which the
+    /// horizontal estimator cannot measure: the reference shift then moves the model CoM by
+    /// −δ̂_z so that the CoM gravity acts on is at the reference height.
+    pub fn set_vertical_com_offset(&mut self, z: f64) {
+        let gains = self.model.gains;
+        self.data.law.com_offset.set_vertical(z, &gains);
+    }
+
     /// Desired wrench at the CoM W = (f − m g − d̂, τ_torso) of the last tick (N, N·m, world axes).
     pub fn desired_wrench(&self) -> Vector6<f64> {
         self.data.law.w_desired

@@ -25,7 +25,8 @@
 //!    from the model's is integrated from the moment M the contacts exert about ĉ = x + δ̂ and
 //!    the model's own rate of angular momentum L̇ about x ([`Centroidal`]),
 //!    δ̂ ← clamp(δ̂ + λ Δt (L̇_y − M_y, M_x − L̇_x)/F_z, ±δ_max) (λ = 2 1/s, δ_max = 4 cm; z is
-//!    not observable), the QP takes its torques about ĉ, and (13) runs on x with the reference
+//!    not observable upright: [`VerticalOffsetFit`] finds it from a torso bow, and
+//!    [`BalanceController::set_vertical_com_offset`] sets it), the QP takes its torques about ĉ, and (13) runs on x with the reference
 //!    shifted by s, a critically damped copy of δ̂ (ω = 4 rad/s) with its derivatives as
 //!    feed-forward, so the real CoM is brought onto x_d in about a second instead of at K_ξ.
 //!    While the plan's clock waits before a lift-off (`mcdcm_sim`'s re-timing), an extra
@@ -71,6 +72,7 @@ mod gains;
 mod jacobian;
 mod state;
 mod tree_controller;
+mod vertical_offset;
 mod whole_body_com;
 
 pub use com_offset::ComOffsetEstimate;
@@ -86,4 +88,5 @@ pub use tree_controller::{
     TreeBalanceController, TreeControllerMemory, TreeJointGains, TreeLimb, TreeMeasured, TreeRobot,
     end_effector_limits,
 };
+pub use vertical_offset::{MIN_EXCITATION, VerticalOffsetFit};
 pub use whole_body_com::{Centroidal, MeasuredState, WholeBodyCom};

@@ -7,6 +7,7 @@ use mcdcm_plant::{ModelError, NUM_LIMBS, Plant, PlantConfig};
 use mcdcm_robot::{Limb, RobotModel};
 use nalgebra::Vector3;
 
+use crate::calibration::CalibrationOptions;
 use crate::environment::plant_environment;
 use crate::error::SimError;
 use crate::metrics::{Metrics, PushRecord, RetimingSummary, Summary};
@@ -60,6 +61,8 @@ pub struct SimOptions {
     /// The plan's clock: whether and how it waits at a lift-off for the measured DCM
     /// ([`RetimeOptions`]; on by default).
     pub retime: RetimeOptions,
+    /// The standing calibration before the plan ([`CalibrationOptions`]; off by default).
+    pub calibration: CalibrationOptions,
 }
 
 impl Default for SimOptions {
@@ -77,6 +80,7 @@ impl Default for SimOptions {
             push: None,
             model_error: ModelError::default(),
             retime: RetimeOptions::default(),
+            calibration: CalibrationOptions::default(),
         }
     }
 }
@@ -95,6 +99,7 @@ impl SimOptions {
             push.validate()?;
         }
         self.model_error.validate()?;
+        self.calibration.validate()?;
         let check = |name, value: f64, ok: bool, reason| {
             if ok && value.is_finite() {
                 Ok(())
@@ -216,8 +221,11 @@ impl ClosedLoop {
         }
         let initial = control.commands().map(|c| c.holding);
         let (b, mass, gravity) = (robot.time_constant(), robot.mass, robot.gravity);
-        let last_tick =
-            ((plan.total + control.options().settle_time) / control.options().dt).round() as u64;
+        let last_tick = ((plan.total
+            + control.options().settle_time
+            + control.options().calibration.duration())
+            / control.options().dt)
+            .round() as u64;
         Ok(Self {
             control,
             plant,
@@ -382,14 +390,17 @@ impl ClosedLoop {
     /// The metrics of the run so far; `wall_s` is the wall-clock time it took (s).
     pub fn summary(&self, wall_s: f64) -> Summary {
         let c = &self.control;
-        run_summary(
-            &self.metrics,
-            c.plan(),
-            c.schedule(),
-            c.options(),
-            c.retimer(),
-            wall_s,
-        )
+        Summary {
+            calibration: c.calibration().result().copied(),
+            ..run_summary(
+                &self.metrics,
+                c.plan(),
+                c.schedule(),
+                c.options(),
+                c.retimer(),
+                wall_s,
+            )
+        }
     }
 }
 

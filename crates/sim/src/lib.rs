@@ -22,6 +22,7 @@
 //! so that going back to an earlier tick costs the ticks since the nearest copy. Everything is deterministic: the same plan
 //! and options give the same samples bit for bit.
 
+mod calibration;
 mod checkpoint;
 mod closed_loop;
 mod environment;
@@ -41,6 +42,7 @@ mod tree_loop;
 mod tree_plan_controller;
 mod tree_run;
 
+pub use calibration::{Calibration, CalibrationOptions, CalibrationResult};
 pub use checkpoint::Checkpoints;
 pub use closed_loop::{ClosedLoop, DEFAULT_K_XI, SimOptions, plant_config};
 pub use environment::plant_environment;

@@ -78,6 +78,10 @@ pub struct Summary {
     pub com_offset_m: [f64; 3],
     /// The plan's re-timing: how long the clock waited at the lift-offs, and each wait.
     pub retiming: RetimingSummary,
+    /// The standing calibration before the plan, when the run had one
+    /// ([`crate::CalibrationOptions`]); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<crate::CalibrationResult>,
 }
 
 /// What the re-timing did in a run (`crate::Retimer`).
@@ -348,6 +352,7 @@ impl Metrics {
             mass_scale: ModelError::default().mass_scale,
             com_offset_m: [0.0; 3],
             retiming: RetimingSummary::default(),
+            calibration: None,
         }
     }
 }

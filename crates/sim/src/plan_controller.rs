@@ -14,6 +14,7 @@ use mcdcm_plant::{JOINTS_PER_LIMB, NUM_JOINTS, NUM_LIMBS, PlantConfig, Posture};
 use mcdcm_robot::Limb;
 use nalgebra::Vector3;
 
+use crate::calibration::Calibration;
 use crate::closed_loop::{SimOptions, plant_config};
 use crate::error::SimError;
 use crate::initial::initial_posture;
@@ -30,6 +31,7 @@ pub struct ControllerMemory {
     data: BalanceData,
     fell_at: Option<f64>,
     retimer: Retimer,
+    calibration: Calibration,
 }
 
 impl ControllerMemory {
@@ -53,6 +55,7 @@ pub struct PlanController {
     fell_at: Option<f64>,
     commands: [LimbCommand; NUM_LIMBS],
     retimer: Retimer,
+    calibration: Calibration,
 }
 
 impl PlanController {
@@ -99,6 +102,7 @@ impl PlanController {
             fell_at: None,
             commands,
             retimer,
+            calibration: Calibration::default(),
         })
     }
 
@@ -147,6 +151,11 @@ impl PlanController {
         &self.retimer
     }
 
+    /// The standing calibration's state ([`crate::CalibrationOptions`]; its result once solved).
+    pub fn calibration(&self) -> &Calibration {
+        &self.calibration
+    }
+
     /// Plan time at which a tick first found the robot fallen, if one did.
     pub fn fell_at(&self) -> Option<f64> {
         self.fell_at
@@ -158,6 +167,7 @@ impl PlanController {
             data: self.controller.data().clone(),
             fell_at: self.fell_at,
             retimer: self.retimer.snapshot(),
+            calibration: self.calibration,
         }
     }
 
@@ -167,6 +177,7 @@ impl PlanController {
         memory.data.clone_from(self.controller.data());
         memory.fell_at = self.fell_at;
         memory.retimer.restore_from(&self.retimer);
+        memory.calibration = self.calibration;
     }
 
     /// Goes back to a [`Self::memory`] of this controller: the next tick is then the one that
@@ -175,6 +186,7 @@ impl PlanController {
         self.controller.restore_data(&memory.data);
         self.fell_at = memory.fell_at;
         self.retimer.restore_from(&memory.retimer);
+        self.calibration = memory.calibration;
     }
 
     /// One tick at plan time `t` (s) on the measured state `m`: the joint torques τ (N·m; N for
@@ -204,10 +216,28 @@ impl PlanController {
             self.controller.enter_fallback(&state.q)?;
         }
         let plan = &self.plan;
-        let retimed = self
-            .retimer
-            .reference(t, self.b, |tau| plan.trajectory.eval(tau));
-        let (tau, reference) = (retimed.tau, retimed.state);
+        // With the standing calibration the plan's clock starts its duration later; before
+        // that the reference is x_d(0) at rest and the torso bows (crate::calibration).
+        let calibration = self.options.calibration;
+        let t_plan = t - calibration.duration();
+        let calibrating = calibration.enabled && t_plan < -1e-9;
+        let (tau, reference) = if calibrating {
+            let mut rest = plan.trajectory.eval(0.0);
+            rest.com_vel = Vector3::zeros();
+            rest.com_acc = Vector3::zeros();
+            rest.dcm = rest.com;
+            rest.vrp = rest.com;
+            (0.0, rest)
+        } else {
+            let retimed = self
+                .retimer
+                .reference(t_plan, self.b, |tau| plan.trajectory.eval(tau));
+            (retimed.tau, retimed.state)
+        };
+        if calibration.enabled {
+            self.controller
+                .set_torso_reference(Calibration::torso_reference(t, calibration.tilt));
+        }
         // While the clock waits, the DCM error decays at K_hold instead of K_ξ.
         let boost = self
             .retimer
@@ -232,6 +262,14 @@ impl PlanController {
         s.com_acc_ref = reference.com_acc;
         s.com = state.com;
         s.com_vel = state.com_velocity;
+        if calibrating {
+            let axis = state.base.rotation * Vector3::z();
+            let measured = self.controller.com_offset_estimate().measured;
+            self.calibration.sample(t, measured, &axis);
+            if let Some(z) = self.calibration.solve_at(t) {
+                self.controller.set_vertical_com_offset(z.unwrap_or(0.0));
+            }
+        }
         let estimate = *self.controller.com_offset_estimate();
         s.com_offset_estimate = estimate.offset;
         s.com_shift = estimate.shift;
@@ -259,14 +297,14 @@ impl PlanController {
         if self.fell_at.is_none() && self.options.finds_fallen(s) {
             self.fell_at = Some(t);
         }
-        if self.fell_at.is_none() {
+        if self.fell_at.is_none() && !calibrating {
             // The measured DCM against the re-timed one, as the DCM law sees it: the model CoM
             // plus the reference shift of the CoM-offset estimate.
             let xi = state.com
                 + estimate.shift
                 + self.b * (state.com_velocity + estimate.shift_velocity);
             self.retimer
-                .advance(t, &(xi - reference.dcm), self.options.dt);
+                .advance(t_plan, &(xi - reference.dcm), self.options.dt);
         }
         if tau_cmd.iter().any(|v| !v.is_finite()) {
             return Err(SimError::NonFinite {

@@ -45,6 +45,7 @@ class Case:
     com_offset_x_m: float  # torso CoM shift in the torso frame (m)
     com_offset_y_m: float
     com_offset_z_m: float
+    calibrate: bool = False  # the FMU's `calibrate`: the standing calibration before the plan
 
     def has_push(self) -> bool:
         return math.isfinite(self.push_impulse_Ns)
@@ -61,7 +62,9 @@ def _exact(v) -> str:
 
 
 def case_id(index: int, params: dict) -> str:
-    """The stable id of a case with the parameters `params` (without index and case_id)."""
+    """The stable id of a case with the parameters `params` (without index and case_id);
+    ``calibrate`` false is left out, so the ids of sweeps without it are those they had."""
+    params = {k: v for k, v in params.items() if not (k == "calibrate" and v is False)}
     text = ";".join(f"{k}={_exact(params[k])}" for k in sorted(params))
     return f"c{index:06d}-{hashlib.sha256(text.encode()).hexdigest()[:10]}"
 
@@ -83,13 +86,16 @@ def make_case(index: int, **params) -> Case:
         "com_offset_x_m": NAN,
         "com_offset_y_m": NAN,
         "com_offset_z_m": NAN,
+        "calibrate": False,
     }
     unknown = set(params) - set(full)
     if unknown:
         raise TypeError(f"unknown case parameters {sorted(unknown)}")
     full.update(params)
     for k, v in full.items():
-        if k not in ("scenario", "planner_seed", "sample"):
+        if k == "calibrate":
+            full[k] = bool(v)
+        elif k not in ("scenario", "planner_seed", "sample"):
             full[k] = float(v)
     return Case(index=index, case_id=case_id(index, full), **full)
 
@@ -144,6 +150,7 @@ def expand(sweep: Sweep) -> List[Case]:
                     com_offset_x_m=float(cx[s]),
                     com_offset_y_m=float(cy[s]),
                     com_offset_z_m=float(cz[s]),
+                    calibrate=sweep.calibrate,
                 )
             )
     return cases

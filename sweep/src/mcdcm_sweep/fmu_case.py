@@ -9,7 +9,7 @@ fmi2Reset between cases (the FMU keeps its plan across Reset, so a worker plans 
 
 1. fmi2SetupExperiment(0, no stop time), fmi2EnterInitializationMode, the case's parameters
    (``scenario``, ``seed``, ``controlPeriod``, ``plant.friction``, ``plant.massScale``,
-   ``plant.comOffset.*``; only those the case sets), fmi2ExitInitializationMode, which runs
+   ``plant.comOffset.*``, ``calibrate``; only those the case sets), fmi2ExitInitializationMode, which runs
    tick 0;
 2. ticks 0 … n − 1 of h = controlPeriod, as `mcdcm run` runs them: n = round(t_stop / h), with
    t_stop the case's ``stop_time_s`` or, by default, `mcdcm run`'s: the case's own plan
@@ -87,6 +87,8 @@ RESULT_FIELDS = [
 MAX_LOG_LINES = 40
 SETTLE_TIME_S = 1.0  # `mcdcm run`'s settle time after the plan (SimOptions::settle_time)
 AFTER_PUSH_S = 5.0  # `mcdcm run --push` runs at least this long after the push (cli/src/run.rs)
+CALIBRATION_S = 4.0  # the standing calibration before the plan (mcdcm_sim::Calibration::DURATION)
+CALIBRATE = "calibrate"  # the FMU's Boolean parameter
 TICK_EPS = 1e-6  # ticks; crates/sim/src/push.rs, TICK_EPS
 
 
@@ -102,12 +104,14 @@ def push_ticks(onset_s: float, duration_s: float, h: float) -> range:
 
 def default_stop_time(total_s: float, case: Case) -> float:
     """`mcdcm run`'s stop time for the case: the plan's duration + the settle time, max(1 s,
-    5 s after the end of the push − the plan's duration) — the same floating-point operations
-    as crates/cli/src/run.rs, so the same tick count."""
+    5 s after the end of the push − the plan's duration), + the calibration's 4 s when the case
+    calibrates (the push's times are run times) — the same floating-point operations as
+    crates/cli/src/run.rs and `ClosedLoop::new`, so the same tick count."""
+    cal = CALIBRATION_S if case.calibrate else 0.0
     settle = SETTLE_TIME_S
     if case.has_push():
-        settle = max(settle, (case.push_onset_s + case.push_duration_s) + AFTER_PUSH_S - total_s)
-    return total_s + settle
+        settle = max(settle, (case.push_onset_s + case.push_duration_s) + AFTER_PUSH_S - total_s - cal)
+    return total_s + settle + cal
 
 
 def run_ticks(stop_time_s: float, h: float) -> int:
@@ -128,6 +132,8 @@ def required_variables(cases: List[Case]) -> List[str]:
     need = ["fallen", "controlPeriod", "scenario", "seed", "total", DELAY] + list(METRICS)
     if any(c.has_push() for c in cases):
         need += list(PUSH)
+    if any(c.calibrate for c in cases):
+        need.append(CALIBRATE)
     for field, var in MODEL.items():
         if any(math.isfinite(getattr(c, field)) for c in cases):
             need.append(var)
@@ -374,6 +380,8 @@ class FmuInstance:
             v = getattr(case, field)
             if math.isfinite(v):
                 f.setReal([self.vr[var]], [v])
+        if case.calibrate:
+            f.setBoolean([self.vr[CALIBRATE]], [True])
         lead = self.push_lead
         if ticks is not None and ticks.start == 0 and lead:
             f.setReal(push_vr, list(force))  # tick 0 runs in fmi2ExitInitializationMode

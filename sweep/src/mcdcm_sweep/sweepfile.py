@@ -24,6 +24,8 @@ Format (every key optional but ``scenario``)::
       com_offset_m: {uniform: [-0.02, 0.02]}  # torso CoM shift (m) per axis, or {x:, y:, z:}
     samples: 500                        # random draws (each crossed with the push grid)
     sample_seed: 15                     # numpy default_rng seed of the draws
+    calibrate: false                    # the FMU's `calibrate`: 4 s of standing calibration
+                                        # before the plan (TORO only; push onsets stay run times)
 """
 
 from __future__ import annotations
@@ -97,6 +99,7 @@ class Sweep:
     com_offset_m: Tuple[Optional[Law], Optional[Law], Optional[Law]]
     samples: int
     sample_seed: Optional[int]
+    calibrate: bool = False
 
     def has_random(self) -> bool:
         laws = (self.friction, self.mass_scale) + tuple(self.com_offset_m)
@@ -113,6 +116,7 @@ _TOP_KEYS = (
     "model",
     "samples",
     "sample_seed",
+    "calibrate",
 )
 _PUSH_KEYS = ("impulse_Ns", "direction_deg", "onset_s", "duration_s")
 _MODEL_KEYS = ("friction", "mass_scale", "com_offset_m")
@@ -339,6 +343,15 @@ def parse_sweep(text: str, file: str = "<sweep>") -> Sweep:
         if sample_seed < 0:
             raise r.fail(node, "sample_seed", f"{sample_seed}: expected >= 0")
 
+    calibrate = False
+    if "calibrate" in top:
+        node = top["calibrate"][1]
+        calibrate = r.scalar(node, "calibrate")
+        if not isinstance(calibrate, bool):
+            raise r.fail(node, "calibrate", f"expected true or false, got {calibrate!r}")
+        if calibrate and robot is not None:
+            raise r.fail(node, "calibrate", "the standing calibration is for TORO's MultiContactDcm only, not a `robot:` sweep")
+
     sweep = Sweep(
         path=file,
         text=text,
@@ -354,6 +367,7 @@ def parse_sweep(text: str, file: str = "<sweep>") -> Sweep:
         com_offset_m=(com[0], com[1], com[2]),
         samples=samples,
         sample_seed=sample_seed,
+        calibrate=calibrate,
     )
     if sweep.has_random() and sample_seed is None:
         raise r.fail(top["model"][0], "sample_seed", "missing: random model parameters need a seed")

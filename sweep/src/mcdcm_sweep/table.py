@@ -1,7 +1,7 @@
 """The result table: one Parquet file (pyarrow), one row per case, sorted by case_id.
 
 Columns: the case's parameters (cases.Case, SI units, directions in rad, NaN: not set), then
-``fallen`` (bool), ``fall_time_s`` (s, NaN if it did not fall), ``com_rms_m``, ``com_max_m``,
+``calibrate`` (bool) among them, then ``fallen`` (bool), ``fall_time_s`` (s, NaN if it did not fall), ``com_rms_m``, ``com_max_m``,
 ``final_com_error_m`` (m, |x − x_d|), ``max_tilt_rad`` (rad), ``foot_slip_m``, ``hand_slip_m``
 (m), ``sim_time_s`` (s simulated), ``run_time_s`` (s of wall time on the worker), ``worker``
 (its address) and ``error`` (empty, or the message and the FMU's log lines). The schema's
@@ -25,7 +25,7 @@ META_KEY = b"mcdcm_sweep"
 
 _INT = {"index", "planner_seed", "sample"}
 _STR = {"case_id", "scenario", "worker", "error"}
-_BOOL = {"fallen"}
+_BOOL = {"fallen", "calibrate"}
 
 
 def _schema():
