@@ -13,7 +13,7 @@ computed from MuJoCo's own data with the definitions of `summary.json` (docs/run
 
     python fmu/examples/mujoco_closed_loop.py [--fmu PATH] [--scenario scenarios/wall_lean.yaml]
         [--csv out.csv] [--plot out.png | --no-plot] [--summary out.json] [--bench] [--stop T]
-        [--mass-scale S]
+        [--mass-scale S] [--com-offset X,Y,Z] [--calibrate]
 
 The FMU path is `--fmu`, else $MCDCM_FMU, else target/fmu/MultiContactDcm.fmu; the `mcdcm`
 binary (for the export) is $MCDCM_CLI, else target/release/mcdcm, else `mcdcm` on PATH.
@@ -51,6 +51,7 @@ CONTACT_THRESHOLD = 10.0  # N, as summary.json
 FALL_TILT = math.radians(30.0)
 FALL_COM_ERROR = 0.3  # m
 EVENT_WINDOW = 0.5  # s: a measured event matches a planned one within this
+CALIBRATION_S = 4.0  # s before the plan with the FMU's `calibrate` (mcdcm_sim::Calibration)
 MATPLOTLIB_TESTED = "3.11.2"  # the version tests/run installs
 
 
@@ -73,7 +74,7 @@ def export_mjcf(scenario, path):
 class Fmu:
     """The FMU with its variables by name."""
 
-    def __init__(self, path, scenario, plant=PLANT_JOINTS, name="controller"):
+    def __init__(self, path, scenario, plant=PLANT_JOINTS, name="controller", calibrate=False):
         self.dir = extract(str(path), unzipdir=tempfile.mkdtemp(prefix="mcdcm_fmu_"))
         md = read_model_description(self.dir)
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
@@ -85,6 +86,9 @@ class Fmu:
         self.fmu.enterInitializationMode()
         self.fmu.setString([self.vr["scenario"]], [str(scenario)])
         self.fmu.setInteger([self.vr["plant"]], [plant])
+        if calibrate:
+            # The standing calibration: 4 s of torso bow before the plan (docs/run-format.md).
+            self.fmu.setBoolean([self.vr["calibrate"]], [True])
         self.fmu.exitInitializationMode()
         self.sensor_vr = (
             [self.vr[f"sensor.base.p.{a}"] for a in AXES]
@@ -109,16 +113,21 @@ class Fmu:
             shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def load_model(mjcf, mass_scale=1.0):
+def load_model(mjcf, mass_scale=1.0, com_offset=(0.0, 0.0, 0.0)):
     """The MuJoCo model of `mjcf` and its data, every body's mass and inertia times
-    `mass_scale`: a model error MuJoCo's robot has and the controller is not told of (the world
-    body has none)."""
+    `mass_scale` and the torso's centre of mass moved by `com_offset` (m, torso frame, as
+    `mcdcm run --com-offset`): model errors MuJoCo's robot has and the controller is not told of
+    (the world body has none)."""
     m = mujoco.MjModel.from_xml_path(str(mjcf))
+    changed = mass_scale != 1.0 or any(c != 0.0 for c in com_offset)
     if mass_scale != 1.0:
         m.body_mass[:] *= mass_scale
         m.body_inertia[:] *= mass_scale
+    if any(c != 0.0 for c in com_offset):
+        torso = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "torso")
+        m.body_ipos[torso] += np.asarray(com_offset, dtype=float)
     d = mujoco.MjData(m)
-    if mass_scale != 1.0:
+    if changed:
         mujoco.mj_setConst(m, d)
     return m, d
 
@@ -126,8 +135,8 @@ def load_model(mjcf, mass_scale=1.0):
 class Robot:
     """The MuJoCo model and the addresses the loop needs."""
 
-    def __init__(self, mjcf, mass_scale=1.0):
-        self.m, self.d = load_model(mjcf, mass_scale)
+    def __init__(self, mjcf, mass_scale=1.0, com_offset=(0.0, 0.0, 0.0)):
+        self.m, self.d = load_model(mjcf, mass_scale, com_offset)
         m = self.m
         jid = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in JOINT_NAMES]
         self.qadr = np.array([m.jnt_qposadr[i] for i in jid])
@@ -291,17 +300,20 @@ class Progress:
 
 
 def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, show_progress=True, bench=False,
-        mass_scale=1.0):
+        mass_scale=1.0, com_offset=(0.0, 0.0, 0.0), calibrate=False):
     """Runs the loop and writes `csv_path` (if given) as soon as it ends; returns (summary dict,
     bench dict or None). Plotting is :func:`plot`'s, on that CSV. `mass_scale` multiplies every
-    MuJoCo body's mass and inertia (the controller keeps its model)."""
+    MuJoCo body's mass and inertia and `com_offset` moves its torso's CoM (m, torso frame; the
+    controller keeps its model); `calibrate` sets the FMU's `calibrate` (the plan then starts at
+    4 s and the run is 4 s longer)."""
     scenario = Path(scenario)
     work = Path(tempfile.mkdtemp(prefix="mcdcm_mujoco_"))
     if mjcf is None:
         mjcf = work / "toro.xml"
         export_mjcf(scenario.resolve() if scenario.exists() else scenario, mjcf)
-    robot = Robot(mjcf, mass_scale)
-    fmu = Fmu(fmu_path, scenario if not scenario.exists() else scenario.resolve())
+    robot = Robot(mjcf, mass_scale, com_offset)
+    fmu = Fmu(fmu_path, scenario if not scenario.exists() else scenario.resolve(),
+              calibrate=calibrate)
     try:
         # The FMU's init.* posture and MuJoCo's keyframe init: the same start.
         init_names = ([f"init.base.p.{a}" for a in AXES] + [f"init.base.q.{c}" for c in "wxyz"]
@@ -311,7 +323,8 @@ def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, show_progress=T
                                    robot.m.key_qpos[robot.key][robot.qadr]])
         init_diff = float(np.max(np.abs(init - key_qpos)))
         total = fmu.reals(["total"])[0]
-        t_end = total + 1.0 if stop is None else min(stop, total + 1.0)
+        whole = total + 1.0 + (CALIBRATION_S if calibrate else 0.0)
+        t_end = whole if stop is None else min(stop, whole)
         n = int(round(t_end / DT))
         active0 = [bool(a) for a in fmu.fmu.getBoolean(fmu.active_vr)]
         metrics = Metrics(active0)
@@ -358,6 +371,8 @@ def run(fmu_path, scenario, mjcf=None, stop=None, csv_path=None, show_progress=T
         summary["simulated_s"] = len(metrics.errors) * DT
         summary["init_max_difference"] = init_diff
         summary["mujoco_mass_scale"] = mass_scale
+        summary["mujoco_com_offset_m"] = [float(c) for c in com_offset]
+        summary["calibrate"] = bool(calibrate)
         bench_result = None
         if bench:
             ticks = len(metrics.errors)
@@ -449,11 +464,21 @@ def main():
     p.add_argument("--quiet", action="store_true")
     p.add_argument("--mass-scale", type=float, default=1.0,
                    help="every MuJoCo body's mass and inertia times this (a model error the controller is not told of)")
+    p.add_argument("--com-offset", default="0,0,0", metavar="X,Y,Z",
+                   help="move the MuJoCo torso's centre of mass by this (m, torso frame; a model error the controller is not told of)")
+    p.add_argument("--calibrate", action="store_true",
+                   help="the FMU's standing calibration: 4 s of torso bow before the plan, which finds a vertical CoM offset")
     a = p.parse_args()
     if not (0.5 <= a.mass_scale <= 2.0):
         p.error(f"--mass-scale {a.mass_scale}: expected a factor in [0.5, 2]")
+    try:
+        com_offset = tuple(float(c) for c in a.com_offset.split(","))
+    except ValueError:
+        com_offset = ()
+    if len(com_offset) != 3 or not all(math.isfinite(c) and abs(c) <= 0.1 for c in com_offset):
+        p.error(f"--com-offset {a.com_offset}: expected three numbers X,Y,Z within ±0.1 m")
     summary, bench = run(a.fmu, a.scenario, a.mjcf, a.stop, a.csv, not a.quiet, a.bench,
-                         a.mass_scale)
+                         a.mass_scale, com_offset, a.calibrate)
     if bench:
         summary["bench"] = bench
     Path(a.summary).write_text(json.dumps(summary, indent=2))

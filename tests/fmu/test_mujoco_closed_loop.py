@@ -67,6 +67,34 @@ def test_a_heavier_or_lighter_mujoco_robot_is_balanced(fmu_path, tmp_path, name,
     assert_tracked(summary)
 
 
+@pytest.mark.parametrize("name", ["step_over", "wall_lean"])
+def test_a_vertical_com_offset_on_mujoco_is_carried_with_the_calibration(fmu_path, name):
+    """Issue 23's vertical CoM offset on a plant the controller does not know: MuJoCo's torso
+    CoM 3 cm higher than the model's (about 2 cm of whole-body CoM), the FMU's `calibrate` on
+    (4 s of torso bow before the plan; every metric counts them): within the limits of the
+    nominal MuJoCo test, the 20 mm CoM RMS and final error among them."""
+    os.environ.setdefault("MCDCM_CLI", str(example.cli_binary()))
+    summary, _ = example.run(fmu_path, REPO / "scenarios" / f"{name}.yaml", show_progress=False,
+                             com_offset=(0.0, 0.0, 0.03), calibrate=True)
+    print(name, {k: summary[k] for k in ("fallen", "com_rms_m", "com_max_m", "final_com_error_m",
+                                         "max_torso_tilt_deg", "max_foot_slip_m",
+                                         "max_hand_slip_m", "simulated_s")})
+    assert summary["calibrate"] and summary["mujoco_com_offset_m"] == [0.0, 0.0, 0.03]
+    assert summary["simulated_s"] > 11.0, "the calibration's 4 s and the whole plan"
+    assert_tracked(summary)
+    assert summary["final_com_error_m"] <= 0.005, "the CoM ends on x_d, vertically too"
+
+
+def test_without_the_calibration_the_vertical_offset_stays(fmu_path):
+    """The check above can fail: without `calibrate` MuJoCo's CoM stays about 2 cm above x_d."""
+    os.environ.setdefault("MCDCM_CLI", str(example.cli_binary()))
+    summary, _ = example.run(fmu_path, REPO / "scenarios" / "wall_lean.yaml", show_progress=False,
+                             com_offset=(0.0, 0.0, 0.03))
+    print(summary["com_rms_m"], summary["final_com_error_m"])
+    assert not summary["fallen"] and not summary["calibrate"]
+    assert summary["final_com_error_m"] > 0.015, summary
+
+
 EXAMPLE = REPO / "fmu" / "examples" / "mujoco_closed_loop.py"
 STOP_S = 0.3  # s of step_over: 300 steps, a log line every 30
 PROGRESS = re.compile(r"^simulate: \[[# ]{20}\] +(\d+\.\d)% (\d+)/300 steps \(t = [\d.]+ s\), [\d.]+ s, \d+ steps/s$")
