@@ -326,7 +326,7 @@ pub const ESTIMATE_NAMES: [(&str, &str, &str); 3] = [
     (
         "comOffset",
         "m",
-        "CoM-offset estimate: how far the CoM gravity acts on lies from the controller's model CoM, integrated from the moment the contacts exert about the estimated CoM less the model's own rate of angular momentum (z is not observable and stays 0)",
+        "CoM-offset estimate: how far the CoM gravity acts on lies from the controller's model CoM, integrated from the moment the contacts exert about the estimated CoM less the model's own rate of angular momentum (z is not observable upright: 0 unless the calibrate parameter's torso bow found it)",
     ),
     (
         "comShift",

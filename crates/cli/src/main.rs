@@ -86,9 +86,10 @@ enum Command {
         /// DCM gain K_ξ of (7), (13), (14), in 1/s, > 0 (default: the paper's 0.3 1/s).
         #[arg(long, default_value_t = mcdcm_sim::DEFAULT_K_XI, allow_negative_numbers = true)]
         k_xi: f64,
-        /// Push the torso: a force (FX, FY[, FZ]) in N, world axes, from plan time T for
-        /// DURATION s (e.g. 7.2,150,0,0.1 is a 15 N·s push; FZ is 0 when left out), each
-        /// component within ±10⁴ N; the run then lasts at least until 5 s after the push.
+        /// Push the torso: a force (FX, FY[, FZ]) in N, world axes, from time T (s from the
+        /// start of the run: plan time, or plan time + 4 s with --calibrate) for DURATION s
+        /// (e.g. 7.2,150,0,0.1 is a 15 N·s push; FZ is 0 when left out), each component within
+        /// ±10⁴ N; the run then lasts at least until 5 s after the push.
         #[arg(long, value_name = "T,FX,FY[,FZ],DURATION", value_parser = run::parse_push, allow_negative_numbers = true)]
         push: Option<mcdcm_sim::Push>,
         /// Coulomb friction μ of every contact of the simulated robot (feet, hands and every
