@@ -999,8 +999,15 @@ fn tracking_data(
     let samples = &result.samples;
     let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
     let limit = |name: &str| plan.robot.limbs.get(name).map_or(0.0, |l| l.fz_max);
-    let mut stance_start_times = vec![0.0];
-    stance_start_times.extend_from_slice(&plan.transitions);
+    // Where the run's stance changed, on its own time axis: with the re-timing's waits and the
+    // calibration's 4 s the plan's transition times are not the run's.
+    let mut stance_start_times = vec![samples.first().map_or(0.0, |s| s.t)];
+    stance_start_times.extend(
+        samples
+            .windows(2)
+            .filter(|w| w[1].stance != w[0].stance)
+            .map(|w| w[1].t),
+    );
     mcdcm_plot::TrackingData {
         name: plan.scenario.clone(),
         t: samples.iter().map(|s| s.t).collect(),

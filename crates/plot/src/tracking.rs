@@ -333,8 +333,12 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
             })
             .collect()
     };
-    let mut offset_traces = components(&data.com_offset_estimate, &[0, 1], false);
-    offset_traces.extend(components(&data.com_shift, &[0, 1], true));
+    // z only when an estimate has one (the standing calibration's δ̂_z), so that a panel of
+    // millimetres of x and y is not squeezed by a zero line otherwise.
+    let has_z = data.com_offset_estimate.iter().any(|v| v[2] != 0.0);
+    let offset_axes: &[usize] = if has_z { &[0, 1, 2] } else { &[0, 1] };
+    let mut offset_traces = components(&data.com_offset_estimate, offset_axes, false);
+    offset_traces.extend(components(&data.com_shift, offset_axes, true));
     let estimate_panel = |name: &str, label: &str, traces: Vec<Trace>, min_span| Panel {
         name: name.into(),
         y_label: label.into(),
@@ -360,7 +364,11 @@ pub fn tracking(data: &TrackingData, path: &Path) -> Result<PlotInfo, PlotError>
         prismatic_panel("prismatic_arms", "arm d-joint forces (N)", [2, 3]),
         estimate_panel(
             "estimate_com_offset",
-            "CoM offset est. x, y; shift dashed (m)",
+            if has_z {
+                "CoM offset est. x, y, z; shift dashed (m)"
+            } else {
+                "CoM offset est. x, y; shift dashed (m)"
+            },
             offset_traces,
             OFFSET_MIN_SPAN,
         ),
