@@ -89,6 +89,25 @@ def test_a_robot_sweep_row_is_mcdcm_run_on_its_tree(g1_fmu, tmp_path):
     assert abs(one_late - on_time) > 1e-9 * on_time, "a tick's shift changes the metrics"
 
 
+def test_a_calibrated_robot_row_is_mcdcm_run_calibrate(g1_fmu, tmp_path):
+    """`calibrate` on G1's RobotDcm (the base link bows for 4 s before the plan), the CoM 15 mm
+    high and a push 0.2 s into the plan: the row is `mcdcm run --urdf-robot --calibrate`'s
+    summary.json, and the run is 4 s longer."""
+    cli = env_path("MCDCM_CLI")
+    case = make_case(0, scenario=SCENARIO, push_impulse_Ns=3.0, push_direction_rad=0.0,
+                     push_onset_s=4.2, push_duration_s=0.1, com_offset_z_m=0.015, calibrate=True)
+    res = run_serial([case], g1_fmu)
+    assert res.complete
+    row = res.rows[0]
+    assert row["error"] == "", row["error"]
+    robot = ["--urdf-robot", str(REPO / ROBOT), "--robot-path", os.environ["MCDCM_ROBOT_PATH"],
+             "--calibrate"]
+    summary = mcdcm_run(cli, tmp_path / "calibrated", case, robot)
+    assert abs(summary["calibration"]["vertical_offset_m"] - 0.015) < 1e-3, summary["calibration"]
+    assert not assert_row_is_summary("calibrated", row, summary)
+    assert row["run_stop_time_s"] == pytest.approx(summary["plan_total_s"] + 1.0 + 4.0, abs=1e-12)
+
+
 def sweep_file(tmp_path: Path, robot_line: str) -> Path:
     p = tmp_path / "sweep.yaml"
     p.write_text(f"scenario: {SCENARIO}\n{robot_line}stop_time_s: 0.05\n")

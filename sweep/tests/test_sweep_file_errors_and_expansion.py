@@ -55,7 +55,7 @@ def write(tmp_path: Path, text: str) -> Path:
         ("stop_time_s: 0.5\n", "robot: [g1]\nstop_time_s: 0.5\n", 2, "robot", "expected a single value"),
         ("stop_time_s: 0.5\n", "robot: ''\nstop_time_s: 0.5\n", 2, "robot", "expected a non-empty string"),
         ("samples: 3\n", "samples: 3\ncalibrate: 1\n", 13, "calibrate", "expected true or false"),
-        ("stop_time_s: 0.5\n", "robot: g1.yaml\ncalibrate: true\nstop_time_s: 0.5\n", 3, "calibrate", "TORO's MultiContactDcm only"),
+        ("samples: 3\n", "samples: 3\ncalibrate: [true]\n", 13, "calibrate", "expected a single value"),
     ],
 )
 def test_bad_file_names_file_line_and_field_and_writes_nothing(tmp_path, capsys, old, new, line, field, words):

@@ -112,7 +112,7 @@ enum Command {
         /// while the robot stands, so that a CoM offset along the torso's z axis (which no
         /// moment of an upright robot reveals) is estimated and carried; the plan then starts
         /// at 4 s, and --push times count from the start of the run (docs/run-format.md).
-        /// Built-in TORO plant only.
+        /// With --urdf-robot the robot's base link bows.
         #[arg(long)]
         calibrate: bool,
         /// Do not write DIR/run.mcap (the Foxglove recording).

@@ -139,13 +139,6 @@ pub fn run_scenario(
     urdf: Option<&UrdfRun>,
     quiet: bool,
 ) -> Result<RunStatus, String> {
-    if calibrate && urdf.is_some() {
-        return Err(
-            "--calibrate: the standing calibration runs on the built-in TORO plant only, not \
-             with --urdf-robot"
-                .to_string(),
-        );
-    }
     if !(k_xi.is_finite() && k_xi > 0.0) {
         return Err(format!("--k-xi {k_xi}: must be a positive number (1/s)"));
     }

@@ -111,25 +111,80 @@ fn bad_perturbations_are_errors_and_write_nothing() {
     }
 }
 
-/// The standing calibration is TORO's: with `--urdf-robot` it is refused before anything is
-/// planned or written, naming both options.
+/// The standing calibration on a URDF robot (G1's step_over and wall_lean on its own tree, the
+/// whole-body CoM 15 mm higher than the model's): the base link bows, δ̂_z is the offset to
+/// 1 mm, the plant's CoM ends within 5 mm of x_d and every limit of the paper runs holds; the
+/// same runs without `--calibrate` end about 15 mm off. Needs example-robot-data through
+/// `MCDCM_ROBOT_PATH` (tests/run sets it) and says it skipped otherwise.
 #[test]
-fn calibrate_with_a_urdf_robot_is_an_error_and_writes_nothing() {
-    let dir = scratch("calibrate-urdf").join("out");
-    let out = run_step_over(
-        &dir,
-        &[
-            "--calibrate",
-            "--urdf-robot",
-            "scenarios/robots/g1.yaml",
-            "-q",
-        ],
-    );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("--calibrate") && err.contains("--urdf-robot"),
-        "{err}"
-    );
-    assert!(!dir.exists(), "nothing is written");
+fn the_calibration_finds_a_urdf_robots_vertical_offset() {
+    let Some(roots) = std::env::var_os("MCDCM_ROBOT_PATH") else {
+        eprintln!("skipped: MCDCM_ROBOT_PATH is not set (tests/run sets it to example-robot-data)");
+        return;
+    };
+    let roots = roots.to_string_lossy().into_owned();
+    let mut bad = Vec::new();
+    for scenario in ["step_over", "wall_lean"] {
+        for calibrate in [true, false] {
+            let dir = scratch(&format!("calibrate-g1-{scenario}-{calibrate}")).join("out");
+            let path = format!("scenarios/g1/{scenario}.yaml");
+            let mut args = vec![
+                "run",
+                &path,
+                "--urdf-robot",
+                "scenarios/robots/g1.yaml",
+                "--robot-path",
+                &roots,
+                "--com-offset=0,0,0.015",
+                "--out",
+                dir.to_str().unwrap(),
+                "--no-mcap",
+                "-q",
+            ];
+            if calibrate {
+                args.push("--calibrate");
+            }
+            let out = mcdcm(&args);
+            assert_eq!(
+                out.status.code(),
+                Some(0),
+                "{scenario}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let s = summary(&dir);
+            let num = |k: &str| s[k].as_f64().unwrap_or(f64::NAN);
+            let z = s["calibration"]["vertical_offset_m"]
+                .as_f64()
+                .unwrap_or(f64::NAN);
+            eprintln!(
+                "G1 {scenario} calibrate {calibrate}: CoM RMS {:.1} mm, max {:.1} mm, final {:.1} \
+                 mm, tilt {:.2}°, slip {:.1} / {:.1} mm, δ̂_z {:.2} mm",
+                1e3 * num("com_rms_m"),
+                1e3 * num("com_max_m"),
+                1e3 * num("final_com_error_m"),
+                num("max_torso_tilt_deg"),
+                1e3 * num("max_foot_slip_m"),
+                1e3 * num("max_hand_slip_m"),
+                1e3 * z
+            );
+            if !calibrate {
+                if s.get("calibration").is_some() || num("final_com_error_m") < 0.012 {
+                    bad.push(format!("{scenario} without --calibrate: {s}"));
+                }
+                continue;
+            }
+            let violations = common::tracking_violations(&path, &s, 0.01, None);
+            bad.extend(violations);
+            if z.is_nan() || (z - 0.015).abs() > 0.001 {
+                bad.push(format!("{scenario}: δ̂_z = {z} m, not 0.015 ± 0.001"));
+            }
+            if num("final_com_error_m").is_nan() || num("final_com_error_m") > 0.005 {
+                bad.push(format!(
+                    "{scenario}: ends {} m from x_d",
+                    num("final_com_error_m")
+                ));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
 }

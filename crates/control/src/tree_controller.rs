@@ -364,6 +364,19 @@ impl TreeBalanceController {
         self.law.recovery_gain = if gain.is_finite() { gain.max(0.0) } else { 0.0 };
     }
 
+    /// Sets the desired orientation of the base link in the world (the robot's `upright` by
+    /// default; the standing calibration bows it).
+    pub fn set_torso_reference(&mut self, orientation: UnitQuaternion<f64>) {
+        self.torso_ref = orientation;
+    }
+
+    /// Sets the CoM-offset estimate's vertical part δ̂_z (m); see
+    /// [`crate::BalanceController::set_vertical_com_offset`].
+    pub fn set_vertical_com_offset(&mut self, z: f64) {
+        let gains = self.gains;
+        self.law.com_offset.set_vertical(z, &gains);
+    }
+
     /// From the next tick on every joint is a spring-damper about `q_hold` with the joint gains
     /// of its class and nothing else (the fallen robot comes to rest). Rejects a wrong length or
     /// non-finite values.

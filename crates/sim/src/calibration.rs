@@ -26,6 +26,10 @@
 //! | back | 2.8 | 3.6 | θ_m → 0, smoothstep | – |
 //! | settle | 3.6 | 4.0 | 0 | – |
 //!
+//! On a URDF robot ([`crate::TreePlanController`]) the base link bows: its reference is
+//! R_y(θ) · upright and the fit's axis R · upright⁻¹ · e_z, the base axis that is vertical when
+//! the robot stands upright.
+//!
 //! θ is a rotation about the world y axis (the torso's z axis leans towards +x, forward),
 //! smoothstep θ_m (3 s² − 2 s³), peak angular acceleration 6 θ_m / (0.8 s)² (0.65 rad/s² at
 //! 4°). Samples are taken only while the torso holds still, so the model's angular momentum
@@ -39,10 +43,58 @@
 //! 0.8 s windows average 800 samples each.
 
 use mcdcm_control::VerticalOffsetFit;
+use mcdcm_dcm::DcmState;
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
 use crate::error::SimError;
+use crate::plan::ExecutionPlan;
+use crate::retime::Retimer;
+
+/// Where a tick of the plan's controller reads the plan: the plan's clock and its reference.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Clocked {
+    /// Run time less the calibration's duration (s): the time the re-timing runs on.
+    pub t_plan: f64,
+    /// Whether the tick is in the calibration.
+    pub calibrating: bool,
+    /// Plan time τ (s), 0 during the calibration.
+    pub tau: f64,
+    /// The reference: the re-timed plan's at τ, or x_d(0) at rest during the calibration.
+    pub state: DcmState,
+}
+
+impl CalibrationOptions {
+    /// The plan's clock and reference at run time `t` (s) with `retimer`'s clock on `plan`, `b`
+    /// the DCM time constant (s). Without the calibration t_plan = t exactly.
+    pub(crate) fn clocked(
+        &self,
+        t: f64,
+        retimer: &Retimer,
+        b: f64,
+        plan: &ExecutionPlan,
+    ) -> Clocked {
+        let t_plan = t - self.duration();
+        let calibrating = self.enabled && t_plan < -1e-9;
+        let (tau, state) = if calibrating {
+            let mut rest = plan.trajectory.eval(0.0);
+            rest.com_vel = Vector3::zeros();
+            rest.com_acc = Vector3::zeros();
+            rest.dcm = rest.com;
+            rest.vrp = rest.com;
+            (0.0, rest)
+        } else {
+            let retimed = retimer.reference(t_plan, b, |tau| plan.trajectory.eval(tau));
+            (retimed.tau, retimed.state)
+        };
+        Clocked {
+            t_plan,
+            calibrating,
+            tau,
+            state,
+        }
+    }
+}
 
 /// The standing calibration's options. Off by default.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -166,6 +218,18 @@ impl Calibration {
             plan_start_s: Self::DURATION,
         });
         Some(z)
+    }
+
+    /// One calibrating tick at run time `t`: [`Self::sample`], then [`Self::solve_at`]; returns
+    /// the δ̂_z (m) to set in the controller on the tick the fit is solved (0 if it refused).
+    pub fn tick(
+        &mut self,
+        t: f64,
+        measured: Option<Vector3<f64>>,
+        torso_axis: &Vector3<f64>,
+    ) -> Option<f64> {
+        self.sample(t, measured, torso_axis);
+        self.solve_at(t).map(|z| z.unwrap_or(0.0))
     }
 
     /// The result, once solved.

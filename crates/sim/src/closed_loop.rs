@@ -390,29 +390,29 @@ impl ClosedLoop {
     /// The metrics of the run so far; `wall_s` is the wall-clock time it took (s).
     pub fn summary(&self, wall_s: f64) -> Summary {
         let c = &self.control;
-        Summary {
-            calibration: c.calibration().result().copied(),
-            ..run_summary(
-                &self.metrics,
-                c.plan(),
-                c.schedule(),
-                c.options(),
-                c.retimer(),
-                wall_s,
-            )
-        }
+        run_summary(
+            &self.metrics,
+            c.plan(),
+            c.schedule(),
+            c.options(),
+            c.retimer(),
+            c.calibration(),
+            wall_s,
+        )
     }
 }
 
 /// summary.json of a run (TORO's loop or a tree's): `metrics` over `plan` and `schedule`, with
-/// the run's perturbations (push, friction, mass scale, CoM offset of `options`) and the
-/// re-timing of `retimer`, the part the metrics do not know; `wall_s` the run's wall clock (s).
+/// the run's perturbations (push, friction, mass scale, CoM offset of `options`), the
+/// re-timing of `retimer` and what `calibration` found, the parts the metrics do not know;
+/// `wall_s` the run's wall clock (s).
 pub(crate) fn run_summary(
     metrics: &crate::Metrics,
     plan: &ExecutionPlan,
     schedule: &crate::Schedule,
     options: &SimOptions,
     retimer: &crate::Retimer,
+    calibration: &crate::Calibration,
     wall_s: f64,
 ) -> Summary {
     let summary = metrics.summary(
@@ -435,6 +435,7 @@ pub(crate) fn run_summary(
         mass_scale: e.mass_scale,
         com_offset_m: [e.com_offset.x, e.com_offset.y, e.com_offset.z],
         retiming: RetimingSummary::from_retimer(retimer),
+        calibration: calibration.result().copied(),
         ..summary
     }
 }

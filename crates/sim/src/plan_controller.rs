@@ -216,24 +216,12 @@ impl PlanController {
             self.controller.enter_fallback(&state.q)?;
         }
         let plan = &self.plan;
-        // With the standing calibration the plan's clock starts its duration later; before
-        // that the reference is x_d(0) at rest and the torso bows (crate::calibration).
+        // With the standing calibration (crate::calibration) the plan's clock starts its
+        // duration later; before that the reference is x_d(0) at rest and the torso bows.
         let calibration = self.options.calibration;
-        let t_plan = t - calibration.duration();
-        let calibrating = calibration.enabled && t_plan < -1e-9;
-        let (tau, reference) = if calibrating {
-            let mut rest = plan.trajectory.eval(0.0);
-            rest.com_vel = Vector3::zeros();
-            rest.com_acc = Vector3::zeros();
-            rest.dcm = rest.com;
-            rest.vrp = rest.com;
-            (0.0, rest)
-        } else {
-            let retimed = self
-                .retimer
-                .reference(t_plan, self.b, |tau| plan.trajectory.eval(tau));
-            (retimed.tau, retimed.state)
-        };
+        let clock = calibration.clocked(t, &self.retimer, self.b, plan);
+        let (t_plan, calibrating) = (clock.t_plan, clock.calibrating);
+        let (tau, reference) = (clock.tau, clock.state);
         if calibration.enabled {
             self.controller
                 .set_torso_reference(Calibration::torso_reference(t, calibration.tilt));
@@ -265,9 +253,8 @@ impl PlanController {
         if calibrating {
             let axis = state.base.rotation * Vector3::z();
             let measured = self.controller.com_offset_estimate().measured;
-            self.calibration.sample(t, measured, &axis);
-            if let Some(z) = self.calibration.solve_at(t) {
-                self.controller.set_vertical_com_offset(z.unwrap_or(0.0));
+            if let Some(z) = self.calibration.tick(t, measured, &axis) {
+                self.controller.set_vertical_com_offset(z);
             }
         }
         let estimate = *self.controller.com_offset_estimate();

@@ -14,6 +14,7 @@ use mcdcm_robot::Limb;
 use mcdcm_urdf::UrdfRobot;
 use nalgebra::{Isometry3, Vector3};
 
+use crate::calibration::Calibration;
 use crate::closed_loop::SimOptions;
 use crate::error::SimError;
 use crate::plan::ExecutionPlan;
@@ -30,6 +31,7 @@ pub struct TreePlanMemory {
     controller: TreeControllerMemory,
     fell_at: Option<f64>,
     retimer: Retimer,
+    calibration: Calibration,
 }
 
 /// The plan's controller for a URDF robot on a measured state. A clone continues
@@ -47,6 +49,7 @@ pub struct TreePlanController {
     commands: [LimbCommand; NUM_LIMBS],
     fell_at: Option<f64>,
     b: f64,
+    calibration: Calibration,
 }
 
 impl TreePlanController {
@@ -88,6 +91,7 @@ impl TreePlanController {
             commands,
             fell_at: None,
             b,
+            calibration: Calibration::default(),
         })
     }
 
@@ -132,6 +136,11 @@ impl TreePlanController {
         self.b
     }
 
+    /// The standing calibration's state ([`crate::CalibrationOptions`]; its result once solved).
+    pub fn calibration(&self) -> &Calibration {
+        &self.calibration
+    }
+
     /// Plan time at which a tick first found the robot fallen, if one did.
     pub fn fell_at(&self) -> Option<f64> {
         self.fell_at
@@ -143,6 +152,7 @@ impl TreePlanController {
             controller: self.controller.memory(),
             fell_at: self.fell_at,
             retimer: self.retimer.snapshot(),
+            calibration: self.calibration,
         }
     }
 
@@ -152,6 +162,7 @@ impl TreePlanController {
         self.controller.memory_into(&mut memory.controller);
         memory.fell_at = self.fell_at;
         memory.retimer.restore_from(&self.retimer);
+        memory.calibration = self.calibration;
     }
 
     /// Goes back to a [`Self::memory`] of this controller: the next tick is then the one that
@@ -160,6 +171,7 @@ impl TreePlanController {
         self.controller.restore(&memory.controller);
         self.fell_at = memory.fell_at;
         self.retimer.restore_from(&memory.retimer);
+        self.calibration = memory.calibration;
     }
 
     /// The torques of the last tick (N·m; N for prismatic joints), tree order.
@@ -194,10 +206,17 @@ impl TreePlanController {
             self.controller.enter_fallback(&m.q)?;
         }
         let plan = &self.plan;
-        let retimed = self
-            .retimer
-            .reference(t, self.b, |tau| plan.trajectory.eval(tau));
-        let (tau_plan, reference) = (retimed.tau, retimed.state);
+        // With the standing calibration (crate::calibration) the plan's clock starts its
+        // duration later; before that the reference is x_d(0) at rest and the torso bows.
+        let calibration = self.options.calibration;
+        let clock = calibration.clocked(t, &self.retimer, self.b, plan);
+        let (t_plan, calibrating) = (clock.t_plan, clock.calibrating);
+        let (tau_plan, reference) = (clock.tau, clock.state);
+        if calibration.enabled {
+            let upright = self.controller.robot().upright;
+            self.controller
+                .set_torso_reference(Calibration::torso_reference(t, calibration.tilt) * upright);
+        }
         let boost = self
             .retimer
             .recovery_gain(self.controller.gains().k_xi.x, self.b);
@@ -219,6 +238,14 @@ impl TreePlanController {
                 t,
                 what: "joint torque command",
             });
+        }
+        if calibrating {
+            // The base link's axis that is vertical when upright.
+            let axis = m.base.rotation * self.controller.robot().upright.inverse() * Vector3::z();
+            let measured = self.controller.com_offset_estimate().measured;
+            if let Some(z) = self.calibration.tick(t, measured, &axis) {
+                self.controller.set_vertical_com_offset(z);
+            }
         }
         let c = &self.controller;
         let (com, com_vel) = (c.com(), c.com_velocity());
@@ -250,10 +277,10 @@ impl TreePlanController {
         if self.fell_at.is_none() && self.options.finds_fallen(s) {
             self.fell_at = Some(t);
         }
-        if self.fell_at.is_none() {
+        if self.fell_at.is_none() && !calibrating {
             let xi = com + estimate.shift + self.b * (com_vel + estimate.shift_velocity);
             self.retimer
-                .advance(t, &(xi - reference.dcm), self.options.dt);
+                .advance(t_plan, &(xi - reference.dcm), self.options.dt);
         }
         Ok(&self.tau)
     }

@@ -167,7 +167,10 @@ impl TreePlanLoop {
         };
         let mut plant = tree_plant(&simulated, &env, settings)?;
         plant.set_configuration(&base, &q)?;
-        let last_tick = ((control.plan().total + options.settle_time) / options.dt).round() as u64;
+        let last_tick =
+            ((control.plan().total + options.settle_time + options.calibration.duration())
+                / options.dt)
+                .round() as u64;
         let (account, metrics) = TreeTickAccount::new(&control);
         Ok(Self {
             measured: TreeMeasured::at_rest(base, q),
@@ -249,6 +252,7 @@ impl TreePlanLoop {
             c.schedule(),
             c.options(),
             c.retimer(),
+            c.calibration(),
             wall_s,
         )
     }

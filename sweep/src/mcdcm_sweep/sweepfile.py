@@ -25,7 +25,7 @@ Format (every key optional but ``scenario``)::
     samples: 500                        # random draws (each crossed with the push grid)
     sample_seed: 15                     # numpy default_rng seed of the draws
     calibrate: false                    # the FMU's `calibrate`: 4 s of standing calibration
-                                        # before the plan (TORO only; push onsets stay run times)
+                                        # before the plan (push onsets stay run times)
 """
 
 from __future__ import annotations
@@ -349,8 +349,6 @@ def parse_sweep(text: str, file: str = "<sweep>") -> Sweep:
         calibrate = r.scalar(node, "calibrate")
         if not isinstance(calibrate, bool):
             raise r.fail(node, "calibrate", f"expected true or false, got {calibrate!r}")
-        if calibrate and robot is not None:
-            raise r.fail(node, "calibrate", "the standing calibration is for TORO's MultiContactDcm only, not a `robot:` sweep")
 
     sweep = Sweep(
         path=file,

@@ -87,6 +87,8 @@ pub struct Params {
     /// `plant.friction`, `plant.massScale`, `plant.comOffset.*`: the internal plant's model
     /// error.
     pub model_error: ModelError,
+    /// `calibrate`: the standing calibration before the plan.
+    pub calibrate: bool,
 }
 
 impl Params {
@@ -105,6 +107,7 @@ impl Params {
             control_period: DEFAULT_CONTROL_PERIOD,
             plant: PLANT_INTERNAL,
             model_error: ModelError::default(),
+            calibrate: false,
         }
     }
 }
@@ -499,6 +502,10 @@ fn controller(robot: &RobotInfo, params: &Params, plan: ExecutionPlan) -> Result
     let options = SimOptions {
         dt: params.control_period,
         gains: BalanceGains::with_k_xi(params.k_xi),
+        calibration: mcdcm_sim::CalibrationOptions {
+            enabled: params.calibrate,
+            ..mcdcm_sim::CalibrationOptions::default()
+        },
         ..SimOptions::default()
     };
     let control = TreePlanController::new(plan, options, &robot.robot)
@@ -714,6 +721,10 @@ impl Model for Instance {
         self.call("fmi2GetBoolean", GETTERS, |s| {
             for (&vr, o) in vrs.iter().zip(values.iter_mut()) {
                 let slot = s.var(vr, VarType::Boolean)?.slot;
+                if slot == Slot::Calibrate {
+                    *o = s.params.calibrate;
+                    continue;
+                }
                 s.ensure_outputs()?;
                 *o = match slot {
                     Slot::Active(l) => s.active[l],
@@ -820,11 +831,18 @@ impl Model for Instance {
         })
     }
 
-    fn set_boolean(&mut self, vrs: &[u32], _values: &[bool]) -> Status {
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
         self.call("fmi2SetBoolean", SETTERS, |s| {
+            // Checked first: a refused call changes nothing. `calibrate` is the one Boolean
+            // parameter; settable() refuses the outputs.
             for &vr in vrs {
                 let v = s.var(vr, VarType::Boolean)?;
                 s.settable(v)?;
+            }
+            for (&vr, &x) in vrs.iter().zip(values) {
+                if s.var(vr, VarType::Boolean)?.slot == Slot::Calibrate {
+                    s.params.calibrate = x;
+                }
             }
             Ok(Status::Ok)
         })

@@ -32,6 +32,8 @@ pub enum Slot {
     MassScale,
     /// `plant.comOffset.{x,y,z}` (m), by axis.
     ComOffset(usize),
+    /// `calibrate`: the standing calibration before the plan (`mcdcm_sim::CalibrationOptions`).
+    Calibrate,
     /// Real input `i`, laid out as in [`Layout`] (`sensor.*`).
     Input(usize),
     /// Real output `i`, laid out as in [`Layout`].
@@ -505,6 +507,18 @@ pub fn build(robot: &str, joints: &[(String, Motion)], scenario: &str) -> Result
         Slot::Fallen,
     );
     perturbations(&mut b, &l);
+    // Last, so the value references of the variables before it stay.
+    b.add(
+        "calibrate".into(),
+        VarType::Boolean,
+        "parameter",
+        "fixed",
+        Some("exact"),
+        Some("false".into()),
+        None,
+        "Start with the standing calibration: for 4 s the robot stands on the plan's first stance and bows its base link 4 degrees forward and back, which makes a CoM offset along its upright z axis observable (estimate.comOffset.z); the plan then starts at 4 s, so every plan-time output is 4 s later and the run needs a stopTime 4 s longer (mcdcm run --urdf-robot --calibrate). false (default): the plan starts at once".into(),
+        Slot::Calibrate,
+    );
     Ok(b.0)
 }
 

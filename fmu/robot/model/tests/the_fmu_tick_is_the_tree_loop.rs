@@ -79,6 +79,26 @@ fn model_errors_and_pushes_act_on_the_internal_tree_as_in_the_loop() {
     same_torques_as_the_loop(1, "perturbed", options);
 }
 
+/// The standing calibration (`calibrate`, the loop's `SimOptions::calibration`) with the CoM
+/// 2 cm high: the bow, the fit and the later plan are the loop's, in both plant modes.
+#[test]
+fn the_calibration_is_the_loops_in_both_modes() {
+    let options = SimOptions {
+        model_error: mcdcm_plant::ModelError {
+            com_offset: nalgebra::Vector3::new(0.0, 0.0, 0.02),
+            ..Default::default()
+        },
+        calibration: mcdcm_sim::CalibrationOptions {
+            enabled: true,
+            ..Default::default()
+        },
+        ..SimOptions::default()
+    };
+    same_torques_as_the_loop(1, "calibrated", options.clone());
+    // With `plant = joints` the FMU reads the offset robot's state from the loop.
+    same_torques_as_the_loop(3, "calibrated-joints", options);
+}
+
 /// Runs the FMU with `plant` beside the loop with `options` (its model error and push given to
 /// the FMU as `plant.*` and `push.*`) and compares every tick's torques.
 fn same_torques_as_the_loop(plant: i32, tag: &str, options: SimOptions) {
@@ -111,6 +131,12 @@ fn same_torques_as_the_loop(plant: i32, tag: &str, options: SimOptions) {
     for (name, value) in errors {
         assert_eq!(fmu.set_real(&[vr(name)], &[value]), Status::Ok, "{name}");
     }
+    let calibrate = options.calibration.enabled;
+    let options_offset_z = options.model_error.com_offset.z;
+    assert_eq!(
+        fmu.set_boolean(&[vr("calibrate")], &[calibrate]),
+        Status::Ok
+    );
     assert_eq!(fmu.exit_initialization_mode(), Status::Ok);
 
     // The loop of `mcdcm run scenarios/step_over.yaml --urdf-robot toro_urdf.yaml`.
@@ -242,6 +268,17 @@ fn same_torques_as_the_loop(plant: i32, tag: &str, options: SimOptions) {
         ticks += 1;
     }
     assert!(ticks > 8000, "{ticks} ticks");
+    let found = sim.plan_controller().calibration().result().copied();
+    assert_eq!(
+        found.is_some(),
+        calibrate,
+        "the calibration ran when asked for"
+    );
+    if let Some(r) = found {
+        let want = options_offset_z;
+        let z = r.vertical_offset_m.expect("excited");
+        assert!((z - want).abs() < 2e-3, "δ̂_z {z} for {want}");
+    }
     let mut fallen = [true];
     assert_eq!(fmu.get_boolean(&[vr("fallen")], &mut fallen), Status::Ok);
     assert!(!fallen[0]);
