@@ -247,6 +247,27 @@ impl Instance {
                     s.params.plant.name()
                 ));
             }
+            if s.params.calibrate && s.params.plant == PlantInterface::Com {
+                return Err(
+                    "calibrate bows the torso of a whole-body controlled robot; with plant = com \
+                     leave it false"
+                        .into(),
+                );
+            }
+            if s.params.calibrate
+                && let (Some(stop), Some(plan)) = (s.clock.stop_time, s.plan.as_ref())
+            {
+                let end = plan.total + mcdcm_sim::Calibration::DURATION;
+                if stop < end {
+                    let msg = format!(
+                        "calibrate: the plan starts at {} s and ends at {end:.3} s, after the \
+                         experiment's stopTime {stop} s (the DefaultExperiment's is the run \
+                         without the calibration)",
+                        mcdcm_sim::Calibration::DURATION
+                    );
+                    s.log.log(Status::Warning, Category::Warning, &msg);
+                }
+            }
             if s.params.plant == PlantInterface::Internal {
                 s.joints = None;
                 s.sync_plant(s.tick_index(s.clock.time))?;

@@ -717,7 +717,7 @@ fn build() -> Vec<Var> {
         VarType::Boolean,
         "false".into(),
         None,
-        "Start with the standing calibration (plant = internal or joints): for 4 s the robot stands on the plan's first stance and bows its torso 4 degrees forward and back, which makes a CoM offset along the torso's z axis observable (estimate.comOffset.z); the plan then starts at 4 s, so every plan-time output is 4 s later and the run needs a stopTime 4 s longer (mcdcm run --calibrate). false (default): the plan starts at once",
+        "Start with the standing calibration (plant = internal or joints; an error with plant = com): for 4 s the robot stands on the plan's first stance and bows its torso 4 degrees forward and back, which makes a CoM offset along the torso's z axis observable (estimate.comOffset.z); the plan then starts at 4 s, so every plan-time output is 4 s later and the run needs a stopTime 4 s longer (mcdcm run --calibrate). false (default): the plan starts at once",
         Param::Calibrate,
     );
     declare_ranges(&mut b);

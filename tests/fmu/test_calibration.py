@@ -85,3 +85,25 @@ def test_calibrate_is_a_fixed_boolean_parameter_off_by_default(make_slave):
     with pytest.raises(FMICallException, match="fmi2SetBoolean failed"):
         s.fmu.setBoolean([s.vr["calibrate"]], [True])
     assert s.fmu.getBoolean([s.vr["calibrate"]]) == [False]
+
+
+def test_calibrate_with_plant_com_is_an_error_and_a_short_stop_time_a_warning(make_slave):
+    """With `plant = com` there is no whole-body controller to bow the torso: fmi2Exit-
+    InitializationMode is fmi2Error naming `calibrate`. With a stopTime before the calibrated
+    plan's end (plan + 4 s) initialization succeeds and the log warns with both times."""
+    s = make_slave()
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.set(plant="com", calibrate=True)
+    with pytest.raises(FMICallException, match="fmi2ExitInitializationMode failed"):
+        s.fmu.exitInitializationMode()
+    assert any("calibrate" in m and "plant = com" in m for _, _, m in s.log.messages), s.log.text()
+
+    short = make_slave("short")
+    short.init(stop=9.0, calibrate=True)
+    total = short.fmu.getReal([short.vr["total"]])[0]
+    warned = [m for _, _, m in short.log.messages if "stopTime 9 s" in m]
+    assert warned and f"{total + 4.0:.3f} s" in warned[0], short.log.text()
+    quiet = make_slave("long")
+    quiet.init(stop=total + 5.0, calibrate=True)
+    assert not any("stopTime" in m for _, _, m in quiet.log.messages), quiet.log.text()
