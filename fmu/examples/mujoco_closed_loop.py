@@ -119,15 +119,15 @@ def load_model(mjcf, mass_scale=1.0, com_offset=(0.0, 0.0, 0.0)):
     `mcdcm run --com-offset`): model errors MuJoCo's robot has and the controller is not told of
     (the world body has none)."""
     m = mujoco.MjModel.from_xml_path(str(mjcf))
-    changed = mass_scale != 1.0 or any(c != 0.0 for c in com_offset)
+    moved = any(c != 0.0 for c in com_offset)
     if mass_scale != 1.0:
         m.body_mass[:] *= mass_scale
         m.body_inertia[:] *= mass_scale
-    if any(c != 0.0 for c in com_offset):
+    if moved:
         torso = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "torso")
         m.body_ipos[torso] += np.asarray(com_offset, dtype=float)
     d = mujoco.MjData(m)
-    if changed:
+    if mass_scale != 1.0 or moved:
         mujoco.mj_setConst(m, d)
     return m, d
 

@@ -77,10 +77,7 @@ impl InternalPlant {
             dt,
             gains: BalanceGains::with_k_xi(k_xi),
             model_error,
-            calibration: CalibrationOptions {
-                enabled: calibrate,
-                ..CalibrationOptions::default()
-            },
+            calibration: CalibrationOptions::with_enabled(calibrate),
             ..SimOptions::default()
         };
         let sim = ClosedLoop::new(exec, options).map_err(err)?;

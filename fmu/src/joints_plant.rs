@@ -59,10 +59,7 @@ impl JointsPlant {
         let options = SimOptions {
             dt,
             gains: BalanceGains::with_k_xi(k_xi),
-            calibration: mcdcm_sim::CalibrationOptions {
-                enabled: calibrate,
-                ..mcdcm_sim::CalibrationOptions::default()
-            },
+            calibration: mcdcm_sim::CalibrationOptions::with_enabled(calibrate),
             ..SimOptions::default()
         };
         let control = PlanController::new(plan.exec.clone(), options)

@@ -42,10 +42,7 @@ fn with_the_calibration_too() {
 
 fn joints_mode_reproduces_the_internal_plant(calibrate: bool) {
     let options = SimOptions {
-        calibration: mcdcm_sim::CalibrationOptions {
-            enabled: calibrate,
-            ..Default::default()
-        },
+        calibration: mcdcm_sim::CalibrationOptions::with_enabled(calibrate),
         ..SimOptions::default()
     };
     let mut sim = ClosedLoop::new(common::executed_plan(), options).unwrap();

@@ -189,10 +189,7 @@ pub fn run_scenario(
     );
     let exec = ExecutionPlan::from_outcome(scenario, &outcome).map_err(|e| e.to_string())?;
     let defaults = SimOptions::default();
-    let calibration = mcdcm_sim::CalibrationOptions {
-        enabled: calibrate,
-        ..defaults.calibration
-    };
+    let calibration = mcdcm_sim::CalibrationOptions::with_enabled(calibrate);
     // A push's times are run times: with the calibration the plan ends its duration later.
     let settle_time = push.map_or(defaults.settle_time, |p| {
         defaults

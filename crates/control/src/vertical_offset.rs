@@ -83,10 +83,14 @@ impl VerticalOffsetFit {
     /// δ_z (m): the offset along the torso's z axis, or `None` while the excitation is below
     /// [`MIN_EXCITATION`].
     pub fn solve(&self) -> Option<f64> {
-        if self.excitation() < MIN_EXCITATION {
+        if self.w <= 0.0 {
             return None;
         }
+        // Σ w |a − ā|², the excitation times Σ w.
         let den = self.aa - self.a.norm_squared() / self.w;
+        if den / self.w < MIN_EXCITATION {
+            return None;
+        }
         let num = self.am - self.a.dot(&self.m) / self.w;
         Some(num / den).filter(|z| z.is_finite())
     }

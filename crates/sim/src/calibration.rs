@@ -64,7 +64,34 @@ pub(crate) struct Clocked {
     pub state: DcmState,
 }
 
+/// The standing calibration's options. Off by default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CalibrationOptions {
+    /// Whether the run starts with the calibration.
+    pub enabled: bool,
+    /// The bow's torso pitch θ_m (rad), in (0, 10°]; 4° by default (the torso tilt limit of the
+    /// acceptance runs is 5°).
+    pub tilt: f64,
+}
+
+impl Default for CalibrationOptions {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            tilt: 4f64.to_radians(),
+        }
+    }
+}
+
 impl CalibrationOptions {
+    /// The default options, the calibration on if `enabled`.
+    pub fn with_enabled(enabled: bool) -> Self {
+        Self {
+            enabled,
+            ..Self::default()
+        }
+    }
+
     /// The plan's clock and reference at run time `t` (s) with `retimer`'s clock on `plan`, `b`
     /// the DCM time constant (s). Without the calibration t_plan = t exactly.
     pub(crate) fn clocked(
@@ -94,28 +121,7 @@ impl CalibrationOptions {
             state,
         }
     }
-}
 
-/// The standing calibration's options. Off by default.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CalibrationOptions {
-    /// Whether the run starts with the calibration.
-    pub enabled: bool,
-    /// The bow's torso pitch θ_m (rad), in (0, 10°]; 4° by default (the torso tilt limit of the
-    /// acceptance runs is 5°).
-    pub tilt: f64,
-}
-
-impl Default for CalibrationOptions {
-    fn default() -> Self {
-        Self {
-            enabled: false,
-            tilt: 4f64.to_radians(),
-        }
-    }
-}
-
-impl CalibrationOptions {
     /// Seconds of calibration before the plan: [`Calibration::DURATION`] when enabled, else 0.
     pub fn duration(&self) -> f64 {
         if self.enabled {

@@ -94,6 +94,12 @@ impl SimOptions {
             || (s.com + s.com_offset_estimate - s.com_ref).norm() > self.fall_com_error
     }
 
+    /// The last tick of a run of a plan of `plan_total` seconds before any re-timing delay:
+    /// round((plan_total + settle_time + the calibration's duration) / Δt).
+    pub(crate) fn last_tick(&self, plan_total: f64) -> u64 {
+        ((plan_total + self.settle_time + self.calibration.duration()) / self.dt).round() as u64
+    }
+
     pub(crate) fn validate(&self) -> Result<(), SimError> {
         if let Some(push) = &self.push {
             push.validate()?;
@@ -221,11 +227,7 @@ impl ClosedLoop {
         }
         let initial = control.commands().map(|c| c.holding);
         let (b, mass, gravity) = (robot.time_constant(), robot.mass, robot.gravity);
-        let last_tick = ((plan.total
-            + control.options().settle_time
-            + control.options().calibration.duration())
-            / control.options().dt)
-            .round() as u64;
+        let last_tick = control.options().last_tick(plan.total);
         Ok(Self {
             control,
             plant,

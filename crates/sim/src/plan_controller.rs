@@ -222,7 +222,8 @@ impl PlanController {
         let clock = calibration.clocked(t, &self.retimer, self.b, plan);
         let (t_plan, calibrating) = (clock.t_plan, clock.calibrating);
         let (tau, reference) = (clock.tau, clock.state);
-        if calibration.enabled {
+        if calibrating {
+            // Upright again (the identity) from 3.6 s on, so the plan's ticks keep it.
             self.controller
                 .set_torso_reference(Calibration::torso_reference(t, calibration.tilt));
         }

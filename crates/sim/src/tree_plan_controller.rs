@@ -212,7 +212,8 @@ impl TreePlanController {
         let clock = calibration.clocked(t, &self.retimer, self.b, plan);
         let (t_plan, calibrating) = (clock.t_plan, clock.calibrating);
         let (tau_plan, reference) = (clock.tau, clock.state);
-        if calibration.enabled {
+        if calibrating {
+            // Upright again from 3.6 s on, so the plan's ticks keep it.
             let upright = self.controller.robot().upright;
             self.controller
                 .set_torso_reference(Calibration::torso_reference(t, calibration.tilt) * upright);

@@ -167,10 +167,7 @@ impl TreePlanLoop {
         };
         let mut plant = tree_plant(&simulated, &env, settings)?;
         plant.set_configuration(&base, &q)?;
-        let last_tick =
-            ((control.plan().total + options.settle_time + options.calibration.duration())
-                / options.dt)
-                .round() as u64;
+        let last_tick = options.last_tick(control.plan().total);
         let (account, metrics) = TreeTickAccount::new(&control);
         Ok(Self {
             measured: TreeMeasured::at_rest(base, q),

@@ -502,10 +502,7 @@ fn controller(robot: &RobotInfo, params: &Params, plan: ExecutionPlan) -> Result
     let options = SimOptions {
         dt: params.control_period,
         gains: BalanceGains::with_k_xi(params.k_xi),
-        calibration: mcdcm_sim::CalibrationOptions {
-            enabled: params.calibrate,
-            ..mcdcm_sim::CalibrationOptions::default()
-        },
+        calibration: mcdcm_sim::CalibrationOptions::with_enabled(params.calibrate),
         ..SimOptions::default()
     };
     let control = TreePlanController::new(plan, options, &robot.robot)

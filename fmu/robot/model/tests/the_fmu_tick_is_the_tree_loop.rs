@@ -88,10 +88,7 @@ fn the_calibration_is_the_loops_in_both_modes() {
             com_offset: nalgebra::Vector3::new(0.0, 0.0, 0.02),
             ..Default::default()
         },
-        calibration: mcdcm_sim::CalibrationOptions {
-            enabled: true,
-            ..Default::default()
-        },
+        calibration: mcdcm_sim::CalibrationOptions::with_enabled(true),
         ..SimOptions::default()
     };
     same_torques_as_the_loop(1, "calibrated", options.clone());
